@@ -1,0 +1,163 @@
+//! A set of obstacles laid out for fast collision queries.
+//!
+//! The planner's genetic algorithm checks every candidate arm configuration
+//! against every obstacle, so this is the hot loop of the whole system. The
+//! edges of all obstacles are stored in one flat array with a bounding box per
+//! obstacle, queries allocate nothing, and the common case (a link far from an
+//! obstacle) costs four comparisons.
+
+use parry2d_f64::math::{Pose, Vector as PVector};
+use parry2d_f64::query;
+use parry2d_f64::shape::{Polyline, Segment as PSegment};
+
+use crate::predicates::cross;
+use crate::tolerance::EPS;
+use crate::{Aabb, Point, Polygon, Segment};
+
+/// Obstacles (closed simple polygons) with precomputed query data.
+#[derive(Clone, Debug)]
+pub struct ObstacleSet {
+    polygons: Vec<Polygon>,
+    /// Per obstacle: bounding box grown by `EPS`, and its edge range in `edges`.
+    entries: Vec<(Aabb, std::ops::Range<usize>)>,
+    /// All edges, obstacle after obstacle, as `[ax, ay, bx, by]`.
+    edges: Vec<[f64; 4]>,
+    /// Boundaries as parry polylines, for distance queries (thick links).
+    boundaries: Vec<Polyline>,
+}
+
+impl ObstacleSet {
+    /// Prepares `polygons` for queries.
+    pub fn new(polygons: Vec<Polygon>) -> Self {
+        let mut entries = Vec::with_capacity(polygons.len());
+        let mut edges = Vec::new();
+        let mut boundaries = Vec::with_capacity(polygons.len());
+        for poly in &polygons {
+            let start = edges.len();
+            edges.extend(poly.edges().map(|e| [e.a.x, e.a.y, e.b.x, e.b.y]));
+            entries.push((poly.aabb().inflated(EPS), start..edges.len()));
+            let n = poly.len() as u32;
+            let vertices = poly
+                .vertices()
+                .iter()
+                .map(|p| PVector::new(p.x, p.y))
+                .collect();
+            let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
+            boundaries.push(Polyline::new(vertices, Some(indices)));
+        }
+        ObstacleSet {
+            polygons,
+            entries,
+            edges,
+            boundaries,
+        }
+    }
+
+    /// The obstacles.
+    #[inline]
+    pub fn polygons(&self) -> &[Polygon] {
+        &self.polygons
+    }
+
+    /// Number of obstacles.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.polygons.len()
+    }
+
+    /// Whether there are no obstacles.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.polygons.is_empty()
+    }
+
+    /// Every obstacle vertex.
+    pub fn vertices(&self) -> impl Iterator<Item = Point> + '_ {
+        self.polygons.iter().flat_map(|p| p.vertices().iter().copied())
+    }
+
+    /// Whether `p` lies in some closed obstacle.
+    pub fn contains(&self, p: Point) -> bool {
+        self.polygons.iter().any(|poly| poly.contains(p))
+    }
+
+    /// Whether the closed segment touches some closed obstacle.
+    pub fn segment_hits(&self, s: &Segment) -> bool {
+        let sb = s.aabb();
+        self.entries.iter().zip(&self.polygons).any(|((bb, range), poly)| {
+            bb.intersects(&sb)
+                && (self.edges[range.clone()]
+                    .iter()
+                    .any(|e| segments_touch(s, e))
+                    || poly.contains(s.a))
+        })
+    }
+
+    /// Whether the polyline through `points` touches some obstacle, given that
+    /// its first point is outside every obstacle (the arm's base, validated
+    /// when the scene is loaded).
+    ///
+    /// Starting outside, a chain can only reach an obstacle by meeting its
+    /// boundary, so only edges are tested: no point-in-polygon work at all.
+    pub fn chain_hits_from_free_base(&self, points: &[Point]) -> bool {
+        points.windows(2).any(|w| {
+            let s = Segment::new(w[0], w[1]);
+            let sb = s.aabb();
+            self.entries.iter().any(|(bb, range)| {
+                bb.intersects(&sb)
+                    && self.edges[range.clone()]
+                        .iter()
+                        .any(|e| segments_touch(&s, e))
+            })
+        })
+    }
+
+    /// Whether a link of thickness `2 * radius` around `s` (a capsule) touches
+    /// some obstacle. Uses parry's distance query against each boundary.
+    pub fn capsule_hits(&self, s: &Segment, radius: f64) -> bool {
+        let sb = s.aabb().inflated(radius);
+        let link = PSegment::new(PVector::new(s.a.x, s.a.y), PVector::new(s.b.x, s.b.y));
+        let id = Pose::identity();
+        self.entries
+            .iter()
+            .zip(&self.boundaries)
+            .zip(&self.polygons)
+            .any(|(((bb, _), boundary), poly)| {
+                bb.intersects(&sb)
+                    && (poly.contains(s.a)
+                        || query::distance(&id, &link, &id, boundary)
+                            .map(|d| d.distance <= radius + EPS)
+                            // parry supports segment–polyline distance; if it
+                            // ever did not, be conservative.
+                            .unwrap_or(true))
+            })
+    }
+}
+
+/// Whether closed segment `s` and edge `e` (`[ax, ay, bx, by]`) share a point,
+/// conservatively within about `EPS`. The bounding-box test comes first; then
+/// the segments meet unless one lies strictly on one side of the other's line.
+#[inline]
+fn segments_touch(s: &Segment, e: &[f64; 4]) -> bool {
+    let (ex0, ex1) = if e[0] <= e[2] { (e[0], e[2]) } else { (e[2], e[0]) };
+    let (ey0, ey1) = if e[1] <= e[3] { (e[1], e[3]) } else { (e[3], e[1]) };
+    if s.a.x.max(s.b.x) < ex0 - EPS
+        || s.a.x.min(s.b.x) > ex1 + EPS
+        || s.a.y.max(s.b.y) < ey0 - EPS
+        || s.a.y.min(s.b.y) > ey1 + EPS
+    {
+        return false;
+    }
+    let c = Point::new(e[0], e[1]);
+    let d = Point::new(e[2], e[3]);
+    let tol_s = EPS * s.length();
+    let tol_e = EPS * (d - c).norm();
+    let d1 = cross(s.a, s.b, c);
+    let d2 = cross(s.a, s.b, d);
+    if (d1 > tol_s && d2 > tol_s) || (d1 < -tol_s && d2 < -tol_s) {
+        return false;
+    }
+    let d3 = cross(c, d, s.a);
+    let d4 = cross(c, d, s.b);
+    !((d3 > tol_e && d4 > tol_e) || (d3 < -tol_e && d4 < -tol_e))
+}
