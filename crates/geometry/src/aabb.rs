@@ -16,7 +16,10 @@ impl Aabb {
     pub fn from_points(points: impl IntoIterator<Item = Point>) -> Option<Self> {
         let mut it = points.into_iter();
         let first = it.next()?;
-        let mut b = Aabb { min: first, max: first };
+        let mut b = Aabb {
+            min: first,
+            max: first,
+        };
         for p in it {
             b.min.x = b.min.x.min(p.x);
             b.min.y = b.min.y.min(p.y);

@@ -73,7 +73,9 @@ impl ObstacleSet {
 
     /// Every obstacle vertex.
     pub fn vertices(&self) -> impl Iterator<Item = Point> + '_ {
-        self.polygons.iter().flat_map(|p| p.vertices().iter().copied())
+        self.polygons
+            .iter()
+            .flat_map(|p| p.vertices().iter().copied())
     }
 
     /// Whether `p` lies in some closed obstacle.
@@ -84,13 +86,16 @@ impl ObstacleSet {
     /// Whether the closed segment touches some closed obstacle.
     pub fn segment_hits(&self, s: &Segment) -> bool {
         let sb = s.aabb();
-        self.entries.iter().zip(&self.polygons).any(|((bb, range), poly)| {
-            bb.intersects(&sb)
-                && (self.edges[range.clone()]
-                    .iter()
-                    .any(|e| segments_touch(s, e))
-                    || poly.contains(s.a))
-        })
+        self.entries
+            .iter()
+            .zip(&self.polygons)
+            .any(|((bb, range), poly)| {
+                bb.intersects(&sb)
+                    && (self.edges[range.clone()]
+                        .iter()
+                        .any(|e| segments_touch(s, e))
+                        || poly.contains(s.a))
+            })
     }
 
     /// Whether the polyline through `points` touches some obstacle, given that
@@ -139,8 +144,16 @@ impl ObstacleSet {
 /// the segments meet unless one lies strictly on one side of the other's line.
 #[inline]
 fn segments_touch(s: &Segment, e: &[f64; 4]) -> bool {
-    let (ex0, ex1) = if e[0] <= e[2] { (e[0], e[2]) } else { (e[2], e[0]) };
-    let (ey0, ey1) = if e[1] <= e[3] { (e[1], e[3]) } else { (e[3], e[1]) };
+    let (ex0, ex1) = if e[0] <= e[2] {
+        (e[0], e[2])
+    } else {
+        (e[2], e[0])
+    };
+    let (ey0, ey1) = if e[1] <= e[3] {
+        (e[1], e[3])
+    } else {
+        (e[3], e[1])
+    };
     if s.a.x.max(s.b.x) < ex0 - EPS
         || s.a.x.min(s.b.x) > ex1 + EPS
         || s.a.y.max(s.b.y) < ey0 - EPS

@@ -104,6 +104,9 @@ impl Polygon {
                 return Err(PolygonError::RepeatedVertex { vertex: i });
             }
         }
+        // Crossing edges first: a bow-tie may have zero signed area, and
+        // "intersects itself" is the more useful message for it.
+        check_simple(&vertices, true)?;
         let area2 = signed_area2(&vertices);
         let scale = vertices
             .iter()
@@ -112,7 +115,7 @@ impl Polygon {
         if area2.abs() <= EPS * scale {
             return Err(PolygonError::ZeroArea);
         }
-        check_simple(&vertices)?;
+        check_simple(&vertices, false)?;
         let mut vertices = vertices;
         if area2 < 0.0 {
             vertices.reverse();
@@ -363,15 +366,18 @@ pub(crate) fn ccw_angle(u: crate::Vector, w: crate::Vector) -> f64 {
 }
 
 /// Rejects vertex lists whose edges meet anywhere but at shared end points of
-/// adjacent edges, or whose adjacent edges fold back onto each other.
-fn check_simple(vs: &[Point]) -> Result<(), PolygonError> {
+/// adjacent edges, or whose adjacent edges fold back onto each other. With
+/// `proper_only`, only proper crossings of edges are rejected.
+fn check_simple(vs: &[Point], proper_only: bool) -> Result<(), PolygonError> {
     let n = vs.len();
     let edge = |i: usize| Segment::new(vs[i], vs[(i + 1) % n]);
     for i in 0..n {
         for j in (i + 1)..n {
             let adjacent = j == i + 1 || (i == 0 && j == n - 1);
             let hit = edge(i).intersect(&edge(j));
-            let bad = if adjacent {
+            let bad = if proper_only {
+                matches!(hit, SegmentIntersection::Proper(_))
+            } else if adjacent {
                 // Adjacent edges share one vertex; anything more is a fold.
                 matches!(
                     hit,
@@ -381,7 +387,10 @@ fn check_simple(vs: &[Point]) -> Result<(), PolygonError> {
                 hit.is_some()
             };
             if bad {
-                return Err(PolygonError::SelfIntersection { edge_a: i, edge_b: j });
+                return Err(PolygonError::SelfIntersection {
+                    edge_a: i,
+                    edge_b: j,
+                });
             }
         }
     }

@@ -1,0 +1,267 @@
+//! A small SVG writer with the workspace's y axis pointing up, and drawings of
+//! scenes and arms built on it.
+//!
+//! Pictures are part of the product: every figure in docs/ comes from here.
+
+use std::fmt::Write as _;
+
+use geometry::Point;
+
+use crate::scene::Scene;
+
+/// Colours used throughout, so figures look alike.
+pub mod palette {
+    /// Obstacle fill.
+    pub const OBSTACLE: &str = "#5b6770";
+    /// Workspace background.
+    pub const FREE: &str = "#fbfaf7";
+    /// Arm links.
+    pub const ARM: &str = "#d1495b";
+    /// Start marker.
+    pub const START: &str = "#2e86ab";
+    /// Goal marker.
+    pub const GOAL: &str = "#3bb273";
+    /// A qualitative palette for classes and series.
+    pub const SERIES: [&str; 8] = [
+        "#e76f51", "#2a9d8f", "#8e44ad", "#f4a261", "#264653", "#e9c46a", "#1d3557", "#c1121f",
+    ];
+}
+
+/// An SVG document over a world rectangle `[0, width] × [0, height]` with y up.
+#[derive(Debug)]
+pub struct Svg {
+    width: f64,
+    height: f64,
+    scale: f64,
+    margin: f64,
+    extra_bottom: f64,
+    body: String,
+}
+
+impl Svg {
+    /// A canvas for world size `width × height`, drawn at `scale` pixels per unit.
+    pub fn new(width: f64, height: f64, scale: f64) -> Self {
+        Svg {
+            width,
+            height,
+            scale,
+            margin: 12.0,
+            extra_bottom: 0.0,
+            body: String::new(),
+        }
+    }
+
+    /// Reserves `px` pixels below the drawing (for a legend).
+    pub fn reserve_bottom(&mut self, px: f64) {
+        self.extra_bottom = px;
+    }
+
+    /// Pixel coordinates of a world point.
+    pub fn to_px(&self, p: Point) -> (f64, f64) {
+        (
+            self.margin + p.x * self.scale,
+            self.margin + (self.height - p.y) * self.scale,
+        )
+    }
+
+    /// World length to pixels.
+    pub fn px(&self, len: f64) -> f64 {
+        len * self.scale
+    }
+
+    /// Pixel height of the drawing area including margins (not the legend).
+    pub fn drawing_height_px(&self) -> f64 {
+        self.height * self.scale + 2.0 * self.margin
+    }
+
+    /// Appends raw SVG markup.
+    pub fn raw(&mut self, markup: &str) {
+        self.body.push_str(markup);
+        self.body.push('\n');
+    }
+
+    fn points_attr(&self, pts: &[Point]) -> String {
+        let mut s = String::new();
+        for p in pts {
+            let (x, y) = self.to_px(*p);
+            let _ = write!(s, "{x:.2},{y:.2} ");
+        }
+        s.trim_end().to_string()
+    }
+
+    /// A closed polygon.
+    pub fn polygon(&mut self, pts: &[Point], style: &str) {
+        let attr = self.points_attr(pts);
+        self.raw(&format!(r#"<polygon points="{attr}" {style}/>"#));
+    }
+
+    /// An open polyline.
+    pub fn polyline(&mut self, pts: &[Point], style: &str) {
+        let attr = self.points_attr(pts);
+        self.raw(&format!(
+            r#"<polyline points="{attr}" fill="none" {style}/>"#
+        ));
+    }
+
+    /// A line segment.
+    pub fn line(&mut self, a: Point, b: Point, style: &str) {
+        let (x1, y1) = self.to_px(a);
+        let (x2, y2) = self.to_px(b);
+        self.raw(&format!(
+            r#"<line x1="{x1:.2}" y1="{y1:.2}" x2="{x2:.2}" y2="{y2:.2}" {style}/>"#
+        ));
+    }
+
+    /// A circle of pixel radius `r_px`.
+    pub fn circle(&mut self, c: Point, r_px: f64, style: &str) {
+        let (x, y) = self.to_px(c);
+        self.raw(&format!(
+            r#"<circle cx="{x:.2}" cy="{y:.2}" r="{r_px:.2}" {style}/>"#
+        ));
+    }
+
+    /// Text anchored at a world point, offset by pixels.
+    pub fn text(&mut self, at: Point, dx: f64, dy: f64, size: f64, s: &str) {
+        let (x, y) = self.to_px(at);
+        self.text_px(x + dx, y + dy, size, s);
+    }
+
+    /// Text at pixel coordinates.
+    pub fn text_px(&mut self, x: f64, y: f64, size: f64, s: &str) {
+        self.text_px_coloured(x, y, size, "#222", s);
+    }
+
+    /// Text at pixel coordinates in colour `fill`.
+    pub fn text_px_coloured(&mut self, x: f64, y: f64, size: f64, fill: &str, s: &str) {
+        self.raw(&format!(
+            r#"<text x="{x:.2}" y="{y:.2}" font-family="Helvetica, Arial, sans-serif" font-size="{size}" fill="{fill}">{}</text>"#,
+            escape(s)
+        ));
+    }
+
+    /// The finished document.
+    pub fn finish(self) -> String {
+        let w = self.width * self.scale + 2.0 * self.margin;
+        let h = self.drawing_height_px() + self.extra_bottom;
+        format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.2} {h:.2}">
+<rect x="0" y="0" width="{w:.2}" height="{h:.2}" fill="white"/>
+{}</svg>
+"#,
+            self.body
+        )
+    }
+}
+
+/// Escapes text for SVG content.
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// Pixels per workspace unit that make a scene about `target_px` wide.
+pub fn scale_for(scene: &Scene, target_px: f64) -> f64 {
+    target_px / scene.workspace.width.max(scene.workspace.height)
+}
+
+/// A canvas for `scene` with the workspace and obstacles drawn.
+pub fn scene_canvas(scene: &Scene, target_px: f64) -> Svg {
+    let ws = scene.workspace;
+    let mut svg = Svg::new(ws.width, ws.height, scale_for(scene, target_px));
+    svg.polygon(
+        &ws.corners(),
+        &format!(
+            r##"fill="{}" stroke="#222" stroke-width="1.5""##,
+            palette::FREE
+        ),
+    );
+    for (k, poly) in scene.obstacles.polygons().iter().enumerate() {
+        svg.polygon(
+            poly.vertices(),
+            &format!(
+                r##"fill="{}" stroke="#333" stroke-width="1""##,
+                palette::OBSTACLE
+            ),
+        );
+        let (x, y) = svg.to_px(poly.interior_point());
+        svg.text_px_coloured(x - 3.0, y + 4.0, 11.0, "#e8ecef", &format!("{k}"));
+    }
+    svg
+}
+
+/// Draws the arm whose joint points are `pts` (base first); `opacity` in [0, 1].
+pub fn draw_arm(svg: &mut Svg, pts: &[Point], opacity: f64) {
+    let w = 3.0;
+    svg.polyline(
+        pts,
+        &format!(
+            r#"stroke="{}" stroke-width="{w}" stroke-linejoin="round" stroke-linecap="round" opacity="{opacity:.3}""#,
+            palette::ARM
+        ),
+    );
+    for p in &pts[1..pts.len() - 1] {
+        svg.circle(
+            *p,
+            2.5,
+            &format!(
+                r#"fill="white" stroke="{}" stroke-width="1.2" opacity="{opacity:.3}""#,
+                palette::ARM
+            ),
+        );
+    }
+}
+
+/// Draws the base marker.
+pub fn draw_base(svg: &mut Svg, base: Point) {
+    let (x, y) = svg.to_px(base);
+    svg.raw(&format!(
+        r##"<rect x="{:.2}" y="{:.2}" width="12" height="8" fill="#222"/>"##,
+        x - 6.0,
+        y - 2.0
+    ));
+    svg.circle(base, 3.5, r##"fill="#222""##);
+}
+
+/// Draws start and goal markers with labels.
+pub fn draw_query(svg: &mut Svg, start: Point, goal: Point) {
+    svg.circle(
+        start,
+        5.0,
+        &format!(
+            r#"fill="{}" stroke="white" stroke-width="1.5""#,
+            palette::START
+        ),
+    );
+    svg.text(start, 7.0, -6.0, 12.0, "start");
+    svg.circle(
+        goal,
+        5.0,
+        &format!(
+            r#"fill="{}" stroke="white" stroke-width="1.5""#,
+            palette::GOAL
+        ),
+    );
+    svg.text(goal, 7.0, -6.0, 12.0, "goal");
+}
+
+/// The scene picture: workspace, obstacles, base, optionally the arm in a
+/// configuration, and the query markers.
+pub fn render_scene(scene: &Scene, config: Option<&[f64]>) -> String {
+    let mut svg = scene_canvas(scene, 640.0);
+    if let Some(q) = scene.query {
+        draw_query(&mut svg, q.start, q.goal);
+    }
+    if let Some(theta) = config {
+        draw_arm(&mut svg, &scene.robot.joint_points(theta), 1.0);
+    }
+    draw_base(&mut svg, scene.robot.base);
+    let title = match config {
+        Some(_) => format!("{} (configuration shown)", scene.name),
+        None => scene.name.clone(),
+    };
+    let h = svg.drawing_height_px();
+    svg.reserve_bottom(22.0);
+    svg.text_px(12.0, h + 10.0, 13.0, &title);
+    svg.finish()
+}

@@ -1,0 +1,314 @@
+//! `hgpp check` on bad scene files: one file per error kind. Each must fail
+//! with status 1 and a message that names the file, the line:column of the
+//! offending value, and the problem.
+
+use hgpp_tests::{hgpp, temp_dir};
+
+/// A valid scene with `{OBSTACLES}`, `{LINKS}`, `{BASE}`, `{QUERY}` holes.
+const TEMPLATE: &str = r#"(
+    name: "bad",
+    workspace: (width: 40.0, height: 30.0),
+    obstacles: [
+        [(10.0, 10.0), (20.0, 10.0), (20.0, 20.0), (10.0, 20.0)],
+{OBSTACLES}
+    ],
+    robot: (base: {BASE}, links: {LINKS}),
+    query: {QUERY},
+)
+"#;
+
+struct Case<'a> {
+    obstacles: &'a str,
+    links: &'a str,
+    base: &'a str,
+    query: &'a str,
+}
+
+impl Default for Case<'_> {
+    fn default() -> Self {
+        Case {
+            obstacles: "",
+            links: "[5.0, 5.0, 5.0]",
+            base: "(5.0, 2.0)",
+            query: "Some((start: (2.0, 25.0), goal: (30.0, 5.0)))",
+        }
+    }
+}
+
+impl Case<'_> {
+    fn text(&self) -> String {
+        TEMPLATE
+            .replace("{OBSTACLES}", self.obstacles)
+            .replace("{LINKS}", self.links)
+            .replace("{BASE}", self.base)
+            .replace("{QUERY}", self.query)
+    }
+}
+
+/// Writes `text` to a file, checks it, and asserts failure with a message
+/// containing `file:line:col:` and every one of `needles`.
+fn assert_rejected(test: &str, text: &str, line: usize, col: usize, needles: &[&str]) {
+    let dir = temp_dir(test);
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, text).unwrap();
+    let out = hgpp(&["check", file.to_str().unwrap()]);
+    assert_eq!(out.status, 1, "stderr: {}", out.stderr);
+    let place = format!("{}:{line}:{col}:", file.display());
+    assert!(
+        out.stderr.contains(&place),
+        "expected place {place} in:\n{}",
+        out.stderr
+    );
+    for n in needles {
+        assert!(out.stderr.contains(n), "expected {n:?} in:\n{}", out.stderr);
+    }
+    assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
+}
+
+#[test]
+fn the_template_itself_is_valid() {
+    let dir = temp_dir("template_valid");
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, Case::default().text()).unwrap();
+    let out = hgpp(&["check", file.to_str().unwrap()]);
+    assert_eq!(out.status, 0, "stderr: {}", out.stderr);
+    assert!(out.stdout.contains("ok"));
+}
+
+#[test]
+fn malformed_ron_names_the_syntax_error_position() {
+    let text = Case::default()
+        .text()
+        .replace("(width: 40.0,", "(width: 40.0;");
+    assert_rejected("malformed", &text, 3, 28, &["Expected"]);
+}
+
+#[test]
+fn unknown_field_is_rejected() {
+    let text = Case::default()
+        .text()
+        .replace("name: \"bad\",", "name: \"bad\", colour: 3,");
+    assert_rejected("unknown_field", &text, 2, 18, &["colour"]);
+}
+
+#[test]
+fn self_intersecting_polygon_names_obstacle_and_vertex() {
+    let case = Case {
+        obstacles: "        [(25.0, 2.0), (35.0, 8.0), (35.0, 2.0), (27.0, 8.0)],",
+        ..Case::default()
+    };
+    // The edge from vertex 3 back to vertex 0 is fine; the bow-tie's edges
+    // 0→1 and 2→3 cross: the error points at vertex 2.
+    assert_rejected(
+        "self_intersection",
+        &case.text(),
+        6,
+        36,
+        &["obstacle 1, vertex 2", "intersects itself"],
+    );
+}
+
+#[test]
+fn repeated_vertex_names_obstacle_and_vertex() {
+    let case = Case {
+        obstacles: "        [(25.0, 2.0), (35.0, 2.0), (35.0, 2.0), (25.0, 8.0)],",
+        ..Case::default()
+    };
+    assert_rejected(
+        "repeated_vertex",
+        &case.text(),
+        6,
+        36,
+        &["obstacle 1, vertex 2", "repeats"],
+    );
+}
+
+#[test]
+fn polygon_with_too_few_vertices_is_rejected() {
+    let case = Case {
+        obstacles: "        [(25.0, 2.0), (35.0, 2.0)],",
+        ..Case::default()
+    };
+    assert_rejected(
+        "two_vertices",
+        &case.text(),
+        6,
+        9,
+        &["obstacle 1", "at least 3"],
+    );
+}
+
+#[test]
+fn zero_area_polygon_is_rejected() {
+    let case = Case {
+        obstacles: "        [(25.0, 2.0), (30.0, 2.0), (35.0, 2.0)],",
+        ..Case::default()
+    };
+    assert_rejected(
+        "zero_area",
+        &case.text(),
+        6,
+        9,
+        &["obstacle 1", "zero area"],
+    );
+}
+
+#[test]
+fn obstacle_outside_the_workspace_names_the_vertex() {
+    let case = Case {
+        obstacles: "        [(25.0, 2.0), (45.0, 2.0), (45.0, 8.0), (25.0, 8.0)],",
+        ..Case::default()
+    };
+    assert_rejected(
+        "outside",
+        &case.text(),
+        6,
+        23,
+        &["obstacle 1, vertex 1", "outside the workspace"],
+    );
+}
+
+#[test]
+fn overlapping_obstacles_are_rejected() {
+    let case = Case {
+        obstacles: "        [(15.0, 15.0), (25.0, 15.0), (25.0, 25.0), (15.0, 25.0)],",
+        ..Case::default()
+    };
+    assert_rejected(
+        "overlap",
+        &case.text(),
+        6,
+        9,
+        &["obstacle 1 overlaps obstacle 0"],
+    );
+}
+
+#[test]
+fn obstacles_touching_along_an_edge_or_a_wall_are_accepted() {
+    let case = Case {
+        obstacles: "        [(20.0, 10.0), (30.0, 10.0), (30.0, 20.0), (20.0, 20.0)],\n        [(32.0, 0.0), (40.0, 0.0), (40.0, 4.0), (32.0, 4.0)],",
+        ..Case::default()
+    };
+    let dir = temp_dir("touching_ok");
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, case.text()).unwrap();
+    let out = hgpp(&["check", file.to_str().unwrap()]);
+    assert_eq!(out.status, 0, "stderr: {}", out.stderr);
+}
+
+#[test]
+fn non_positive_link_length_is_rejected() {
+    let case = Case {
+        links: "[5.0, -1.0, 5.0]",
+        ..Case::default()
+    };
+    assert_rejected(
+        "negative_link",
+        &case.text(),
+        8,
+        44,
+        &["link 1", "positive and finite", "-1"],
+    );
+}
+
+#[test]
+fn non_finite_link_length_is_rejected() {
+    let case = Case {
+        links: "[5.0, 5.0, inf]",
+        ..Case::default()
+    };
+    assert_rejected("infinite_link", &case.text(), 8, 49, &["link 2", "finite"]);
+}
+
+#[test]
+fn empty_link_list_is_rejected() {
+    let case = Case {
+        links: "[]",
+        ..Case::default()
+    };
+    assert_rejected("no_links", &case.text(), 8, 38, &["at least one link"]);
+}
+
+#[test]
+fn base_outside_the_workspace_is_rejected() {
+    let case = Case {
+        base: "(50.0, 2.0)",
+        ..Case::default()
+    };
+    assert_rejected(
+        "base_outside",
+        &case.text(),
+        8,
+        19,
+        &["robot base", "outside the workspace"],
+    );
+}
+
+#[test]
+fn base_inside_an_obstacle_is_rejected() {
+    let case = Case {
+        base: "(15.0, 15.0)",
+        ..Case::default()
+    };
+    assert_rejected(
+        "base_inside",
+        &case.text(),
+        8,
+        19,
+        &["robot base", "inside obstacle 0"],
+    );
+}
+
+#[test]
+fn query_start_outside_the_workspace_is_rejected() {
+    let case = Case {
+        query: "Some((start: (-2.0, 25.0), goal: (30.0, 5.0)))",
+        ..Case::default()
+    };
+    assert_rejected(
+        "start_outside",
+        &case.text(),
+        9,
+        25,
+        &["query start", "outside the workspace"],
+    );
+}
+
+#[test]
+fn query_goal_inside_an_obstacle_is_rejected() {
+    let case = Case {
+        query: "Some((start: (2.0, 25.0), goal: (12.0, 12.0)))",
+        ..Case::default()
+    };
+    assert_rejected(
+        "goal_inside",
+        &case.text(),
+        9,
+        44,
+        &["query goal", "inside obstacle 0"],
+    );
+}
+
+#[test]
+fn every_problem_of_a_file_is_reported_not_only_the_first() {
+    let case = Case {
+        links: "[0.0, 5.0]",
+        base: "(15.0, 15.0)",
+        ..Case::default()
+    };
+    let dir = temp_dir("many_problems");
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, case.text()).unwrap();
+    let out = hgpp(&["check", file.to_str().unwrap()]);
+    assert_eq!(out.status, 1);
+    assert!(out.stderr.contains("link 0"), "{}", out.stderr);
+    assert!(out.stderr.contains("robot base"), "{}", out.stderr);
+}
+
+#[test]
+fn a_missing_file_is_an_error_not_a_panic() {
+    let out = hgpp(&["check", "/nonexistent/scene.ron"]);
+    assert_eq!(out.status, 1);
+    assert!(out.stderr.contains("/nonexistent/scene.ron"));
+    assert!(out.stderr.contains("cannot read"));
+}
