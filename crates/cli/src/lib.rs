@@ -12,7 +12,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
+use geometry::Point;
 use planner::Scene;
+
+mod commands;
+use commands::{graph, plan};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -44,6 +48,109 @@ enum Command {
         #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         config: Option<Vec<f64>>,
     },
+    /// Draw the global planner's Fig. 1 (free links, visibility graph, class
+    /// paths) or print it as JSON.
+    Graph {
+        /// Scene file (RON).
+        scene: PathBuf,
+        /// Start point `x,y` (default: the scene's query).
+        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+        start: Option<Point>,
+        /// Goal point `x,y` (default: the scene's query).
+        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+        goal: Option<Point>,
+        /// Output SVG file.
+        #[arg(short, long, required_unless_present = "json")]
+        output: Option<PathBuf>,
+        /// Print free links, nodes, edges and class paths as one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Path length cutoff in arm lengths.
+        #[arg(long, default_value_t = 2.5)]
+        cutoff: f64,
+        /// Path enumeration: best-first (exact per class) or depth-first (the paper's).
+        #[arg(long, value_enum, default_value_t = SearchArg::BestFirst)]
+        search: SearchArg,
+    },
+    /// Plan the scene's query (or the one given) and report, draw or animate it.
+    Plan(PlanArgs),
+}
+
+/// Arguments of `hgpp plan`.
+#[derive(clap::Args, Debug)]
+pub(crate) struct PlanArgs {
+    /// Scene file (RON).
+    pub(crate) scene: PathBuf,
+    /// Robot base `x,y` (default: the scene's).
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+    pub(crate) base: Option<Point>,
+    /// Start point `x,y` (default: the scene's query).
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+    pub(crate) start: Option<Point>,
+    /// Goal point `x,y` (default: the scene's query).
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+    pub(crate) goal: Option<Point>,
+    /// Seed of every random choice.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Which homotopy classes to try.
+    #[arg(long, value_enum, default_value_t = PolicyArg::All)]
+    pub(crate) policy: PolicyArg,
+    /// Draw the plan (Fig. 8 style) into this SVG file.
+    #[arg(long)]
+    pub(crate) svg: Option<PathBuf>,
+    /// Write a self-contained page animating the plan.
+    #[arg(long)]
+    pub(crate) html: Option<PathBuf>,
+    /// Print exactly one JSON object with the plan.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Draw every k-th configuration in the SVG.
+    #[arg(long, default_value_t = 3)]
+    pub(crate) every: usize,
+    /// Random initial population at every goal (the conventional GA) instead of reuse.
+    #[arg(long)]
+    pub(crate) random_population: bool,
+    /// Mutation operator: gaussian (default) or reset (the paper's text read literally).
+    #[arg(long, value_enum, default_value_t = MutationArg::Gaussian)]
+    pub(crate) mutation: MutationArg,
+    /// Mutation rates of the base and distal joints, `base,distal`.
+    #[arg(long, value_delimiter = ',', num_args = 2)]
+    pub(crate) rates: Option<Vec<f64>>,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum PolicyArg {
+    /// Try every homotopy class, shortest first (the paper's planner).
+    All,
+    /// Try only the shortest class (the planner of the paper's reference [1]).
+    Shortest,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum SearchArg {
+    BestFirst,
+    DepthFirst,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum MutationArg {
+    Gaussian,
+    Reset,
+}
+
+fn parse_point(s: &str) -> std::result::Result<Point, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y] = parts.as_slice() else {
+        return Err(format!("expected `x,y`, found `{s}`"));
+    };
+    let parse = |v: &str| {
+        v.parse::<f64>()
+            .ok()
+            .filter(|f| f.is_finite())
+            .ok_or_else(|| format!("`{v}` is not a finite number"))
+    };
+    Ok(Point::new(parse(x)?, parse(y)?))
 }
 
 /// Runs `hgpp` with `args` (the first is the program name), writing normal
@@ -67,7 +174,7 @@ where
     };
     let mut ctx = Io { out, err };
     match dispatch(cli, &mut ctx) {
-        Ok(()) => 0,
+        Ok(status) => status,
         Err(e) => {
             let _ = writeln!(ctx.err, "error: {e}");
             for cause in e.chain().skip(1) {
@@ -79,23 +186,45 @@ where
 }
 
 /// The output streams of one invocation.
-struct Io<'a> {
-    out: &'a mut dyn Write,
-    err: &'a mut dyn Write,
+pub(crate) struct Io<'a> {
+    pub(crate) out: &'a mut dyn Write,
+    pub(crate) err: &'a mut dyn Write,
 }
 
-fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<()> {
+/// Exit status of `hgpp plan` when planning ran but found no motion.
+pub const EXIT_NOT_SOLVED: u8 = 3;
+
+fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
     match cli.command {
-        Command::Check { scenes } => check(&scenes, io),
+        Command::Check { scenes } => check(&scenes, io).map(|()| 0),
         Command::Render {
             scene,
             output,
             config,
-        } => render(&scene, &output, config.as_deref()),
+        } => render(&scene, &output, config.as_deref()).map(|()| 0),
+        Command::Graph {
+            scene,
+            start,
+            goal,
+            output,
+            json,
+            cutoff,
+            search,
+        } => graph(
+            &scene,
+            (start, goal),
+            output.as_deref(),
+            json,
+            cutoff,
+            search,
+            io,
+        )
+        .map(|()| 0),
+        Command::Plan(args) => plan(&args, io),
     }
 }
 
-fn load(path: &Path) -> Result<Scene> {
+pub(crate) fn load(path: &Path) -> Result<Scene> {
     Scene::load(path)
         .map_err(|e| anyhow::anyhow!("{e}"))
         .with_context(|| format!("invalid scene {}", path.display()))
@@ -187,7 +316,7 @@ fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>) -> Result<()
     write_file(output, &svg)
 }
 
-fn write_file(path: &Path, contents: &str) -> Result<()> {
+pub(crate) fn write_file(path: &Path, contents: &str) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create directory {}", dir.display()))?;

@@ -3,7 +3,7 @@
 use std::f64::consts::PI;
 use std::fmt;
 
-use crate::predicates::point_on_segment;
+use crate::predicates::{cross, point_on_segment};
 use crate::tolerance::{ANGLE_EPS, EPS};
 use crate::{Aabb, Point, Segment, SegmentIntersection};
 
@@ -27,7 +27,8 @@ pub enum PolygonError {
     NonFinite { vertex: usize },
     /// Vertex `vertex` repeats the one before it (cyclically).
     RepeatedVertex { vertex: usize },
-    /// The enclosed area is (numerically) zero.
+    /// The enclosed area is zero: every vertex lies within
+    /// [`EPS`](crate::tolerance::EPS) of one line.
     ZeroArea,
     /// Two non-adjacent edges meet, or adjacent edges fold back on each other.
     SelfIntersection {
@@ -104,18 +105,21 @@ impl Polygon {
                 return Err(PolygonError::RepeatedVertex { vertex: i });
             }
         }
-        // Crossing edges first: a bow-tie may have zero signed area, and
-        // "intersects itself" is the more useful message for it.
+        // Crossing edges first: "intersects itself" is the most useful
+        // message for a bow-tie, whatever else is wrong with it.
         check_simple(&vertices, true)?;
-        let area2 = signed_area2(&vertices);
-        let scale = vertices
-            .iter()
-            .map(|p| p.coords.abs().max())
-            .fold(1.0_f64, f64::max);
-        if area2.abs() <= EPS * scale {
+        // Degeneracy is a matter of heights, like every other predicate here,
+        // so that whether a polygon is valid does not depend on where it is.
+        if all_on_one_line(&vertices) {
             return Err(PolygonError::ZeroArea);
         }
         check_simple(&vertices, false)?;
+        // A simple polygon whose vertices are not all on one line has an
+        // area far above the rounding noise of `signed_area2`.
+        let area2 = signed_area2(&vertices);
+        if area2 == 0.0 {
+            return Err(PolygonError::ZeroArea);
+        }
         let mut vertices = vertices;
         if area2 < 0.0 {
             vertices.reverse();
@@ -283,26 +287,46 @@ impl Polygon {
 
     /// A point strictly inside the polygon, found on a horizontal line between
     /// two distinct vertex heights. Deterministic for a given polygon.
+    ///
+    /// Tries the middle lines of the slabs between consecutive vertex
+    /// heights, tallest first, and on each the middle of the widest inside
+    /// interval; the first candidate strictly inside is returned (for almost
+    /// every polygon, the first one tried). Only a polygon with features
+    /// thinner than about `2 EPS` can leave every candidate within `EPS` of
+    /// the boundary; it gets the first candidate, which lies in the closed
+    /// polygon.
     pub fn interior_point(&self) -> Point {
         let mut ys: Vec<f64> = self.vertices.iter().map(|p| p.y).collect();
         ys.sort_by(f64::total_cmp);
         ys.dedup_by(|a, b| (*a - *b).abs() <= EPS);
-        // A polygon of positive area has at least two distinct heights. The
-        // widest slab gives the most robust point.
-        let (lo, hi) = ys
-            .windows(2)
-            .map(|w| (w[0], w[1]))
-            .max_by(|a, b| (a.1 - a.0).total_cmp(&(b.1 - b.0)))
-            .expect("positive area implies two distinct heights");
-        let y = (lo + hi) * 0.5;
-        let mut xs: Vec<f64> = self
-            .edges()
-            .filter(|e| (e.a.y > y) != (e.b.y > y))
-            .map(|e| e.a.x + (y - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y))
-            .collect();
-        xs.sort_by(f64::total_cmp);
-        // Inside lies between the first and second crossing of the line.
-        Point::new((xs[0] + xs[1]) * 0.5, y)
+        // A tall slab keeps its middle line far from every vertex.
+        let mut slabs: Vec<(f64, f64)> = ys.windows(2).map(|w| (w[0], w[1])).collect();
+        slabs.sort_by(|a, b| (b.1 - b.0).total_cmp(&(a.1 - a.0)));
+        let mut first = None;
+        for (lo, hi) in slabs {
+            let y = (lo + hi) * 0.5;
+            let mut xs: Vec<f64> = self
+                .edges()
+                .filter(|e| (e.a.y > y) != (e.b.y > y))
+                .map(|e| e.a.x + (y - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y))
+                .collect();
+            xs.sort_by(f64::total_cmp);
+            // Inside lies between crossings 0 and 1, 2 and 3, and so on.
+            let Some(widest) = xs
+                .chunks_exact(2)
+                .max_by(|a, b| (a[1] - a[0]).total_cmp(&(b[1] - b[0])))
+            else {
+                continue;
+            };
+            let p = Point::new((widest[0] + widest[1]) * 0.5, y);
+            if self.contains_strictly(p) {
+                return p;
+            }
+            first.get_or_insert(p);
+        }
+        // Only for polygons thinner than the tolerance; a valid polygon has
+        // two distinct vertex heights, so `first` is set.
+        first.unwrap_or(self.vertices[0])
     }
 
     /// The polygon moved by `v`.
@@ -329,15 +353,33 @@ pub fn polygons_overlap(p: &Polygon, q: &Polygon) -> bool {
     q.contains_strictly(p.interior_point())
 }
 
-/// Twice the signed area (shoelace), positive for counter-clockwise order.
+/// Twice the signed area, positive for counter-clockwise order.
+///
+/// Summed over the fan of triangles from vertex 0, on coordinate
+/// differences: the shoelace sum on absolute coordinates cancels terms of
+/// size |coordinate|², which far from the origin costs most of the digits of
+/// a small area.
 fn signed_area2(vs: &[Point]) -> f64 {
-    let n = vs.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (vs[i], vs[(i + 1) % n]);
-            a.x * b.y - b.x * a.y
-        })
-        .sum()
+    let o = vs[0];
+    vs.windows(2).skip(1).map(|w| cross(o, w[0], w[1])).sum()
+}
+
+/// Whether every vertex lies within `EPS` of the line through the two
+/// vertices farthest apart. Measuring from the diameter keeps the answer
+/// independent of the order of the vertices: for a triangle it is the
+/// height over the longest side, as in [`crate::orientation`].
+fn all_on_one_line(vs: &[Point]) -> bool {
+    let (mut p, mut q, mut d2) = (vs[0], vs[0], 0.0);
+    for (i, &a) in vs.iter().enumerate() {
+        for &b in &vs[i + 1..] {
+            let d = (b - a).norm_squared();
+            if d > d2 {
+                (p, q, d2) = (a, b, d);
+            }
+        }
+    }
+    let len = d2.sqrt();
+    len <= EPS || vs.iter().all(|&v| cross(p, q, v).abs() <= EPS * len)
 }
 
 /// Even-odd parity of the crossings of the ray from `p` towards +x with the

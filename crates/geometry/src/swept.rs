@@ -18,13 +18,18 @@ pub struct SweptRegion {
 
 impl SweptRegion {
     /// The loop of the motion from polyline `a` to polyline `b`, which must
-    /// both start at the base. Panics if either is empty.
+    /// both start at the base.
+    ///
+    /// An empty `a` stands for the bare base `b[0]`, so the loop is `b`
+    /// closed by the chord from its tip to its base; an empty `b` likewise.
+    /// With both empty the loop is empty and contains no point.
     pub fn new(a: &[Point], b: &[Point]) -> Self {
-        assert!(!a.is_empty() && !b.is_empty(), "arm polylines need a base");
         let mut ring = Vec::with_capacity(a.len() + b.len());
         ring.extend_from_slice(a);
-        // B reversed, dropping its base (the loop closes onto a[0]).
-        ring.extend(b.iter().skip(1).rev());
+        // B reversed, dropping its base when A supplies it (the loop closes
+        // onto a[0]).
+        let skip = usize::from(!a.is_empty());
+        ring.extend(b.iter().skip(skip).rev());
         SweptRegion { ring }
     }
 

@@ -10,9 +10,15 @@
 //! This crate depends on `geometry` (and later on `maklink`, `homotopy`, `ga`);
 //! nothing of ours depends on it except the binary, the xtask and the tests.
 
+pub mod collision;
+pub mod figures;
+pub mod gpp;
+pub mod hierarchical;
 pub mod kinematics;
+pub mod lmp;
 pub mod scene;
 pub mod source_map;
 pub mod svg;
 
+pub use hierarchical::{Plan, PlanFailure, Planner, PlannerConfig, Policy, QueryError};
 pub use scene::{Problem, Query, Robot, Scene, SceneError};

@@ -265,3 +265,50 @@ pub fn render_scene(scene: &Scene, config: Option<&[f64]>) -> String {
     svg.text_px(12.0, h + 10.0, 13.0, &title);
     svg.finish()
 }
+
+impl Svg {
+    /// The width of the finished document in pixels.
+    pub fn width_px(&self) -> f64 {
+        self.width * self.scale + 2.0 * self.margin
+    }
+
+    /// The height of the finished document in pixels.
+    pub fn height_px(&self) -> f64 {
+        self.drawing_height_px() + self.extra_bottom
+    }
+
+    /// The markup of the drawing without the `<svg>` wrapper.
+    pub fn body(&self) -> &str {
+        &self.body
+    }
+}
+
+/// Lays out panels side by side in one document.
+pub fn hstack(panels: &[Svg]) -> String {
+    let gap = 10.0;
+    let w: f64 = panels.iter().map(|p| p.width_px()).sum::<f64>()
+        + gap * panels.len().saturating_sub(1) as f64;
+    let h = panels.iter().map(|p| p.height_px()).fold(0.0, f64::max);
+    let mut out = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.2} {h:.2}">
+<rect x="0" y="0" width="{w:.2}" height="{h:.2}" fill="white"/>
+"#
+    );
+    let mut x = 0.0;
+    for p in panels {
+        out.push_str(&format!(
+            "<g transform=\"translate({x:.2},0)\">\n{}</g>\n",
+            p.body()
+        ));
+        x += p.width_px() + gap;
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// Adds a caption below the drawing.
+pub fn caption(svg: &mut Svg, text: &str) {
+    let h = svg.drawing_height_px();
+    svg.reserve_bottom(24.0);
+    svg.text_px(12.0, h + 10.0, 13.0, text);
+}

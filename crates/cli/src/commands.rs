@@ -1,0 +1,284 @@
+//! `hgpp graph` and `hgpp plan`.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use geometry::Point;
+use planner::gpp::{GlobalPlanner, GppConfig, Search};
+use planner::lmp::{LmpConfig, MutationKind};
+use planner::{Plan, Planner, PlannerConfig, Policy, Query, Robot, Scene};
+use serde_json::{Value, json};
+
+use crate::{EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PolicyArg, SearchArg, load, write_file};
+
+fn xy(p: Point) -> Value {
+    json!([p.x, p.y])
+}
+
+/// The query: the scene's, with any end given on the command line replacing it.
+fn query_of(
+    scene: &Scene,
+    path: &Path,
+    start: Option<Point>,
+    goal: Option<Point>,
+) -> Result<Query> {
+    match (
+        start.or(scene.query.map(|q| q.start)),
+        goal.or(scene.query.map(|q| q.goal)),
+    ) {
+        (Some(start), Some(goal)) => Ok(Query { start, goal }),
+        _ => bail!(
+            "{} has no default query: give both --start x,y and --goal x,y",
+            path.display()
+        ),
+    }
+}
+
+pub(crate) fn graph(
+    scene_path: &Path,
+    (start, goal): (Option<Point>, Option<Point>),
+    output: Option<&Path>,
+    json: bool,
+    cutoff: f64,
+    search: SearchArg,
+    io: &mut Io<'_>,
+) -> Result<()> {
+    let scene = load(scene_path)?;
+    if !(cutoff.is_finite() && cutoff > 0.0) {
+        bail!("--cutoff must be positive, found {cutoff}");
+    }
+    let gpp = GlobalPlanner::new(&scene).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let query = if start.is_some() || goal.is_some() || scene.query.is_some() {
+        Some(query_of(&scene, scene_path, start, goal)?)
+    } else {
+        None
+    };
+    let config = GppConfig {
+        cutoff_factor: cutoff,
+        search: match search {
+            SearchArg::BestFirst => Search::BestFirst,
+            SearchArg::DepthFirst => Search::DepthFirst,
+        },
+        ..GppConfig::default()
+    };
+    let search = match query {
+        Some(q) => Some(
+            gpp.classes(q.start, q.goal, &config)
+                .map_err(|e| anyhow::anyhow!("{e}"))
+                .with_context(|| format!("cannot search paths in {}", scene_path.display()))?,
+        ),
+        None => None,
+    };
+    if let Some(out) = output {
+        let figure = planner::figures::graph_figure(
+            &scene,
+            &gpp,
+            query
+                .zip(search.as_ref())
+                .map(|(q, s)| (q.start, q.goal, s)),
+        );
+        write_file(out, &figure)?;
+    }
+    if json {
+        let d = gpp.decomposition();
+        let links: Vec<Value> = d
+            .free_links()
+            .iter()
+            .map(|l| {
+                json!({
+                    "a": xy(l.segment.a),
+                    "b": xy(l.segment.b),
+                    "midpoint": xy(l.segment.midpoint()),
+                    "ends": l.ends.iter().map(|e| format!("{e:?}")).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let (nodes, edges) = match query {
+            Some(q) => {
+                let g = gpp
+                    .query_graph(q.start, q.goal)
+                    .map_err(|e| anyhow::anyhow!("{e}"))?;
+                (
+                    g.nodes().iter().map(|p| xy(*p)).collect::<Vec<_>>(),
+                    g.edges()
+                        .iter()
+                        .map(|e| json!([e.a, e.b, e.length]))
+                        .collect::<Vec<_>>(),
+                )
+            }
+            None => (
+                gpp.graph().nodes().iter().map(|p| xy(*p)).collect(),
+                gpp.graph()
+                    .edges()
+                    .iter()
+                    .map(|e| json!([e.a, e.b, e.length]))
+                    .collect(),
+            ),
+        };
+        let classes: Vec<Value> = search
+            .as_ref()
+            .map(|s| {
+                s.classes
+                    .iter()
+                    .map(|c| {
+                        json!({
+                            "length": c.length,
+                            "signature": c.signature.to_string(),
+                            "path": c.path.iter().map(|p| xy(*p)).collect::<Vec<_>>(),
+                        })
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let value = json!({
+            "scene": scene.name,
+            "free_links": links,
+            "nodes": nodes,
+            "edges": edges,
+            "start": query.map(|q| xy(q.start)),
+            "goal": query.map(|q| xy(q.goal)),
+            "cutoff": search.as_ref().map(|s| s.cutoff),
+            "classes": classes,
+            "paths_explored": search.as_ref().map(|s| s.paths_explored),
+            "expansions": search.as_ref().map(|s| s.expansions),
+            "truncated": search.as_ref().map(|s| s.truncated),
+        });
+        writeln!(io.out, "{value}")?;
+    }
+    Ok(())
+}
+
+pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
+    let scene = load(&args.scene)?;
+    let query = query_of(&scene, &args.scene, args.start, args.goal)?;
+    let robot = Robot {
+        base: args.base.unwrap_or(scene.robot.base),
+        links: scene.robot.links.clone(),
+    };
+    let policy = match args.policy {
+        PolicyArg::All => Policy::AllClasses,
+        PolicyArg::Shortest => Policy::ShortestOnly,
+    };
+    let mut config = PlannerConfig::paper(&scene, policy);
+    let kind = match args.mutation {
+        MutationArg::Gaussian => MutationKind::default(),
+        MutationArg::Reset => MutationKind::UniformReset,
+    };
+    let (b, d) = match args.rates.as_deref() {
+        Some([b, d]) => (*b, *d),
+        _ => (
+            planner::lmp::DEFAULT_BASE_MUTATION,
+            planner::lmp::DEFAULT_DISTAL_MUTATION,
+        ),
+    };
+    for r in [b, d] {
+        if !(0.0..=1.0).contains(&r) {
+            bail!("--rates must lie in [0, 1], found {r}");
+        }
+    }
+    config.lmp = LmpConfig::paper(&scene, b, d, kind);
+    config.lmp.reuse_population = !args.random_population;
+    let planner = Planner::new(&scene, config).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let plan = planner
+        .plan(&robot, &query, args.seed)
+        .map_err(|e| anyhow::anyhow!("{e}"))
+        .with_context(|| format!("cannot plan in {}", args.scene.display()))?;
+    if let Some(path) = &args.svg {
+        write_file(
+            path,
+            &planner::figures::plan_figure(&scene, &robot, &plan, args.every),
+        )?;
+    }
+    if let Some(path) = &args.html {
+        write_file(path, &planner::figures::plan_html(&scene, &robot, &plan))?;
+    }
+    if args.json {
+        writeln!(io.out, "{}", plan_json(&scene, &plan, args.seed, policy))?;
+    } else {
+        print_plan(&plan, io)?;
+    }
+    Ok(if plan.solved { 0 } else { EXIT_NOT_SOLVED })
+}
+
+/// The plan as one JSON object (see the README for the fields).
+pub(crate) fn plan_json(scene: &Scene, plan: &Plan, seed: u64, policy: Policy) -> Value {
+    json!({
+        "scene": scene.name,
+        "seed": seed,
+        "policy": policy.name(),
+        "solved": plan.solved,
+        "base": xy(plan.base),
+        "start": xy(plan.query.start),
+        "goal": xy(plan.query.goal),
+        "configurations": plan.configurations,
+        "end_effector": plan.end_effector.iter().map(|p| xy(*p)).collect::<Vec<_>>(),
+        "path": plan.path.iter().map(|p| xy(*p)).collect::<Vec<_>>(),
+        "class_index": plan.class_index,
+        "classes_found": plan.classes_found,
+        "classes_tried": plan.attempts.len(),
+        "attempts": plan.attempts.iter().map(|a| json!({
+            "class_index": a.class_index,
+            "length": a.length,
+            "signature": a.signature,
+            "goals": a.goals,
+            "goals_reached": a.goals_reached,
+            "failure": a.failure.as_ref().map(|f| f.to_string()),
+            "failure_kind": a.failure.as_ref().map(|f| f.kind()),
+        })).collect::<Vec<_>>(),
+        "failure": plan.failure.as_ref().map(|f| f.to_string()),
+        "failure_kind": plan.failure.as_ref().map(|f| f.kind()),
+        "time_ms": plan.time.as_secs_f64() * 1e3,
+        "generations": plan.total_generations(),
+        "generations_per_goal": plan.generations_per_goal,
+        "evaluations": plan.evaluations,
+        "joint_variation": plan.joint_variation,
+        "continuous_valid": plan.continuous_valid,
+    })
+}
+
+fn print_plan(plan: &Plan, io: &mut Io<'_>) -> Result<()> {
+    let o = &mut io.out;
+    if plan.solved {
+        writeln!(
+            o,
+            "solved: class {} of {} found, {} configurations, {:.1} ms",
+            plan.class_index.unwrap_or(0),
+            plan.classes_found,
+            plan.configurations.len(),
+            plan.time.as_secs_f64() * 1e3
+        )?;
+    } else {
+        writeln!(
+            o,
+            "not solved: {} ({:.1} ms)",
+            plan.failure
+                .as_ref()
+                .map(|f| f.to_string())
+                .unwrap_or_default(),
+            plan.time.as_secs_f64() * 1e3
+        )?;
+    }
+    for a in &plan.attempts {
+        writeln!(
+            o,
+            "  class {} (length {:.2}, {}): {}/{} goals reached{}",
+            a.class_index,
+            a.length,
+            a.signature,
+            a.goals_reached,
+            a.goals,
+            a.failure
+                .as_ref()
+                .map(|f| format!(", failed: {f}"))
+                .unwrap_or_else(|| ", followed to the goal".into())
+        )?;
+    }
+    writeln!(
+        o,
+        "  generations {}, evaluations {}, continuously valid: {}",
+        plan.total_generations(),
+        plan.evaluations,
+        plan.continuous_valid
+    )?;
+    Ok(())
+}

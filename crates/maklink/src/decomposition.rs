@@ -1,0 +1,786 @@
+//! MAKLINK: free links that split the free space into convex cells.
+//!
+//! The algorithm is the paper's §II.A (Habib & Asama's MAKLINK), made exact
+//! for degenerate scenes:
+//!
+//! 1. **Candidates.** Every obstacle vertex is joined to every vertex of
+//!    another obstacle and to its perpendicular foot on each of the four
+//!    walls. A candidate is kept only if it touches obstacles at its two ends
+//!    and nowhere else (so a segment through a third vertex, along an edge, or
+//!    across an edge is rejected), is longer than `EPS`, and leaves both ends
+//!    into free space.
+//! 2. **Selection.** Candidates are taken shortest first (ties broken by node
+//!    indices) and selected when, at one of their ends, they split the
+//!    vertex's free angle that exceeds 180°, i.e. make the vertex convex or at
+//!    least reduce its largest angle. A candidate that crosses or overlaps an
+//!    already selected link is skipped; links may share end points. The pass
+//!    stops as soon as every vertex is convex.
+//! 3. **Fallback.** If some vertex is still not convex (a vertex deep in a
+//!    pocket of its own obstacle sees no other obstacle and no perpendicular
+//!    foot), a second shortest-first pass offers it links to any node of the
+//!    subdivision: vertices of its own obstacle, workspace corners, and the
+//!    wall feet chosen so far. A reflex corner of a polygonal region always
+//!    has a diagonal to one of the region's vertices, so this pass always
+//!    completes the decomposition (up to floating-point trouble, reported by
+//!    [`Decomposition::unresolved_vertices`]).
+//! 4. **Redundancy.** Links are visited longest first and removed when both
+//!    their ends stay convex without them.
+//!
+//! # Vertex convexity bookkeeping
+//!
+//! Convexity is tracked per *point* (a node), not per polygon vertex: vertices
+//! of several obstacles that coincide share one node. Around a node the
+//! directions that lead into an obstacle or out of the workspace form blocked
+//! sectors: an obstacle blocks its interior angle at a vertex of its own and
+//! a half-plane where the node lies inside one of its edges; a wall blocks the
+//! outer half-plane, a corner three quadrants. The rest are the node's *free
+//! sectors*, and the free links at the node split them into *free angles*.
+//! The node is convex when every free angle is at most 180° + `ANGLE_EPS`: a
+//! straight angle leaves the adjacent cells convex (a straight boundary is
+//! convex), so a straight polygon vertex (free angle exactly 180°) needs no
+//! link, and neither does a rectangle corner whose one link is perpendicular
+//! to an edge. At most one free angle of a node can exceed 180°, so "reduces
+//! the largest angle" means "lies strictly inside that angle".
+//!
+//! # Touching obstacles and walls
+//!
+//! The blocked sectors make touching exact. A vertex on a wall has the wall
+//! as a bounding segment; a vertex on another obstacle's edge has that edge;
+//! vertices shared by two obstacles have both obstacles' edges. Two
+//! rectangles sharing an edge therefore leave a straight free angle at the
+//! shared edge's ends and need no link there. Where free space is pinched to
+//! a point (two obstacles touching at a corner, an obstacle touching a wall
+//! at a vertex) a node has several free sectors, each handled on its own,
+//! and the visibility graph refuses to pass through the pinch. For
+//! candidates, "another obstacle" means that the two end nodes do not both
+//! belong to one and the same single obstacle.
+//!
+//! # Why the cells are convex
+//!
+//! Every corner of a cell is a node: an obstacle vertex (convex by the
+//! construction), a wall foot or a point on a wall (free space there is a
+//! half-plane) or a workspace corner. A convex polygon vertex has more than
+//! 180° of free space and so gets at least one link, leading out of its
+//! obstacle's convex hull; this keeps the graph connected to the walls, so
+//! every face is a simple polygon, and a simple polygon with no corner above
+//! 180° is convex.
+//!
+//! # Cost
+//!
+//! Candidates are generated cheaply (only those that leave both ends into
+//! free space and split a reflex angle at one end), sorted, and the costly
+//! tests (against obstacle edges and selected links) run lazily, in sorted
+//! order, only on candidates that would still be selected. Since free angles
+//! only shrink, this selects exactly what filtering first would.
+
+use std::collections::HashSet;
+use std::f64::consts::PI;
+
+use geometry::tolerance::{ANGLE_EPS, EPS};
+use geometry::workspace::Wall;
+use geometry::{Aabb, Point, Polygon, Segment, SegmentIntersection, Workspace, polygons_overlap};
+
+use crate::angles::{Sector, angle_of, blocked_sectors_at, free_sectors, normalize};
+use crate::cells::{Cell, trace_cells};
+use crate::error::MaklinkError;
+use crate::free_space::FreeSpace;
+use crate::graph::VisibilityGraph;
+
+/// One end of a free link.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LinkEnd {
+    /// Vertex `vertex` of obstacle `obstacle` (indices into the input). When
+    /// vertices of several obstacles coincide, the one of the lowest obstacle
+    /// index is named.
+    Vertex {
+        /// Index of the obstacle in the input slice.
+        obstacle: usize,
+        /// Index of the vertex in the obstacle's (counter-clockwise) vertex list.
+        vertex: usize,
+    },
+    /// A point on a wall: a perpendicular foot, or (rarely, from the fallback
+    /// pass) a workspace corner, which is named by the wall that starts there
+    /// counter-clockwise (bottom-left corner: `Bottom`, bottom-right: `Right`,
+    /// top-right: `Top`, top-left: `Left`).
+    Wall(Wall),
+}
+
+/// A free link: a segment through free space between two obstacle vertices,
+/// or between an obstacle vertex and a wall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FreeLink {
+    /// The link, from `ends[0]` to `ends[1]`. `segment.a` is always an
+    /// obstacle vertex.
+    pub segment: Segment,
+    /// What the link joins, in the order of `segment.a`, `segment.b`.
+    pub ends: [LinkEnd; 2],
+}
+
+impl FreeLink {
+    /// The middle of the link: a node of the visibility graph.
+    pub fn midpoint(&self) -> Point {
+        self.segment.midpoint()
+    }
+
+    /// The length of the link.
+    pub fn length(&self) -> f64 {
+        self.segment.length()
+    }
+}
+
+/// What a node of the subdivision is.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum NodeKind {
+    /// One or more coinciding obstacle vertices, as (obstacle, vertex), in
+    /// increasing obstacle order.
+    Vertices(Vec<(usize, usize)>),
+    /// The workspace corner where the given wall starts (counter-clockwise).
+    Corner(Wall),
+    /// A perpendicular foot on the given wall, created by a link.
+    Foot(Wall),
+}
+
+/// A point of the subdivision with its free sectors and the links ending there.
+#[derive(Clone, Debug)]
+pub(crate) struct Node {
+    pub point: Point,
+    pub kind: NodeKind,
+    /// The free sectors around the point, counter-clockwise.
+    pub free: Vec<Sector>,
+    /// The links ending here, as (link id, direction of the link leaving here).
+    pub links: Vec<(usize, f64)>,
+    /// The free angle above 180° (+ `ANGLE_EPS`), if any; `None` when convex.
+    reflex: Option<Sector>,
+}
+
+impl Node {
+    fn new(point: Point, kind: NodeKind, free: Vec<Sector>) -> Self {
+        let mut node = Node {
+            point,
+            kind,
+            free,
+            links: Vec::new(),
+            reflex: None,
+        };
+        node.reflex = node
+            .largest_angle(None)
+            .filter(|s| s.width > PI + ANGLE_EPS);
+        node
+    }
+
+    fn is_vertex(&self) -> bool {
+        matches!(self.kind, NodeKind::Vertices(_))
+    }
+
+    fn is_convex(&self) -> bool {
+        self.reflex.is_none()
+    }
+
+    /// Whether direction `angle` leaves the node into free space (strictly
+    /// inside a free sector, not along its boundary).
+    fn leaves_freely(&self, angle: f64) -> bool {
+        self.free
+            .iter()
+            .any(|s| s.contains_strictly(angle, ANGLE_EPS))
+    }
+
+    /// Whether a link leaving in direction `angle` would split the node's
+    /// reflex free angle.
+    fn splits_reflex(&self, angle: f64) -> bool {
+        self.reflex
+            .is_some_and(|s| s.contains_strictly(angle, ANGLE_EPS))
+    }
+
+    /// The largest free angle, ignoring link `skip`.
+    fn largest_angle(&self, skip: Option<usize>) -> Option<Sector> {
+        let mut best: Option<Sector> = None;
+        let mut offsets: Vec<f64> = Vec::new();
+        for sector in &self.free {
+            let full = sector.width >= std::f64::consts::TAU;
+            offsets.clear();
+            offsets.extend(
+                self.links
+                    .iter()
+                    .filter(|(id, _)| Some(*id) != skip)
+                    .map(|&(_, a)| sector.offset(a))
+                    .filter(|&o| full || (o > 0.0 && o < sector.width)),
+            );
+            offsets.sort_by(f64::total_cmp);
+            let mut start = 0.0;
+            let mut first = true;
+            if full && !offsets.is_empty() {
+                // A full circle has no natural start: begin at the first link.
+                start = offsets[0];
+                first = false;
+                offsets.push(offsets[0] + sector.width);
+            }
+            for &o in offsets.iter().skip(usize::from(!first)) {
+                consider(&mut best, sector, start, o);
+                start = o;
+            }
+            if !full || offsets.is_empty() {
+                consider(&mut best, sector, start, sector.width);
+            }
+        }
+        return best;
+
+        fn consider(best: &mut Option<Sector>, sector: &Sector, from: f64, to: f64) {
+            let piece = Sector {
+                start: normalize(sector.start + from),
+                width: to - from,
+            };
+            if best.is_none_or(|b| piece.width > b.width) {
+                *best = Some(piece);
+            }
+        }
+    }
+
+    /// Whether the node would be convex without link `skip`.
+    fn convex_without(&self, skip: usize) -> bool {
+        self.largest_angle(Some(skip))
+            .is_none_or(|s| s.width <= PI + ANGLE_EPS)
+    }
+
+    fn add_link(&mut self, id: usize, angle: f64) {
+        self.links.push((id, angle));
+        self.reflex = self
+            .largest_angle(None)
+            .filter(|s| s.width > PI + ANGLE_EPS);
+    }
+
+    fn remove_link(&mut self, id: usize) {
+        self.links.retain(|&(l, _)| l != id);
+        self.reflex = self
+            .largest_angle(None)
+            .filter(|s| s.width > PI + ANGLE_EPS);
+    }
+
+    fn link_end(&self) -> LinkEnd {
+        match &self.kind {
+            NodeKind::Vertices(vs) => LinkEnd::Vertex {
+                obstacle: vs[0].0,
+                vertex: vs[0].1,
+            },
+            NodeKind::Corner(w) | NodeKind::Foot(w) => LinkEnd::Wall(*w),
+        }
+    }
+}
+
+/// The far end of a candidate link.
+#[derive(Clone, Copy, Debug)]
+enum Target {
+    /// An existing node.
+    Node(usize),
+    /// A perpendicular foot on a wall, not yet a node.
+    Foot(Point, Wall),
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    length: f64,
+    from: usize,
+    to: Target,
+}
+
+impl Candidate {
+    /// The deterministic order: shortest first, then by the end nodes' indices
+    /// (feet after nodes, by wall).
+    fn order_key(&self) -> (f64, usize, usize, usize) {
+        let (rank, index) = match self.to {
+            Target::Node(id) => (0, id),
+            Target::Foot(_, wall) => (1, wall_index(wall)),
+        };
+        (self.length, self.from, rank, index)
+    }
+}
+
+fn wall_index(wall: Wall) -> usize {
+    match wall {
+        Wall::Bottom => 0,
+        Wall::Right => 1,
+        Wall::Top => 2,
+        Wall::Left => 3,
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct LinkRecord {
+    nodes: [usize; 2],
+    segment: Segment,
+    removed: bool,
+}
+
+/// The MAKLINK decomposition of a scene: free links, the convex cells they
+/// cut the free space into, and the data to build the visibility graph.
+#[derive(Clone, Debug)]
+pub struct Decomposition {
+    free_space: FreeSpace,
+    nodes: Vec<Node>,
+    links: Vec<FreeLink>,
+    link_nodes: Vec<[usize; 2]>,
+    unresolved: Vec<(usize, usize)>,
+}
+
+impl Decomposition {
+    /// Runs MAKLINK on `obstacles` in `workspace`.
+    ///
+    /// Obstacles must lie in the workspace and their interiors must be
+    /// pairwise disjoint; they may touch each other and the walls.
+    pub fn build(workspace: &Workspace, obstacles: &[Polygon]) -> Result<Self, MaklinkError> {
+        validate(workspace, obstacles)?;
+        let mut builder = Builder::new(workspace, obstacles);
+        let first_pass = builder.paper_candidates();
+        builder.select(first_pass);
+        if builder.non_convex > 0 {
+            let second_pass = builder.fallback_candidates();
+            builder.select(second_pass);
+        }
+        builder.remove_redundant();
+        Ok(builder.finish())
+    }
+
+    /// The workspace.
+    pub fn workspace(&self) -> &Workspace {
+        &self.free_space.workspace
+    }
+
+    /// The obstacles, as given.
+    pub fn obstacles(&self) -> &[Polygon] {
+        &self.free_space.obstacles
+    }
+
+    /// The free links, in the order they were selected (shortest first within
+    /// each pass). Their indices are the visibility graph's node indices.
+    pub fn free_links(&self) -> &[FreeLink] {
+        &self.links
+    }
+
+    /// Obstacle vertices, as (obstacle, vertex), that are not convex at the
+    /// end. Empty unless floating-point trouble defeated the fallback pass;
+    /// when empty, every cell is convex.
+    pub fn unresolved_vertices(&self) -> &[(usize, usize)] {
+        &self.unresolved
+    }
+
+    /// The cells that obstacle edges, free links and walls cut the free space
+    /// into, found by tracing the faces of that planar straight-line graph.
+    /// Each cell is a convex polygon (with possibly straight vertices).
+    pub fn cells(&self) -> Vec<Cell> {
+        let active: Vec<bool> = self
+            .nodes
+            .iter()
+            .map(|n| !matches!(n.kind, NodeKind::Foot(_)) || !n.links.is_empty())
+            .collect();
+        let points: Vec<Point> = self.nodes.iter().map(|n| n.point).collect();
+        trace_cells(
+            &self.free_space.workspace,
+            &self.free_space.obstacles,
+            &points,
+            &active,
+            &self.link_nodes,
+        )
+    }
+
+    /// Whether the straight move along `s` stays in free space: in the
+    /// workspace, never strictly inside an obstacle, and not squeezing through
+    /// a point where two obstacles (or an obstacle and a wall) touch. This is
+    /// the rule for the visibility graph's edges.
+    pub fn segment_is_free(&self, s: &Segment) -> bool {
+        self.free_space.segment_is_free(s)
+    }
+
+    /// Whether `p` is in the closed free space.
+    pub fn contains_free_point(&self, p: Point) -> bool {
+        self.free_space.contains(p)
+    }
+
+    /// The visibility graph on the links' midpoints.
+    pub fn visibility_graph(&self) -> VisibilityGraph {
+        VisibilityGraph::new(self)
+    }
+
+    pub(crate) fn free_space(&self) -> &FreeSpace {
+        &self.free_space
+    }
+}
+
+/// Rejects scenes the algorithm's assumptions do not cover.
+fn validate(workspace: &Workspace, obstacles: &[Polygon]) -> Result<(), MaklinkError> {
+    let (w, h) = (workspace.width, workspace.height);
+    if !(w.is_finite() && h.is_finite() && w > 4.0 * EPS && h > 4.0 * EPS) {
+        return Err(MaklinkError::InvalidWorkspace {
+            width: w,
+            height: h,
+        });
+    }
+    for (k, poly) in obstacles.iter().enumerate() {
+        if !poly.vertices().iter().all(|&v| workspace.contains(v)) {
+            return Err(MaklinkError::ObstacleOutsideWorkspace { obstacle: k });
+        }
+    }
+    for i in 0..obstacles.len() {
+        for j in (i + 1)..obstacles.len() {
+            if polygons_overlap(&obstacles[i], &obstacles[j]) {
+                return Err(MaklinkError::ObstaclesOverlap {
+                    first: i,
+                    second: j,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+struct Builder<'a> {
+    workspace: &'a Workspace,
+    obstacles: &'a [Polygon],
+    /// Obstacle bounding boxes grown by `EPS`.
+    aabbs: Vec<Aabb>,
+    /// Vertex nodes first (`0..vertex_nodes`), then corners, then feet.
+    nodes: Vec<Node>,
+    vertex_nodes: usize,
+    links: Vec<LinkRecord>,
+    /// Number of vertex nodes that are not convex.
+    non_convex: usize,
+}
+
+impl<'a> Builder<'a> {
+    fn new(workspace: &'a Workspace, obstacles: &'a [Polygon]) -> Self {
+        let mut nodes: Vec<Node> = Vec::new();
+        let mut vertex_lists: Vec<(Point, Vec<(usize, usize)>)> = Vec::new();
+        for (k, poly) in obstacles.iter().enumerate() {
+            for (i, &v) in poly.vertices().iter().enumerate() {
+                match vertex_lists.iter_mut().find(|(p, _)| (p - v).norm() <= EPS) {
+                    Some((_, list)) => list.push((k, i)),
+                    None => vertex_lists.push((v, vec![(k, i)])),
+                }
+            }
+        }
+        let free_at = |p: Point| free_sectors(&blocked_sectors_at(p, workspace, obstacles));
+        for (p, list) in vertex_lists {
+            nodes.push(Node::new(p, NodeKind::Vertices(list), free_at(p)));
+        }
+        let vertex_nodes = nodes.len();
+        for (corner, (wall, _)) in workspace.corners().into_iter().zip(workspace.walls()) {
+            if !nodes.iter().any(|n| (n.point - corner).norm() <= EPS) {
+                nodes.push(Node::new(corner, NodeKind::Corner(wall), free_at(corner)));
+            }
+        }
+        let non_convex = nodes[..vertex_nodes]
+            .iter()
+            .filter(|n| !n.is_convex())
+            .count();
+        Builder {
+            workspace,
+            obstacles,
+            aabbs: obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect(),
+            nodes,
+            vertex_nodes,
+            links: Vec::new(),
+            non_convex,
+        }
+    }
+
+    fn obstacles_at(&self, node: usize) -> &[(usize, usize)] {
+        match &self.nodes[node].kind {
+            NodeKind::Vertices(vs) => vs,
+            _ => &[],
+        }
+    }
+
+    fn find_node(&self, p: Point) -> Option<usize> {
+        self.nodes.iter().position(|n| (n.point - p).norm() <= EPS)
+    }
+
+    /// Whether a link from node `from` to node `to` could ever be selected:
+    /// it leaves both ends into free space and splits a reflex angle at one
+    /// of them. Free angles only shrink as links are added, so a candidate
+    /// failing this now fails it forever.
+    fn worth_trying(&self, from: usize, to: usize) -> bool {
+        let (a, b) = (&self.nodes[from], &self.nodes[to]);
+        let forward = angle_of(b.point - a.point);
+        let backward = angle_of(a.point - b.point);
+        a.leaves_freely(forward)
+            && b.leaves_freely(backward)
+            && (a.splits_reflex(forward) || b.splits_reflex(backward))
+    }
+
+    /// The paper's candidates: vertex to vertex of another obstacle, and
+    /// vertex to its perpendicular foot on each wall.
+    fn paper_candidates(&self) -> Vec<Candidate> {
+        let mut out = Vec::new();
+        let mut seen: HashSet<(usize, usize)> = HashSet::new();
+        for p in 0..self.vertex_nodes {
+            let p_point = self.nodes[p].point;
+            for q in (p + 1)..self.vertex_nodes {
+                let (ps, qs) = (self.obstacles_at(p), self.obstacles_at(q));
+                let other_obstacle = ps.iter().any(|&(a, _)| qs.iter().any(|&(b, _)| a != b));
+                if other_obstacle && self.worth_trying(p, q) {
+                    seen.insert((p, q));
+                    out.push(Candidate {
+                        length: (self.nodes[q].point - p_point).norm(),
+                        from: p,
+                        to: Target::Node(q),
+                    });
+                }
+            }
+            if self.nodes[p].is_convex() {
+                continue;
+            }
+            for (wall, _) in self.workspace.walls() {
+                let foot = self.workspace.perpendicular_foot(p_point, wall);
+                let length = (foot - p_point).norm();
+                if length <= EPS {
+                    continue;
+                }
+                match self.find_node(foot) {
+                    // The foot is an existing node: the candidate is a
+                    // node-to-node one (possibly already listed above).
+                    Some(q) if q != p => {
+                        let key = (p.min(q), p.max(q));
+                        if !seen.contains(&key) && self.worth_trying(p, q) {
+                            seen.insert(key);
+                            out.push(Candidate {
+                                length,
+                                from: p,
+                                to: Target::Node(q),
+                            });
+                        }
+                    }
+                    Some(_) => {}
+                    None => {
+                        let angle = angle_of(foot - p_point);
+                        let node = &self.nodes[p];
+                        if node.leaves_freely(angle) && node.splits_reflex(angle) {
+                            out.push(Candidate {
+                                length,
+                                from: p,
+                                to: Target::Foot(foot, wall),
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Candidates of the fallback pass: from every vertex that is still not
+    /// convex to every other node.
+    fn fallback_candidates(&self) -> Vec<Candidate> {
+        let mut out = Vec::new();
+        let mut seen: HashSet<(usize, usize)> = self
+            .links
+            .iter()
+            .map(|l| (l.nodes[0].min(l.nodes[1]), l.nodes[0].max(l.nodes[1])))
+            .collect();
+        for p in 0..self.vertex_nodes {
+            if self.nodes[p].is_convex() {
+                continue;
+            }
+            for q in 0..self.nodes.len() {
+                let key = (p.min(q), p.max(q));
+                if q == p || seen.contains(&key) || !self.worth_trying(p, q) {
+                    continue;
+                }
+                seen.insert(key);
+                out.push(Candidate {
+                    length: (self.nodes[q].point - self.nodes[p].point).norm(),
+                    from: p,
+                    to: Target::Node(q),
+                });
+            }
+        }
+        out
+    }
+
+    /// The selection pass over `candidates`, shortest first.
+    fn select(&mut self, mut candidates: Vec<Candidate>) {
+        candidates.sort_by(|x, y| {
+            let (a, b) = (x.order_key(), y.order_key());
+            a.0.total_cmp(&b.0)
+                .then((a.1, a.2, a.3).cmp(&(b.1, b.2, b.3)))
+        });
+        for c in candidates {
+            if self.non_convex == 0 {
+                break;
+            }
+            let from = self.nodes[c.from].point;
+            let to = match c.to {
+                Target::Node(q) => self.nodes[q].point,
+                Target::Foot(p, _) => p,
+            };
+            let forward = angle_of(to - from);
+            let backward = angle_of(from - to);
+            let splits = self.nodes[c.from].splits_reflex(forward)
+                || matches!(c.to, Target::Node(q) if self.nodes[q].splits_reflex(backward));
+            if !splits {
+                continue;
+            }
+            let segment = Segment::new(from, to);
+            if self.crosses_selected(&segment)
+                || !self.touches_obstacles_only_at_ends(&segment)
+                || self.enters_an_obstacle(&segment)
+            {
+                continue;
+            }
+            let to_node = match c.to {
+                Target::Node(q) => q,
+                Target::Foot(p, wall) => match self.find_node(p) {
+                    Some(q) if q != c.from => {
+                        if !self.nodes[q].leaves_freely(backward) {
+                            continue;
+                        }
+                        q
+                    }
+                    Some(_) => continue,
+                    None => {
+                        let free =
+                            free_sectors(&blocked_sectors_at(p, self.workspace, self.obstacles));
+                        let node = Node::new(p, NodeKind::Foot(wall), free);
+                        if !node.leaves_freely(backward) {
+                            continue;
+                        }
+                        self.nodes.push(node);
+                        self.nodes.len() - 1
+                    }
+                },
+            };
+            self.add_link(c.from, to_node, segment);
+        }
+    }
+
+    fn add_link(&mut self, from: usize, to: usize, segment: Segment) {
+        let id = self.links.len();
+        let before = [from, to].map(|n| self.nodes[n].is_vertex() && !self.nodes[n].is_convex());
+        self.nodes[from].add_link(id, angle_of(segment.b - segment.a));
+        self.nodes[to].add_link(id, angle_of(segment.a - segment.b));
+        for (n, was_non_convex) in [from, to].into_iter().zip(before) {
+            if was_non_convex && self.nodes[n].is_convex() {
+                self.non_convex -= 1;
+            }
+        }
+        self.links.push(LinkRecord {
+            nodes: [from, to],
+            segment,
+            removed: false,
+        });
+    }
+
+    /// Whether `s` crosses or overlaps a selected link, or touches one other
+    /// than at a shared end point.
+    fn crosses_selected(&self, s: &Segment) -> bool {
+        let bb = s.aabb().inflated(EPS);
+        let shared_end = |x: Point, l: &Segment| {
+            let near = |p: Point| (x - p).norm() <= 2.0 * EPS;
+            (near(s.a) || near(s.b)) && (near(l.a) || near(l.b))
+        };
+        self.links.iter().filter(|l| !l.removed).any(|l| {
+            if !bb.intersects(&l.segment.aabb()) {
+                return false;
+            }
+            match s.intersect(&l.segment) {
+                SegmentIntersection::None => false,
+                SegmentIntersection::Touch(x) => !shared_end(x, &l.segment),
+                SegmentIntersection::Proper(_) | SegmentIntersection::Overlap(_) => true,
+            }
+        })
+    }
+
+    /// Whether `s` meets obstacle boundaries only at its two end points. With
+    /// both ends leaving into free space this also keeps it out of every
+    /// obstacle's interior: its open inside never meets a boundary, so it is
+    /// wholly outside every obstacle.
+    fn touches_obstacles_only_at_ends(&self, s: &Segment) -> bool {
+        let bb = s.aabb();
+        let at_end = |x: Point| (x - s.a).norm() <= 2.0 * EPS || (x - s.b).norm() <= 2.0 * EPS;
+        for (poly, pbb) in self.obstacles.iter().zip(&self.aabbs) {
+            if !pbb.intersects(&bb) {
+                continue;
+            }
+            for e in poly.edges() {
+                match s.intersect(&e) {
+                    SegmentIntersection::None => {}
+                    SegmentIntersection::Touch(x) if at_end(x) => {}
+                    _ => return false,
+                }
+            }
+        }
+        true
+    }
+
+    /// Whether `s` passes through an obstacle's interior. Implied false by
+    /// the two checks before it; kept as a direct test of the paper's rule
+    /// because it costs little (it runs only on candidates about to be
+    /// selected).
+    fn enters_an_obstacle(&self, s: &Segment) -> bool {
+        let bb = s.aabb();
+        self.obstacles
+            .iter()
+            .zip(&self.aabbs)
+            .any(|(poly, pbb)| pbb.intersects(&bb) && poly.segment_enters_interior(s))
+    }
+
+    /// Step 3: visit links longest first (ties: selection order) and drop
+    /// those whose removal leaves both ends convex. Free angles only grow as
+    /// links go, so a link kept once stays needed: one pass is exact.
+    fn remove_redundant(&mut self) {
+        let mut order: Vec<usize> = (0..self.links.len()).collect();
+        order.sort_by(|&a, &b| {
+            let (la, lb) = (
+                self.links[a].segment.length(),
+                self.links[b].segment.length(),
+            );
+            lb.total_cmp(&la).then(a.cmp(&b))
+        });
+        for id in order {
+            let [a, b] = self.links[id].nodes;
+            if self.nodes[a].convex_without(id) && self.nodes[b].convex_without(id) {
+                self.links[id].removed = true;
+                self.nodes[a].remove_link(id);
+                self.nodes[b].remove_link(id);
+            }
+        }
+    }
+
+    fn finish(mut self) -> Decomposition {
+        // Renumber the surviving links in selection order.
+        let mut new_id = vec![usize::MAX; self.links.len()];
+        let mut links = Vec::new();
+        let mut link_nodes = Vec::new();
+        for (id, l) in self.links.iter().enumerate().filter(|(_, l)| !l.removed) {
+            new_id[id] = links.len();
+            links.push(FreeLink {
+                segment: l.segment,
+                ends: l.nodes.map(|n| self.nodes[n].link_end()),
+            });
+            link_nodes.push(l.nodes);
+        }
+        for node in &mut self.nodes {
+            for (id, _) in &mut node.links {
+                *id = new_id[*id];
+            }
+        }
+        let unresolved = self.nodes[..self.vertex_nodes]
+            .iter()
+            .filter(|n| !n.is_convex())
+            .flat_map(|n| match &n.kind {
+                NodeKind::Vertices(vs) => vs.clone(),
+                _ => Vec::new(),
+            })
+            .collect();
+        let mut free_space = FreeSpace::new(*self.workspace, self.obstacles.to_vec());
+        for node in &self.nodes[..self.vertex_nodes] {
+            if node.free.len() != 1 {
+                free_space.add_pinch(node.point, node.free.clone());
+            }
+        }
+        Decomposition {
+            free_space,
+            nodes: self.nodes,
+            links,
+            link_nodes,
+            unresolved,
+        }
+    }
+}

@@ -1,0 +1,195 @@
+//! The visibility graph on the free links' midpoints (the paper's Fig. 1b),
+//! and its extension by a start and a goal point.
+
+use geometry::{Point, Segment};
+
+use crate::decomposition::Decomposition;
+use crate::error::{QueryEndpoint, QueryError};
+use crate::free_space::FreeSpace;
+
+/// A neighbour in an adjacency list.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Neighbor {
+    /// The neighbouring node's index.
+    pub node: usize,
+    /// The Euclidean length of the edge.
+    pub length: f64,
+}
+
+/// An undirected edge, `a < b`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GraphEdge {
+    /// The smaller end index.
+    pub a: usize,
+    /// The larger end index.
+    pub b: usize,
+    /// The Euclidean length of the edge.
+    pub length: f64,
+}
+
+/// Nodes, adjacency lists and edge list, shared by both graph kinds.
+#[derive(Clone, Debug, Default)]
+struct Adjacency {
+    nodes: Vec<Point>,
+    lists: Vec<Vec<Neighbor>>,
+    edges: Vec<GraphEdge>,
+}
+
+impl Adjacency {
+    fn add_node(&mut self, p: Point) -> usize {
+        self.nodes.push(p);
+        self.lists.push(Vec::new());
+        self.nodes.len() - 1
+    }
+
+    /// Adds the edge `a`–`b` (`a < b`); callers add edges in increasing
+    /// `(a, b)` order per node so that the lists stay sorted.
+    fn add_edge(&mut self, a: usize, b: usize) {
+        let length = (self.nodes[b] - self.nodes[a]).norm();
+        self.lists[a].push(Neighbor { node: b, length });
+        self.lists[b].push(Neighbor { node: a, length });
+        self.edges.push(GraphEdge { a, b, length });
+    }
+
+    fn neighbors(&self, node: usize) -> &[Neighbor] {
+        self.lists.get(node).map_or(&[], Vec::as_slice)
+    }
+}
+
+/// The paper's visibility graph: one node per free link, at its midpoint
+/// (node `i` belongs to link `i` of
+/// [`Decomposition::free_links`](crate::Decomposition::free_links)), and an
+/// edge between two midpoints whenever the segment joining them is free (see
+/// [`Decomposition::segment_is_free`](crate::Decomposition::segment_is_free)),
+/// weighted by its length.
+///
+/// Adjacency lists are sorted by neighbour index and the edge list by
+/// `(a, b)`, so the graph is fully deterministic.
+#[derive(Clone, Debug)]
+pub struct VisibilityGraph {
+    free_space: FreeSpace,
+    graph: Adjacency,
+}
+
+impl VisibilityGraph {
+    /// Builds the graph of `decomposition`'s links.
+    pub fn new(decomposition: &Decomposition) -> Self {
+        let free_space = decomposition.free_space().clone();
+        let mut graph = Adjacency::default();
+        for link in decomposition.free_links() {
+            graph.add_node(link.midpoint());
+        }
+        let n = graph.nodes.len();
+        for a in 0..n {
+            for b in (a + 1)..n {
+                if free_space.segment_is_free(&Segment::new(graph.nodes[a], graph.nodes[b])) {
+                    graph.add_edge(a, b);
+                }
+            }
+        }
+        VisibilityGraph { free_space, graph }
+    }
+
+    /// The midpoints, indexed like the free links.
+    pub fn nodes(&self) -> &[Point] {
+        &self.graph.nodes
+    }
+
+    /// The number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.graph.nodes.len()
+    }
+
+    /// The neighbours of `node`, by increasing index; empty for an index out
+    /// of range.
+    pub fn neighbors(&self, node: usize) -> &[Neighbor] {
+        self.graph.neighbors(node)
+    }
+
+    /// All edges, sorted by `(a, b)`.
+    pub fn edges(&self) -> &[GraphEdge] {
+        &self.graph.edges
+    }
+
+    /// Whether the straight move from `a` to `b` is free (the graph's edge
+    /// rule).
+    pub fn sees(&self, a: Point, b: Point) -> bool {
+        self.free_space.segment_is_free(&Segment::new(a, b))
+    }
+
+    /// The graph with `start` and `goal` added as nodes
+    /// [`node_count()`](Self::node_count) and `node_count() + 1`. Each is
+    /// joined to every midpoint it sees, and the two are joined if they see
+    /// each other.
+    ///
+    /// Fails when either point is not in the closed free space (outside the
+    /// workspace, strictly inside an obstacle, or not finite).
+    pub fn with_query(&self, start: Point, goal: Point) -> Result<QueryGraph, QueryError> {
+        for (endpoint, point) in [(QueryEndpoint::Start, start), (QueryEndpoint::Goal, goal)] {
+            if !self.free_space.contains(point) {
+                return Err(QueryError::NotInFreeSpace { endpoint, point });
+            }
+        }
+        let mut graph = self.graph.clone();
+        let n = graph.nodes.len();
+        let s = graph.add_node(start);
+        let g = graph.add_node(goal);
+        for (end, point) in [(s, start), (g, goal)] {
+            for i in 0..n {
+                if self.sees(graph.nodes[i], point) {
+                    graph.add_edge(i, end);
+                }
+            }
+        }
+        if self.sees(start, goal) {
+            graph.add_edge(s, g);
+        }
+        graph.edges.sort_by_key(|e| (e.a, e.b));
+        Ok(QueryGraph {
+            graph,
+            start: s,
+            goal: g,
+        })
+    }
+}
+
+/// A [`VisibilityGraph`] extended by a start and a goal node.
+#[derive(Clone, Debug)]
+pub struct QueryGraph {
+    graph: Adjacency,
+    start: usize,
+    goal: usize,
+}
+
+impl QueryGraph {
+    /// The nodes: the midpoints, then the start, then the goal.
+    pub fn nodes(&self) -> &[Point] {
+        &self.graph.nodes
+    }
+
+    /// The number of nodes (midpoints + 2).
+    pub fn node_count(&self) -> usize {
+        self.graph.nodes.len()
+    }
+
+    /// The start node's index (the number of midpoints).
+    pub fn start(&self) -> usize {
+        self.start
+    }
+
+    /// The goal node's index (the number of midpoints + 1).
+    pub fn goal(&self) -> usize {
+        self.goal
+    }
+
+    /// The neighbours of `node`, by increasing index; empty for an index out
+    /// of range.
+    pub fn neighbors(&self, node: usize) -> &[Neighbor] {
+        self.graph.neighbors(node)
+    }
+
+    /// All edges, sorted by `(a, b)`.
+    pub fn edges(&self) -> &[GraphEdge] {
+        &self.graph.edges
+    }
+}

@@ -1,0 +1,112 @@
+//! Whether an arm configuration collides: the planner's hot loop.
+//!
+//! Links are segments (or capsules, with a thickness). A configuration is free
+//! when no link touches an obstacle (obstacles are closed sets) and no joint
+//! reaches a workspace wall; optionally, non-adjacent links must not touch
+//! each other. The defaults reproduce the paper: thin links, no self-collision.
+//!
+//! The genetic algorithm calls this for every candidate, millions of times per
+//! second, so the thin-link path allocates nothing and relies on the base
+//! being free (validated when the scene is loaded): a chain that starts in
+//! free space can only reach an obstacle by meeting its boundary.
+
+use geometry::{ObstacleSet, Point, Segment, Workspace};
+
+use crate::scene::Scene;
+
+/// Options of the collision model. `Default` is the paper's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollisionOptions {
+    /// Half the link width: links are capsules of this radius. 0 = thin links.
+    pub link_radius: f64,
+    /// Whether non-adjacent links must not touch each other.
+    pub self_collision: bool,
+}
+
+impl Default for CollisionOptions {
+    fn default() -> Self {
+        CollisionOptions {
+            link_radius: 0.0,
+            self_collision: false,
+        }
+    }
+}
+
+/// The collision model of one scene.
+#[derive(Clone, Copy, Debug)]
+pub struct CollisionChecker<'a> {
+    workspace: Workspace,
+    obstacles: &'a ObstacleSet,
+    options: CollisionOptions,
+}
+
+impl<'a> CollisionChecker<'a> {
+    /// The checker for `scene` with `options`.
+    pub fn new(scene: &'a Scene, options: CollisionOptions) -> Self {
+        CollisionChecker {
+            workspace: scene.workspace,
+            obstacles: &scene.obstacles,
+            options,
+        }
+    }
+
+    /// The options in force.
+    pub fn options(&self) -> CollisionOptions {
+        self.options
+    }
+
+    /// Whether the arm through `points` (base first, as from forward
+    /// kinematics) collides with an obstacle, a wall, or (optionally) itself.
+    #[inline]
+    pub fn collides(&self, points: &[Point]) -> bool {
+        let r = self.options.link_radius;
+        // Walls: the workspace is convex, so joints inside keep links inside.
+        let ws = &self.workspace;
+        let m = r + geometry::tolerance::EPS;
+        if points[1..]
+            .iter()
+            .any(|p| p.x <= m || p.y <= m || p.x >= ws.width - m || p.y >= ws.height - m)
+        {
+            return true;
+        }
+        let hits_obstacle = if r > 0.0 {
+            points
+                .windows(2)
+                .any(|w| self.obstacles.capsule_hits(&Segment::new(w[0], w[1]), r))
+        } else {
+            self.obstacles.chain_hits_from_free_base(points)
+        };
+        hits_obstacle || (self.options.self_collision && self_intersects(points, r))
+    }
+}
+
+/// Whether two non-adjacent links of the chain come within `2 r` of each other.
+fn self_intersects(points: &[Point], r: f64) -> bool {
+    let n = points.len().saturating_sub(1);
+    (0..n).any(|i| {
+        let a = Segment::new(points[i], points[i + 1]);
+        (i + 2..n).any(|j| {
+            let b = Segment::new(points[j], points[j + 1]);
+            if r > 0.0 {
+                segment_distance(&a, &b) <= 2.0 * r
+            } else {
+                a.intersects(&b)
+            }
+        })
+    })
+}
+
+/// Distance between two segments (0 when they meet).
+fn segment_distance(a: &Segment, b: &Segment) -> f64 {
+    if a.intersects(b) {
+        return 0.0;
+    }
+    [
+        geometry::point_segment_distance(a.a, b),
+        geometry::point_segment_distance(a.b, b),
+        geometry::point_segment_distance(b.a, a),
+        geometry::point_segment_distance(b.b, a),
+    ]
+    .into_iter()
+    .fold(f64::INFINITY, f64::min)
+}

@@ -1,0 +1,418 @@
+//! The hierarchical planner: GPP → LMP, with fallback to the next homotopy
+//! class (paper §II, §III.A).
+//!
+//! For a query, the inverse kinematics is first solved at the start point
+//! (the paper's reachability check). The global planner's classes are then
+//! tried in order of length until the local planner follows one to the goal.
+//! [`Policy::ShortestOnly`] is the planner of the paper's reference [1], which
+//! tries only the shortest class; [`Policy::AllClasses`] is the paper's.
+//!
+//! Everything is deterministic from the seed: the start IK draws from stream
+//! 0 of a ChaCha8 generator seeded with it, the attempt on class `k` from
+//! stream `k + 1`. Both policies therefore make identical attempts on the
+//! classes they share, and `AllClasses` solves every query `ShortestOnly` does.
+
+use std::time::{Duration, Instant};
+
+use ga::{Population, Problem};
+use geometry::Point;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::collision::CollisionChecker;
+use crate::gpp::{GlobalPlanner, GppConfig, GppError};
+use crate::lmp::{self, IkProblem, LmpConfig, LmpFailure, angle_difference};
+use crate::scene::{Query, Robot, Scene};
+
+/// Which homotopy classes to try.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Policy {
+    /// Only the shortest class (the planner of the paper's reference [1]).
+    ShortestOnly,
+    /// Every class in order of length until one succeeds (the paper's).
+    AllClasses,
+}
+
+impl Policy {
+    /// A short name: `shortest` or `all`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Policy::ShortestOnly => "shortest",
+            Policy::AllClasses => "all",
+        }
+    }
+}
+
+/// All parameters of a planning run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannerConfig {
+    /// Which classes to try.
+    pub policy: Policy,
+    /// The global planner's parameters.
+    pub gpp: GppConfig,
+    /// The local planner's parameters.
+    pub lmp: LmpConfig,
+    /// Step, in radians of the largest joint change, of the continuous
+    /// validity check (0.5°).
+    pub continuous_step: f64,
+}
+
+impl PlannerConfig {
+    /// The paper's parameters for `scene` with `policy`.
+    pub fn paper(scene: &Scene, policy: Policy) -> Self {
+        PlannerConfig {
+            policy,
+            gpp: GppConfig::default(),
+            lmp: LmpConfig::default_for(scene),
+            continuous_step: 0.5_f64.to_radians(),
+        }
+    }
+}
+
+/// Why a query was refused before planning (bad input, not a planning failure).
+#[derive(Clone, Debug, PartialEq)]
+pub enum QueryError {
+    /// A point (`what`: "base", "start", "goal") is not in free space.
+    NotFree {
+        /// Which point.
+        what: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// A query point is farther from the base than the arm reaches.
+    OutOfReach {
+        /// Which point.
+        what: &'static str,
+        /// Its distance from the base.
+        distance: f64,
+        /// The arm's reach.
+        reach: f64,
+    },
+    /// The global planner could not be built or queried.
+    Gpp(GppError),
+}
+
+impl std::fmt::Display for QueryError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            QueryError::NotFree { reason, .. } => write!(f, "{reason}"),
+            QueryError::OutOfReach {
+                what,
+                distance,
+                reach,
+            } => write!(
+                f,
+                "the {what} is out of reach: it is {distance:.3} from the base, and the arm reaches {reach}"
+            ),
+            QueryError::Gpp(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for QueryError {}
+
+/// Why a plan failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlanFailure {
+    /// The GA could not solve the inverse kinematics at the start point.
+    UnreachableStart {
+        /// The best end-effector distance reached.
+        distance: f64,
+    },
+    /// The graph holds no path from start to goal within the cutoff.
+    NoPath,
+    /// Every class tried failed; each attempt records why.
+    AllClassesFailed,
+}
+
+impl PlanFailure {
+    /// A short machine-friendly name.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            PlanFailure::UnreachableStart { .. } => "unreachable-start",
+            PlanFailure::NoPath => "no-path",
+            PlanFailure::AllClassesFailed => "all-classes-failed",
+        }
+    }
+}
+
+impl std::fmt::Display for PlanFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PlanFailure::UnreachableStart { distance } => write!(
+                f,
+                "unreachable start: the inverse kinematics got no closer than {distance:.3}"
+            ),
+            PlanFailure::NoPath => write!(
+                f,
+                "no path: the graph joins start and goal by no path within the cutoff"
+            ),
+            PlanFailure::AllClassesFailed => write!(f, "every class tried failed"),
+        }
+    }
+}
+
+/// One homotopy class the local planner tried.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClassAttempt {
+    /// Index of the class in the GPP's order (0 = shortest).
+    pub class_index: usize,
+    /// Length of its path.
+    pub length: f64,
+    /// Its homotopy signature, as text.
+    pub signature: String,
+    /// Intermediate goals on the path.
+    pub goals: usize,
+    /// Goals reached within the tolerance.
+    pub goals_reached: usize,
+    /// `None` if the class succeeded.
+    pub failure: Option<LmpFailure>,
+}
+
+/// The outcome of one query.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Whether the end effector was brought to the goal.
+    pub solved: bool,
+    /// Why not, when not solved.
+    pub failure: Option<PlanFailure>,
+    /// The base used.
+    pub base: Point,
+    /// The query.
+    pub query: Query,
+    /// Joint angles (radians, relative) from the start to the goal; for a
+    /// failed plan, those of the last attempt as far as it got.
+    pub configurations: Vec<Vec<f64>>,
+    /// The end-effector position of each configuration.
+    pub end_effector: Vec<Point>,
+    /// The GPP path the successful attempt followed.
+    pub path: Vec<Point>,
+    /// The index of the class that succeeded.
+    pub class_index: Option<usize>,
+    /// How many classes the GPP found.
+    pub classes_found: usize,
+    /// The classes tried, in order.
+    pub attempts: Vec<ClassAttempt>,
+    /// Generations spent on the start IK.
+    pub start_generations: usize,
+    /// Generations per intermediate goal of the last attempt.
+    pub generations_per_goal: Vec<usize>,
+    /// Fitness evaluations in all (start IK and every attempt).
+    pub evaluations: u64,
+    /// Mean absolute joint change per goal, per joint, of the configurations.
+    pub joint_variation: Vec<f64>,
+    /// Whether straight-line interpolation in joint space between consecutive
+    /// configurations is collision-free at the configured step.
+    pub continuous_valid: bool,
+    /// GPP search nodes expanded.
+    pub gpp_expansions: u64,
+    /// Wall time of the whole query.
+    pub time: Duration,
+}
+
+impl Plan {
+    /// Generations in all: the start IK plus every goal of the last attempt.
+    pub fn total_generations(&self) -> usize {
+        self.start_generations + self.generations_per_goal.iter().sum::<usize>()
+    }
+}
+
+/// A planner for one scene: the global planner is built once and serves
+/// every query (bases may differ per query; the obstacles may not).
+#[derive(Clone, Debug)]
+pub struct Planner<'a> {
+    scene: &'a Scene,
+    gpp: GlobalPlanner,
+    config: PlannerConfig,
+}
+
+impl<'a> Planner<'a> {
+    /// Builds the global planner for `scene`.
+    pub fn new(scene: &'a Scene, config: PlannerConfig) -> Result<Self, GppError> {
+        Ok(Planner {
+            scene,
+            gpp: GlobalPlanner::new(scene)?,
+            config,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &PlannerConfig {
+        &self.config
+    }
+
+    /// Changes the configuration (the global planner is kept).
+    pub fn set_config(&mut self, config: PlannerConfig) {
+        self.config = config;
+    }
+
+    /// The global planner.
+    pub fn global(&self) -> &GlobalPlanner {
+        &self.gpp
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        self.scene
+    }
+
+    /// Checks a query for `robot` before planning.
+    pub fn check_query(&self, robot: &Robot, query: &Query) -> Result<(), QueryError> {
+        let scene = self.scene;
+        let ck = |p: Point, what: &'static str| {
+            scene
+                .check_free_point(p, &format!("the {what}"))
+                .map_err(|reason| QueryError::NotFree { what, reason })
+        };
+        ck(robot.base, "base")?;
+        for (p, what) in [(query.start, "start"), (query.goal, "goal")] {
+            ck(p, what)?;
+            let distance = (p - robot.base).norm();
+            if distance > robot.reach() {
+                return Err(QueryError::OutOfReach {
+                    what,
+                    distance,
+                    reach: robot.reach(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Plans `query` for `robot` (use `scene.robot` or one on another base).
+    pub fn plan(&self, robot: &Robot, query: &Query, seed: u64) -> Result<Plan, QueryError> {
+        let t0 = Instant::now();
+        self.check_query(robot, query)?;
+        let cfg = &self.config;
+        let scene = self.scene;
+        let checker = CollisionChecker::new(scene, cfg.lmp.collision);
+        let mut plan = Plan {
+            solved: false,
+            failure: None,
+            base: robot.base,
+            query: *query,
+            configurations: Vec::new(),
+            end_effector: Vec::new(),
+            path: Vec::new(),
+            class_index: None,
+            classes_found: 0,
+            attempts: Vec::new(),
+            start_generations: 0,
+            generations_per_goal: Vec::new(),
+            evaluations: 0,
+            joint_variation: Vec::new(),
+            continuous_valid: false,
+            gpp_expansions: 0,
+            time: Duration::ZERO,
+        };
+
+        // The start: the paper's reachability check.
+        let mut rng = stream(seed, 0);
+        let problem = IkProblem::new(robot, checker, query.start, cfg.lmp.v_max);
+        let mut population = Population::random(problem.domains(), cfg.lmp.population, &mut rng)
+            .expect("a robot has at least one joint and the population is at least 2");
+        let start = lmp::solve_ik(&problem, &mut population, &cfg.lmp, &mut rng);
+        plan.start_generations = start.generations;
+        plan.evaluations += start.evaluations;
+        if !start.reached {
+            plan.failure = Some(PlanFailure::UnreachableStart {
+                distance: start.distance,
+            });
+            plan.time = t0.elapsed();
+            return Ok(plan);
+        }
+
+        let search = self
+            .gpp
+            .classes(query.start, query.goal, &cfg.gpp)
+            .map_err(QueryError::Gpp)?;
+        plan.gpp_expansions = search.expansions;
+        plan.classes_found = search.classes.len();
+        if search.classes.is_empty() {
+            plan.failure = Some(PlanFailure::NoPath);
+            plan.configurations = vec![start.angles.clone()];
+            plan.end_effector = vec![robot.end_effector(&start.angles)];
+            plan.time = t0.elapsed();
+            return Ok(plan);
+        }
+        let tries = match cfg.policy {
+            Policy::ShortestOnly => 1,
+            Policy::AllClasses => search.classes.len(),
+        };
+        for (k, class) in search.classes.iter().take(tries).enumerate() {
+            let mut rng = stream(seed, k as u64 + 1);
+            let run = lmp::follow_path(
+                scene,
+                robot,
+                &class.path,
+                &start.angles,
+                population.clone(),
+                &cfg.lmp,
+                &mut rng,
+            );
+            plan.evaluations += run.evaluations;
+            plan.attempts.push(ClassAttempt {
+                class_index: k,
+                length: class.length,
+                signature: class.signature.to_string(),
+                goals: run.goals.len(),
+                goals_reached: run.goals_reached,
+                failure: run.failure.clone(),
+            });
+            plan.configurations = run.configurations;
+            plan.end_effector = run.end_effector;
+            plan.generations_per_goal = run.generations_per_goal;
+            plan.path = class.path.clone();
+            if run.failure.is_none() {
+                plan.solved = true;
+                plan.class_index = Some(k);
+                break;
+            }
+        }
+        if !plan.solved {
+            plan.failure = Some(PlanFailure::AllClassesFailed);
+        }
+        plan.joint_variation = lmp::mean_joint_variation(&plan.configurations);
+        plan.continuous_valid = plan.solved
+            && continuous_valid(robot, &checker, &plan.configurations, cfg.continuous_step);
+        plan.time = t0.elapsed();
+        Ok(plan)
+    }
+}
+
+/// The ChaCha8 stream `stream` of `seed`: independent draws per purpose.
+pub fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    rng
+}
+
+/// Whether joint-space linear interpolation between consecutive
+/// configurations, each joint along its shorter way round, is collision-free
+/// when checked at steps of at most `step` radians of the largest joint change.
+pub fn continuous_valid(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    configurations: &[Vec<f64>],
+    step: f64,
+) -> bool {
+    let mut angles = vec![0.0; robot.dof()];
+    let mut pts = Vec::with_capacity(robot.dof() + 1);
+    configurations.windows(2).all(|w| {
+        let deltas: Vec<f64> = w[0]
+            .iter()
+            .zip(&w[1])
+            .map(|(&a, &b)| angle_difference(a, b))
+            .collect();
+        let largest = deltas.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
+        let steps = ((largest / step).ceil() as usize).max(1);
+        (0..=steps).all(|i| {
+            let t = i as f64 / steps as f64;
+            for ((a, &start), &d) in angles.iter_mut().zip(&w[0]).zip(&deltas) {
+                *a = start + t * d;
+            }
+            robot.joint_points_into(&angles, &mut pts);
+            !checker.collides(&pts)
+        })
+    })
+}

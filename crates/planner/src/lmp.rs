@@ -1,0 +1,509 @@
+//! The local motion planner (paper §II.B, Fig. 6–8).
+//!
+//! Given an end-effector path from the global planner, the LMP places
+//! [intermediate goals](intermediate_goals) along it and solves the inverse
+//! kinematics of each with the genetic algorithm of the `ga` crate. The final
+//! population of one goal is the initial population of the next (the paper's
+//! non-random initial population), so consecutive solutions stay close in
+//! joint space. A motion whose swept region holds an obstacle vertex passed
+//! through the obstacle and fails the path, as does a goal the arm cannot get
+//! within twice the goal spacing of.
+
+use ga::{Domain, GaConfig, Population, Problem};
+use geometry::{Point, SweptRegion};
+use rand::Rng;
+
+use crate::collision::{CollisionChecker, CollisionOptions};
+use crate::scene::{Robot, Scene};
+
+/// The paper's collision penalty `V_max`.
+pub const PAPER_V_MAX: f64 = 1000.0;
+/// The paper's goal tolerance: a goal is reached when `D_s < 0.1`.
+pub const PAPER_GOAL_TOLERANCE: f64 = 0.1;
+/// Default mutation rate of the base joint. The paper's best rates lie on the
+/// line from (base 0.4, distal 0.9) to (0.9, 0.4) of its Fig. 10; we take the
+/// point (0.5, 0.8) on it, which our own sweep (`cargo xtask mutation-sweep`)
+/// also ranks among the best.
+pub const DEFAULT_BASE_MUTATION: f64 = 0.5;
+/// Default mutation rate of the distal joint (see [`DEFAULT_BASE_MUTATION`]).
+pub const DEFAULT_DISTAL_MUTATION: f64 = 0.8;
+/// Standard deviation (radians) of the default Gaussian mutation step.
+///
+/// The paper's mutation "gives the gene a new value". Read literally, as a
+/// uniformly random new angle, it turns the GA into a random search at the
+/// paper's best rates (0.4–0.9 per gene): on the large-obstacle query it
+/// reaches 6 of 26 intermediate goals, where the paper reports 96%. A small
+/// Gaussian step around the old value reaches all 26 in a tenth of the
+/// generations, so it is the default; [`MutationKind::UniformReset`] keeps the
+/// literal reading available. See docs/reproduction.md.
+pub const DEFAULT_MUTATION_SIGMA: f64 = 0.05;
+
+/// Which mutation operator the LMP's GA uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MutationKind {
+    /// A normal step of `sigma` radians (the default, `sigma` 0.05).
+    Gaussian {
+        /// Standard deviation in radians.
+        sigma: f64,
+    },
+    /// A uniformly random new angle (the paper's text read literally).
+    UniformReset,
+}
+
+impl MutationKind {
+    /// The GA mutation with per-gene `rates`.
+    pub fn mutation(self, rates: Vec<f64>) -> ga::Mutation {
+        match self {
+            MutationKind::Gaussian { sigma } => {
+                let n = rates.len();
+                ga::Mutation::gaussian(rates, ga::Sigma::PerGene(vec![sigma; n]))
+            }
+            MutationKind::UniformReset => ga::Mutation::uniform_reset(rates),
+        }
+    }
+}
+
+impl Default for MutationKind {
+    fn default() -> Self {
+        MutationKind::Gaussian {
+            sigma: DEFAULT_MUTATION_SIGMA,
+        }
+    }
+}
+
+/// Parameters of the local motion planner. [`LmpConfig::paper`] gives the
+/// paper's values for a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LmpConfig {
+    /// Population size (paper: 100).
+    pub population: usize,
+    /// The genetic algorithm's operators, budget and target.
+    pub ga: GaConfig,
+    /// Distance below which the end effector has reached a goal (paper: 0.1).
+    pub goal_tolerance: f64,
+    /// Largest distance between consecutive intermediate goals
+    /// (paper: (w + h) / l, 2.5 on the narrow-passage scene).
+    pub spacing: f64,
+    /// Collision penalty factor `V_max` of the fitness (paper: 1000).
+    pub v_max: f64,
+    /// Fail the path when the best end-effector distance to an intermediate
+    /// goal exceeds this many spacings (paper: 2).
+    pub fail_factor: f64,
+    /// Reuse the final population of one goal as the next goal's initial
+    /// population (paper: yes). `false` is the conventional GA with a random
+    /// initial population at every goal, the baseline of the paper's Fig. 11.
+    pub reuse_population: bool,
+    /// Reject motions whose swept region contains an obstacle vertex (paper: yes).
+    pub swept_region_check: bool,
+    /// The collision model (paper: thin links, no self-collision).
+    pub collision: CollisionOptions,
+}
+
+impl LmpConfig {
+    /// The paper's parameters for `scene`, with mutation rates in arithmetic
+    /// progression from `base` to `distal` mutation, and mutation operator `kind`.
+    pub fn paper(
+        scene: &Scene,
+        base_mutation: f64,
+        distal_mutation: f64,
+        kind: MutationKind,
+    ) -> Self {
+        let dof = scene.robot.dof();
+        let mut ga = GaConfig::paper(ga::linear_rates(base_mutation, distal_mutation, dof));
+        ga.mutation = kind.mutation(ga.mutation.rates);
+        LmpConfig {
+            population: GaConfig::PAPER_POPULATION,
+            ga,
+            goal_tolerance: PAPER_GOAL_TOLERANCE,
+            spacing: (scene.workspace.width + scene.workspace.height) / scene.robot.reach(),
+            v_max: PAPER_V_MAX,
+            fail_factor: 2.0,
+            reuse_population: true,
+            swept_region_check: true,
+            collision: CollisionOptions::default(),
+        }
+    }
+
+    /// The paper's parameters with the default mutation rates and operator.
+    pub fn default_for(scene: &Scene) -> Self {
+        Self::paper(
+            scene,
+            DEFAULT_BASE_MUTATION,
+            DEFAULT_DISTAL_MUTATION,
+            MutationKind::default(),
+        )
+    }
+}
+
+/// Points spaced equally along `path`, at most `spacing` apart, ending at the
+/// path's last point; the first point (the start) is not included.
+pub fn intermediate_goals(path: &[Point], spacing: f64) -> Vec<Point> {
+    let lengths: Vec<f64> = path.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    let total: f64 = lengths.iter().sum();
+    if path.len() < 2 || total <= 0.0 {
+        return path.last().copied().into_iter().collect();
+    }
+    // Round down a count that is integral up to rounding, so that a path of
+    // exactly k spacings gets k goals, not k + 1.
+    let count = ((total / spacing) - 1e-9).ceil().max(1.0) as usize;
+    let step = total / count as f64;
+    let mut goals = Vec::with_capacity(count);
+    let (mut seg, mut seg_start) = (0usize, 0.0f64);
+    for k in 1..count {
+        let s = step * k as f64;
+        while seg + 1 < lengths.len() && seg_start + lengths[seg] < s {
+            seg_start += lengths[seg];
+            seg += 1;
+        }
+        let t = if lengths[seg] > 0.0 {
+            ((s - seg_start) / lengths[seg]).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        goals.push(path[seg] + (path[seg + 1] - path[seg]) * t);
+    }
+    goals.push(*path.last().expect("len >= 2"));
+    goals
+}
+
+/// The inverse-kinematics objective for one goal: `F = f_collision · D_s`,
+/// with `f_collision` 1 for a free configuration and `V_max` otherwise, and
+/// `D_s` the distance from the end effector to the goal.
+#[derive(Clone, Debug)]
+pub struct IkProblem<'a> {
+    robot: &'a Robot,
+    checker: CollisionChecker<'a>,
+    goal: Point,
+    v_max: f64,
+    domains: Vec<Domain>,
+}
+
+/// Arms up to this many joints are evaluated without allocation.
+const STACK_JOINTS: usize = 32;
+
+impl<'a> IkProblem<'a> {
+    /// The objective of reaching `goal`.
+    pub fn new(robot: &'a Robot, checker: CollisionChecker<'a>, goal: Point, v_max: f64) -> Self {
+        IkProblem {
+            robot,
+            checker,
+            goal,
+            v_max,
+            domains: vec![Domain::ANGLE; robot.dof()],
+        }
+    }
+
+    /// The goal.
+    pub fn goal(&self) -> Point {
+        self.goal
+    }
+
+    /// The distance of the end effector to the goal, and whether the
+    /// configuration is collision-free.
+    pub fn evaluate(&self, angles: &[f64]) -> (f64, bool) {
+        let n = self.robot.dof();
+        if n < STACK_JOINTS {
+            let mut buf = [Point::origin(); STACK_JOINTS];
+            let pts = fill_joint_points(self.robot, angles, &mut buf[..=n]);
+            ((pts[n] - self.goal).norm(), !self.checker.collides(pts))
+        } else {
+            let pts = self.robot.joint_points(angles);
+            ((pts[n] - self.goal).norm(), !self.checker.collides(&pts))
+        }
+    }
+}
+
+/// Forward kinematics into a caller-provided slice of `dof + 1` points.
+#[inline]
+fn fill_joint_points<'b>(robot: &Robot, angles: &[f64], out: &'b mut [Point]) -> &'b [Point] {
+    out[0] = robot.base;
+    let (mut x, mut y, mut heading) = (robot.base.x, robot.base.y, 0.0_f64);
+    for (k, (&len, &theta)) in robot.links.iter().zip(angles).enumerate() {
+        heading += theta;
+        let (s, c) = heading.sin_cos();
+        x += len * c;
+        y += len * s;
+        out[k + 1] = Point::new(x, y);
+    }
+    out
+}
+
+impl Problem for IkProblem<'_> {
+    fn domains(&self) -> &[Domain] {
+        &self.domains
+    }
+
+    fn fitness(&self, genome: &[f64]) -> f64 {
+        let (d, free) = self.evaluate(genome);
+        if free { d } else { self.v_max * d }
+    }
+}
+
+/// The result of solving one inverse-kinematics problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkSolution {
+    /// The best configuration found.
+    pub angles: Vec<f64>,
+    /// Its end-effector distance to the goal.
+    pub distance: f64,
+    /// Whether it is collision-free.
+    pub free: bool,
+    /// Whether it is free and within the goal tolerance.
+    pub reached: bool,
+    /// Generations used.
+    pub generations: usize,
+    /// Fitness evaluations used.
+    pub evaluations: u64,
+}
+
+/// Evolves `population` against `problem` until a free configuration is
+/// within `tolerance` of the goal or the generation budget is spent.
+///
+/// With `F = f_collision · D_s` a colliding configuration very close to the
+/// goal can score below the target (`1000 · D_s < 0.1` when `D_s < 1e-4`).
+/// Such a run is continued with the remaining budget rather than accepted.
+pub fn solve_ik<R: Rng + ?Sized>(
+    problem: &IkProblem<'_>,
+    population: &mut Population,
+    config: &LmpConfig,
+    rng: &mut R,
+) -> IkSolution {
+    let mut ga = config.ga.clone();
+    ga.target_fitness = Some(config.goal_tolerance);
+    let budget = ga.max_generations;
+    let (mut generations, mut evaluations) = (0usize, 0u64);
+    loop {
+        ga.max_generations = budget - generations;
+        let stats = population
+            .evolve(problem, &ga, rng)
+            .expect("the planner builds the population and configuration consistently");
+        generations += stats.generations;
+        evaluations += stats.evaluations;
+        let (best, _) = population.best().expect("evaluated");
+        let (distance, free) = problem.evaluate(best);
+        let reached = free && distance < config.goal_tolerance;
+        if reached || !stats.reached_target || generations >= budget {
+            return IkSolution {
+                angles: best.to_vec(),
+                distance,
+                free,
+                reached,
+                generations,
+                evaluations,
+            };
+        }
+    }
+}
+
+/// Why the LMP gave up on a path.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LmpFailure {
+    /// The best configuration for intermediate goal `goal` (1-based count
+    /// along the path) stayed farther than `fail_factor` spacings from it.
+    TooFar {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+        /// The best distance reached.
+        distance: f64,
+    },
+    /// No collision-free configuration was found for goal `goal`.
+    NoFreeConfiguration {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+    },
+    /// The motion to goal `goal` sweeps over obstacle vertex `vertex`.
+    SweptObstacle {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+        /// The obstacle vertex inside the swept region.
+        vertex: Point,
+    },
+    /// The final goal was not reached within the tolerance.
+    GoalNotReached {
+        /// The best distance to the final goal.
+        distance: f64,
+    },
+}
+
+impl std::fmt::Display for LmpFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LmpFailure::TooFar { goal, distance } => write!(
+                f,
+                "intermediate goal {goal}: the end effector stayed {distance:.3} away, more than the allowed distance"
+            ),
+            LmpFailure::NoFreeConfiguration { goal } => {
+                write!(
+                    f,
+                    "intermediate goal {goal}: no collision-free configuration found"
+                )
+            }
+            LmpFailure::SweptObstacle { goal, vertex } => write!(
+                f,
+                "intermediate goal {goal}: the motion sweeps over obstacle vertex ({}, {})",
+                vertex.x, vertex.y
+            ),
+            LmpFailure::GoalNotReached { distance } => {
+                write!(f, "the final goal was missed by {distance:.3}")
+            }
+        }
+    }
+}
+
+impl LmpFailure {
+    /// A short machine-friendly name of the failure kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            LmpFailure::TooFar { .. } => "too-far",
+            LmpFailure::NoFreeConfiguration { .. } => "no-free-configuration",
+            LmpFailure::SweptObstacle { .. } => "swept-obstacle",
+            LmpFailure::GoalNotReached { .. } => "goal-not-reached",
+        }
+    }
+}
+
+/// What following one path produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LmpRun {
+    /// The intermediate goals, the last being the final goal.
+    pub goals: Vec<Point>,
+    /// Configurations: the start configuration, then one per goal processed.
+    pub configurations: Vec<Vec<f64>>,
+    /// The end-effector position of each configuration.
+    pub end_effector: Vec<Point>,
+    /// Generations spent on each goal processed.
+    pub generations_per_goal: Vec<usize>,
+    /// How many goals were reached within the tolerance.
+    pub goals_reached: usize,
+    /// Fitness evaluations in all.
+    pub evaluations: u64,
+    /// `None` when the whole path was followed.
+    pub failure: Option<LmpFailure>,
+}
+
+/// Follows `path` (end-effector points, from the start to the goal) with
+/// `robot` (the scene's, or one on another base) from the configuration
+/// `start` with initial population `population`.
+pub fn follow_path<R: Rng + ?Sized>(
+    scene: &Scene,
+    robot: &Robot,
+    path: &[Point],
+    start: &[f64],
+    mut population: Population,
+    config: &LmpConfig,
+    rng: &mut R,
+) -> LmpRun {
+    let checker = CollisionChecker::new(scene, config.collision);
+    let goals = intermediate_goals(path, config.spacing);
+    let mut run = LmpRun {
+        goals: goals.clone(),
+        configurations: vec![start.to_vec()],
+        end_effector: vec![robot.end_effector(start)],
+        generations_per_goal: Vec::with_capacity(goals.len()),
+        goals_reached: 0,
+        evaluations: 0,
+        failure: None,
+    };
+    let mut previous_points = robot.joint_points(start);
+    let last = goals.len() - 1;
+    for (k, &goal) in goals.iter().enumerate() {
+        let problem = IkProblem::new(robot, checker, goal, config.v_max);
+        if !config.reuse_population {
+            population = Population::random(problem.domains(), config.population, rng)
+                .expect("valid domains and size");
+        }
+        let sol = solve_ik(&problem, &mut population, config, rng);
+        run.generations_per_goal.push(sol.generations);
+        run.evaluations += sol.evaluations;
+        if sol.reached {
+            run.goals_reached += 1;
+        }
+        let failure = if !sol.free {
+            Some(LmpFailure::NoFreeConfiguration { goal: k })
+        } else if sol.distance > config.fail_factor * config.spacing {
+            Some(LmpFailure::TooFar {
+                goal: k,
+                distance: sol.distance,
+            })
+        } else {
+            None
+        };
+        if let Some(f) = failure {
+            run.failure = Some(f);
+            return run;
+        }
+        let points = robot.joint_points(&sol.angles);
+        if config.swept_region_check {
+            let region = SweptRegion::new(&previous_points, &points);
+            if let Some(v) = scene.obstacles.vertices().find(|&v| region.contains(v)) {
+                run.failure = Some(LmpFailure::SweptObstacle { goal: k, vertex: v });
+                return run;
+            }
+        }
+        run.end_effector.push(points[points.len() - 1]);
+        run.configurations.push(sol.angles);
+        previous_points = points;
+        if k == last && !sol.reached {
+            run.failure = Some(LmpFailure::GoalNotReached {
+                distance: sol.distance,
+            });
+        }
+    }
+    run
+}
+
+/// The smallest signed difference `b − a` of two angles, in `(−π, π]`.
+pub fn angle_difference(a: f64, b: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let d = (b - a).rem_euclid(tau);
+    if d > std::f64::consts::PI { d - tau } else { d }
+}
+
+/// The mean absolute change of each joint between consecutive configurations
+/// (the paper's "joint variation", Fig. 11). Empty for fewer than two.
+pub fn mean_joint_variation(configurations: &[Vec<f64>]) -> Vec<f64> {
+    let Some(first) = configurations.first() else {
+        return Vec::new();
+    };
+    let steps = configurations.len().saturating_sub(1);
+    if steps == 0 {
+        return Vec::new();
+    }
+    let mut sum = vec![0.0; first.len()];
+    for w in configurations.windows(2) {
+        for (j, s) in sum.iter_mut().enumerate() {
+            *s += angle_difference(w[0][j], w[1][j]).abs();
+        }
+    }
+    sum.iter().map(|s| s / steps as f64).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use geometry::pt;
+
+    #[test]
+    fn goals_are_equally_spaced_and_end_at_the_goal() {
+        let path = [pt(0.0, 0.0), pt(3.0, 0.0), pt(3.0, 4.0)];
+        let goals = intermediate_goals(&path, 2.5);
+        // Length 7 → 3 steps of 7/3.
+        assert_eq!(goals.len(), 3);
+        assert!((goals[0] - pt(7.0 / 3.0, 0.0)).norm() < 1e-12);
+        assert!((goals[1] - pt(3.0, 14.0 / 3.0 - 3.0)).norm() < 1e-12);
+        assert_eq!(goals[2], pt(3.0, 4.0));
+    }
+
+    #[test]
+    fn a_path_of_whole_spacings_gets_one_goal_per_spacing() {
+        let goals = intermediate_goals(&[pt(0.0, 0.0), pt(5.0, 0.0)], 2.5);
+        assert_eq!(goals, vec![pt(2.5, 0.0), pt(5.0, 0.0)]);
+    }
+
+    #[test]
+    fn angle_difference_takes_the_shorter_way_round() {
+        let tau = std::f64::consts::TAU;
+        assert!((angle_difference(0.1, tau - 0.1) + 0.2).abs() < 1e-12);
+        assert!((angle_difference(tau - 0.1, 0.1) - 0.2).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,259 @@
+//! `hgpp plan` end to end: the JSON plan is re-verified here with the
+//! geometry crate alone (own forward kinematics, own collision tests), not
+//! with the planner's bookkeeping.
+
+use geometry::{Point, Polygon, Segment, SweptRegion, Workspace, pt};
+use hgpp_tests::{hgpp, scene};
+use planner::Scene;
+use serde_json::Value;
+
+/// Forward kinematics written independently of the planner: relative angles,
+/// θ1 from +x, link k along θ1 + … + θk.
+fn joints(base: Point, links: &[f64], angles: &[f64]) -> Vec<Point> {
+    let mut pts = vec![base];
+    let mut heading = 0.0;
+    let mut p = base;
+    for (l, a) in links.iter().zip(angles) {
+        heading += a;
+        p = pt(p.x + l * heading.cos(), p.y + l * heading.sin());
+        pts.push(p);
+    }
+    pts
+}
+
+fn point(v: &Value) -> Point {
+    pt(v[0].as_f64().unwrap(), v[1].as_f64().unwrap())
+}
+
+/// Checks a solved plan: every configuration free of obstacles (closed) and
+/// walls, the ends within 0.1, and no obstacle vertex swept between
+/// consecutive configurations.
+fn verify(scene: &Scene, plan: &Value) {
+    assert_eq!(plan["solved"], true, "{plan}");
+    let base = point(&plan["base"]);
+    let start = point(&plan["start"]);
+    let goal = point(&plan["goal"]);
+    let configs: Vec<Vec<f64>> = plan["configurations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            c.as_array()
+                .unwrap()
+                .iter()
+                .map(|a| a.as_f64().unwrap())
+                .collect()
+        })
+        .collect();
+    assert!(configs.len() >= 2);
+    let obstacles: &[Polygon] = scene.obstacles.polygons();
+    let ws: Workspace = scene.workspace;
+    let arms: Vec<Vec<Point>> = configs
+        .iter()
+        .map(|c| joints(base, &scene.robot.links, c))
+        .collect();
+    for (i, arm) in arms.iter().enumerate() {
+        for w in arm.windows(2) {
+            let link = Segment::new(w[0], w[1]);
+            assert!(
+                ws.contains_segment_strictly(&link),
+                "configuration {i}: a link touches a wall"
+            );
+            for (k, o) in obstacles.iter().enumerate() {
+                assert!(
+                    !o.intersects_segment(&link),
+                    "configuration {i}: a link touches obstacle {k}"
+                );
+            }
+        }
+    }
+    let first = *arms[0].last().unwrap();
+    let last = *arms.last().unwrap().last().unwrap();
+    assert!(
+        (first - start).norm() < 0.1,
+        "start missed by {}",
+        (first - start).norm()
+    );
+    assert!(
+        (last - goal).norm() < 0.1,
+        "goal missed by {}",
+        (last - goal).norm()
+    );
+    for (i, w) in arms.windows(2).enumerate() {
+        let region = SweptRegion::new(&w[0], &w[1]);
+        for o in obstacles {
+            for v in o.vertices() {
+                assert!(!region.contains(*v), "motion {i} sweeps over vertex {v:?}");
+            }
+        }
+    }
+    // The reported end-effector trace matches the configurations.
+    let trace = plan["end_effector"].as_array().unwrap();
+    assert_eq!(trace.len(), arms.len());
+    for (t, arm) in trace.iter().zip(&arms) {
+        assert!((point(t) - *arm.last().unwrap()).norm() < 1e-9);
+    }
+}
+
+fn plan_json(args: &[&str]) -> (u8, Value) {
+    let out = hgpp(args);
+    assert!(out.stderr.is_empty() || out.status != 0, "{}", out.stderr);
+    let v: Value = serde_json::from_str(out.stdout.trim())
+        .unwrap_or_else(|e| panic!("not one JSON object ({e}): {}", out.stdout));
+    (out.status, v)
+}
+
+#[test]
+fn narrow_passage_default_query_is_solved_and_verified() {
+    let path = scene("narrow-passage");
+    let s = Scene::load(&path).unwrap();
+    let (status, plan) = plan_json(&["plan", path.to_str().unwrap(), "--json", "--seed", "1"]);
+    assert_eq!(status, 0);
+    verify(&s, &plan);
+}
+
+#[test]
+fn large_obstacle_default_query_is_solved_and_verified() {
+    let path = scene("large-obstacle");
+    let s = Scene::load(&path).unwrap();
+    let (status, plan) = plan_json(&["plan", path.to_str().unwrap(), "--json", "--seed", "1"]);
+    assert_eq!(status, 0);
+    verify(&s, &plan);
+}
+
+#[test]
+fn json_has_every_documented_field() {
+    let path = scene("large-obstacle");
+    let (_, plan) = plan_json(&["plan", path.to_str().unwrap(), "--json"]);
+    for field in [
+        "solved",
+        "base",
+        "start",
+        "goal",
+        "configurations",
+        "end_effector",
+        "class_index",
+        "classes_tried",
+        "failure",
+        "time_ms",
+        "generations",
+        "evaluations",
+        "continuous_valid",
+    ] {
+        assert!(plan.get(field).is_some(), "missing {field}");
+    }
+}
+
+/// On the large-obstacle query the shortest class runs above the big
+/// obstacle, which the arm cannot reach over (the paper's Fig. 3); the class
+/// below is feasible.
+#[test]
+fn all_classes_solves_what_shortest_only_cannot() {
+    let path = scene("large-obstacle");
+    let s = Scene::load(&path).unwrap();
+    for seed in ["1", "2", "3"] {
+        let (status, shortest) = plan_json(&[
+            "plan",
+            path.to_str().unwrap(),
+            "--json",
+            "--seed",
+            seed,
+            "--policy",
+            "shortest",
+        ]);
+        assert_eq!(status, 3, "seed {seed}: {shortest}");
+        assert_eq!(shortest["solved"], false);
+        assert_eq!(shortest["classes_tried"], 1);
+        let (status, all) = plan_json(&["plan", path.to_str().unwrap(), "--json", "--seed", seed]);
+        assert_eq!(status, 0, "seed {seed}");
+        verify(&s, &all);
+        assert!(all["class_index"].as_u64().unwrap() >= 1);
+        // The class that worked passes below the obstacle (20,12)–(40,36):
+        // its end-effector trace crosses x = 30 under y = 12.
+        let trace: Vec<Point> = all["end_effector"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(point)
+            .collect();
+        let crossing = trace
+            .windows(2)
+            .find(|w| (w[0].x - 30.0) * (w[1].x - 30.0) <= 0.0)
+            .expect("the trace crosses x = 30");
+        assert!(crossing[0].y < 12.0 && crossing[1].y < 12.0);
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_plan() {
+    let path = scene("large-obstacle");
+    let (_, a) = plan_json(&["plan", path.to_str().unwrap(), "--json", "--seed", "7"]);
+    let (_, b) = plan_json(&["plan", path.to_str().unwrap(), "--json", "--seed", "7"]);
+    assert_eq!(a["configurations"], b["configurations"]);
+    assert_eq!(a["evaluations"], b["evaluations"]);
+}
+
+#[test]
+fn a_start_out_of_reach_is_a_clear_error() {
+    let path = scene("large-obstacle");
+    let out = hgpp(&["plan", path.to_str().unwrap(), "--start", "59,39"]);
+    assert_eq!(out.status, 1);
+    assert!(
+        out.stderr.contains("start is out of reach"),
+        "{}",
+        out.stderr
+    );
+    assert!(out.stderr.contains("large-obstacle.ron"), "{}", out.stderr);
+}
+
+#[test]
+fn a_goal_inside_an_obstacle_is_a_clear_error() {
+    let path = scene("large-obstacle");
+    let out = hgpp(&["plan", path.to_str().unwrap(), "--goal", "30,30"]);
+    assert_eq!(out.status, 1);
+    assert!(
+        out.stderr.contains("goal (30, 30) is inside obstacle 0"),
+        "{}",
+        out.stderr
+    );
+}
+
+#[test]
+fn a_base_inside_an_obstacle_is_a_clear_error() {
+    let path = scene("narrow-passage");
+    let out = hgpp(&["plan", path.to_str().unwrap(), "--base", "16,20"]);
+    assert_eq!(out.status, 1);
+    assert!(
+        out.stderr.contains("base (16, 20) is inside obstacle 0"),
+        "{}",
+        out.stderr
+    );
+}
+
+#[test]
+fn a_malformed_point_is_a_usage_error() {
+    let path = scene("narrow-passage");
+    let out = hgpp(&["plan", path.to_str().unwrap(), "--start", "3;4"]);
+    assert_eq!(out.status, 2);
+    assert!(out.stderr.contains("expected `x,y`"), "{}", out.stderr);
+}
+
+#[test]
+fn svg_and_html_outputs_are_written() {
+    let dir = hgpp_tests::temp_dir("plan_outputs");
+    let path = scene("large-obstacle");
+    let svg = dir.join("p.svg");
+    let html = dir.join("p.html");
+    let out = hgpp(&[
+        "plan",
+        path.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--html",
+        html.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(page.contains("<input id=\"slider\"") && page.contains("const frames"));
+}
