@@ -1,7 +1,15 @@
 //! `cargo xtask`: the project's automation, in Rust (matklad's cargo-xtask).
 //!
 //! Run through the alias in `.cargo/config.toml` (`cargo xtask <task>`), which
-//! builds this crate in release mode. With no task it lists the tasks.
+//! builds this crate in release mode. With no task it lists the tasks. The
+//! tasks rerun the paper's experiments (§III) and regenerate every figure in
+//! docs/.
+
+mod charts;
+mod experiments;
+mod ompl;
+mod robustness;
+mod trials;
 
 use std::path::{Path, PathBuf};
 
@@ -18,6 +26,14 @@ struct Args {
 
 #[derive(Subcommand, Debug)]
 enum Task {
+    /// The main job: 1000-trial robustness runs of both planners on every scene (paper §III.A).
+    Robustness(robustness::RobustnessArgs),
+    /// Mutation-rate sweep over base and distal rates (paper Fig. 10).
+    MutationSweep(experiments::SweepArgs),
+    /// Joint variation with population reuse vs random initial populations (paper Fig. 11).
+    JointVariation(experiments::JointVariationArgs),
+    /// Regenerate every picture in docs/ (scenes, graphs, plans, charts from docs/data).
+    Figures,
     /// Write every scene in scenes/ as SVG into docs/scenes/.
     RenderScenes,
 }
@@ -29,6 +45,10 @@ fn main() -> std::process::ExitCode {
             list_tasks();
             Ok(())
         }
+        Some(Task::Robustness(a)) => robustness::run(&a),
+        Some(Task::MutationSweep(a)) => experiments::mutation_sweep(&a),
+        Some(Task::JointVariation(a)) => experiments::joint_variation(&a),
+        Some(Task::Figures) => figures(),
         Some(Task::RenderScenes) => render_scenes(),
     };
     match result {
@@ -42,7 +62,7 @@ fn main() -> std::process::ExitCode {
 
 fn list_tasks() {
     use clap::CommandFactory;
-    println!("Tasks (run as `cargo xtask <task>`):");
+    println!("Tasks (run as `cargo xtask <task> [--help]`):");
     for sub in Args::command().get_subcommands() {
         let about = sub.get_about().map(|a| a.to_string()).unwrap_or_default();
         println!("  {:<16} {about}", sub.get_name());
@@ -50,7 +70,7 @@ fn list_tasks() {
 }
 
 /// The workspace root (xtask lives one level below it).
-fn root() -> PathBuf {
+pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .expect("xtask is inside the workspace")
@@ -58,7 +78,7 @@ fn root() -> PathBuf {
 }
 
 /// Every scene file in scenes/, sorted by file name.
-fn scene_files() -> Result<Vec<PathBuf>> {
+pub fn scene_files() -> Result<Vec<PathBuf>> {
     let dir = root().join("scenes");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .with_context(|| format!("cannot list {}", dir.display()))?
@@ -69,11 +89,13 @@ fn scene_files() -> Result<Vec<PathBuf>> {
     Ok(files)
 }
 
-fn load(path: &Path) -> Result<Scene> {
+/// Loads a scene, with the scene's own error message.
+pub fn load(path: &Path) -> Result<Scene> {
     Scene::load(path).map_err(|e| anyhow::anyhow!("{e}"))
 }
 
-fn write(path: &Path, contents: &str) -> Result<()> {
+/// Writes a file, creating its directory, and says so.
+pub fn write(path: &Path, contents: &str) -> Result<()> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
@@ -93,5 +115,53 @@ fn render_scenes() -> Result<()> {
             .join(format!("{}.svg", scene.name));
         write(&out, &planner::svg::render_scene(&scene, None))?;
     }
+    Ok(())
+}
+
+/// Scenes, Fig. 1-style graphs, Fig. 8-style plans (seed 1), and the charts
+/// of the experiments from the data they left in docs/data/.
+fn figures() -> Result<()> {
+    render_scenes()?;
+    for file in scene_files()? {
+        let scene = load(&file)?;
+        let gpp = planner::gpp::GlobalPlanner::new(&scene).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let search = match scene.query {
+            Some(q) => Some((
+                q,
+                gpp.classes(q.start, q.goal, &planner::gpp::GppConfig::default())
+                    .map_err(|e| anyhow::anyhow!("{e}"))?,
+            )),
+            None => None,
+        };
+        let figure = planner::figures::graph_figure(
+            &scene,
+            &gpp,
+            search.as_ref().map(|(q, s)| (q.start, q.goal, s)),
+        );
+        write(
+            &root().join(format!("docs/figures/{}-graph.svg", scene.name)),
+            &figure,
+        )?;
+        if let Some(q) = scene.query {
+            let planner = planner::Planner::new(
+                &scene,
+                planner::PlannerConfig::paper(&scene, planner::Policy::AllClasses),
+            )
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+            let plan = planner
+                .plan(&scene.robot, &q, 1)
+                .map_err(|e| anyhow::anyhow!("{e}"))?;
+            write(
+                &root().join(format!("docs/figures/{}-plan.svg", scene.name)),
+                &planner::figures::plan_figure(&scene, &scene.robot, &plan, 3),
+            )?;
+            write(
+                &root().join(format!("docs/figures/{}-plan.html", scene.name)),
+                &planner::figures::plan_html(&scene, &scene.robot, &plan),
+            )?;
+        }
+    }
+    robustness::redraw_docs_chart()?;
+    experiments::redraw_docs_charts()?;
     Ok(())
 }

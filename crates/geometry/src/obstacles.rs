@@ -24,6 +24,10 @@ pub struct ObstacleSet {
     edges: Vec<[f64; 4]>,
     /// Boundaries as parry polylines, for distance queries (thick links).
     boundaries: Vec<Polyline>,
+    /// Per obstacle: whether it is an axis-aligned rectangle. For those the
+    /// bounding box already is the obstacle, and the separating-axis test
+    /// against a segment needs only the four corners (see [`segment_hits_rect`]).
+    is_rect: Vec<bool>,
 }
 
 impl ObstacleSet {
@@ -45,11 +49,13 @@ impl ObstacleSet {
             let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
             boundaries.push(Polyline::new(vertices, Some(indices)));
         }
+        let is_rect = polygons.iter().map(is_axis_aligned_rectangle).collect();
         ObstacleSet {
             polygons,
             entries,
             edges,
             boundaries,
+            is_rect,
         }
     }
 
@@ -105,16 +111,32 @@ impl ObstacleSet {
     /// Starting outside, a chain can only reach an obstacle by meeting its
     /// boundary, so only edges are tested: no point-in-polygon work at all.
     pub fn chain_hits_from_free_base(&self, points: &[Point]) -> bool {
-        points.windows(2).any(|w| {
+        for w in points.windows(2) {
             let s = Segment::new(w[0], w[1]);
-            let sb = s.aabb();
-            self.entries.iter().any(|(bb, range)| {
-                bb.intersects(&sb)
-                    && self.edges[range.clone()]
-                        .iter()
-                        .any(|e| segments_touch(&s, e))
-            })
-        })
+            let (lo_x, hi_x) = min_max(s.a.x, s.b.x);
+            let (lo_y, hi_y) = min_max(s.a.y, s.b.y);
+            for (k, (bb, range)) in self.entries.iter().enumerate() {
+                // Non-short-circuit `&`: four comparisons without branches;
+                // the one branch left is almost always not taken.
+                let overlap = (lo_x <= bb.max.x)
+                    & (bb.min.x <= hi_x)
+                    & (lo_y <= bb.max.y)
+                    & (bb.min.y <= hi_y);
+                if overlap {
+                    let hit = if self.is_rect[k] {
+                        segment_hits_rect(&s, bb)
+                    } else {
+                        self.edges[range.clone()]
+                            .iter()
+                            .any(|e| segments_touch(&s, e))
+                    };
+                    if hit {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
     }
 
     /// Whether a link of thickness `2 * radius` around `s` (a capsule) touches
@@ -137,6 +159,41 @@ impl ObstacleSet {
                             .unwrap_or(true))
             })
     }
+}
+
+#[inline(always)]
+fn min_max(a: f64, b: f64) -> (f64, f64) {
+    if a <= b { (a, b) } else { (b, a) }
+}
+
+/// Whether `p` is an axis-aligned rectangle (four vertices, edges parallel to
+/// the axes).
+fn is_axis_aligned_rectangle(p: &Polygon) -> bool {
+    p.len() == 4
+        && p.edges().all(|e| {
+            let d = e.direction();
+            d.x.abs() <= EPS || d.y.abs() <= EPS
+        })
+}
+
+/// Whether closed segment `s` meets the closed axis-aligned box `bb` (already
+/// grown by `EPS`), given that their bounding boxes overlap.
+///
+/// By the separating-axis theorem a segment and a box are disjoint iff the
+/// x axis, the y axis or the segment's normal separates them. The bounding-box
+/// test has settled the first two, so the box is hit unless all four corners
+/// lie strictly on one side of the segment's line.
+#[inline]
+fn segment_hits_rect(s: &Segment, bb: &Aabb) -> bool {
+    let tol = EPS * s.length();
+    let side = |x: f64, y: f64| cross(s.a, s.b, Point::new(x, y));
+    let d = [
+        side(bb.min.x, bb.min.y),
+        side(bb.max.x, bb.min.y),
+        side(bb.max.x, bb.max.y),
+        side(bb.min.x, bb.max.y),
+    ];
+    !(d.iter().all(|&v| v > tol) || d.iter().all(|&v| v < -tol))
 }
 
 /// Whether closed segment `s` and edge `e` (`[ax, ay, bx, by]`) share a point,

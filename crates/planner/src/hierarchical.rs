@@ -55,6 +55,12 @@ pub struct PlannerConfig {
     /// Step, in radians of the largest joint change, of the continuous
     /// validity check (0.5°).
     pub continuous_step: f64,
+    /// Independent GA runs (fresh random populations) allowed for the
+    /// inverse kinematics at the start before the start counts as
+    /// unreachable. The paper runs the GA once to decide reachability; a
+    /// planner that gives up on a reachable start because one run was
+    /// unlucky only measures noise, so the default allows 3.
+    pub start_attempts: usize,
 }
 
 impl PlannerConfig {
@@ -65,6 +71,7 @@ impl PlannerConfig {
             gpp: GppConfig::default(),
             lmp: LmpConfig::default_for(scene),
             continuous_step: 0.5_f64.to_radians(),
+            start_attempts: 3,
         }
     }
 }
@@ -131,7 +138,7 @@ impl PlanFailure {
         match self {
             PlanFailure::UnreachableStart { .. } => "unreachable-start",
             PlanFailure::NoPath => "no-path",
-            PlanFailure::AllClassesFailed => "all-classes-failed",
+            PlanFailure::AllClassesFailed => "classes-failed",
         }
     }
 }
@@ -309,11 +316,19 @@ impl<'a> Planner<'a> {
         // The start: the paper's reachability check.
         let mut rng = stream(seed, 0);
         let problem = IkProblem::new(robot, checker, query.start, cfg.lmp.v_max);
-        let mut population = Population::random(problem.domains(), cfg.lmp.population, &mut rng)
-            .expect("a robot has at least one joint and the population is at least 2");
-        let start = lmp::solve_ik(&problem, &mut population, &cfg.lmp, &mut rng);
-        plan.start_generations = start.generations;
-        plan.evaluations += start.evaluations;
+        let mut attempt = 0;
+        let (start, population) = loop {
+            let mut population =
+                Population::random(problem.domains(), cfg.lmp.population, &mut rng)
+                    .expect("a robot has at least one joint and the population is at least 2");
+            let start = lmp::solve_ik(&problem, &mut population, &cfg.lmp, &mut rng);
+            plan.start_generations += start.generations;
+            plan.evaluations += start.evaluations;
+            attempt += 1;
+            if start.reached || attempt >= cfg.start_attempts.max(1) {
+                break (start, population);
+            }
+        };
         if !start.reached {
             plan.failure = Some(PlanFailure::UnreachableStart {
                 distance: start.distance,

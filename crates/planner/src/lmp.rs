@@ -220,7 +220,7 @@ fn fill_joint_points<'b>(robot: &Robot, angles: &[f64], out: &'b mut [Point]) ->
     let (mut x, mut y, mut heading) = (robot.base.x, robot.base.y, 0.0_f64);
     for (k, (&len, &theta)) in robot.links.iter().zip(angles).enumerate() {
         heading += theta;
-        let (s, c) = heading.sin_cos();
+        let (s, c) = crate::kinematics::sin_cos_fast(heading);
         x += len * c;
         y += len * s;
         out[k + 1] = Point::new(x, y);
@@ -237,7 +237,62 @@ impl Problem for IkProblem<'_> {
         let (d, free) = self.evaluate(genome);
         if free { d } else { self.v_max * d }
     }
+
+    /// Forward kinematics for blocks of [`BLOCK`] genomes at once, joint by
+    /// joint across the block, so the trigonometry runs on several lanes;
+    /// then the collision test per genome. Same results as [`Self::fitness`].
+    fn fitness_batch(&self, genomes: &[f64], out: &mut [f64]) {
+        let n = self.robot.dof();
+        if n >= STACK_JOINTS || n == 0 {
+            for (g, o) in genomes.chunks_exact(n.max(1)).zip(out.iter_mut()) {
+                *o = self.fitness(g);
+            }
+            return;
+        }
+        let base = self.robot.base;
+        let mut xs = [[0.0f64; BLOCK]; STACK_JOINTS];
+        let mut ys = [[0.0f64; BLOCK]; STACK_JOINTS];
+        let mut pts = [Point::origin(); STACK_JOINTS];
+        for (block, outs) in genomes.chunks(n * BLOCK).zip(out.chunks_mut(BLOCK)) {
+            // Transpose the block (joint-major) so the loops below run over
+            // contiguous lanes; a partial block is padded with zero angles.
+            let mut theta = [[0.0f64; BLOCK]; STACK_JOINTS];
+            for (i, g) in block.chunks_exact(n).enumerate() {
+                for (j, &a) in g.iter().enumerate() {
+                    theta[j][i] = a;
+                }
+            }
+            let mut heading = [0.0f64; BLOCK];
+            let mut x = [base.x; BLOCK];
+            let mut y = [base.y; BLOCK];
+            for (j, &len) in self.robot.links.iter().enumerate() {
+                for i in 0..BLOCK {
+                    heading[i] += theta[j][i];
+                    let (s, c) = crate::kinematics::sin_cos_fast(heading[i]);
+                    x[i] += len * c;
+                    y[i] += len * s;
+                }
+                xs[j] = x;
+                ys[j] = y;
+            }
+            for (i, o) in outs.iter_mut().enumerate() {
+                pts[0] = base;
+                for j in 0..n {
+                    pts[j + 1] = Point::new(xs[j][i], ys[j][i]);
+                }
+                let d = (pts[n] - self.goal).norm();
+                *o = if self.checker.collides(&pts[..=n]) {
+                    self.v_max * d
+                } else {
+                    d
+                };
+            }
+        }
+    }
 }
+
+/// Genomes per block of the batched forward kinematics.
+const BLOCK: usize = 16;
 
 /// The result of solving one inverse-kinematics problem.
 #[derive(Clone, Debug, PartialEq)]

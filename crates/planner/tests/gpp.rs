@@ -1,0 +1,206 @@
+//! The global planner: classes of the paper scenes, agreement of the two
+//! searches, and the behaviour on cluttered random scenes.
+
+use geometry::{Point, Polygon, Workspace, pt};
+use planner::gpp::{GlobalPlanner, GppConfig, Search};
+use planner::{Robot, Scene};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn scene(name: &str) -> Scene {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    Scene::load(root.join(format!("scenes/{name}.ron"))).unwrap()
+}
+
+/// The height at which a polyline crosses the vertical line `x`, if it does.
+fn crossing_height(path: &[Point], x: f64) -> Option<f64> {
+    path.windows(2).find_map(|w| {
+        let (a, b) = (w[0], w[1]);
+        if (a.x - x) * (b.x - x) <= 0.0 && a.x != b.x {
+            Some(a.y + (x - a.x) * (b.y - a.y) / (b.x - a.x))
+        } else {
+            None
+        }
+    })
+}
+
+fn path_length(p: &[Point]) -> f64 {
+    p.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+}
+
+#[test]
+fn large_obstacle_query_has_a_class_above_and_a_class_below_the_big_obstacle() {
+    let s = scene("large-obstacle");
+    let q = s.query.unwrap();
+    let gpp = GlobalPlanner::new(&s).unwrap();
+    let found = gpp.classes(q.start, q.goal, &GppConfig::default()).unwrap();
+    // The big obstacle is (20,12)–(40,36); look where each path crosses x = 30.
+    let heights: Vec<f64> = found
+        .classes
+        .iter()
+        .filter_map(|c| crossing_height(&c.path, 30.0))
+        .collect();
+    assert!(
+        heights.iter().any(|&y| y > 36.0),
+        "no class above: {heights:?}"
+    );
+    assert!(
+        heights.iter().any(|&y| y < 12.0),
+        "no class below: {heights:?}"
+    );
+    // As in the paper's Fig. 3, the shortest class goes above.
+    assert!(crossing_height(&found.classes[0].path, 30.0).unwrap() > 36.0);
+}
+
+#[test]
+fn classes_are_distinct_sorted_free_and_within_the_cutoff() {
+    for name in ["narrow-passage", "large-obstacle"] {
+        let s = scene(name);
+        let q = s.query.unwrap();
+        let gpp = GlobalPlanner::new(&s).unwrap();
+        let found = gpp.classes(q.start, q.goal, &GppConfig::default()).unwrap();
+        assert!(found.classes.len() >= 2, "{name}");
+        assert!(!found.truncated);
+        for w in found.classes.windows(2) {
+            assert!(w[0].length <= w[1].length);
+        }
+        for (i, a) in found.classes.iter().enumerate() {
+            // Independent checks: the reported length, the ends, freeness.
+            assert!((path_length(&a.path) - a.length).abs() < 1e-9);
+            assert!(a.length <= found.cutoff + 1e-9);
+            assert_eq!(a.path[0], q.start);
+            assert_eq!(*a.path.last().unwrap(), q.goal);
+            for w in a.path.windows(2) {
+                let seg = geometry::Segment::new(w[0], w[1]);
+                for o in s.obstacles.polygons() {
+                    assert!(
+                        !o.segment_enters_interior(&seg),
+                        "{name}: class {i} enters an obstacle"
+                    );
+                }
+            }
+            for b in &found.classes[i + 1..] {
+                assert_ne!(a.signature, b.signature);
+                assert!(!gpp.homotopy().homotopic(&a.path, &b.path));
+            }
+        }
+    }
+}
+
+#[test]
+fn the_cutoff_is_configurable() {
+    let s = scene("large-obstacle");
+    let q = s.query.unwrap();
+    let gpp = GlobalPlanner::new(&s).unwrap();
+    let wide = gpp.classes(q.start, q.goal, &GppConfig::default()).unwrap();
+    let narrow = gpp
+        .classes(
+            q.start,
+            q.goal,
+            &GppConfig {
+                cutoff_factor: 1.2,
+                ..GppConfig::default()
+            },
+        )
+        .unwrap();
+    assert!(narrow.classes.len() < wide.classes.len());
+    assert!(
+        narrow
+            .classes
+            .iter()
+            .all(|c| c.length <= 1.2 * s.robot.reach() + 1e-9)
+    );
+}
+
+/// A random scene of `n` disjoint rectangles (on a jittered grid).
+fn random_scene(n: usize, seed: u64) -> Scene {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let side = (n as f64).sqrt().ceil() as usize;
+    let cell = 12.0;
+    let size = side as f64 * cell + 4.0;
+    let mut obstacles = Vec::new();
+    'outer: for i in 0..side {
+        for j in 0..side {
+            if obstacles.len() == n {
+                break 'outer;
+            }
+            let x0 = 4.0 + i as f64 * cell + rng.random_range(0.0..3.0);
+            let y0 = 4.0 + j as f64 * cell + rng.random_range(0.0..3.0);
+            let w = rng.random_range(2.0..6.0);
+            let h = rng.random_range(2.0..6.0);
+            obstacles.push(Polygon::rectangle(x0, y0, x0 + w, y0 + h).unwrap());
+        }
+    }
+    Scene {
+        name: format!("random-{n}-{seed}"),
+        workspace: Workspace::new(size, size),
+        obstacles: geometry::ObstacleSet::new(obstacles),
+        robot: Robot {
+            base: pt(1.0, 1.0),
+            links: vec![8.0; 6],
+        },
+        query: None,
+    }
+}
+
+#[test]
+fn best_first_finds_every_class_the_depth_first_search_finds_no_longer() {
+    for seed in 0..6 {
+        let s = random_scene(9, seed);
+        let gpp = GlobalPlanner::new(&s).unwrap();
+        let (start, goal) = (
+            pt(2.0, 2.0),
+            pt(s.workspace.width - 2.0, s.workspace.height - 2.0),
+        );
+        let config = |search| GppConfig {
+            cutoff_factor: 1.6,
+            search,
+            ..GppConfig::default()
+        };
+        let dfs = gpp
+            .classes(start, goal, &config(Search::DepthFirst))
+            .unwrap();
+        let bfs = gpp
+            .classes(start, goal, &config(Search::BestFirst))
+            .unwrap();
+        assert!(!dfs.truncated && !bfs.truncated);
+        assert!(!dfs.classes.is_empty());
+        for c in &dfs.classes {
+            let twin = bfs
+                .classes
+                .iter()
+                .find(|b| b.signature == c.signature)
+                .unwrap_or_else(|| panic!("seed {seed}: class {} missing", c.signature));
+            assert!(twin.length <= c.length + 1e-9);
+        }
+        // The shortest path of all is the same (it is simple).
+        assert!((dfs.classes[0].length - bfs.classes[0].length).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn enumeration_on_a_25_obstacle_scene_completes_without_truncation() {
+    let s = random_scene(25, 3);
+    let gpp = GlobalPlanner::new(&s).unwrap();
+    let (start, goal) = (
+        pt(2.0, 2.0),
+        pt(s.workspace.width - 2.0, s.workspace.height - 2.0),
+    );
+    let found = gpp.classes(start, goal, &GppConfig::default()).unwrap();
+    assert!(!found.truncated);
+    assert!(found.classes.len() > 10, "{}", found.classes.len());
+    for w in found.classes.windows(2) {
+        assert!(w[0].length <= w[1].length);
+        assert_ne!(w[0].signature, w[1].signature);
+    }
+}
+
+#[test]
+fn a_query_point_inside_an_obstacle_is_an_error_not_a_panic() {
+    let s = scene("large-obstacle");
+    let gpp = GlobalPlanner::new(&s).unwrap();
+    assert!(
+        gpp.classes(pt(30.0, 30.0), pt(45.0, 20.0), &GppConfig::default())
+            .is_err()
+    );
+}

@@ -1,0 +1,251 @@
+//! SVG charts for the experiments: grouped bars and heat maps.
+
+use std::fmt::Write as _;
+
+use planner::svg::escape;
+
+/// One group of bars (e.g. a scene), with one value per series.
+#[derive(Debug, Clone)]
+pub struct BarGroup {
+    /// Label under the group.
+    pub label: String,
+    /// One value per series; `None` draws nothing.
+    pub values: Vec<Option<f64>>,
+}
+
+const FONT: &str = r#"font-family="Helvetica, Arial, sans-serif""#;
+
+/// A grouped bar chart. `series` names the bars of each group (legend), with
+/// their colours; `outline` series are drawn hollow (reference values).
+pub fn bar_chart(
+    title: &str,
+    y_label: &str,
+    series: &[(&str, &str, bool)],
+    groups: &[BarGroup],
+    y_max: Option<f64>,
+) -> String {
+    let (w, h) = (720.0, 420.0);
+    let (left, right, top, bottom) = (70.0, 20.0, 50.0, 80.0);
+    let plot_w = w - left - right;
+    let plot_h = h - top - bottom;
+    let max = y_max.unwrap_or_else(|| {
+        groups
+            .iter()
+            .flat_map(|g| g.values.iter().flatten().copied())
+            .fold(0.0, f64::max)
+            * 1.1
+    });
+    let max = if max > 0.0 { max } else { 1.0 };
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">
+<rect width="{w}" height="{h}" fill="white"/>
+<text x="{}" y="28" {FONT} font-size="16" text-anchor="middle">{}</text>
+"#,
+        w / 2.0,
+        escape(title)
+    );
+    // Axis and ticks.
+    for k in 0..=5 {
+        let v = max * k as f64 / 5.0;
+        let y = top + plot_h - plot_h * k as f64 / 5.0;
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" {FONT} font-size="11" text-anchor="end">{}</text>"##,
+            left + plot_w,
+            left - 6.0,
+            y + 4.0,
+            fmt_tick(v)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<text transform="translate(18,{:.1}) rotate(-90)" {FONT} font-size="12" text-anchor="middle">{}</text>"#,
+        top + plot_h / 2.0,
+        escape(y_label)
+    );
+    let gw = plot_w / groups.len().max(1) as f64;
+    let bw = gw * 0.8 / series.len().max(1) as f64;
+    for (gi, g) in groups.iter().enumerate() {
+        let gx = left + gw * gi as f64 + gw * 0.1;
+        for (si, v) in g.values.iter().enumerate() {
+            let Some(v) = v else { continue };
+            let (_, colour, hollow) = series[si];
+            let bh = plot_h * (v / max).clamp(0.0, 1.0);
+            let x = gx + bw * si as f64;
+            let y = top + plot_h - bh;
+            let style = if hollow {
+                format!(r#"fill="none" stroke="{colour}" stroke-width="2" stroke-dasharray="5 3""#)
+            } else {
+                format!(r#"fill="{colour}""#)
+            };
+            let _ = writeln!(
+                s,
+                r#"<rect x="{x:.1}" y="{y:.1}" width="{:.1}" height="{bh:.1}" {style}/><text x="{:.1}" y="{:.1}" {FONT} font-size="10" text-anchor="middle">{}</text>"#,
+                bw * 0.92,
+                x + bw * 0.46,
+                y - 4.0,
+                fmt_tick(*v)
+            );
+        }
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" {FONT} font-size="12" text-anchor="middle">{}</text>"#,
+            left + gw * (gi as f64 + 0.5),
+            top + plot_h + 18.0,
+            escape(&g.label)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r##"<line x1="{left}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#333"/>"##,
+        top + plot_h,
+        left + plot_w,
+        top + plot_h
+    );
+    // Legend.
+    for (si, (name, colour, hollow)) in series.iter().enumerate() {
+        let x = left + 10.0 + 170.0 * (si % 4) as f64;
+        let y = h - 30.0 + 16.0 * (si / 4) as f64;
+        let style = if *hollow {
+            format!(r#"fill="none" stroke="{colour}" stroke-width="2" stroke-dasharray="4 2""#)
+        } else {
+            format!(r#"fill="{colour}""#)
+        };
+        let _ = writeln!(
+            s,
+            r#"<rect x="{x}" y="{:.1}" width="14" height="10" {style}/><text x="{:.1}" y="{:.1}" {FONT} font-size="12">{}</text>"#,
+            y - 9.0,
+            x + 20.0,
+            y,
+            escape(name)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn fmt_tick(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 100.0 {
+        format!("{v:.0}")
+    } else if v.abs() >= 1.0 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+/// A heat map of `values[row][col]` with axis labels, like the paper's Fig. 10.
+/// `higher_is_better` picks the colour direction.
+pub fn heat_map(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    ticks: &[f64],
+    values: &[Vec<f64>],
+    higher_is_better: bool,
+) -> String {
+    let n = ticks.len();
+    let cell = 44.0;
+    let (left, top) = (80.0, 50.0);
+    let w = left + cell * n as f64 + 110.0;
+    let h = top + cell * n as f64 + 70.0;
+    let finite = values.iter().flatten().copied().filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let span = if hi > lo { hi - lo } else { 1.0 };
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">
+<rect width="{w}" height="{h}" fill="white"/>
+<text x="{:.1}" y="28" {FONT} font-size="15" text-anchor="middle">{}</text>
+"#,
+        left + cell * n as f64 / 2.0,
+        escape(title)
+    );
+    for (r, row) in values.iter().enumerate() {
+        for (c, &v) in row.iter().enumerate() {
+            // Row r is the base rate ticks[r], drawn bottom-up.
+            let x = left + cell * c as f64;
+            let y = top + cell * (n - 1 - r) as f64;
+            let t = if v.is_finite() { (v - lo) / span } else { 0.0 };
+            let good = if higher_is_better { t } else { 1.0 - t };
+            let colour = viridis(good);
+            let text = if good > 0.6 { "#111" } else { "#fff" };
+            let _ = writeln!(
+                s,
+                r#"<rect x="{x:.1}" y="{y:.1}" width="{cell}" height="{cell}" fill="{colour}"/><text x="{:.1}" y="{:.1}" {FONT} font-size="10" fill="{text}" text-anchor="middle">{}</text>"#,
+                x + cell / 2.0,
+                y + cell / 2.0 + 4.0,
+                fmt_tick(v)
+            );
+        }
+    }
+    for (k, t) in ticks.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" {FONT} font-size="11" text-anchor="middle">{t}</text><text x="{:.1}" y="{:.1}" {FONT} font-size="11" text-anchor="end">{t}</text>"#,
+            left + cell * (k as f64 + 0.5),
+            top + cell * n as f64 + 16.0,
+            left - 6.0,
+            top + cell * (n - 1 - k) as f64 + cell / 2.0 + 4.0
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<text x="{:.1}" y="{:.1}" {FONT} font-size="12" text-anchor="middle">{}</text><text transform="translate(24,{:.1}) rotate(-90)" {FONT} font-size="12" text-anchor="middle">{}</text>"#,
+        left + cell * n as f64 / 2.0,
+        top + cell * n as f64 + 40.0,
+        escape(x_label),
+        top + cell * n as f64 / 2.0,
+        escape(y_label)
+    );
+    // Colour scale.
+    let sx = left + cell * n as f64 + 30.0;
+    for k in 0..20 {
+        let t = k as f64 / 19.0;
+        let good = if higher_is_better { t } else { 1.0 - t };
+        let _ = writeln!(
+            s,
+            r#"<rect x="{sx}" y="{:.1}" width="16" height="{:.1}" fill="{}"/>"#,
+            top + cell * n as f64 * (1.0 - (k + 1) as f64 / 20.0),
+            cell * n as f64 / 20.0 + 0.5,
+            viridis(good)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<text x="{:.1}" y="{:.1}" {FONT} font-size="10">{}</text><text x="{:.1}" y="{:.1}" {FONT} font-size="10">{}</text>"#,
+        sx + 20.0,
+        top + 8.0,
+        fmt_tick(hi),
+        sx + 20.0,
+        top + cell * n as f64,
+        fmt_tick(lo)
+    );
+    s.push_str("</svg>\n");
+    s
+}
+
+/// A perceptually ordered colour for `t` in [0, 1] (a coarse viridis).
+fn viridis(t: f64) -> String {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = t.clamp(0.0, 1.0) * 4.0;
+    let i = (t.floor() as usize).min(3);
+    let f = t - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let mix = |x: f64, y: f64| (x + (y - x) * f).round() as u8;
+    format!(
+        "#{:02x}{:02x}{:02x}",
+        mix(a.0, b.0),
+        mix(a.1, b.1),
+        mix(a.2, b.2)
+    )
+}

@@ -1,0 +1,311 @@
+//! Random trials as the paper draws them (§III.A), and running planners on them.
+//!
+//! Trial `i` of a run with seed `s` draws all its randomness from stream `i`
+//! of a ChaCha8 generator seeded with `s`, so a trial does not depend on which
+//! thread runs it or on any other trial: results are identical for any
+//! thread count.
+
+use ga::{Population, Problem};
+use geometry::Point;
+use planner::collision::CollisionChecker;
+use planner::lmp::{IkProblem, LmpConfig, solve_ik};
+use planner::{Planner, PlannerConfig, Policy, Query, Robot, Scene};
+use rand::{Rng, RngExt};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+
+/// One random problem: a base, and a start and goal reachable from it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trial {
+    /// Index in the run.
+    pub index: usize,
+    /// The robot base.
+    pub base: Point,
+    /// The end-effector start.
+    pub start: Point,
+    /// The end-effector goal.
+    pub goal: Point,
+    /// The seed both planners use on this trial.
+    pub plan_seed: u64,
+}
+
+/// How many points to try around one base before drawing another base.
+const POINT_ATTEMPTS: usize = 50;
+
+/// A uniformly random free point of `scene` inside the disc of radius
+/// `radius` around `centre` (the whole workspace when `centre` is `None`).
+fn random_free_point<R: Rng>(
+    scene: &Scene,
+    centre: Option<(Point, f64)>,
+    rng: &mut R,
+) -> Option<Point> {
+    let ws = scene.workspace;
+    for _ in 0..1000 {
+        let p = match centre {
+            None => Point::new(
+                rng.random_range(0.0..ws.width),
+                rng.random_range(0.0..ws.height),
+            ),
+            Some((c, r)) => {
+                // Uniform in the disc: radius by the square root.
+                let rho = r * rng.random_range(0.0f64..1.0).sqrt();
+                let phi = rng.random_range(0.0..std::f64::consts::TAU);
+                Point::new(c.x + rho * phi.cos(), c.y + rho * phi.sin())
+            }
+        };
+        if scene.check_free_point(p, "point").is_ok() {
+            return Some(p);
+        }
+    }
+    None
+}
+
+/// Whether the GA solves the inverse kinematics for `p` once (the paper's
+/// reachability test).
+fn reachable<R: Rng>(scene: &Scene, robot: &Robot, p: Point, lmp: &LmpConfig, rng: &mut R) -> bool {
+    let checker = CollisionChecker::new(scene, lmp.collision);
+    let problem = IkProblem::new(robot, checker, p, lmp.v_max);
+    let mut population =
+        Population::random(problem.domains(), lmp.population, rng).expect("valid population");
+    solve_ik(&problem, &mut population, lmp, rng).reached
+}
+
+/// Draws trial `index` of the run with `seed`.
+pub fn draw_trial(scene: &Scene, seed: u64, index: usize, lmp: &LmpConfig) -> Trial {
+    let mut rng = planner::hierarchical::stream(seed, index as u64);
+    loop {
+        let Some(base) = random_free_point(scene, None, &mut rng) else {
+            continue;
+        };
+        let robot = Robot {
+            base,
+            links: scene.robot.links.clone(),
+        };
+        let pick = |rng: &mut rand_chacha::ChaCha8Rng| {
+            (0..POINT_ATTEMPTS).find_map(|_| {
+                let p = random_free_point(scene, Some((base, robot.reach())), rng)?;
+                reachable(scene, &robot, p, lmp, rng).then_some(p)
+            })
+        };
+        let Some(start) = pick(&mut rng) else {
+            continue;
+        };
+        let Some(goal) = pick(&mut rng) else { continue };
+        return Trial {
+            index,
+            base,
+            start,
+            goal,
+            plan_seed: rng.next_u64(),
+        };
+    }
+}
+
+/// What one planner did on one trial.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Record {
+    /// The trial.
+    pub trial: Trial,
+    /// The policy.
+    pub policy: Policy,
+    /// Whether solved.
+    pub solved: bool,
+    /// The failure kind, if not solved.
+    pub failure: Option<String>,
+    /// The failure, in words.
+    pub failure_text: Option<String>,
+    /// Wall time in seconds.
+    pub time_s: f64,
+    /// The class that succeeded.
+    pub class_index: Option<usize>,
+    /// Classes found by the GPP.
+    pub classes_found: usize,
+    /// Classes tried.
+    pub classes_tried: usize,
+    /// Generations in all.
+    pub generations: usize,
+    /// Fitness evaluations in all.
+    pub evaluations: u64,
+    /// Whether the motion is continuously collision-free.
+    pub continuous_valid: bool,
+    /// End-effector path length of the class followed.
+    pub path_length: f64,
+    /// Number of configurations.
+    pub configurations: usize,
+    /// Mean joint variation per goal, per joint.
+    pub joint_variation: Vec<f64>,
+}
+
+impl Record {
+    /// The JSON line of this record. Time is the only field that differs
+    /// between identical runs.
+    pub fn to_json(&self, seed: u64) -> Value {
+        let xy = |p: Point| json!([p.x, p.y]);
+        json!({
+            "seed": seed,
+            "trial": self.trial.index,
+            "plan_seed": self.trial.plan_seed,
+            "base": xy(self.trial.base),
+            "start": xy(self.trial.start),
+            "goal": xy(self.trial.goal),
+            "planner": self.policy.name(),
+            "solved": self.solved,
+            "failure": self.failure,
+            "failure_text": self.failure_text,
+            "time_s": self.time_s,
+            "class_index": self.class_index,
+            "classes_found": self.classes_found,
+            "classes_tried": self.classes_tried,
+            "generations": self.generations,
+            "evaluations": self.evaluations,
+            "continuous_valid": self.continuous_valid,
+            "path_length": self.path_length,
+            "configurations": self.configurations,
+            "joint_variation": self.joint_variation,
+        })
+    }
+}
+
+/// Runs `policy` on `trial`.
+pub fn run_trial(planner: &Planner<'_>, trial: &Trial, policy: Policy) -> Record {
+    let scene = planner.scene();
+    let robot = Robot {
+        base: trial.base,
+        links: scene.robot.links.clone(),
+    };
+    let query = Query {
+        start: trial.start,
+        goal: trial.goal,
+    };
+    let mut config = planner.config().clone();
+    config.policy = policy;
+    let mut p = planner.clone();
+    p.set_config(config);
+    match p.plan(&robot, &query, trial.plan_seed) {
+        Ok(plan) => {
+            let failure_kind = plan.failure.as_ref().map(|f| f.kind().to_string());
+            // "All classes failed" hides why; name the last class's reason.
+            let failure = match (&plan.failure, plan.attempts.last()) {
+                (Some(planner::PlanFailure::AllClassesFailed), Some(a)) => a
+                    .failure
+                    .as_ref()
+                    .map(|f| format!("classes-failed:{}", f.kind()))
+                    .or(failure_kind),
+                _ => failure_kind,
+            };
+            Record {
+                trial: trial.clone(),
+                policy,
+                solved: plan.solved,
+                failure,
+                failure_text: plan.failure.as_ref().map(|f| f.to_string()),
+                time_s: plan.time.as_secs_f64(),
+                class_index: plan.class_index,
+                classes_found: plan.classes_found,
+                classes_tried: plan.attempts.len(),
+                generations: plan.total_generations(),
+                evaluations: plan.evaluations,
+                continuous_valid: plan.continuous_valid,
+                path_length: plan.path.windows(2).map(|w| (w[1] - w[0]).norm()).sum(),
+                configurations: plan.configurations.len(),
+                joint_variation: plan.joint_variation.clone(),
+            }
+        }
+        Err(e) => Record {
+            trial: trial.clone(),
+            policy,
+            solved: false,
+            failure: Some("invalid-query".into()),
+            failure_text: Some(e.to_string()),
+            time_s: 0.0,
+            class_index: None,
+            classes_found: 0,
+            classes_tried: 0,
+            generations: 0,
+            evaluations: 0,
+            continuous_valid: false,
+            path_length: 0.0,
+            configurations: 0,
+            joint_variation: Vec::new(),
+        },
+    }
+}
+
+/// Draws `trials` trials and runs every policy on each, in parallel on the
+/// current rayon pool. `progress` is called once per finished trial.
+pub fn run_all(
+    scene: &Scene,
+    config: &PlannerConfig,
+    seed: u64,
+    trials: usize,
+    policies: &[Policy],
+    progress: &(dyn Fn() + Sync),
+) -> anyhow::Result<Vec<(Trial, Vec<Record>)>> {
+    let planner = Planner::new(scene, config.clone()).map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok((0..trials)
+        .into_par_iter()
+        .map(|i| {
+            let trial = draw_trial(scene, seed, i, &config.lmp);
+            let records = policies
+                .iter()
+                .map(|&p| run_trial(&planner, &trial, p))
+                .collect();
+            progress();
+            (trial, records)
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Identical records (up to the wall time) whether 1 or 2 threads run them.
+    #[test]
+    fn results_do_not_depend_on_the_thread_count() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .unwrap();
+        let scene = Scene::load(root.join("scenes/large-obstacle.ron")).unwrap();
+        let config = PlannerConfig::paper(&scene, Policy::AllClasses);
+        let policies = [Policy::ShortestOnly, Policy::AllClasses];
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| run_all(&scene, &config, 11, 4, &policies, &|| {}).unwrap())
+        };
+        let strip = |v: Vec<(Trial, Vec<Record>)>| -> Vec<Value> {
+            v.into_iter()
+                .flat_map(|(_, rs)| rs)
+                .map(|r| {
+                    let mut j = r.to_json(11);
+                    j["time_s"] = json!(0);
+                    j
+                })
+                .collect()
+        };
+        let one = strip(run(1));
+        let two = strip(run(2));
+        assert_eq!(one.len(), 8);
+        assert_eq!(one, two);
+    }
+
+    #[test]
+    fn trials_are_valid_and_reproducible() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .unwrap();
+        let scene = Scene::load(root.join("scenes/narrow-passage.ron")).unwrap();
+        let lmp = LmpConfig::default_for(&scene);
+        let a = draw_trial(&scene, 5, 3, &lmp);
+        assert_eq!(a, draw_trial(&scene, 5, 3, &lmp));
+        assert_ne!(a, draw_trial(&scene, 5, 4, &lmp));
+        for p in [a.base, a.start, a.goal] {
+            assert!(scene.check_free_point(p, "p").is_ok());
+        }
+        assert!((a.start - a.base).norm() <= scene.robot.reach());
+        assert!((a.goal - a.base).norm() <= scene.robot.reach());
+    }
+}
