@@ -103,9 +103,15 @@ pub fn bar_chart(
         top + plot_h
     );
     // Legend.
-    for (si, (name, colour, hollow)) in series.iter().enumerate() {
-        let x = left + 10.0 + 170.0 * (si % 4) as f64;
-        let y = h - 30.0 + 16.0 * (si / 4) as f64;
+    // Legend entries side by side, each as wide as its text needs, wrapping
+    // onto a second row when the first is full.
+    let (mut x, mut y) = (left + 10.0, h - 30.0);
+    for (name, colour, hollow) in series.iter() {
+        let width = 34.0 + 6.6 * name.chars().count() as f64;
+        if x + width > w - right && x > left + 10.0 {
+            x = left + 10.0;
+            y += 16.0;
+        }
         let style = if *hollow {
             format!(r#"fill="none" stroke="{colour}" stroke-width="2" stroke-dasharray="4 2""#)
         } else {
@@ -119,6 +125,7 @@ pub fn bar_chart(
             y,
             escape(name)
         );
+        x += width;
     }
     s.push_str("</svg>\n");
     s

@@ -48,7 +48,8 @@ fn follow_shortest(
     config.swept_region_check = false;
     let mut rng = planner::hierarchical::stream(trial.plan_seed, 0);
     let checker = CollisionChecker::new(scene, config.collision);
-    let problem = IkProblem::new(&robot, checker, trial.start, config.v_max);
+    let problem = IkProblem::new(&robot, checker, trial.start, config.v_max)
+        .with_collision_floor(config.goal_tolerance);
     let mut population = Population::random(problem.domains(), config.population, &mut rng).ok()?;
     let start = lmp::solve_ik(&problem, &mut population, &config, &mut rng);
     if !start.reached {
@@ -103,7 +104,7 @@ pub struct SweepArgs {
 /// The rate grid of the paper: 0.01, then 0.1 to 0.9.
 const RATES: [f64; 10] = [0.01, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9];
 
-fn mutation_kind(name: &str) -> Result<MutationKind> {
+pub fn mutation_kind(name: &str) -> Result<MutationKind> {
     match name {
         "gaussian" => Ok(MutationKind::default()),
         "reset" => Ok(MutationKind::UniformReset),

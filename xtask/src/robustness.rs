@@ -33,6 +33,14 @@ pub struct RobustnessArgs {
     /// Output directory (default: target/experiments/<scene>-<seed>/ per scene).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Attempts per homotopy class, each from another start configuration
+    /// (the paper: 1). More attempts solve more trials at the cost of time.
+    #[arg(long, default_value_t = 1)]
+    class_attempts: usize,
+    /// Mutation operator: gaussian (the default) or reset (the paper's text
+    /// read literally: a uniformly random new angle).
+    #[arg(long, default_value = "gaussian")]
+    mutation: String,
     /// Also write the summary into docs/data/ and the chart into docs/figures/.
     #[arg(long)]
     docs: bool,
@@ -117,7 +125,15 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     let mut docs_summary = Vec::new();
     for file in &scenes {
         let scene = load(file)?;
-        let config = PlannerConfig::paper(&scene, Policy::AllClasses);
+        let mut config = PlannerConfig::paper(&scene, Policy::AllClasses);
+        config.class_attempts = args.class_attempts.max(1);
+        let kind = crate::experiments::mutation_kind(&args.mutation)?;
+        config.lmp = planner::lmp::LmpConfig::paper(
+            &scene,
+            planner::lmp::DEFAULT_BASE_MUTATION,
+            planner::lmp::DEFAULT_DISTAL_MUTATION,
+            kind,
+        );
         println!(
             "\n{}: {} trials, seed {}, {} threads",
             scene.name, args.trials, args.seed, threads
@@ -271,7 +287,14 @@ fn write_outputs(
         "trials": args.trials,
         "seed": args.seed,
         "threads": threads,
-        "rerun": format!("cargo xtask robustness --scene {} --trials {} --seed {}", file.display(), args.trials, args.seed),
+        "rerun": format!(
+            "cargo xtask robustness --scene {} --trials {} --seed {} --class-attempts {} --mutation {}",
+            file.display(),
+            args.trials,
+            args.seed,
+            args.class_attempts,
+            args.mutation
+        ),
         "planner_config": format!("{config:?}"),
         "wall_time_s": wall,
         "summaries": summaries.iter().map(Summary::to_json).collect::<Vec<_>>(),

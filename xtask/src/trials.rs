@@ -64,7 +64,8 @@ fn random_free_point<R: Rng>(
 /// reachability test).
 fn reachable<R: Rng>(scene: &Scene, robot: &Robot, p: Point, lmp: &LmpConfig, rng: &mut R) -> bool {
     let checker = CollisionChecker::new(scene, lmp.collision);
-    let problem = IkProblem::new(robot, checker, p, lmp.v_max);
+    let problem =
+        IkProblem::new(robot, checker, p, lmp.v_max).with_collision_floor(lmp.goal_tolerance);
     let mut population =
         Population::random(problem.domains(), lmp.population, rng).expect("valid population");
     solve_ik(&problem, &mut population, lmp, rng).reached
@@ -202,7 +203,7 @@ pub fn run_trial(planner: &Planner<'_>, trial: &Trial, policy: Policy) -> Record
                 time_s: plan.time.as_secs_f64(),
                 class_index: plan.class_index,
                 classes_found: plan.classes_found,
-                classes_tried: plan.attempts.len(),
+                classes_tried: plan.classes_tried(),
                 generations: plan.total_generations(),
                 evaluations: plan.evaluations,
                 continuous_valid: plan.continuous_valid,

@@ -178,6 +178,7 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     }
     config.lmp = LmpConfig::paper(&scene, b, d, kind);
     config.lmp.reuse_population = !args.random_population;
+    config.class_attempts = args.class_attempts as usize;
     let planner = Planner::new(&scene, config).map_err(|e| anyhow::anyhow!("{e}"))?;
     let plan = planner
         .plan(&robot, &query, args.seed)
@@ -215,9 +216,10 @@ pub(crate) fn plan_json(scene: &Scene, plan: &Plan, seed: u64, policy: Policy) -
         "path": plan.path.iter().map(|p| xy(*p)).collect::<Vec<_>>(),
         "class_index": plan.class_index,
         "classes_found": plan.classes_found,
-        "classes_tried": plan.attempts.len(),
+        "classes_tried": plan.classes_tried(),
         "attempts": plan.attempts.iter().map(|a| json!({
             "class_index": a.class_index,
+            "attempt": a.attempt,
             "length": a.length,
             "signature": a.signature,
             "goals": a.goals,
@@ -261,8 +263,13 @@ fn print_plan(plan: &Plan, io: &mut Io<'_>) -> Result<()> {
     for a in &plan.attempts {
         writeln!(
             o,
-            "  class {} (length {:.2}, {}): {}/{} goals reached{}",
+            "  class {}{} (length {:.2}, {}): {}/{} goals reached{}",
             a.class_index,
+            if a.attempt > 0 {
+                format!(" attempt {}", a.attempt + 1)
+            } else {
+                String::new()
+            },
             a.length,
             a.signature,
             a.goals_reached,

@@ -114,6 +114,10 @@ pub(crate) struct PlanArgs {
     /// Mutation operator: gaussian (default) or reset (the paper's text read literally).
     #[arg(long, value_enum, default_value_t = MutationArg::Gaussian)]
     pub(crate) mutation: MutationArg,
+    /// Attempts per homotopy class, each from another start configuration
+    /// (the paper: 1).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub(crate) class_attempts: u32,
     /// Mutation rates of the base and distal joints, `base,distal`.
     #[arg(long, value_delimiter = ',', num_args = 2)]
     pub(crate) rates: Option<Vec<f64>>,

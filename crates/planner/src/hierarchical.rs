@@ -61,6 +61,11 @@ pub struct PlannerConfig {
     /// planner that gives up on a reachable start because one run was
     /// unlucky only measures noise, so the default allows 3.
     pub start_attempts: usize,
+    /// Attempts per class: after the first (from the start configuration),
+    /// each further attempt solves the start IK afresh, giving another arm
+    /// shape, and follows the class from there. The paper makes one attempt
+    /// per class (the default, 1).
+    pub class_attempts: usize,
 }
 
 impl PlannerConfig {
@@ -72,6 +77,7 @@ impl PlannerConfig {
             lmp: LmpConfig::default_for(scene),
             continuous_step: 0.5_f64.to_radians(),
             start_attempts: 3,
+            class_attempts: 1,
         }
     }
 }
@@ -164,6 +170,10 @@ impl std::fmt::Display for PlanFailure {
 pub struct ClassAttempt {
     /// Index of the class in the GPP's order (0 = shortest).
     pub class_index: usize,
+    /// Which attempt on this class (0 = from the plan's start configuration;
+    /// later ones from other start configurations, see
+    /// [`PlannerConfig::class_attempts`]).
+    pub attempt: usize,
     /// Length of its path.
     pub length: f64,
     /// Its homotopy signature, as text.
@@ -218,6 +228,13 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// How many distinct classes were tried.
+    pub fn classes_tried(&self) -> usize {
+        let mut seen: Vec<usize> = self.attempts.iter().map(|a| a.class_index).collect();
+        seen.dedup();
+        seen.len()
+    }
+
     /// Generations in all: the start IK plus every goal of the last attempt.
     pub fn total_generations(&self) -> usize {
         self.start_generations + self.generations_per_goal.iter().sum::<usize>()
@@ -315,7 +332,8 @@ impl<'a> Planner<'a> {
 
         // The start: the paper's reachability check.
         let mut rng = stream(seed, 0);
-        let problem = IkProblem::new(robot, checker, query.start, cfg.lmp.v_max);
+        let problem = IkProblem::new(robot, checker, query.start, cfg.lmp.v_max)
+            .with_collision_floor(cfg.lmp.goal_tolerance);
         let mut attempt = 0;
         let (start, population) = loop {
             let mut population =
@@ -354,34 +372,53 @@ impl<'a> Planner<'a> {
             Policy::ShortestOnly => 1,
             Policy::AllClasses => search.classes.len(),
         };
-        for (k, class) in search.classes.iter().take(tries).enumerate() {
-            let mut rng = stream(seed, k as u64 + 1);
-            let run = lmp::follow_path(
-                scene,
-                robot,
-                &class.path,
-                &start.angles,
-                population.clone(),
-                &cfg.lmp,
-                &mut rng,
-            );
-            plan.evaluations += run.evaluations;
-            plan.attempts.push(ClassAttempt {
-                class_index: k,
-                length: class.length,
-                signature: class.signature.to_string(),
-                goals: run.goals.len(),
-                goals_reached: run.goals_reached,
-                failure: run.failure.clone(),
-            });
-            plan.configurations = run.configurations;
-            plan.end_effector = run.end_effector;
-            plan.generations_per_goal = run.generations_per_goal;
-            plan.path = class.path.clone();
-            if run.failure.is_none() {
-                plan.solved = true;
-                plan.class_index = Some(k);
-                break;
+        'classes: for (k, class) in search.classes.iter().take(tries).enumerate() {
+            for attempt in 0..cfg.class_attempts.max(1) {
+                // Attempt 0 follows from the start configuration found above;
+                // later attempts from a fresh IK solution, i.e. another arm
+                // shape at the start (streams k + 1 + attempt · 2^32).
+                let mut rng = stream(seed, (k as u64 + 1) | ((attempt as u64) << 32));
+                let (angles, initial) = if attempt == 0 {
+                    (start.angles.clone(), population.clone())
+                } else {
+                    let mut fresh =
+                        Population::random(problem.domains(), cfg.lmp.population, &mut rng)
+                            .expect("valid population");
+                    let other = lmp::solve_ik(&problem, &mut fresh, &cfg.lmp, &mut rng);
+                    plan.evaluations += other.evaluations;
+                    if !other.reached {
+                        continue;
+                    }
+                    (other.angles, fresh)
+                };
+                let run = lmp::follow_path(
+                    scene,
+                    robot,
+                    &class.path,
+                    &angles,
+                    initial,
+                    &cfg.lmp,
+                    &mut rng,
+                );
+                plan.evaluations += run.evaluations;
+                plan.attempts.push(ClassAttempt {
+                    class_index: k,
+                    attempt,
+                    length: class.length,
+                    signature: class.signature.to_string(),
+                    goals: run.goals.len(),
+                    goals_reached: run.goals_reached,
+                    failure: run.failure.clone(),
+                });
+                plan.configurations = run.configurations;
+                plan.end_effector = run.end_effector;
+                plan.generations_per_goal = run.generations_per_goal;
+                plan.path = class.path.clone();
+                if run.failure.is_none() {
+                    plan.solved = true;
+                    plan.class_index = Some(k);
+                    break 'classes;
+                }
             }
         }
         if !plan.solved {

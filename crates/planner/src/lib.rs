@@ -7,8 +7,21 @@
 //! kinematics solver. This crate is the only one that knows about all of them;
 //! the `hgpp` binary and the `xtask` experiments sit on top of it.
 //!
-//! This crate depends on `geometry` (and later on `maklink`, `homotopy`, `ga`);
-//! nothing of ours depends on it except the binary, the xtask and the tests.
+//! This crate depends on `geometry`, `maklink`, `homotopy` and `ga`; nothing of
+//! ours depends on it except the binary, the xtask and the tests.
+//!
+//! ```
+//! use planner::{Planner, PlannerConfig, Policy, Scene};
+//!
+//! let scene = Scene::load("../../scenes/large-obstacle.ron")?;
+//! let planner = Planner::new(&scene, PlannerConfig::paper(&scene, Policy::AllClasses))?;
+//! let plan = planner.plan(&scene.robot, &scene.query.unwrap(), 1)?;
+//! assert!(plan.solved);
+//! // The first configuration puts the end effector at the start.
+//! let tip = scene.robot.end_effector(&plan.configurations[0]);
+//! assert!((tip - scene.query.unwrap().start).norm() < 0.1);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod collision;
 pub mod figures;

@@ -22,8 +22,9 @@ pub const PAPER_V_MAX: f64 = 1000.0;
 pub const PAPER_GOAL_TOLERANCE: f64 = 0.1;
 /// Default mutation rate of the base joint. The paper's best rates lie on the
 /// line from (base 0.4, distal 0.9) to (0.9, 0.4) of its Fig. 10; we take the
-/// point (0.5, 0.8) on it, which our own sweep (`cargo xtask mutation-sweep`)
-/// also ranks among the best.
+/// point (0.5, 0.8) on it. With our default Gaussian mutation the landscape
+/// is flat (`cargo xtask mutation-sweep`: 63–87% of goals reached over the
+/// whole grid, 82% at this point; see docs/reproduction.md).
 pub const DEFAULT_BASE_MUTATION: f64 = 0.5;
 /// Default mutation rate of the distal joint (see [`DEFAULT_BASE_MUTATION`]).
 pub const DEFAULT_DISTAL_MUTATION: f64 = 0.8;
@@ -169,12 +170,21 @@ pub fn intermediate_goals(path: &[Point], spacing: f64) -> Vec<Point> {
 /// The inverse-kinematics objective for one goal: `F = f_collision · D_s`,
 /// with `f_collision` 1 for a free configuration and `V_max` otherwise, and
 /// `D_s` the distance from the end effector to the goal.
+///
+/// One refinement: for a colliding configuration `D_s` is taken as at least
+/// the goal tolerance. Without it a colliding arm within `1e-4` of the goal
+/// scores `1000 · D_s < 0.1`, below the GA's target, so the run stops on a
+/// configuration that cannot be used (and a retry stops again at once). With
+/// the floor a colliding arm always scores at least `V_max · 0.1 = 100`, worse
+/// than any free arm within the fail-early distance; the ranking is otherwise
+/// the paper's.
 #[derive(Clone, Debug)]
 pub struct IkProblem<'a> {
     robot: &'a Robot,
     checker: CollisionChecker<'a>,
     goal: Point,
     v_max: f64,
+    collision_floor: f64,
     domains: Vec<Domain>,
 }
 
@@ -189,7 +199,25 @@ impl<'a> IkProblem<'a> {
             checker,
             goal,
             v_max,
+            collision_floor: PAPER_GOAL_TOLERANCE,
             domains: vec![Domain::ANGLE; robot.dof()],
+        }
+    }
+
+    /// The objective with another floor for the distance of colliding
+    /// configurations (normally the goal tolerance; see the type's docs).
+    pub fn with_collision_floor(mut self, floor: f64) -> Self {
+        self.collision_floor = floor;
+        self
+    }
+
+    /// The fitness of a configuration at distance `d`, free or not.
+    #[inline]
+    fn score(&self, d: f64, free: bool) -> f64 {
+        if free {
+            d
+        } else {
+            self.v_max * d.max(self.collision_floor)
         }
     }
 
@@ -235,7 +263,7 @@ impl Problem for IkProblem<'_> {
 
     fn fitness(&self, genome: &[f64]) -> f64 {
         let (d, free) = self.evaluate(genome);
-        if free { d } else { self.v_max * d }
+        self.score(d, free)
     }
 
     /// Forward kinematics for blocks of [`BLOCK`] genomes at once, joint by
@@ -281,11 +309,7 @@ impl Problem for IkProblem<'_> {
                     pts[j + 1] = Point::new(xs[j][i], ys[j][i]);
                 }
                 let d = (pts[n] - self.goal).norm();
-                *o = if self.checker.collides(&pts[..=n]) {
-                    self.v_max * d
-                } else {
-                    d
-                };
+                *o = self.score(d, !self.checker.collides(&pts[..=n]));
             }
         }
     }
@@ -314,9 +338,9 @@ pub struct IkSolution {
 /// Evolves `population` against `problem` until a free configuration is
 /// within `tolerance` of the goal or the generation budget is spent.
 ///
-/// With `F = f_collision · D_s` a colliding configuration very close to the
-/// goal can score below the target (`1000 · D_s < 0.1` when `D_s < 1e-4`).
-/// Such a run is continued with the remaining budget rather than accepted.
+/// A run that ends on a colliding best below the target (possible only when
+/// the problem's collision floor is below the tolerance) is continued with
+/// the remaining budget; a continuation that makes no progress ends it.
 pub fn solve_ik<R: Rng + ?Sized>(
     problem: &IkProblem<'_>,
     population: &mut Population,
@@ -337,7 +361,7 @@ pub fn solve_ik<R: Rng + ?Sized>(
         let (best, _) = population.best().expect("evaluated");
         let (distance, free) = problem.evaluate(best);
         let reached = free && distance < config.goal_tolerance;
-        if reached || !stats.reached_target || generations >= budget {
+        if reached || !stats.reached_target || generations >= budget || stats.generations == 0 {
             return IkSolution {
                 angles: best.to_vec(),
                 distance,
@@ -462,7 +486,8 @@ pub fn follow_path<R: Rng + ?Sized>(
     let mut previous_points = robot.joint_points(start);
     let last = goals.len() - 1;
     for (k, &goal) in goals.iter().enumerate() {
-        let problem = IkProblem::new(robot, checker, goal, config.v_max);
+        let problem = IkProblem::new(robot, checker, goal, config.v_max)
+            .with_collision_floor(config.goal_tolerance);
         if !config.reuse_population {
             population = Population::random(problem.domains(), config.population, rng)
                 .expect("valid domains and size");
@@ -560,5 +585,42 @@ mod tests {
         let tau = std::f64::consts::TAU;
         assert!((angle_difference(0.1, tau - 0.1) + 0.2).abs() < 1e-12);
         assert!((angle_difference(tau - 0.1, 0.1) - 0.2).abs() < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod fitness_tests {
+    use super::*;
+    use crate::collision::CollisionOptions;
+    use geometry::{ObstacleSet, Polygon, Workspace, pt};
+
+    /// Pins the bug where a colliding arm within 1e-4 of the goal scored
+    /// below the GA's target (1000 · D_s < 0.1) and `solve_ik` restarted the
+    /// GA forever on it.
+    #[test]
+    fn regression_colliding_arm_at_the_goal_never_scores_below_the_target() {
+        let scene = Scene {
+            name: "wall".into(),
+            workspace: Workspace::new(20.0, 20.0),
+            obstacles: ObstacleSet::new(vec![Polygon::rectangle(9.0, 0.0, 11.0, 8.0).unwrap()]),
+            robot: Robot {
+                base: pt(5.0, 2.0),
+                links: vec![6.0, 6.0],
+            },
+            query: None,
+        };
+        // Straight along +x: the first link crosses the obstacle.
+        let angles = [0.0, 0.0];
+        let tip = scene.robot.end_effector(&angles);
+        let checker = CollisionChecker::new(&scene, CollisionOptions::default());
+        let problem = IkProblem::new(&scene.robot, checker, tip, PAPER_V_MAX)
+            .with_collision_floor(PAPER_GOAL_TOLERANCE);
+        let (d, free) = problem.evaluate(&angles);
+        assert!(d < 1e-12 && !free);
+        assert!(problem.fitness(&angles) >= PAPER_V_MAX * PAPER_GOAL_TOLERANCE);
+        // The batch path agrees with the scalar one.
+        let mut out = [0.0];
+        problem.fitness_batch(&angles, &mut out);
+        assert_eq!(out[0], problem.fitness(&angles));
     }
 }
