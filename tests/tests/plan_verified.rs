@@ -257,3 +257,33 @@ fn svg_and_html_outputs_are_written() {
     let page = std::fs::read_to_string(&html).unwrap();
     assert!(page.contains("<input id=\"slider\"") && page.contains("const frames"));
 }
+
+#[test]
+fn max_classes_limits_the_classes_tried() {
+    let path = scene("large-obstacle");
+    let (status, plan) = plan_json(&[
+        "plan",
+        path.to_str().unwrap(),
+        "--json",
+        "--max-classes",
+        "1",
+    ]);
+    // The only class tried is the one above the obstacle, which fails.
+    assert_eq!(status, 3);
+    assert_eq!(plan["classes_tried"], 1);
+}
+
+#[test]
+fn a_tiny_time_limit_stops_before_the_classes() {
+    let path = scene("large-obstacle");
+    let (status, plan) = plan_json(&[
+        "plan",
+        path.to_str().unwrap(),
+        "--json",
+        "--time-limit",
+        "0.000001",
+    ]);
+    assert_eq!(status, 3);
+    assert_eq!(plan["failure_kind"], "time-limit");
+    assert_eq!(plan["classes_tried"], 0);
+}

@@ -246,7 +246,7 @@ pub fn run_all(
     Ok((0..trials)
         .into_par_iter()
         .map(|i| {
-            let trial = draw_trial(scene, seed, i, &config.lmp);
+            let trial = draw_trial(scene, seed, i, &config.start_ik_config());
             let records = policies
                 .iter()
                 .map(|&p| run_trial(&planner, &trial, p))

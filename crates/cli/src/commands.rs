@@ -179,6 +179,13 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     config.lmp = LmpConfig::paper(&scene, b, d, kind);
     config.lmp.reuse_population = !args.random_population;
     config.class_attempts = args.class_attempts as usize;
+    config.max_classes = args.max_classes;
+    if let Some(t) = args.time_limit {
+        if !(t.is_finite() && t > 0.0) {
+            bail!("--time-limit must be a positive number of seconds, found {t}");
+        }
+        config.time_limit = Some(std::time::Duration::from_secs_f64(t));
+    }
     let planner = Planner::new(&scene, config).map_err(|e| anyhow::anyhow!("{e}"))?;
     let plan = planner
         .plan(&robot, &query, args.seed)

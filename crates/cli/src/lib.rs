@@ -118,6 +118,12 @@ pub(crate) struct PlanArgs {
     /// (the paper: 1).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
     pub(crate) class_attempts: u32,
+    /// Try at most this many homotopy classes.
+    #[arg(long)]
+    pub(crate) max_classes: Option<usize>,
+    /// Stop trying further classes after this many seconds.
+    #[arg(long)]
+    pub(crate) time_limit: Option<f64>,
     /// Mutation rates of the base and distal joints, `base,distal`.
     #[arg(long, value_delimiter = ',', num_args = 2)]
     pub(crate) rates: Option<Vec<f64>>,

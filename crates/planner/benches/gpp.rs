@@ -38,5 +38,50 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+/// Enumeration on a random scene of 25 disjoint rectangles (a 5 × 5 jittered
+/// grid), from one corner to the opposite one.
+fn bench_cluttered(c: &mut Criterion) {
+    use geometry::{ObstacleSet, Polygon, Workspace, pt};
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut obstacles = Vec::new();
+    for i in 0..5 {
+        for j in 0..5 {
+            let x0 = 4.0 + i as f64 * 12.0 + rng.random_range(0.0..3.0);
+            let y0 = 4.0 + j as f64 * 12.0 + rng.random_range(0.0..3.0);
+            let (w, h) = (rng.random_range(2.0..6.0), rng.random_range(2.0..6.0));
+            obstacles.push(Polygon::rectangle(x0, y0, x0 + w, y0 + h).unwrap());
+        }
+    }
+    let s = Scene {
+        name: "random-25".into(),
+        workspace: Workspace::new(64.0, 64.0),
+        obstacles: ObstacleSet::new(obstacles),
+        robot: planner::Robot {
+            base: pt(1.0, 1.0),
+            links: vec![8.0; 6],
+        },
+        query: None,
+    };
+    let gpp = GlobalPlanner::new(&s).unwrap();
+    let (start, goal) = (pt(2.0, 2.0), pt(62.0, 62.0));
+    let found = gpp.classes(start, goal, &GppConfig::default()).unwrap();
+    eprintln!(
+        "random-25: {} classes, {} expansions, truncated {}",
+        found.classes.len(),
+        found.expansions,
+        found.truncated
+    );
+    c.bench_function("gpp/build/random-25", |b| {
+        b.iter(|| GlobalPlanner::new(black_box(&s)).unwrap())
+    });
+    c.bench_function("gpp/classes/best-first/random-25", |b| {
+        b.iter(|| {
+            gpp.classes(black_box(start), black_box(goal), &GppConfig::default())
+                .unwrap()
+        })
+    });
+}
+
+criterion_group!(benches, bench, bench_cluttered);
 criterion_main!(benches);

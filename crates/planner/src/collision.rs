@@ -110,3 +110,92 @@ fn segment_distance(a: &Segment, b: &Segment) -> f64 {
     .into_iter()
     .fold(f64::INFINITY, f64::min)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Robot;
+    use geometry::{ObstacleSet, Polygon, pt};
+
+    fn scene() -> Scene {
+        Scene {
+            name: "box".into(),
+            workspace: Workspace::new(30.0, 30.0),
+            obstacles: ObstacleSet::new(vec![Polygon::rectangle(10.0, 10.0, 12.0, 12.0).unwrap()]),
+            robot: Robot {
+                base: pt(5.0, 11.0),
+                links: vec![4.0, 4.0, 4.0],
+            },
+            query: None,
+        }
+    }
+
+    #[test]
+    fn defaults_are_the_papers_thin_links_without_self_collision() {
+        assert_eq!(
+            CollisionOptions::default(),
+            CollisionOptions {
+                link_radius: 0.0,
+                self_collision: false
+            }
+        );
+    }
+
+    #[test]
+    fn a_link_touching_an_obstacle_or_a_joint_on_a_wall_collides() {
+        let s = scene();
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        // Straight along +x from (5, 11): the second link enters the box.
+        assert!(c.collides(&[pt(5.0, 11.0), pt(9.0, 11.0), pt(13.0, 11.0)]));
+        // Ending exactly on the box's left side: touching counts.
+        assert!(c.collides(&[pt(5.0, 11.0), pt(10.0, 11.0)]));
+        // Up to y = 30: the tip on the top wall.
+        assert!(c.collides(&[pt(5.0, 11.0), pt(5.0, 30.0)]));
+        // Short of the box: free.
+        assert!(!c.collides(&[pt(5.0, 11.0), pt(9.0, 11.0)]));
+    }
+
+    #[test]
+    fn thick_links_collide_where_thin_ones_pass() {
+        let s = scene();
+        // Passing 0.5 below the box's bottom edge (y = 10).
+        let arm = [pt(5.0, 9.5), pt(15.0, 9.5)];
+        let thin = CollisionChecker::new(&s, CollisionOptions::default());
+        assert!(!thin.collides(&arm));
+        let thick = CollisionChecker::new(
+            &s,
+            CollisionOptions {
+                link_radius: 0.6,
+                self_collision: false,
+            },
+        );
+        assert!(thick.collides(&arm));
+        let slim = CollisionChecker::new(
+            &s,
+            CollisionOptions {
+                link_radius: 0.4,
+                self_collision: false,
+            },
+        );
+        assert!(!slim.collides(&arm));
+    }
+
+    #[test]
+    fn self_collision_is_detected_only_when_asked_for() {
+        let s = scene();
+        // A folded arm whose third link crosses its first.
+        let arm = [pt(5.0, 2.0), pt(9.0, 2.0), pt(7.0, 5.0), pt(7.0, 1.0)];
+        let off = CollisionChecker::new(&s, CollisionOptions::default());
+        assert!(!off.collides(&arm));
+        let on = CollisionChecker::new(
+            &s,
+            CollisionOptions {
+                link_radius: 0.0,
+                self_collision: true,
+            },
+        );
+        assert!(on.collides(&arm));
+        // Adjacent links share a joint without colliding.
+        assert!(!on.collides(&[pt(5.0, 2.0), pt(9.0, 2.0), pt(9.0, 6.0)]));
+    }
+}

@@ -66,6 +66,35 @@ pub struct PlannerConfig {
     /// shape, and follows the class from there. The paper makes one attempt
     /// per class (the default, 1).
     pub class_attempts: usize,
+    /// Standard deviation (radians) of the Gaussian mutation for the inverse
+    /// kinematics at the start, which begins from a random population: a
+    /// global search, where wider steps than the tracking steps of
+    /// [`LmpConfig::ga`] pay (0.4 leaves a quarter of the unreachable starts
+    /// of 0.05 on narrow-passage; see docs/reproduction.md). Only used when
+    /// the LMP's mutation is Gaussian.
+    pub start_sigma: f64,
+    /// Try at most this many classes (`None`: all within the cutoff). A
+    /// cluttered scene can have a thousand classes within 2.5 arm lengths.
+    pub max_classes: Option<usize>,
+    /// Stop trying further classes once a query has run this long. Checked
+    /// before each class attempt, so one attempt (tens of milliseconds) may
+    /// overrun it.
+    pub time_limit: Option<Duration>,
+}
+
+impl PlannerConfig {
+    /// The LMP configuration of the start IK: the LMP's, with the mutation
+    /// step widened to [`start_sigma`](Self::start_sigma).
+    pub fn start_ik_config(&self) -> LmpConfig {
+        let mut c = self.lmp.clone();
+        if let ga::MutationOperator::Gaussian { .. } = c.ga.mutation.operator {
+            c.ga.mutation = lmp::MutationKind::Gaussian {
+                sigma: self.start_sigma,
+            }
+            .mutation(c.ga.mutation.rates.clone());
+        }
+        c
+    }
 }
 
 impl PlannerConfig {
@@ -78,6 +107,9 @@ impl PlannerConfig {
             continuous_step: 0.5_f64.to_radians(),
             start_attempts: 3,
             class_attempts: 1,
+            start_sigma: 0.4,
+            max_classes: None,
+            time_limit: None,
         }
     }
 }
@@ -136,6 +168,8 @@ pub enum PlanFailure {
     NoPath,
     /// Every class tried failed; each attempt records why.
     AllClassesFailed,
+    /// The time limit ran out before a class succeeded.
+    TimeLimit,
 }
 
 impl PlanFailure {
@@ -145,6 +179,7 @@ impl PlanFailure {
             PlanFailure::UnreachableStart { .. } => "unreachable-start",
             PlanFailure::NoPath => "no-path",
             PlanFailure::AllClassesFailed => "classes-failed",
+            PlanFailure::TimeLimit => "time-limit",
         }
     }
 }
@@ -161,6 +196,7 @@ impl std::fmt::Display for PlanFailure {
                 "no path: the graph joins start and goal by no path within the cutoff"
             ),
             PlanFailure::AllClassesFailed => write!(f, "every class tried failed"),
+            PlanFailure::TimeLimit => write!(f, "the time limit ran out before a class succeeded"),
         }
     }
 }
@@ -334,12 +370,13 @@ impl<'a> Planner<'a> {
         let mut rng = stream(seed, 0);
         let problem = IkProblem::new(robot, checker, query.start, cfg.lmp.v_max)
             .with_collision_floor(cfg.lmp.goal_tolerance);
+        let start_config = cfg.start_ik_config();
         let mut attempt = 0;
         let (start, population) = loop {
             let mut population =
                 Population::random(problem.domains(), cfg.lmp.population, &mut rng)
                     .expect("a robot has at least one joint and the population is at least 2");
-            let start = lmp::solve_ik(&problem, &mut population, &cfg.lmp, &mut rng);
+            let start = lmp::solve_ik(&problem, &mut population, &start_config, &mut rng);
             plan.start_generations += start.generations;
             plan.evaluations += start.evaluations;
             attempt += 1;
@@ -371,9 +408,15 @@ impl<'a> Planner<'a> {
         let tries = match cfg.policy {
             Policy::ShortestOnly => 1,
             Policy::AllClasses => search.classes.len(),
-        };
+        }
+        .min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
+        let mut out_of_time = false;
         'classes: for (k, class) in search.classes.iter().take(tries).enumerate() {
             for attempt in 0..cfg.class_attempts.max(1) {
+                if cfg.time_limit.is_some_and(|limit| t0.elapsed() > limit) {
+                    out_of_time = true;
+                    break 'classes;
+                }
                 // Attempt 0 follows from the start configuration found above;
                 // later attempts from a fresh IK solution, i.e. another arm
                 // shape at the start (streams k + 1 + attempt · 2^32).
@@ -384,7 +427,7 @@ impl<'a> Planner<'a> {
                     let mut fresh =
                         Population::random(problem.domains(), cfg.lmp.population, &mut rng)
                             .expect("valid population");
-                    let other = lmp::solve_ik(&problem, &mut fresh, &cfg.lmp, &mut rng);
+                    let other = lmp::solve_ik(&problem, &mut fresh, &start_config, &mut rng);
                     plan.evaluations += other.evaluations;
                     if !other.reached {
                         continue;
@@ -422,7 +465,11 @@ impl<'a> Planner<'a> {
             }
         }
         if !plan.solved {
-            plan.failure = Some(PlanFailure::AllClassesFailed);
+            plan.failure = Some(if out_of_time {
+                PlanFailure::TimeLimit
+            } else {
+                PlanFailure::AllClassesFailed
+            });
         }
         plan.joint_variation = lmp::mean_joint_variation(&plan.configurations);
         plan.continuous_valid = plan.solved
