@@ -312,7 +312,51 @@ fn write_outputs(
         &out.join("benchmark.log"),
         &ompl_log(scene, args, threads, records, wall),
     )?;
+    check_with_ompl(out, args.trials);
     Ok(())
+}
+
+/// If OMPL's `ompl_benchmark_statistics` is installed (`pip install ompl`),
+/// turns the log into a Planner Arena database and checks its contents with
+/// xtask/ompl_check.py; otherwise says how to.
+fn check_with_ompl(out: &Path, trials: usize) {
+    use std::process::Command;
+    let log = out.join("benchmark.log");
+    let db = out.join("benchmark.db");
+    let _ = std::fs::remove_file(&db);
+    let shown = db.strip_prefix(root()).unwrap_or(&db).display().to_string();
+    match Command::new("ompl_benchmark_statistics")
+        .arg(&log)
+        .arg("-d")
+        .arg(&db)
+        .output()
+    {
+        Ok(o) if o.status.success() => {
+            let check = Command::new("python3")
+                .arg(root().join("xtask/ompl_check.py"))
+                .arg(&db)
+                .args(["--planners", "hgpp-shortest", "hgpp-all", "--runs"])
+                .arg(trials.to_string())
+                .output();
+            match check {
+                Ok(c) if c.status.success() => {
+                    println!("OMPL's ompl_benchmark_statistics read the log into {shown}")
+                }
+                Ok(c) => println!(
+                    "warning: the OMPL database {shown} fails its check:\n{}",
+                    String::from_utf8_lossy(&c.stdout)
+                ),
+                Err(e) => println!("note: cannot run python3 to check {shown}: {e}"),
+            }
+        }
+        Ok(o) => println!(
+            "warning: ompl_benchmark_statistics rejected the log:\n{}",
+            String::from_utf8_lossy(&o.stderr)
+        ),
+        Err(_) => println!(
+            "note: `pip install ompl` provides ompl_benchmark_statistics, which turns benchmark.log into a Planner Arena database"
+        ),
+    }
 }
 
 /// Solved percentages per scene: ours and the paper's.

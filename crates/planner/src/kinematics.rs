@@ -14,20 +14,29 @@ impl Robot {
         self.links.len()
     }
 
+    /// Walks the chain, calling `visit(k, p)` with joint point `k` (the base
+    /// is 0, the end effector `dof()`). The one forward kinematics of hgpp:
+    /// every caller, the GA's batch path included, uses [`sin_cos_fast`], so
+    /// the planner checks exactly the arm the GA evaluated.
+    #[inline]
+    pub fn walk_joints(&self, angles: &[f64], mut visit: impl FnMut(usize, Point)) {
+        debug_assert_eq!(angles.len(), self.links.len());
+        visit(0, self.base);
+        let (mut x, mut y, mut heading) = (self.base.x, self.base.y, 0.0_f64);
+        for (k, (&len, &theta)) in self.links.iter().zip(angles).enumerate() {
+            heading += theta;
+            let (s, c) = sin_cos_fast(heading);
+            x += len * c;
+            y += len * s;
+            visit(k + 1, Point::new(x, y));
+        }
+    }
+
     /// Writes the base and every joint point, ending with the end effector,
     /// into `out` (cleared first): `dof() + 1` points.
     pub fn joint_points_into(&self, angles: &[f64], out: &mut Vec<Point>) {
-        debug_assert_eq!(angles.len(), self.links.len());
         out.clear();
-        out.push(self.base);
-        let (mut x, mut y, mut heading) = (self.base.x, self.base.y, 0.0_f64);
-        for (&len, &theta) in self.links.iter().zip(angles) {
-            heading += theta;
-            let (s, c) = heading.sin_cos();
-            x += len * c;
-            y += len * s;
-            out.push(Point::new(x, y));
-        }
+        self.walk_joints(angles, |_, p| out.push(p));
     }
 
     /// The base, the joints and the end effector for `angles`.
@@ -39,14 +48,9 @@ impl Robot {
 
     /// The end-effector position for `angles`.
     pub fn end_effector(&self, angles: &[f64]) -> Point {
-        let (mut x, mut y, mut heading) = (self.base.x, self.base.y, 0.0_f64);
-        for (&len, &theta) in self.links.iter().zip(angles) {
-            heading += theta;
-            let (s, c) = heading.sin_cos();
-            x += len * c;
-            y += len * s;
-        }
-        Point::new(x, y)
+        let mut tip = self.base;
+        self.walk_joints(angles, |_, p| tip = p);
+        tip
     }
 }
 

@@ -244,15 +244,7 @@ impl<'a> IkProblem<'a> {
 /// Forward kinematics into a caller-provided slice of `dof + 1` points.
 #[inline]
 fn fill_joint_points<'b>(robot: &Robot, angles: &[f64], out: &'b mut [Point]) -> &'b [Point] {
-    out[0] = robot.base;
-    let (mut x, mut y, mut heading) = (robot.base.x, robot.base.y, 0.0_f64);
-    for (k, (&len, &theta)) in robot.links.iter().zip(angles).enumerate() {
-        heading += theta;
-        let (s, c) = crate::kinematics::sin_cos_fast(heading);
-        x += len * c;
-        y += len * s;
-        out[k + 1] = Point::new(x, y);
-    }
+    robot.walk_joints(angles, |k, p| out[k] = p);
     out
 }
 

@@ -225,24 +225,17 @@ pub fn draw_base(svg: &mut Svg, base: Point) {
 
 /// Draws start and goal markers with labels.
 pub fn draw_query(svg: &mut Svg, start: Point, goal: Point) {
-    svg.circle(
-        start,
-        5.0,
-        &format!(
-            r#"fill="{}" stroke="white" stroke-width="1.5""#,
-            palette::START
-        ),
-    );
-    svg.text(start, 7.0, -6.0, 12.0, "start");
-    svg.circle(
-        goal,
-        5.0,
-        &format!(
-            r#"fill="{}" stroke="white" stroke-width="1.5""#,
-            palette::GOAL
-        ),
-    );
-    svg.text(goal, 7.0, -6.0, 12.0, "goal");
+    for (p, colour, label) in [
+        (start, palette::START, "start"),
+        (goal, palette::GOAL, "goal"),
+    ] {
+        svg.circle(
+            p,
+            5.0,
+            &format!(r#"fill="{colour}" stroke="white" stroke-width="1.5""#),
+        );
+        svg.text(p, 7.0, -6.0, 12.0, label);
+    }
 }
 
 /// The scene picture: workspace, obstacles, base, optionally the arm in a
