@@ -287,3 +287,67 @@ fn a_tiny_time_limit_stops_before_the_classes() {
     assert_eq!(plan["failure_kind"], "time-limit");
     assert_eq!(plan["classes_tried"], 0);
 }
+
+/// With `--continuous` the straight joint-space motion between consecutive
+/// configurations must be collision-free; re-checked here every 0.25°.
+#[test]
+fn continuous_plans_interpolate_without_collision() {
+    let path = scene("large-obstacle");
+    let s = Scene::load(&path).unwrap();
+    let (status, plan) = plan_json(&[
+        "plan",
+        path.to_str().unwrap(),
+        "--json",
+        "--seed",
+        "1",
+        "--continuous",
+    ]);
+    assert_eq!(status, 0, "{plan}");
+    verify(&s, &plan);
+    assert_eq!(plan["continuous_valid"], true);
+    let base = point(&plan["base"]);
+    let configs: Vec<Vec<f64>> = plan["configurations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            c.as_array()
+                .unwrap()
+                .iter()
+                .map(|a| a.as_f64().unwrap())
+                .collect()
+        })
+        .collect();
+    let tau = std::f64::consts::TAU;
+    let step = 0.25_f64.to_radians();
+    for (i, w) in configs.windows(2).enumerate() {
+        let d: Vec<f64> = w[0]
+            .iter()
+            .zip(&w[1])
+            .map(|(a, b)| {
+                let x = (b - a).rem_euclid(tau);
+                if x > std::f64::consts::PI { x - tau } else { x }
+            })
+            .collect();
+        let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let n = (largest / step).ceil().max(1.0) as usize;
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let q: Vec<f64> = w[0].iter().zip(&d).map(|(a, x)| a + t * x).collect();
+            let arm = joints(base, &s.robot.links, &q);
+            for link in arm.windows(2) {
+                let seg = Segment::new(link[0], link[1]);
+                assert!(
+                    s.workspace.contains_segment_strictly(&seg),
+                    "motion {i} hits a wall"
+                );
+                for o in s.obstacles.polygons() {
+                    assert!(
+                        !o.intersects_segment(&seg),
+                        "motion {i} at t = {t} hits an obstacle"
+                    );
+                }
+            }
+        }
+    }
+}

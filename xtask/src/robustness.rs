@@ -37,6 +37,10 @@ pub struct RobustnessArgs {
     /// (the paper: 1). More attempts solve more trials at the cost of time.
     #[arg(long, default_value_t = 1)]
     class_attempts: usize,
+    /// Require collision-free joint-space motions between configurations
+    /// (beyond the paper).
+    #[arg(long)]
+    continuous: bool,
     /// Mutation operator: gaussian (the default) or reset (the paper's text
     /// read literally: a uniformly random new angle).
     #[arg(long, default_value = "gaussian")]
@@ -134,6 +138,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
             planner::lmp::DEFAULT_DISTAL_MUTATION,
             kind,
         );
+        config.lmp.continuous_motion = args.continuous;
         println!(
             "\n{}: {} trials, seed {}, {} threads",
             scene.name, args.trials, args.seed, threads
@@ -288,12 +293,13 @@ fn write_outputs(
         "seed": args.seed,
         "threads": threads,
         "rerun": format!(
-            "cargo xtask robustness --scene {} --trials {} --seed {} --class-attempts {} --mutation {}",
+            "cargo xtask robustness --scene {} --trials {} --seed {} --class-attempts {} --mutation {}{}",
             file.display(),
             args.trials,
             args.seed,
             args.class_attempts,
-            args.mutation
+            args.mutation,
+            if args.continuous { " --continuous" } else { "" }
         ),
         "planner_config": format!("{config:?}"),
         "wall_time_s": wall,

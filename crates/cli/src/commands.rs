@@ -178,6 +178,7 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     }
     config.lmp = LmpConfig::paper(&scene, b, d, kind);
     config.lmp.reuse_population = !args.random_population;
+    config.lmp.continuous_motion = args.continuous;
     config.class_attempts = args.class_attempts as usize;
     config.max_classes = args.max_classes;
     if let Some(t) = args.time_limit {

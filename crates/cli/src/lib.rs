@@ -118,6 +118,10 @@ pub(crate) struct PlanArgs {
     /// (the paper: 1).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
     pub(crate) class_attempts: u32,
+    /// Require every motion between consecutive configurations to be
+    /// collision-free in joint space (beyond the paper's swept-region check).
+    #[arg(long)]
+    pub(crate) continuous: bool,
     /// Try at most this many homotopy classes.
     #[arg(long)]
     pub(crate) max_classes: Option<usize>,
@@ -185,6 +189,16 @@ where
     let mut ctx = Io { out, err };
     match dispatch(cli, &mut ctx) {
         Ok(status) => status,
+        // The reader went away (`hgpp plan ... | head`): stop quietly, as
+        // command-line tools do.
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) =>
+        {
+            0
+        }
         Err(e) => {
             let _ = writeln!(ctx.err, "error: {e}");
             for cause in e.chain().skip(1) {

@@ -21,7 +21,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::collision::CollisionChecker;
 use crate::gpp::{GlobalPlanner, GppConfig, GppError};
-use crate::lmp::{self, IkProblem, LmpConfig, LmpFailure, angle_difference};
+use crate::lmp::{self, IkProblem, LmpConfig, LmpFailure};
 use crate::scene::{Query, Robot, Scene};
 
 /// Which homotopy classes to try.
@@ -52,9 +52,6 @@ pub struct PlannerConfig {
     pub gpp: GppConfig,
     /// The local planner's parameters.
     pub lmp: LmpConfig,
-    /// Step, in radians of the largest joint change, of the continuous
-    /// validity check (0.5°).
-    pub continuous_step: f64,
     /// Independent GA runs (fresh random populations) allowed for the
     /// inverse kinematics at the start before the start counts as
     /// unreachable. The paper runs the GA once to decide reachability; a
@@ -104,7 +101,6 @@ impl PlannerConfig {
             policy,
             gpp: GppConfig::default(),
             lmp: LmpConfig::default_for(scene),
-            continuous_step: 0.5_f64.to_radians(),
             start_attempts: 3,
             class_attempts: 1,
             start_sigma: 0.4,
@@ -473,7 +469,12 @@ impl<'a> Planner<'a> {
         }
         plan.joint_variation = lmp::mean_joint_variation(&plan.configurations);
         plan.continuous_valid = plan.solved
-            && continuous_valid(robot, &checker, &plan.configurations, cfg.continuous_step);
+            && continuous_valid(
+                robot,
+                &checker,
+                &plan.configurations,
+                cfg.lmp.continuous_step,
+            );
         plan.time = t0.elapsed();
         Ok(plan)
     }
@@ -495,23 +496,7 @@ pub fn continuous_valid(
     configurations: &[Vec<f64>],
     step: f64,
 ) -> bool {
-    let mut angles = vec![0.0; robot.dof()];
-    let mut pts = Vec::with_capacity(robot.dof() + 1);
-    configurations.windows(2).all(|w| {
-        let deltas: Vec<f64> = w[0]
-            .iter()
-            .zip(&w[1])
-            .map(|(&a, &b)| angle_difference(a, b))
-            .collect();
-        let largest = deltas.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
-        let steps = ((largest / step).ceil() as usize).max(1);
-        (0..=steps).all(|i| {
-            let t = i as f64 / steps as f64;
-            for ((a, &start), &d) in angles.iter_mut().zip(&w[0]).zip(&deltas) {
-                *a = start + t * d;
-            }
-            robot.joint_points_into(&angles, &mut pts);
-            !checker.collides(&pts)
-        })
-    })
+    configurations
+        .windows(2)
+        .all(|w| lmp::motion_is_free(robot, checker, &w[0], &w[1], step))
 }

@@ -98,6 +98,16 @@ pub struct LmpConfig {
     pub swept_region_check: bool,
     /// The collision model (paper: thin links, no self-collision).
     pub collision: CollisionOptions,
+    /// Step, in radians of the largest joint change, at which a joint-space
+    /// motion is checked for collisions (0.5°).
+    pub continuous_step: f64,
+    /// Require the straight joint-space motion from one goal's configuration
+    /// to the next to be collision-free (checked every `continuous_step`).
+    /// When the GA's best fails the check, the fittest member of the
+    /// population that passes it and is as close to the goal is taken
+    /// instead: the c-space check the paper proposes in its conclusion. Off by
+    /// default, as in the paper.
+    pub continuous_motion: bool,
 }
 
 impl LmpConfig {
@@ -122,6 +132,8 @@ impl LmpConfig {
             reuse_population: true,
             swept_region_check: true,
             collision: CollisionOptions::default(),
+            continuous_step: 0.5_f64.to_radians(),
+            continuous_motion: false,
         }
     }
 
@@ -389,6 +401,12 @@ pub enum LmpFailure {
         /// The obstacle vertex inside the swept region.
         vertex: Point,
     },
+    /// With [`LmpConfig::continuous_motion`]: no configuration for goal
+    /// `goal` can be reached from the last one by a free joint-space motion.
+    BlockedMotion {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+    },
     /// The final goal was not reached within the tolerance.
     GoalNotReached {
         /// The best distance to the final goal.
@@ -414,6 +432,10 @@ impl std::fmt::Display for LmpFailure {
                 "intermediate goal {goal}: the motion sweeps over obstacle vertex ({}, {})",
                 vertex.x, vertex.y
             ),
+            LmpFailure::BlockedMotion { goal } => write!(
+                f,
+                "intermediate goal {goal}: no configuration found that a free joint-space motion reaches"
+            ),
             LmpFailure::GoalNotReached { distance } => {
                 write!(f, "the final goal was missed by {distance:.3}")
             }
@@ -428,6 +450,7 @@ impl LmpFailure {
             LmpFailure::TooFar { .. } => "too-far",
             LmpFailure::NoFreeConfiguration { .. } => "no-free-configuration",
             LmpFailure::SweptObstacle { .. } => "swept-obstacle",
+            LmpFailure::BlockedMotion { .. } => "blocked-motion",
             LmpFailure::GoalNotReached { .. } => "goal-not-reached",
         }
     }
@@ -504,6 +527,28 @@ pub fn follow_path<R: Rng + ?Sized>(
             run.failure = Some(f);
             return run;
         }
+        let mut sol = sol;
+        if config.continuous_motion {
+            let previous = run.configurations.last().expect("starts with the start");
+            if !motion_is_free(
+                robot,
+                &checker,
+                previous,
+                &sol.angles,
+                config.continuous_step,
+            ) {
+                match continuous_alternative(&problem, &population, previous, &sol, config) {
+                    Some((angles, distance)) => {
+                        sol.angles = angles;
+                        sol.distance = distance;
+                    }
+                    None => {
+                        run.failure = Some(LmpFailure::BlockedMotion { goal: k });
+                        return run;
+                    }
+                }
+            }
+        }
         let points = robot.joint_points(&sol.angles);
         if config.swept_region_check {
             let region = SweptRegion::new(&previous_points, &points);
@@ -522,6 +567,69 @@ pub fn follow_path<R: Rng + ?Sized>(
         }
     }
     run
+}
+
+/// The fittest member of `population` that is free, as good as `sol` by the
+/// goal test (reached if `sol` reached, else within the fail-early distance),
+/// and reachable from `previous` by a free joint-space motion.
+fn continuous_alternative(
+    problem: &IkProblem<'_>,
+    population: &Population,
+    previous: &[f64],
+    sol: &IkSolution,
+    config: &LmpConfig,
+) -> Option<(Vec<f64>, f64)> {
+    let fitness = population.fitness()?;
+    let mut order: Vec<usize> = (0..population.len()).collect();
+    order.sort_by(|&a, &b| fitness[a].total_cmp(&fitness[b]).then(a.cmp(&b)));
+    let limit = if sol.reached {
+        config.goal_tolerance
+    } else {
+        config.fail_factor * config.spacing
+    };
+    order.into_iter().find_map(|i| {
+        let genome = population.genome(i)?;
+        let (distance, free) = problem.evaluate(genome);
+        (free
+            && distance <= limit
+            && motion_is_free(
+                problem.robot,
+                &problem.checker,
+                previous,
+                genome,
+                config.continuous_step,
+            ))
+        .then(|| (genome.to_vec(), distance))
+    })
+}
+
+/// Whether the straight joint-space motion from `a` to `b`, each joint the
+/// shorter way round, is collision-free when checked at steps of at most
+/// `step` radians of the largest joint change (both ends included).
+pub fn motion_is_free(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    a: &[f64],
+    b: &[f64],
+    step: f64,
+) -> bool {
+    let deltas: Vec<f64> = a
+        .iter()
+        .zip(b)
+        .map(|(&x, &y)| angle_difference(x, y))
+        .collect();
+    let largest = deltas.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
+    let steps = ((largest / step.max(1e-6)).ceil() as usize).max(1);
+    let mut angles = vec![0.0; a.len()];
+    let mut pts = Vec::with_capacity(a.len() + 1);
+    (0..=steps).all(|i| {
+        let t = i as f64 / steps as f64;
+        for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
+            *x = start + t * d;
+        }
+        robot.joint_points_into(&angles, &mut pts);
+        !checker.collides(&pts)
+    })
 }
 
 /// The smallest signed difference `b − a` of two angles, in `(−π, π]`.
