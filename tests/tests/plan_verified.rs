@@ -139,6 +139,15 @@ fn json_has_every_documented_field() {
         "generations",
         "evaluations",
         "continuous_valid",
+        "path",
+        "classes_found",
+        "attempts",
+        "failure_kind",
+        "generations_per_goal",
+        "joint_variation",
+        "seed",
+        "policy",
+        "scene",
     ] {
         assert!(plan.get(field).is_some(), "missing {field}");
     }
@@ -350,4 +359,30 @@ fn continuous_plans_interpolate_without_collision() {
             }
         }
     }
+}
+
+#[test]
+fn mutation_rates_are_given_as_base_comma_distal() {
+    let path = scene("large-obstacle");
+    let s = Scene::load(&path).unwrap();
+    let (status, plan) = plan_json(&[
+        "plan",
+        path.to_str().unwrap(),
+        "--json",
+        "--rates",
+        "0.4,0.9",
+    ]);
+    assert_eq!(status, 0, "{plan}");
+    verify(&s, &plan);
+    let out = hgpp(&["plan", path.to_str().unwrap(), "--rates", "0.4,1.5"]);
+    assert_eq!(out.status, 2);
+    assert!(out.stderr.contains("[0, 1]"), "{}", out.stderr);
+}
+
+#[test]
+fn an_enormous_time_limit_is_refused_not_a_panic() {
+    let path = scene("large-obstacle");
+    let out = hgpp(&["plan", path.to_str().unwrap(), "--time-limit", "1e20"]);
+    assert_eq!(out.status, 1);
+    assert!(out.stderr.contains("--time-limit"), "{}", out.stderr);
 }

@@ -2,19 +2,22 @@
 //! (Fig. 10) and population reuse against random initial populations
 //! (Fig. 11).
 //!
-//! Both follow the shortest GPP path of random trials (drawn as in the
-//! robustness task) with the local planner, attempting every intermediate
-//! goal: early failure and the swept-region check are off, because the
-//! criteria are measured per goal.
+//! Both draw random trials exactly as the robustness task does (same seed,
+//! same trials), solve each trial's start once with the planner's start-IK
+//! settings, and then follow its shortest GPP path with the local planner
+//! under every configuration compared, from that same start and population.
+//! Every intermediate goal is attempted: early failure and the swept-region
+//! check are off, because the criteria are measured per goal.
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use ga::{Population, Problem};
+use geometry::Point;
 use planner::collision::CollisionChecker;
 use planner::gpp::{GlobalPlanner, GppConfig};
 use planner::lmp::{self, IkProblem, LmpConfig, MutationKind};
-use planner::{Robot, Scene};
+use planner::{PlannerConfig, Policy, Robot, Scene};
 use rayon::prelude::*;
 use serde_json::json;
 
@@ -31,50 +34,81 @@ struct LmpMetrics {
     joint_variation: Vec<f64>,
 }
 
-/// Follows the shortest class of `trial` with `config`; `None` when the start
-/// is not solved or there is no path.
-fn follow_shortest(
-    scene: &Scene,
-    gpp: &GlobalPlanner,
-    trial: &Trial,
-    config: &LmpConfig,
-) -> Option<LmpMetrics> {
+/// A trial made ready for the LMP: its start solved, its shortest path found.
+#[derive(Debug, Clone)]
+struct Prepared {
+    trial: Trial,
+    robot: Robot,
+    start: Vec<f64>,
+    population: Population,
+    path: Vec<Point>,
+}
+
+/// Draws trial `i` and solves its start as the planner would (up to
+/// `start_attempts` runs of the start-IK settings); `None` when the start is
+/// not solved or the graph has no path.
+fn prepare(scene: &Scene, gpp: &GlobalPlanner, seed: u64, i: usize) -> Result<Option<Prepared>> {
+    let config = PlannerConfig::paper(scene, Policy::AllClasses);
+    let start_config = config.start_ik_config();
+    let trial = draw_trial(scene, seed, i, &start_config)?;
     let robot = Robot {
         base: trial.base,
         links: scene.robot.links.clone(),
     };
+    let mut rng = planner::hierarchical::stream(trial.plan_seed, 0);
+    let checker = CollisionChecker::new(scene, start_config.collision);
+    let problem = IkProblem::new(&robot, checker, trial.start, start_config.v_max)
+        .with_collision_floor(start_config.goal_tolerance);
+    for _ in 0..config.start_attempts.max(1) {
+        let mut population =
+            Population::random(problem.domains(), start_config.population, &mut rng)?;
+        let start = lmp::solve_ik(&problem, &mut population, &start_config, &mut rng);
+        if start.reached {
+            let classes = gpp
+                .classes(trial.start, trial.goal, &GppConfig::default())
+                .map_err(|e| anyhow::anyhow!("{e}"))?;
+            return Ok(classes.classes.first().map(|c| Prepared {
+                path: c.path.clone(),
+                trial,
+                robot,
+                start: start.angles,
+                population,
+            }));
+        }
+    }
+    Ok(None)
+}
+
+/// The prepared trials `0..n` of `seed` (those whose start is solved).
+fn prepare_all(scene: &Scene, gpp: &GlobalPlanner, seed: u64, n: usize) -> Result<Vec<Prepared>> {
+    let all: Vec<Option<Prepared>> = (0..n)
+        .into_par_iter()
+        .map(|i| prepare(scene, gpp, seed, i))
+        .collect::<Result<_>>()?;
+    Ok(all.into_iter().flatten().collect())
+}
+
+/// Follows the prepared trial's shortest path with `config`.
+fn follow(scene: &Scene, p: &Prepared, config: &LmpConfig) -> LmpMetrics {
     let mut config = config.clone();
     config.fail_factor = f64::INFINITY;
     config.swept_region_check = false;
-    let mut rng = planner::hierarchical::stream(trial.plan_seed, 0);
-    let checker = CollisionChecker::new(scene, config.collision);
-    let problem = IkProblem::new(&robot, checker, trial.start, config.v_max)
-        .with_collision_floor(config.goal_tolerance);
-    let mut population = Population::random(problem.domains(), config.population, &mut rng).ok()?;
-    let start = lmp::solve_ik(&problem, &mut population, &config, &mut rng);
-    if !start.reached {
-        return None;
-    }
-    let classes = gpp
-        .classes(trial.start, trial.goal, &GppConfig::default())
-        .ok()?;
-    let class = classes.classes.first()?;
-    let mut rng = planner::hierarchical::stream(trial.plan_seed, 1);
+    let mut rng = planner::hierarchical::stream(p.trial.plan_seed, 1);
     let run = lmp::follow_path(
         scene,
-        &robot,
-        &class.path,
-        &start.angles,
-        population,
+        &p.robot,
+        &p.path,
+        &p.start,
+        p.population.clone(),
         &config,
         &mut rng,
     );
-    Some(LmpMetrics {
+    LmpMetrics {
         goals: run.goals.len(),
         reached: run.goals_reached,
         generations: run.generations_per_goal,
         joint_variation: lmp::mean_joint_variation(&run.configurations),
-    })
+    }
 }
 
 fn default_scene() -> PathBuf {
@@ -128,16 +162,13 @@ pub fn mutation_sweep(args: &SweepArgs) -> Result<()> {
     let scene = load(&file)?;
     let kind = mutation_kind(&args.mutation)?;
     let gpp = GlobalPlanner::new(&scene).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let base_config = LmpConfig::default_for(&scene);
     let t0 = std::time::Instant::now();
-    let trials: Vec<Trial> = (0..args.runs)
-        .into_par_iter()
-        .map(|i| draw_trial(&scene, args.seed, i, &base_config))
-        .collect();
+    let prepared = prepare_all(&scene, &gpp, args.seed, args.runs)?;
     println!(
-        "mutation sweep on {}: {} rate pairs × {} runs ({} mutation)",
+        "mutation sweep on {}: {} rate pairs × {} runs (the trials of {} drawn whose start was solved; {} mutation)",
         scene.name,
         RATES.len() * RATES.len(),
+        prepared.len(),
         args.runs,
         args.mutation
     );
@@ -145,9 +176,9 @@ pub fn mutation_sweep(args: &SweepArgs) -> Result<()> {
     for &b in &RATES {
         for &d in &RATES {
             let config = LmpConfig::paper(&scene, b, d, kind);
-            let metrics: Vec<LmpMetrics> = trials
+            let metrics: Vec<LmpMetrics> = prepared
                 .par_iter()
-                .filter_map(|t| follow_shortest(&scene, &gpp, t, &config))
+                .map(|p| follow(&scene, p, &config))
                 .collect();
             let goals: usize = metrics.iter().map(|m| m.goals).sum();
             let reached: usize = metrics.iter().map(|m| m.reached).sum();
@@ -327,15 +358,10 @@ pub fn joint_variation(args: &JointVariationArgs) -> Result<()> {
     let mut random = reuse.clone();
     random.reuse_population = false;
     let t0 = std::time::Instant::now();
-    let pairs: Vec<(LmpMetrics, LmpMetrics)> = (0..args.trials)
-        .into_par_iter()
-        .filter_map(|i| {
-            let trial = draw_trial(&scene, args.seed, i, &reuse);
-            Some((
-                follow_shortest(&scene, &gpp, &trial, &reuse)?,
-                follow_shortest(&scene, &gpp, &trial, &random)?,
-            ))
-        })
+    let prepared = prepare_all(&scene, &gpp, args.seed, args.trials)?;
+    let pairs: Vec<(LmpMetrics, LmpMetrics)> = prepared
+        .par_iter()
+        .map(|p| (follow(&scene, p, &reuse), follow(&scene, p, &random)))
         .collect();
     let dof = scene.robot.dof();
     let mean_per_joint = |pick: fn(&(LmpMetrics, LmpMetrics)) -> &LmpMetrics| -> Vec<f64> {

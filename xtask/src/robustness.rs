@@ -28,15 +28,15 @@ pub struct RobustnessArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Worker threads (default: one per core).
-    #[arg(long)]
-    threads: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    threads: Option<u32>,
     /// Output directory (default: target/experiments/<scene>-<seed>/ per scene).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Attempts per homotopy class, each from another start configuration
     /// (the paper: 1). More attempts solve more trials at the cost of time.
-    #[arg(long, default_value_t = 1)]
-    class_attempts: usize,
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
+    class_attempts: u32,
     /// Require collision-free joint-space motions between configurations
     /// (beyond the paper).
     #[arg(long)]
@@ -117,9 +117,10 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     } else {
         args.scenes.clone()
     };
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads = args.threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |t| t as usize,
+    );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -130,7 +131,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     for file in &scenes {
         let scene = load(file)?;
         let mut config = PlannerConfig::paper(&scene, Policy::AllClasses);
-        config.class_attempts = args.class_attempts.max(1);
+        config.class_attempts = args.class_attempts as usize;
         let kind = crate::experiments::mutation_kind(&args.mutation)?;
         config.lmp = planner::lmp::LmpConfig::paper(
             &scene,

@@ -71,10 +71,19 @@ fn reachable<R: Rng>(scene: &Scene, robot: &Robot, p: Point, lmp: &LmpConfig, rn
     solve_ik(&problem, &mut population, lmp, rng).reached
 }
 
-/// Draws trial `index` of the run with `seed`.
-pub fn draw_trial(scene: &Scene, seed: u64, index: usize, lmp: &LmpConfig) -> Trial {
+/// How many bases to try before giving up on drawing a trial.
+const BASE_ATTEMPTS: usize = 2000;
+
+/// Draws trial `index` of the run with `seed`; an error when no base with a
+/// reachable start and goal turns up (a scene where the arm reaches nothing).
+pub fn draw_trial(
+    scene: &Scene,
+    seed: u64,
+    index: usize,
+    lmp: &LmpConfig,
+) -> anyhow::Result<Trial> {
     let mut rng = planner::hierarchical::stream(seed, index as u64);
-    loop {
+    for _ in 0..BASE_ATTEMPTS {
         let Some(base) = random_free_point(scene, None, &mut rng) else {
             continue;
         };
@@ -92,14 +101,18 @@ pub fn draw_trial(scene: &Scene, seed: u64, index: usize, lmp: &LmpConfig) -> Tr
             continue;
         };
         let Some(goal) = pick(&mut rng) else { continue };
-        return Trial {
+        return Ok(Trial {
             index,
             base,
             start,
             goal,
             plan_seed: rng.next_u64(),
-        };
+        });
     }
+    anyhow::bail!(
+        "{}: no trial found: after {BASE_ATTEMPTS} random bases, none had a start and a goal the arm reaches",
+        scene.name
+    )
 }
 
 /// What one planner did on one trial.
@@ -178,11 +191,7 @@ pub fn run_trial(planner: &Planner<'_>, trial: &Trial, policy: Policy) -> Record
         start: trial.start,
         goal: trial.goal,
     };
-    let mut config = planner.config().clone();
-    config.policy = policy;
-    let mut p = planner.clone();
-    p.set_config(config);
-    match p.plan(&robot, &query, trial.plan_seed) {
+    match planner.plan_with_policy(&robot, &query, trial.plan_seed, policy) {
         Ok(plan) => {
             let failure_kind = plan.failure.as_ref().map(|f| f.kind().to_string());
             // "All classes failed" hides why; name the last class's reason.
@@ -243,18 +252,18 @@ pub fn run_all(
     progress: &(dyn Fn() + Sync),
 ) -> anyhow::Result<Vec<(Trial, Vec<Record>)>> {
     let planner = Planner::new(scene, config.clone()).map_err(|e| anyhow::anyhow!("{e}"))?;
-    Ok((0..trials)
+    (0..trials)
         .into_par_iter()
         .map(|i| {
-            let trial = draw_trial(scene, seed, i, &config.start_ik_config());
+            let trial = draw_trial(scene, seed, i, &config.start_ik_config())?;
             let records = policies
                 .iter()
                 .map(|&p| run_trial(&planner, &trial, p))
                 .collect();
             progress();
-            (trial, records)
+            Ok((trial, records))
         })
-        .collect())
+        .collect()
 }
 
 #[cfg(test)]
@@ -300,9 +309,9 @@ mod tests {
             .unwrap();
         let scene = Scene::load(root.join("scenes/narrow-passage.ron")).unwrap();
         let lmp = LmpConfig::default_for(&scene);
-        let a = draw_trial(&scene, 5, 3, &lmp);
-        assert_eq!(a, draw_trial(&scene, 5, 3, &lmp));
-        assert_ne!(a, draw_trial(&scene, 5, 4, &lmp));
+        let a = draw_trial(&scene, 5, 3, &lmp).unwrap();
+        assert_eq!(a, draw_trial(&scene, 5, 3, &lmp).unwrap());
+        assert_ne!(a, draw_trial(&scene, 5, 4, &lmp).unwrap());
         for p in [a.base, a.start, a.goal] {
             assert!(scene.check_free_point(p, "p").is_ok());
         }

@@ -44,8 +44,10 @@ pub(crate) fn graph(
     io: &mut Io<'_>,
 ) -> Result<()> {
     let scene = load(scene_path)?;
-    if !(cutoff.is_finite() && cutoff > 0.0) {
-        bail!("--cutoff must be positive, found {cutoff}");
+    // Beyond a few arm lengths the number of classes explodes (195,000 at
+    // 10 on narrow-passage) while no arm could follow such paths.
+    if !(cutoff.is_finite() && cutoff > 0.0 && cutoff <= 6.0) {
+        bail!("--cutoff must lie in (0, 6] arm lengths, found {cutoff}");
     }
     let gpp = GlobalPlanner::new(&scene).map_err(|e| anyhow::anyhow!("{e}"))?;
     let query = if start.is_some() || goal.is_some() || scene.query.is_some() {
@@ -164,28 +166,20 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         MutationArg::Gaussian => MutationKind::default(),
         MutationArg::Reset => MutationKind::UniformReset,
     };
-    let (b, d) = match args.rates.as_deref() {
-        Some([b, d]) => (*b, *d),
-        _ => (
-            planner::lmp::DEFAULT_BASE_MUTATION,
-            planner::lmp::DEFAULT_DISTAL_MUTATION,
-        ),
-    };
-    for r in [b, d] {
-        if !(0.0..=1.0).contains(&r) {
-            bail!("--rates must lie in [0, 1], found {r}");
-        }
-    }
+    let (b, d) = args.rates.unwrap_or((
+        planner::lmp::DEFAULT_BASE_MUTATION,
+        planner::lmp::DEFAULT_DISTAL_MUTATION,
+    ));
     config.lmp = LmpConfig::paper(&scene, b, d, kind);
     config.lmp.reuse_population = !args.random_population;
     config.lmp.continuous_motion = args.continuous;
     config.class_attempts = args.class_attempts as usize;
-    config.max_classes = args.max_classes;
+    config.max_classes = args.max_classes.map(|m| m as usize);
     if let Some(t) = args.time_limit {
-        if !(t.is_finite() && t > 0.0) {
-            bail!("--time-limit must be a positive number of seconds, found {t}");
+        match std::time::Duration::try_from_secs_f64(t) {
+            Ok(d) if t > 0.0 => config.time_limit = Some(d),
+            _ => bail!("--time-limit must be a positive number of seconds, found {t}"),
         }
-        config.time_limit = Some(std::time::Duration::from_secs_f64(t));
     }
     let planner = Planner::new(&scene, config).map_err(|e| anyhow::anyhow!("{e}"))?;
     let plan = planner

@@ -123,14 +123,14 @@ pub(crate) struct PlanArgs {
     #[arg(long)]
     pub(crate) continuous: bool,
     /// Try at most this many homotopy classes.
-    #[arg(long)]
-    pub(crate) max_classes: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub(crate) max_classes: Option<u32>,
     /// Stop trying further classes after this many seconds.
     #[arg(long)]
     pub(crate) time_limit: Option<f64>,
     /// Mutation rates of the base and distal joints, `base,distal`.
-    #[arg(long, value_delimiter = ',', num_args = 2)]
-    pub(crate) rates: Option<Vec<f64>>,
+    #[arg(long, value_parser = parse_rates)]
+    pub(crate) rates: Option<(f64, f64)>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -151,6 +151,16 @@ pub(crate) enum SearchArg {
 pub(crate) enum MutationArg {
     Gaussian,
     Reset,
+}
+
+fn parse_rates(s: &str) -> std::result::Result<(f64, f64), String> {
+    let p = parse_point(s).map_err(|_| format!("expected `base,distal` rates, found `{s}`"))?;
+    for r in [p.x, p.y] {
+        if !(0.0..=1.0).contains(&r) {
+            return Err(format!("mutation rates lie in [0, 1], found {r}"));
+        }
+    }
+    Ok((p.x, p.y))
 }
 
 fn parse_point(s: &str) -> std::result::Result<Point, String> {

@@ -131,17 +131,6 @@ mod tests {
     }
 
     #[test]
-    fn defaults_are_the_papers_thin_links_without_self_collision() {
-        assert_eq!(
-            CollisionOptions::default(),
-            CollisionOptions {
-                link_radius: 0.0,
-                self_collision: false
-            }
-        );
-    }
-
-    #[test]
     fn a_link_touching_an_obstacle_or_a_joint_on_a_wall_collides() {
         let s = scene();
         let c = CollisionChecker::new(&s, CollisionOptions::default());

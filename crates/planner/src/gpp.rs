@@ -171,8 +171,20 @@ impl GlobalPlanner {
         goal: Point,
         config: &GppConfig,
     ) -> Result<ClassSearch, GppError> {
+        self.classes_for_arm(start, goal, self.arm_length, config)
+    }
+
+    /// Like [`classes`](Self::classes), with the cutoff taken from an arm of
+    /// total length `arm_length` instead of the scene's robot.
+    pub fn classes_for_arm(
+        &self,
+        start: Point,
+        goal: Point,
+        arm_length: f64,
+        config: &GppConfig,
+    ) -> Result<ClassSearch, GppError> {
         let graph = self.query_graph(start, goal)?;
-        let cutoff = config.cutoff_factor * self.arm_length;
+        let cutoff = config.cutoff_factor * arm_length;
         Ok(match config.search {
             Search::DepthFirst => {
                 depth_first(&graph, &self.homotopy, cutoff, config.max_expansions)

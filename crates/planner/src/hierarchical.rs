@@ -11,6 +11,8 @@
 //! 0 of a ChaCha8 generator seeded with it, the attempt on class `k` from
 //! stream `k + 1`. Both policies therefore make identical attempts on the
 //! classes they share, and `AllClasses` solves every query `ShortestOnly` does.
+//! The one exception is [`PlannerConfig::time_limit`], which reads the wall
+//! clock; it is off by default.
 
 use std::time::{Duration, Instant};
 
@@ -129,6 +131,8 @@ pub enum QueryError {
         /// The arm's reach.
         reach: f64,
     },
+    /// The robot does not fit the planner's configuration.
+    Robot(String),
     /// The global planner could not be built or queried.
     Gpp(GppError),
 }
@@ -145,6 +149,7 @@ impl std::fmt::Display for QueryError {
                 f,
                 "the {what} is out of reach: it is {distance:.3} from the base, and the arm reaches {reach}"
             ),
+            QueryError::Robot(m) => write!(f, "{m}"),
             QueryError::Gpp(e) => write!(f, "{e}"),
         }
     }
@@ -246,6 +251,8 @@ pub struct Plan {
     pub start_generations: usize,
     /// Generations per intermediate goal of the last attempt.
     pub generations_per_goal: Vec<usize>,
+    /// Generations of every class attempt (their starts included), in all.
+    pub attempt_generations: usize,
     /// Fitness evaluations in all (start IK and every attempt).
     pub evaluations: u64,
     /// Mean absolute joint change per goal, per joint, of the configurations.
@@ -267,9 +274,9 @@ impl Plan {
         seen.len()
     }
 
-    /// Generations in all: the start IK plus every goal of the last attempt.
+    /// Generations in all: the start IK and every class attempt.
     pub fn total_generations(&self) -> usize {
-        self.start_generations + self.generations_per_goal.iter().sum::<usize>()
+        self.start_generations + self.attempt_generations
     }
 }
 
@@ -320,6 +327,25 @@ impl<'a> Planner<'a> {
                 .check_free_point(p, &format!("the {what}"))
                 .map_err(|reason| QueryError::NotFree { what, reason })
         };
+        // The GA's configuration (mutation rates per joint) is sized for the
+        // planner's arm; other link lengths are fine, another joint count not.
+        if robot.dof() != self.config.lmp.ga.mutation.rates.len() {
+            return Err(QueryError::Robot(format!(
+                "the robot has {} joints but the planner is configured for {}",
+                robot.dof(),
+                self.config.lmp.ga.mutation.rates.len()
+            )));
+        }
+        if let Some(k) = robot
+            .links
+            .iter()
+            .position(|l| !(l.is_finite() && *l > 0.0))
+        {
+            return Err(QueryError::Robot(format!(
+                "link {k} has length {}, not positive and finite",
+                robot.links[k]
+            )));
+        }
         ck(robot.base, "base")?;
         for (p, what) in [(query.start, "start"), (query.goal, "goal")] {
             ck(p, what)?;
@@ -337,6 +363,17 @@ impl<'a> Planner<'a> {
 
     /// Plans `query` for `robot` (use `scene.robot` or one on another base).
     pub fn plan(&self, robot: &Robot, query: &Query, seed: u64) -> Result<Plan, QueryError> {
+        self.plan_with_policy(robot, query, seed, self.config.policy)
+    }
+
+    /// Like [`plan`](Self::plan) with another policy than the configured one.
+    pub fn plan_with_policy(
+        &self,
+        robot: &Robot,
+        query: &Query,
+        seed: u64,
+        policy: Policy,
+    ) -> Result<Plan, QueryError> {
         let t0 = Instant::now();
         self.check_query(robot, query)?;
         let cfg = &self.config;
@@ -355,6 +392,7 @@ impl<'a> Planner<'a> {
             attempts: Vec::new(),
             start_generations: 0,
             generations_per_goal: Vec::new(),
+            attempt_generations: 0,
             evaluations: 0,
             joint_variation: Vec::new(),
             continuous_valid: false,
@@ -390,7 +428,7 @@ impl<'a> Planner<'a> {
 
         let search = self
             .gpp
-            .classes(query.start, query.goal, &cfg.gpp)
+            .classes_for_arm(query.start, query.goal, robot.reach(), &cfg.gpp)
             .map_err(QueryError::Gpp)?;
         plan.gpp_expansions = search.expansions;
         plan.classes_found = search.classes.len();
@@ -401,7 +439,7 @@ impl<'a> Planner<'a> {
             plan.time = t0.elapsed();
             return Ok(plan);
         }
-        let tries = match cfg.policy {
+        let tries = match policy {
             Policy::ShortestOnly => 1,
             Policy::AllClasses => search.classes.len(),
         }
@@ -425,6 +463,7 @@ impl<'a> Planner<'a> {
                             .expect("valid population");
                     let other = lmp::solve_ik(&problem, &mut fresh, &start_config, &mut rng);
                     plan.evaluations += other.evaluations;
+                    plan.attempt_generations += other.generations;
                     if !other.reached {
                         continue;
                     }
@@ -440,6 +479,7 @@ impl<'a> Planner<'a> {
                     &mut rng,
                 );
                 plan.evaluations += run.evaluations;
+                plan.attempt_generations += run.generations_per_goal.iter().sum::<usize>();
                 plan.attempts.push(ClassAttempt {
                     class_index: k,
                     attempt,

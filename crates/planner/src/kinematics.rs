@@ -74,13 +74,14 @@ mod tests {
 }
 
 /// `(sin x, cos x)` by fdlibm's kernels after a Cody–Waite reduction to
-/// `[-π/4, π/4]`: within 2 ulp of the exact values for `|x| < 1e5`.
+/// `[-π/4, π/4]`: within 1.5 ulp of the exact values for `|x| < 40` (the
+/// headings of arms up to 6 joints), and within about 20 ulp up to `1e5`.
 ///
 /// Pure arithmetic without branches on the data, so the compiler can run it
 /// on several angles at once when it is called in a loop over a batch, and the
 /// result is the same on every platform (libm's `sin_cos` is not). The
 /// planner's forward kinematics in the GA's hot loop uses it; profiling showed
-/// libm's `sin_cos` taking a third of a planning run.
+/// libm's `sin_cos` taking a fifth to a third of a planning run.
 #[inline(always)]
 #[allow(
     clippy::excessive_precision,

@@ -23,7 +23,7 @@ pub const PAPER_GOAL_TOLERANCE: f64 = 0.1;
 /// Default mutation rate of the base joint. The paper's best rates lie on the
 /// line from (base 0.4, distal 0.9) to (0.9, 0.4) of its Fig. 10; we take the
 /// point (0.5, 0.8) on it. With our default Gaussian mutation the landscape
-/// is flat (`cargo xtask mutation-sweep`: 63–87% of goals reached over the
+/// is flat (`cargo xtask mutation-sweep`: 57–84% of goals reached over the
 /// whole grid, 82% at this point; see docs/reproduction.md).
 pub const DEFAULT_BASE_MUTATION: f64 = 0.5;
 /// Default mutation rate of the distal joint (see [`DEFAULT_BASE_MUTATION`]).
@@ -342,9 +342,10 @@ pub struct IkSolution {
 /// Evolves `population` against `problem` until a free configuration is
 /// within `tolerance` of the goal or the generation budget is spent.
 ///
-/// A run that ends on a colliding best below the target (possible only when
-/// the problem's collision floor is below the tolerance) is continued with
-/// the remaining budget; a continuation that makes no progress ends it.
+/// The GA stops when the best fitness drops below the goal tolerance. Because
+/// [`IkProblem`] floors the distance of colliding arms at the tolerance (see
+/// its docs), only a free arm can score below it, so stopping there means the
+/// goal is reached.
 pub fn solve_ik<R: Rng + ?Sized>(
     problem: &IkProblem<'_>,
     population: &mut Population,
@@ -353,36 +354,26 @@ pub fn solve_ik<R: Rng + ?Sized>(
 ) -> IkSolution {
     let mut ga = config.ga.clone();
     ga.target_fitness = Some(config.goal_tolerance);
-    let budget = ga.max_generations;
-    let (mut generations, mut evaluations) = (0usize, 0u64);
-    loop {
-        ga.max_generations = budget - generations;
-        let stats = population
-            .evolve(problem, &ga, rng)
-            .expect("the planner builds the population and configuration consistently");
-        generations += stats.generations;
-        evaluations += stats.evaluations;
-        let (best, _) = population.best().expect("evaluated");
-        let (distance, free) = problem.evaluate(best);
-        let reached = free && distance < config.goal_tolerance;
-        if reached || !stats.reached_target || generations >= budget || stats.generations == 0 {
-            return IkSolution {
-                angles: best.to_vec(),
-                distance,
-                free,
-                reached,
-                generations,
-                evaluations,
-            };
-        }
+    let stats = population
+        .evolve(problem, &ga, rng)
+        .expect("the planner builds the population and configuration consistently");
+    let (best, _) = population.best().expect("evaluated");
+    let (distance, free) = problem.evaluate(best);
+    IkSolution {
+        angles: best.to_vec(),
+        distance,
+        free,
+        reached: free && distance < config.goal_tolerance,
+        generations: stats.generations,
+        evaluations: stats.evaluations,
     }
 }
 
 /// Why the LMP gave up on a path.
 #[derive(Clone, Debug, PartialEq)]
 pub enum LmpFailure {
-    /// The best configuration for intermediate goal `goal` (1-based count
-    /// along the path) stayed farther than `fail_factor` spacings from it.
+    /// The best configuration for intermediate goal `goal` stayed farther
+    /// than `fail_factor` spacings from it.
     TooFar {
         /// Index of the goal along the path, from 0.
         goal: usize,
