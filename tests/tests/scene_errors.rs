@@ -312,3 +312,18 @@ fn a_missing_file_is_an_error_not_a_panic() {
     assert!(out.stderr.contains("/nonexistent/scene.ron"));
     assert!(out.stderr.contains("cannot read"));
 }
+
+#[test]
+fn a_workspace_beyond_the_tolerance_range_is_rejected() {
+    let text = Case::default().text().replace(
+        "(width: 40.0, height: 30.0)",
+        "(width: 40000.0, height: 30.0)",
+    );
+    assert_rejected(
+        "huge_workspace",
+        &text,
+        3,
+        24,
+        &["workspace width", "rescale"],
+    );
+}

@@ -6,11 +6,12 @@
 //! writes and that `readBenchmarkLog` in OMPL's `ompl_benchmark_statistics.py`
 //! reads (grammar in OMPL's `doc/markdown/benchmark.md`, "The benchmark
 //! logfile format"). The parser is line-based and strict about a few things
-//! that the grammar does not make obvious; this writer follows the parser:
+//! that the grammar does not make obvious; this writer follows the parser and
+//! refuses (with a [`LogError`]) input that it would not read back faithfully:
 //!
 //! - Single-token fields: the experiment name and the host name are read as
-//!   the *last* whitespace-separated token of their line, so whitespace in them
-//!   is written as `_` (`my experiment` would otherwise become `experiment`).
+//!   the *last* whitespace-separated token of their line, so they must be one
+//!   non-empty token (`my experiment` would otherwise become `experiment`).
 //! - Counted lines are matched on fixed words: `N experiment properties` (even
 //!   for N = 1), `N runs per planner`, `N planners` (even for N = 1), `N enum
 //!   type(s)`; the other counts only read the leading number.
@@ -24,21 +25,17 @@
 //!   The column is added with an unquoted `ALTER TABLE`, so it must be an SQL
 //!   identifier that is not a keyword, must not clash (case-insensitively) with
 //!   another column of the same table, and `id`/`experimentid`/`plannerid` are
-//!   taken.
+//!   taken. A run row must have exactly one value per property.
 //! - The setup text is a `<<<|` … `|>>>` block read until a line *starting*
 //!   with `|>>>`; a block without that line makes the parser loop forever, so
 //!   the text always gets a final newline, and text lines that start with
 //!   `|>>>` are indented by one space.
 //! - The parser reads the file in Python's universal-newline mode, so `\r` is a
-//!   line break too; it is removed from one-line fields.
+//!   line break too; one-line fields (planner names, parameters) must contain
+//!   neither `\n` nor `\r`.
 //!
-//! [`write_log`] never fails: it repairs what would break the parser (and says
-//! so in its documentation). [`try_write_log`] refuses such input instead and
-//! also writes the optional parts (experiment properties, enum types, progress
-//! properties); use it when the input comes from code that could be wrong.
-
-// A general writer: not every caller uses every item (e.g. only `write_log`).
-#![allow(dead_code, reason = "library-style module; callers use a subset")]
+//! [`try_write_log`] writes the log, including the optional parts in
+//! [`LogExtras`] (experiment properties, enum types, progress properties).
 
 use std::collections::{HashMap, HashSet};
 use std::fmt::{self, Write as _};
@@ -46,9 +43,9 @@ use std::fmt::{self, Write as _};
 /// The experiment header: what was run, where, when, and with which limits.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Experiment {
-    /// Experiment name (one token in the database: whitespace becomes `_`).
+    /// Experiment name (one non-empty token: the parser keeps only the last word).
     pub name: String,
-    /// Host name (one token: whitespace becomes `_`).
+    /// Host name (one non-empty token, like `name`).
     pub host: String,
     /// CPU description (multi-line text; may be empty).
     pub cpu: String,
@@ -386,38 +383,22 @@ pub fn standard_properties() -> Vec<(String, PropertyType)> {
     .collect()
 }
 
-/// Writes the log of `experiment` with `planners`; never fails.
-///
-/// Input the parser would choke on is repaired rather than refused: rows are
-/// padded with missing values or cut to the number of properties; newlines in
-/// one-line fields become spaces; a property name that is not a usable column
-/// name (a SQL keyword such as `order`, a clash with another column, a
-/// leading digit, punctuation) is rewritten to one that is (e.g. `order` →
-/// `order value`, a second `time` → `time 2`). Valid names are written
-/// unchanged. Use [`try_write_log`] to get an error instead.
-pub fn write_log(experiment: &Experiment, planners: &[PlannerBlock]) -> String {
-    let mut writer = Writer::new(Mode::Repair);
-    match writer.log(experiment, planners, &LogExtras::default()) {
-        Ok(()) => writer.out,
-        // Repair mode only fails on inconsistent extras, and there are none.
-        Err(_) => writer.out,
-    }
-}
-
 /// Writes the log of `experiment` with `planners` and the optional `extras`,
 /// or says why the input would not be read back faithfully by
 /// `ompl_benchmark_statistics`.
 ///
-/// Besides what [`write_log`] repairs, this checks that every value fits its
-/// column type, that each planner has `experiment.run_count` runs (unless it
-/// is 0), that planner names are unique, that ENUM values index their enum
-/// type, and that progress data has one series per run and a `time` column.
+/// This checks that one-line and one-token fields are well formed, that every
+/// property name becomes a valid, free column, that every run row has one
+/// value per property and each value fits its column type, that each planner
+/// has `experiment.run_count` runs (unless it is 0), that planner names are
+/// unique, that ENUM values index their enum type, and that progress data has
+/// one series per run and a `time` column.
 pub fn try_write_log(
     experiment: &Experiment,
     planners: &[PlannerBlock],
     extras: &LogExtras,
 ) -> Result<String, LogError> {
-    let mut writer = Writer::new(Mode::Strict);
+    let mut writer = Writer::new();
     writer.log(experiment, planners, extras)?;
     Ok(writer.out)
 }
@@ -517,48 +498,6 @@ fn name_problem(name: &str, taken: &[&str]) -> Option<&'static str> {
     None
 }
 
-/// Turns `name` into a usable property name for repair mode.
-fn repair_name(name: &str, taken: &[&str]) -> String {
-    let cleaned: String = name
-        .chars()
-        .map(|c| match c {
-            c if c.is_ascii_alphanumeric() || c == '_' => c,
-            c if c.is_whitespace() => ' ',
-            _ => '_',
-        })
-        .collect();
-    let mut repaired = cleaned.split_whitespace().collect::<Vec<_>>().join(" ");
-    if repaired.is_empty() {
-        repaired = "unnamed".to_owned();
-    }
-    if repaired.starts_with(|c: char| c.is_ascii_digit()) {
-        repaired.insert_str(0, "p ");
-    }
-    if name_problem(&repaired, taken).is_some() {
-        repaired.push_str(" value");
-    }
-    repaired
-}
-
-/// One line of text for the log: line breaks (as Python reads them) become spaces.
-fn one_line(text: &str) -> String {
-    text.replace("\r\n", " ").replace(['\r', '\n'], " ")
-}
-
-/// One whitespace-free token: what the parser keeps of the experiment and host names.
-fn one_token(text: &str, fallback: &str) -> String {
-    let token = text
-        .split(|c: char| c.is_whitespace() || c.is_control())
-        .filter(|s| !s.is_empty())
-        .collect::<Vec<_>>()
-        .join("_");
-    if token.is_empty() {
-        fallback.to_owned()
-    } else {
-        token
-    }
-}
-
 /// Text for a `<<<|` … `|>>>` block: normalised line ends, a final newline,
 /// and no line that the parser would take for the end marker.
 fn block_text(text: &str) -> String {
@@ -574,18 +513,122 @@ fn block_text(text: &str) -> String {
     out
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Mode {
-    /// Report the first problem as an error.
-    Strict,
-    /// Repair problems silently.
-    Repair,
+/// Checks that `text` is one line as Python reads it (no `\n` or `\r`).
+fn check_one_line(text: &str, field: &str) -> Result<(), LogError> {
+    if text.contains(['\n', '\r']) {
+        return Err(LogError::InvalidText {
+            field: field.to_owned(),
+            reason: "contains a line break",
+        });
+    }
+    Ok(())
 }
 
-/// Renders a log into `out`.
+/// Checks that `text` is one non-empty, whitespace-free token (the parser
+/// keeps only the last word of such a line).
+fn check_one_token(text: &str, field: &str) -> Result<(), LogError> {
+    if text.is_empty() {
+        return Err(LogError::InvalidText {
+            field: field.to_owned(),
+            reason: "is empty",
+        });
+    }
+    if text.contains(|c: char| c.is_whitespace() || c.is_control()) {
+        return Err(LogError::InvalidText {
+            field: field.to_owned(),
+            reason: "must be one token (the parser keeps only the last word)",
+        });
+    }
+    Ok(())
+}
+
+/// Checks that a header number is finite.
+fn check_finite(x: f64, field: &str) -> Result<(), LogError> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(LogError::NonFinite {
+            field: field.to_owned(),
+        })
+    }
+}
+
+/// Checks that `row` has exactly one value per property and that each value
+/// fits its property's type.
+fn check_row(
+    planner: &str,
+    run: usize,
+    row: &[Value],
+    properties: &[(String, PropertyType)],
+) -> Result<(), LogError> {
+    if row.len() != properties.len() {
+        return Err(LogError::RowLength {
+            planner: planner.to_owned(),
+            run,
+            expected: properties.len(),
+            found: row.len(),
+        });
+    }
+    for (value, (name, ty)) in row.iter().zip(properties) {
+        if !value.fits(*ty) {
+            return Err(LogError::TypeMismatch {
+                planner: planner.to_owned(),
+                run,
+                property: name.clone(),
+                expected: *ty,
+                found: *value,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks property names: each must be a usable column, distinct within
+/// `properties`, and spelled like any column of the same name (up to case)
+/// that an earlier planner declared; `columns` records the declared columns,
+/// lower-cased → spelling, over all planners.
+fn check_property_names(
+    context: &str,
+    properties: &[(String, PropertyType)],
+    taken: &[&str],
+    columns: &mut HashMap<String, String>,
+) -> Result<(), LogError> {
+    let invalid = |name: &str, reason| LogError::InvalidName {
+        context: context.to_owned(),
+        name: name.to_owned(),
+        reason,
+    };
+    let mut local = HashSet::new();
+    for (name, _) in properties {
+        if let Some(reason) = name_problem(name, taken) {
+            return Err(invalid(name, reason));
+        }
+        let column = column_of(name);
+        if !local.insert(column.to_ascii_lowercase()) {
+            return Err(invalid(
+                name,
+                "appears twice (column names ignore case and spacing)",
+            ));
+        }
+        match columns.get(&column.to_ascii_lowercase()) {
+            Some(earlier) if *earlier != column => {
+                return Err(invalid(
+                    name,
+                    "differs only in case from a column of an earlier planner",
+                ));
+            }
+            Some(_) => {}
+            None => {
+                columns.insert(column.to_ascii_lowercase(), column);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Renders a log into `out`, failing on the first problem.
 #[derive(Debug)]
 struct Writer {
-    mode: Mode,
     out: String,
     /// Run columns already declared, lower-cased → spelling, over all planners
     /// (SQLite columns are case-insensitive and shared by all planners).
@@ -595,20 +638,11 @@ struct Writer {
 }
 
 impl Writer {
-    fn new(mode: Mode) -> Self {
+    fn new() -> Self {
         Writer {
-            mode,
             out: String::new(),
             run_columns: HashMap::new(),
             progress_columns: HashMap::new(),
-        }
-    }
-
-    /// In strict mode, fails with `error`; in repair mode, lets the caller repair.
-    fn flag(&self, error: LogError) -> Result<(), LogError> {
-        match self.mode {
-            Mode::Strict => Err(error),
-            Mode::Repair => Ok(()),
         }
     }
 
@@ -618,43 +652,6 @@ impl Writer {
         self.out.push('\n');
     }
 
-    fn finite(&self, x: f64, field: &str) -> Result<(), LogError> {
-        if x.is_finite() {
-            Ok(())
-        } else {
-            self.flag(LogError::NonFinite {
-                field: field.to_owned(),
-            })
-        }
-    }
-
-    /// A one-line field: checked in strict mode, flattened in repair mode.
-    fn one_line_field(&self, text: &str, field: &str) -> Result<String, LogError> {
-        if text.contains(['\n', '\r']) {
-            self.flag(LogError::InvalidText {
-                field: field.to_owned(),
-                reason: "contains a line break",
-            })?;
-        }
-        Ok(one_line(text))
-    }
-
-    /// A one-token field: checked in strict mode, joined with `_` in repair mode.
-    fn one_token_field(&self, text: &str, field: &str, fallback: &str) -> Result<String, LogError> {
-        if text.is_empty() {
-            self.flag(LogError::InvalidText {
-                field: field.to_owned(),
-                reason: "is empty",
-            })?;
-        } else if text.contains(|c: char| c.is_whitespace() || c.is_control()) {
-            self.flag(LogError::InvalidText {
-                field: field.to_owned(),
-                reason: "must be one token (the parser keeps only the last word)",
-            })?;
-        }
-        Ok(one_token(text, fallback))
-    }
-
     fn log(
         &mut self,
         exp: &Experiment,
@@ -662,7 +659,7 @@ impl Writer {
         extras: &LogExtras,
     ) -> Result<(), LogError> {
         if planners.is_empty() {
-            self.flag(LogError::NoPlanners)?;
+            return Err(LogError::NoPlanners);
         }
         if extras.progress.len() > planners.len() {
             return Err(LogError::Progress {
@@ -678,16 +675,16 @@ impl Writer {
         let mut names = HashSet::new();
         for (index, planner) in planners.iter().enumerate() {
             if !names.insert(planner.name.as_str()) {
-                self.flag(LogError::DuplicatePlanner {
+                return Err(LogError::DuplicatePlanner {
                     name: planner.name.clone(),
-                })?;
+                });
             }
             if exp.run_count != 0 && planner.runs.len() != exp.run_count {
-                self.flag(LogError::RunCount {
+                return Err(LogError::RunCount {
                     planner: planner.name.clone(),
                     expected: exp.run_count,
                     found: planner.runs.len(),
-                })?;
+                });
             }
             let progress = extras.progress.get(index).and_then(Option::as_ref);
             self.planner(planner, progress, &extras.enums)?;
@@ -702,49 +699,41 @@ impl Writer {
         planner_count: usize,
     ) -> Result<(), LogError> {
         let words: Vec<&str> = exp.version.split_whitespace().collect();
-        let (library, version) = match words.as_slice() {
-            [library, version] => (*library, *version),
-            _ => {
-                self.flag(LogError::InvalidText {
-                    field: "version".to_owned(),
-                    reason: "must be \"<library> <version>\"",
-                })?;
-                match words.as_slice() {
-                    [] => ("unknown", "0.0.0"),
-                    [version] => ("unknown", *version),
-                    [library, .., version] => (*library, *version),
-                }
-            }
+        let [library, version] = words[..] else {
+            return Err(LogError::InvalidText {
+                field: "version".to_owned(),
+                reason: "must be \"<library> <version>\"",
+            });
         };
         // The parser stores "<first word> <last word>" of this line.
         self.line(format_args!("{library} version {version}"));
-        let name = self.one_token_field(&exp.name, "experiment name", "NO_NAME")?;
-        self.line(format_args!("Experiment {name}"));
+        check_one_token(&exp.name, "experiment name")?;
+        self.line(format_args!("Experiment {}", exp.name));
         self.experiment_properties(&extras.experiment_properties)?;
-        let host = self.one_token_field(&exp.host, "host", "UNKNOWN")?;
-        self.line(format_args!("Running on {host}"));
+        check_one_token(&exp.host, "host")?;
+        self.line(format_args!("Running on {}", exp.host));
         self.line(format_args!("Starting at {}", format_utc(exp.date_unix_s)));
         let setup = block_text(&exp.setup);
         self.line(format_args!("<<<|\n{setup}|>>>"));
         // OMPL always writes the (optional in the grammar) cpu block.
         let cpu = block_text(&exp.cpu);
         self.line(format_args!("<<<|\n{cpu}|>>>"));
-        self.finite(exp.time_limit_s, "time limit")?;
-        self.finite(exp.memory_limit_mb, "memory limit")?;
-        self.finite(exp.total_time_s, "total time")?;
+        check_finite(exp.time_limit_s, "time limit")?;
+        check_finite(exp.memory_limit_mb, "memory limit")?;
+        check_finite(exp.total_time_s, "total time")?;
         self.line(format_args!("{} is the random seed", exp.seed));
         self.line(format_args!(
             "{} seconds per run",
-            format_header_real(exp.time_limit_s)
+            format_real(exp.time_limit_s)
         ));
         self.line(format_args!(
             "{} MB per run",
-            format_header_real(exp.memory_limit_mb)
+            format_real(exp.memory_limit_mb)
         ));
         self.line(format_args!("{} runs per planner", exp.run_count));
         self.line(format_args!(
             "{} seconds spent to collect the data",
-            format_header_real(exp.total_time_s)
+            format_real(exp.total_time_s)
         ));
         self.enums(&extras.enums)?;
         // "planners" even for one: the parser matches the last word exactly.
@@ -823,58 +812,6 @@ impl Writer {
         Ok(())
     }
 
-    /// Checks (strict) or repairs property names, keeping column spellings
-    /// consistent across planners via `columns`.
-    fn property_names(
-        &self,
-        context: &str,
-        properties: &[(String, PropertyType)],
-        taken: &[&str],
-        columns: &mut HashMap<String, String>,
-    ) -> Result<Vec<String>, LogError> {
-        let mut names = Vec::with_capacity(properties.len());
-        let mut local = HashSet::new();
-        for (name, _) in properties {
-            let mut name = name.clone();
-            if let Some(reason) = name_problem(&name, taken) {
-                self.flag(LogError::InvalidName {
-                    context: context.to_owned(),
-                    name: name.clone(),
-                    reason,
-                })?;
-                name = repair_name(&name, taken);
-            }
-            let base = name.clone();
-            let mut suffix = 2;
-            while !local.insert(column_of(&name).to_ascii_lowercase()) {
-                self.flag(LogError::InvalidName {
-                    context: context.to_owned(),
-                    name: name.clone(),
-                    reason: "appears twice (column names ignore case and spacing)",
-                })?;
-                name = format!("{base} {suffix}");
-                suffix += 1;
-            }
-            let column = column_of(&name);
-            match columns.get(&column.to_ascii_lowercase()) {
-                Some(earlier) if *earlier != column => {
-                    self.flag(LogError::InvalidName {
-                        context: context.to_owned(),
-                        name: name.clone(),
-                        reason: "differs only in case from a column of an earlier planner",
-                    })?;
-                    name = earlier.clone();
-                }
-                Some(_) => {}
-                None => {
-                    columns.insert(column.to_ascii_lowercase(), column);
-                }
-            }
-            names.push(name);
-        }
-        Ok(names)
-    }
-
     fn planner(
         &mut self,
         planner: &PlannerBlock,
@@ -883,47 +820,52 @@ impl Writer {
     ) -> Result<(), LogError> {
         let label = &planner.name;
         if planner.name.is_empty() {
-            self.flag(LogError::InvalidText {
+            return Err(LogError::InvalidText {
                 field: "planner name".to_owned(),
                 reason: "is empty",
-            })?;
+            });
         }
-        let name = self.one_line_field(&planner.name, "planner name")?;
-        self.line(format_args!("{name}"));
+        check_one_line(&planner.name, "planner name")?;
+        self.line(format_args!("{}", planner.name));
 
         // Sorted by name as OMPL does, so equal configurations compare equal.
-        let mut params: Vec<(String, String)> = Vec::with_capacity(planner.params.len());
-        for (key, value) in &planner.params {
+        let mut params: Vec<&(String, String)> = Vec::with_capacity(planner.params.len());
+        for param in &planner.params {
+            let (key, value) = param;
             let context = format!("parameter {key:?} of planner {label:?}");
-            params.push((
-                self.one_line_field(key, &context)?,
-                self.one_line_field(value, &context)?,
-            ));
+            check_one_line(key, &context)?;
+            check_one_line(value, &context)?;
+            params.push(param);
         }
         params.sort_by(|a, b| a.0.cmp(&b.0));
         self.line(format_args!("{} common properties", params.len()));
-        for (key, value) in &params {
+        for (key, value) in params {
             self.line(format_args!("{key} = {value}"));
         }
 
         let context = format!("properties of planner {label:?}");
-        let mut columns = std::mem::take(&mut self.run_columns);
-        let names = self.property_names(&context, &planner.properties, RUNS_COLUMNS, &mut columns);
-        self.run_columns = columns;
-        let names = names?;
-        for (position, (name, (_, ty))) in names.iter().zip(&planner.properties).enumerate() {
+        check_property_names(
+            &context,
+            &planner.properties,
+            RUNS_COLUMNS,
+            &mut self.run_columns,
+        )?;
+        for (position, (name, ty)) in planner.properties.iter().enumerate() {
             if *ty == PropertyType::Enum {
-                self.check_enum(name, position, &planner.runs, enums)?;
+                check_enum(name, position, &planner.runs, enums)?;
             }
         }
-        self.line(format_args!("{} properties for each run", names.len()));
-        for (name, (_, ty)) in names.iter().zip(&planner.properties) {
+        self.line(format_args!(
+            "{} properties for each run",
+            planner.properties.len()
+        ));
+        for (name, ty) in &planner.properties {
             self.line(format_args!("{name} {ty}"));
         }
 
         self.line(format_args!("{} runs", planner.runs.len()));
         for (run, row) in planner.runs.iter().enumerate() {
-            let row = self.checked_row(label, run, row, &planner.properties)?;
+            check_row(label, run, row, &planner.properties)?;
             let mut text = String::new();
             for value in row {
                 text.push_str(&value.field());
@@ -939,69 +881,7 @@ impl Writer {
         Ok(())
     }
 
-    /// An ENUM column needs an enum type of its column name, and its values
-    /// must index it (checked in strict mode only).
-    fn check_enum(
-        &self,
-        name: &str,
-        position: usize,
-        runs: &[Vec<Value>],
-        enums: &[EnumType],
-    ) -> Result<(), LogError> {
-        let Some(e) = enums.iter().find(|e| e.name == column_of(name)) else {
-            return self.flag(LogError::Enum {
-                property: name.to_owned(),
-                reason: "no enum type of that name".to_owned(),
-            });
-        };
-        for (run, row) in runs.iter().enumerate() {
-            if let Some(Value::Integer(v)) = row.get(position)
-                && !usize::try_from(*v).is_ok_and(|v| v < e.values.len())
-            {
-                return self.flag(LogError::Enum {
-                    property: name.to_owned(),
-                    reason: format!("run {run} has value {v}, outside 0..{}", e.values.len()),
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// A row of exactly one value per property: checked in strict mode,
-    /// padded with missing values or cut in repair mode.
-    fn checked_row(
-        &self,
-        planner: &str,
-        run: usize,
-        row: &[Value],
-        properties: &[(String, PropertyType)],
-    ) -> Result<Vec<Value>, LogError> {
-        if row.len() != properties.len() {
-            self.flag(LogError::RowLength {
-                planner: planner.to_owned(),
-                run,
-                expected: properties.len(),
-                found: row.len(),
-            })?;
-        }
-        let mut values = Vec::with_capacity(properties.len());
-        for (index, (name, ty)) in properties.iter().enumerate() {
-            let value = row.get(index).copied().unwrap_or(Value::Missing);
-            if !value.fits(*ty) {
-                self.flag(LogError::TypeMismatch {
-                    planner: planner.to_owned(),
-                    run,
-                    property: name.clone(),
-                    expected: *ty,
-                    found: value,
-                })?;
-            }
-            values.push(value);
-        }
-        Ok(values)
-    }
-
-    /// The optional progress section (strict mode only reaches it with data).
+    /// The optional progress section.
     fn progress(&mut self, planner: &PlannerBlock, progress: &Progress) -> Result<(), LogError> {
         let label = planner.name.clone();
         let fail = |reason: String| LogError::Progress {
@@ -1023,15 +903,12 @@ impl Writer {
             return Err(fail("needs a \"time\" property of type REAL".to_owned()));
         }
         let context = format!("progress properties of planner {label:?}");
-        let mut columns = std::mem::take(&mut self.progress_columns);
-        let names = self.property_names(
+        check_property_names(
             &context,
             &progress.properties,
             PROGRESS_COLUMNS,
-            &mut columns,
-        );
-        self.progress_columns = columns;
-        let names = names?;
+            &mut self.progress_columns,
+        )?;
         let time_column = progress
             .properties
             .iter()
@@ -1059,7 +936,7 @@ impl Writer {
             }
             let mut text = String::new();
             for sample in samples {
-                let sample = self.checked_row(&label, run, sample, &progress.properties)?;
+                check_row(&label, run, sample, &progress.properties)?;
                 for value in sample {
                     text.push_str(&value.field());
                     text.push(',');
@@ -1070,9 +947,9 @@ impl Writer {
         }
         self.line(format_args!(
             "{} progress properties for each run",
-            names.len()
+            progress.properties.len()
         ));
-        for (name, (_, ty)) in names.iter().zip(&progress.properties) {
+        for (name, ty) in &progress.properties {
             self.line(format_args!("{name} {ty}"));
         }
         self.line(format_args!("{} runs", rows.len()));
@@ -1083,18 +960,31 @@ impl Writer {
     }
 }
 
-/// Header numbers: like run values, but non-finite ones (only possible in
-/// repair mode) are written the way Python's `float()` reads them.
-fn format_header_real(x: f64) -> String {
-    if x.is_finite() {
-        format_real(x)
-    } else if x.is_nan() {
-        "nan".to_owned()
-    } else if x > 0.0 {
-        "inf".to_owned()
-    } else {
-        "-inf".to_owned()
+/// An ENUM column needs an enum type of its column name, and its values
+/// must index it.
+fn check_enum(
+    name: &str,
+    position: usize,
+    runs: &[Vec<Value>],
+    enums: &[EnumType],
+) -> Result<(), LogError> {
+    let Some(e) = enums.iter().find(|e| e.name == column_of(name)) else {
+        return Err(LogError::Enum {
+            property: name.to_owned(),
+            reason: "no enum type of that name".to_owned(),
+        });
+    };
+    for (run, row) in runs.iter().enumerate() {
+        if let Some(Value::Integer(v)) = row.get(position)
+            && !usize::try_from(*v).is_ok_and(|v| v < e.values.len())
+        {
+            return Err(LogError::Enum {
+                property: name.to_owned(),
+                reason: format!("run {run} has value {v}, outside 0..{}", e.values.len()),
+            });
+        }
     }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -1152,6 +1042,11 @@ mod tests {
         text.lines().collect()
     }
 
+    /// The log of valid input without extras.
+    fn write(experiment: &Experiment, planners: &[PlannerBlock]) -> String {
+        try_write_log(experiment, planners, &LogExtras::default()).expect("valid input")
+    }
+
     /// The run rows of the first planner block, as the parser sees them.
     fn run_rows(log: &str) -> Vec<String> {
         let all = lines(log);
@@ -1205,14 +1100,10 @@ classes tried INTEGER
 2 runs
 0.25; 1; 12.5; 3; \n10; 0; ; 7; \n.
 ";
-        assert_eq!(write_log(&experiment(), &[planner("hgpp all")]), expected);
-    }
-
-    #[test]
-    fn valid_input_is_written_identically_by_both_entry_points() {
-        let planners = [planner("hgpp-shortest"), planner("hgpp-all")];
-        let strict = try_write_log(&experiment(), &planners, &LogExtras::default());
-        assert_eq!(strict, Ok(write_log(&experiment(), &planners)));
+        assert_eq!(
+            try_write_log(&experiment(), &[planner("hgpp all")], &LogExtras::default()),
+            Ok(expected.to_owned())
+        );
     }
 
     #[test]
@@ -1263,7 +1154,7 @@ classes tried INTEGER
     #[test]
     fn run_rows_have_one_field_per_property() {
         let block = planner("p");
-        let rows = run_rows(&write_log(&experiment(), std::slice::from_ref(&block)));
+        let rows = run_rows(&write(&experiment(), std::slice::from_ref(&block)));
         assert_eq!(rows.len(), block.runs.len());
         for row in rows {
             // The parser splits on "; " and drops the last (empty) piece.
@@ -1275,7 +1166,7 @@ classes tried INTEGER
 
     #[test]
     fn booleans_are_written_as_one_and_zero() {
-        let rows = run_rows(&write_log(&experiment(), &[planner("p")]));
+        let rows = run_rows(&write(&experiment(), &[planner("p")]));
         let solved: Vec<&str> = rows
             .iter()
             .map(|r| r.split("; ").nth(1).unwrap_or("?"))
@@ -1303,34 +1194,23 @@ classes tried INTEGER
             Value::Real(f64::NAN),
             Value::Missing,
         ]);
-        let log = write_log(
+        // Missing values are valid in any column.
+        let log = write(
             &Experiment {
                 run_count: 4,
                 ..experiment()
             },
-            std::slice::from_ref(&block),
+            &[block],
         );
         assert_eq!(
             run_rows(&log),
             ["; ; 1; ; ", "; ; 1; ; ", "; ; 1; ; ", "2; ; ; ; "]
         );
-        // Missing values are valid in any column.
-        assert!(
-            try_write_log(
-                &Experiment {
-                    run_count: 4,
-                    ..experiment()
-                },
-                &[block],
-                &LogExtras::default()
-            )
-            .is_ok()
-        );
     }
 
     #[test]
     fn names_with_spaces_are_kept() {
-        let log = write_log(&experiment(), &[planner("hgpp all classes")]);
+        let log = write(&experiment(), &[planner("hgpp all classes")]);
         let all = lines(&log);
         assert!(all.contains(&"hgpp all classes"));
         assert!(all.contains(&"classes tried INTEGER"));
@@ -1338,33 +1218,93 @@ classes tried INTEGER
     }
 
     #[test]
-    fn regression_experiment_and_host_names_are_single_tokens() {
+    fn regression_experiment_and_host_names_must_be_single_tokens() {
         // The parser keeps only the last word of these lines.
-        let exp = Experiment {
+        let log = write(&experiment(), &[planner("p")]);
+        assert!(lines(&log).contains(&"Experiment robustness-maze"), "{log}");
+        assert!(lines(&log).contains(&"Running on lab1"), "{log}");
+        let refused =
+            |exp: Experiment| match try_write_log(&exp, &[planner("p")], &LogExtras::default()) {
+                Err(LogError::InvalidText { field, reason }) => Some((field, reason)),
+                _ => None,
+            };
+        let spaced = Experiment {
             name: "my robustness run".to_owned(),
-            host: " lab\t1 ".to_owned(),
             ..experiment()
         };
-        let log = write_log(&exp, &[planner("p")]);
-        assert!(
-            lines(&log).contains(&"Experiment my_robustness_run"),
-            "{log}"
+        assert_eq!(
+            refused(spaced),
+            Some((
+                "experiment name".to_owned(),
+                "must be one token (the parser keeps only the last word)"
+            ))
         );
-        assert!(lines(&log).contains(&"Running on lab_1"), "{log}");
-        let empty = write_log(
-            &Experiment {
-                name: String::new(),
-                host: String::new(),
-                ..experiment()
-            },
-            &[planner("p")],
+        let tabbed = Experiment {
+            host: "lab\t1".to_owned(),
+            ..experiment()
+        };
+        assert_eq!(
+            refused(tabbed),
+            Some((
+                "host".to_owned(),
+                "must be one token (the parser keeps only the last word)"
+            ))
         );
-        assert!(lines(&empty).contains(&"Experiment NO_NAME"), "{empty}");
-        assert!(lines(&empty).contains(&"Running on UNKNOWN"), "{empty}");
+        let unnamed = Experiment {
+            name: String::new(),
+            ..experiment()
+        };
+        assert_eq!(
+            refused(unnamed),
+            Some(("experiment name".to_owned(), "is empty"))
+        );
+        let no_host = Experiment {
+            host: String::new(),
+            ..experiment()
+        };
+        assert_eq!(refused(no_host), Some(("host".to_owned(), "is empty")));
+    }
+
+    #[test]
+    fn header_needs_a_two_word_version_and_finite_numbers() {
+        let exp = Experiment {
+            version: "hgpp".to_owned(),
+            ..experiment()
+        };
         assert!(matches!(
             try_write_log(&exp, &[planner("p")], &LogExtras::default()),
-            Err(LogError::InvalidText { .. })
+            Err(LogError::InvalidText { ref field, .. }) if field == "version"
         ));
+        for (exp, field) in [
+            (
+                Experiment {
+                    time_limit_s: f64::NAN,
+                    ..experiment()
+                },
+                "time limit",
+            ),
+            (
+                Experiment {
+                    memory_limit_mb: f64::INFINITY,
+                    ..experiment()
+                },
+                "memory limit",
+            ),
+            (
+                Experiment {
+                    total_time_s: f64::NEG_INFINITY,
+                    ..experiment()
+                },
+                "total time",
+            ),
+        ] {
+            assert_eq!(
+                try_write_log(&exp, &[planner("p")], &LogExtras::default()),
+                Err(LogError::NonFinite {
+                    field: field.to_owned()
+                })
+            );
+        }
     }
 
     #[test]
@@ -1375,7 +1315,7 @@ classes tried INTEGER
             cpu: "2 cores\n|>>>x".to_owned(),
             ..experiment()
         };
-        let log = write_log(&exp, &[planner("p")]);
+        let log = write(&exp, &[planner("p")]);
         let all = lines(&log);
         let open = all.iter().position(|l| *l == "<<<|").unwrap_or(0);
         let close = all.iter().position(|l| l.starts_with("|>>>")).unwrap_or(0);
@@ -1388,7 +1328,7 @@ classes tried INTEGER
         );
         assert_eq!(all[close + 5], "7 is the random seed");
         // An empty cpu text still gives a well-formed (empty) block.
-        let empty = write_log(
+        let empty = write(
             &Experiment {
                 cpu: String::new(),
                 ..experiment()
@@ -1406,19 +1346,39 @@ classes tried INTEGER
         let mut block = planner("p");
         block.params = vec![
             ("z".to_owned(), "1".to_owned()),
-            ("a".to_owned(), "2\n3".to_owned()),
+            ("a".to_owned(), "2 3".to_owned()),
         ];
-        let log = write_log(&experiment(), &[block.clone()]);
+        let log = write(&experiment(), std::slice::from_ref(&block));
         let all = lines(&log);
         let at = all
             .iter()
             .position(|l| *l == "2 common properties")
             .unwrap_or(0);
         assert_eq!(&all[at + 1..at + 3], ["a = 2 3", "z = 1"]);
-        assert!(matches!(
+        // A line break would end the parameter line early.
+        for broken in ["2\n3", "2\r3"] {
+            block.params[1].1 = broken.to_owned();
+            assert!(matches!(
+                try_write_log(
+                    &experiment(),
+                    std::slice::from_ref(&block),
+                    &LogExtras::default()
+                ),
+                Err(LogError::InvalidText {
+                    reason: "contains a line break",
+                    ..
+                })
+            ));
+        }
+        let mut block = planner("p\nq");
+        block.params.clear();
+        assert_eq!(
             try_write_log(&experiment(), &[block], &LogExtras::default()),
-            Err(LogError::InvalidText { .. })
-        ));
+            Err(LogError::InvalidText {
+                field: "planner name".to_owned(),
+                reason: "contains a line break"
+            })
+        );
     }
 
     #[test]
@@ -1464,7 +1424,7 @@ classes tried INTEGER
     }
 
     #[test]
-    fn strict_mode_rejects_rows_of_wrong_length_and_repair_mode_fixes_them() {
+    fn strict_mode_rejects_rows_of_wrong_length() {
         let mut block = planner("p");
         block.runs[0].pop();
         block.runs[1].push(Value::Integer(1));
@@ -1482,8 +1442,17 @@ classes tried INTEGER
                 found: 3
             })
         );
-        let rows = run_rows(&write_log(&experiment(), &[block]));
-        assert_eq!(rows, ["0.25; 1; 12.5; ; ", "10; 0; ; 7; "]);
+        // Too long a row is refused as well.
+        block.runs[0].push(Value::Integer(3));
+        assert_eq!(
+            try_write_log(&experiment(), &[block], &LogExtras::default()),
+            Err(LogError::RowLength {
+                planner: "p".to_owned(),
+                run: 1,
+                expected: 4,
+                found: 5
+            })
+        );
     }
 
     #[test]
@@ -1521,12 +1490,18 @@ classes tried INTEGER
             );
         }
         // Duplicates, also up to case and spacing, within one planner.
-        let mut block = planner("p");
-        block.properties[3].0 = "Solution  length".to_owned();
-        assert!(matches!(
-            try_write_log(&experiment(), &[block], &LogExtras::default()),
-            Err(LogError::InvalidName { .. })
-        ));
+        for duplicate in ["Solution  length", "solution_length", "TIME"] {
+            let mut block = planner("p");
+            block.properties[3].0 = duplicate.to_owned();
+            assert!(
+                matches!(
+                    try_write_log(&experiment(), &[block], &LogExtras::default()),
+                    Err(LogError::InvalidName { ref name, reason, .. })
+                        if name == duplicate && reason.starts_with("appears twice")
+                ),
+                "{duplicate:?}"
+            );
+        }
     }
 
     #[test]
@@ -1538,73 +1513,13 @@ classes tried INTEGER
             try_write_log(&experiment(), &planners, &LogExtras::default()),
             Err(LogError::InvalidName { ref name, .. }) if name == "Time"
         ));
-        // Repair mode writes the earlier spelling, so both share one column.
-        let log = write_log(&experiment(), &planners);
+        // The same spelling in both planners shares one column.
+        let log = write(&experiment(), &[planner("p"), planner("q")]);
         assert_eq!(
             lines(&log).iter().filter(|l| **l == "time REAL").count(),
             2,
             "{log}"
         );
-    }
-
-    #[test]
-    fn repair_mode_makes_every_column_name_usable_and_distinct() {
-        let names = [
-            "order",
-            "time",
-            "Time",
-            "1st",
-            "a-b (x)",
-            "id",
-            "",
-            "solution length",
-            "solution_length",
-        ];
-        let block = PlannerBlock {
-            name: "p".to_owned(),
-            params: vec![],
-            properties: names
-                .iter()
-                .map(|n| ((*n).to_owned(), PropertyType::Integer))
-                .collect(),
-            runs: vec![vec![Value::Integer(1); names.len()]],
-        };
-        let log = write_log(
-            &Experiment {
-                run_count: 1,
-                ..experiment()
-            },
-            &[block],
-        );
-        let all = lines(&log);
-        let at = all
-            .iter()
-            .position(|l| l.ends_with("properties for each run"))
-            .unwrap_or(0);
-        let declared = &all[at + 1..at + 1 + names.len()];
-        let mut columns = HashSet::new();
-        for line in declared {
-            let words: Vec<&str> = line.split_whitespace().collect();
-            assert_eq!(words.last(), Some(&"INTEGER"), "{line}");
-            let column = words[..words.len() - 1].join("_").to_ascii_lowercase();
-            assert!(
-                column
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_'),
-                "{column}"
-            );
-            assert!(
-                !column.starts_with(|c: char| c.is_ascii_digit()),
-                "{column}"
-            );
-            assert!(
-                !["order", "id", "experimentid", "plannerid", ""].contains(&column.as_str()),
-                "{column}"
-            );
-            assert!(columns.insert(column.clone()), "duplicate column {column}");
-        }
-        assert_eq!(declared[0], "order value INTEGER");
-        assert_eq!(declared[1], "time INTEGER");
     }
 
     #[test]
@@ -1640,7 +1555,6 @@ classes tried INTEGER
             try_write_log(&experiment(), &[], &LogExtras::default()),
             Err(LogError::NoPlanners)
         );
-        assert!(lines(&write_log(&experiment(), &[])).contains(&"0 planners"));
     }
 
     fn status_planner(values: [i64; 2]) -> PlannerBlock {

@@ -158,16 +158,8 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
                 None => {}
             }
         };
-        let results = pool.install(|| {
-            run_all(
-                &scene,
-                &config,
-                args.seed,
-                args.trials,
-                &policies,
-                &progress,
-            )
-        })?;
+        let results =
+            pool.install(|| run_all(&scene, &config, args.seed, args.trials, &progress))?;
         if let Some(b) = &bar {
             b.finish_and_clear();
         }
@@ -317,7 +309,7 @@ fn write_outputs(
     )?;
     write(
         &out.join("benchmark.log"),
-        &ompl_log(scene, args, threads, records, wall),
+        &ompl_log(scene, args, threads, records, wall)?,
     )?;
     check_with_ompl(out, args.trials);
     Ok(())
@@ -443,7 +435,7 @@ fn ompl_log(
     threads: usize,
     records: &[&Record],
     wall: f64,
-) -> String {
+) -> Result<String> {
     use crate::ompl::{Experiment, PlannerBlock, PropertyType, Value as V, standard_properties};
     let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
         .map(|s| s.trim().to_string())
@@ -505,5 +497,7 @@ fn ompl_log(
                 .collect(),
         })
         .collect::<Vec<_>>();
-    crate::ompl::write_log(&experiment, &blocks)
+    // The strict writer: a malformed row is a bug here, not something to repair.
+    crate::ompl::try_write_log(&experiment, &blocks, &crate::ompl::LogExtras::default())
+        .map_err(|e| anyhow::anyhow!("cannot write the OMPL log: {e}"))
 }

@@ -180,8 +180,18 @@ impl Record {
     }
 }
 
-/// Runs `policy` on `trial`.
+/// Runs `policy` on `trial` (the robustness task reads `ShortestOnly` off the
+/// `AllClasses` plan instead; tests compare the two).
+#[cfg(test)]
 pub fn run_trial(planner: &Planner<'_>, trial: &Trial, policy: Policy) -> Record {
+    record(trial, policy, plan_trial(planner, trial, policy))
+}
+
+fn plan_trial(
+    planner: &Planner<'_>,
+    trial: &Trial,
+    policy: Policy,
+) -> Result<planner::Plan, planner::QueryError> {
     let scene = planner.scene();
     let robot = Robot {
         base: trial.base,
@@ -191,7 +201,16 @@ pub fn run_trial(planner: &Planner<'_>, trial: &Trial, policy: Policy) -> Record
         start: trial.start,
         goal: trial.goal,
     };
-    match planner.plan_with_policy(&robot, &query, trial.plan_seed, policy) {
+    planner.plan_with_policy(&robot, &query, trial.plan_seed, policy)
+}
+
+/// The record of `policy`'s plan (or refusal) on `trial`.
+fn record(
+    trial: &Trial,
+    policy: Policy,
+    plan: Result<planner::Plan, planner::QueryError>,
+) -> Record {
+    match plan {
         Ok(plan) => {
             let failure_kind = plan.failure.as_ref().map(|f| f.kind().to_string());
             // "All classes failed" hides why; name the last class's reason.
@@ -216,7 +235,7 @@ pub fn run_trial(planner: &Planner<'_>, trial: &Trial, policy: Policy) -> Record
                 generations: plan.total_generations(),
                 evaluations: plan.evaluations,
                 continuous_valid: plan.continuous_valid,
-                path_length: plan.path.windows(2).map(|w| (w[1] - w[0]).norm()).sum(),
+                path_length: plan.attempts.last().map_or(0.0, |a| a.length),
                 configurations: plan.configurations.len(),
                 joint_variation: plan.joint_variation.clone(),
             }
@@ -241,14 +260,54 @@ pub fn run_trial(planner: &Planner<'_>, trial: &Trial, policy: Policy) -> Record
     }
 }
 
-/// Draws `trials` trials and runs every policy on each, in parallel on the
-/// current rayon pool. `progress` is called once per finished trial.
+/// The `ShortestOnly` record of a trial, read off its `AllClasses` plan.
+///
+/// Both policies draw from the same streams (the start from stream 0, class
+/// `k` from stream `k + 1`), so `ShortestOnly` makes exactly the attempts the
+/// `AllClasses` plan made on class 0, and stops where those end. Running it
+/// separately would repeat that work (a fifth of the run); a test checks
+/// that the derived record equals the one of a separate run.
+fn shortest_only_from_all(trial: &Trial, plan: &planner::Plan) -> Record {
+    let mut r = record(trial, Policy::ShortestOnly, Ok(plan.clone()));
+    let class0: Vec<&planner::hierarchical::ClassAttempt> = plan
+        .attempts
+        .iter()
+        .filter(|a| a.class_index == 0)
+        .collect();
+    let Some(last) = class0.last() else {
+        // Unreachable start or no path: the same outcome for both.
+        return r;
+    };
+    if plan.class_index == Some(0) {
+        return r;
+    }
+    r.solved = false;
+    r.failure = last
+        .failure
+        .as_ref()
+        .map(|f| format!("classes-failed:{}", f.kind()));
+    r.failure_text = Some(planner::PlanFailure::AllClassesFailed.to_string());
+    r.time_s = last.finished_after.as_secs_f64();
+    r.class_index = None;
+    r.classes_tried = 1;
+    r.generations = plan.start_generations + class0.iter().map(|a| a.generations).sum::<usize>();
+    r.evaluations = plan.start_evaluations + class0.iter().map(|a| a.evaluations).sum::<u64>();
+    r.continuous_valid = false;
+    r.path_length = last.length;
+    r.configurations = last.configurations;
+    // Not kept for attempts that failed; summaries do not use it.
+    r.joint_variation = Vec::new();
+    r
+}
+
+/// Draws `trials` trials and runs both policies on each (`ShortestOnly`
+/// read off the `AllClasses` plan), in parallel on the current rayon pool.
+/// `progress` is called once per finished trial.
 pub fn run_all(
     scene: &Scene,
     config: &PlannerConfig,
     seed: u64,
     trials: usize,
-    policies: &[Policy],
     progress: &(dyn Fn() + Sync),
 ) -> anyhow::Result<Vec<(Trial, Vec<Record>)>> {
     let planner = Planner::new(scene, config.clone()).map_err(|e| anyhow::anyhow!("{e}"))?;
@@ -256,10 +315,12 @@ pub fn run_all(
         .into_par_iter()
         .map(|i| {
             let trial = draw_trial(scene, seed, i, &config.start_ik_config())?;
-            let records = policies
-                .iter()
-                .map(|&p| run_trial(&planner, &trial, p))
-                .collect();
+            let all = plan_trial(&planner, &trial, Policy::AllClasses);
+            let shortest = match &all {
+                Ok(plan) => shortest_only_from_all(&trial, plan),
+                Err(e) => record(&trial, Policy::ShortestOnly, Err(e.clone())),
+            };
+            let records = vec![shortest, record(&trial, Policy::AllClasses, all)];
             progress();
             Ok((trial, records))
         })
@@ -278,13 +339,12 @@ mod tests {
             .unwrap();
         let scene = Scene::load(root.join("scenes/large-obstacle.ron")).unwrap();
         let config = PlannerConfig::paper(&scene, Policy::AllClasses);
-        let policies = [Policy::ShortestOnly, Policy::AllClasses];
         let run = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            pool.install(|| run_all(&scene, &config, 11, 4, &policies, &|| {}).unwrap())
+            pool.install(|| run_all(&scene, &config, 11, 4, &|| {}).unwrap())
         };
         let strip = |v: Vec<(Trial, Vec<Record>)>| -> Vec<Value> {
             v.into_iter()
@@ -300,6 +360,40 @@ mod tests {
         let two = strip(run(2));
         assert_eq!(one.len(), 8);
         assert_eq!(one, two);
+    }
+
+    /// The derived `ShortestOnly` records equal those of separate runs, up to
+    /// the wall time (and the joint variation of failed attempts, not kept).
+    #[test]
+    fn shortest_only_read_off_all_classes_equals_a_separate_run() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .unwrap();
+        for (name, attempts) in [("large-obstacle", 1), ("narrow-passage", 2)] {
+            let scene = Scene::load(root.join(format!("scenes/{name}.ron"))).unwrap();
+            let mut config = PlannerConfig::paper(&scene, Policy::AllClasses);
+            config.class_attempts = attempts;
+            let planner = Planner::new(&scene, config.clone()).unwrap();
+            let mut failed = 0;
+            for i in 0..8 {
+                let trial = draw_trial(&scene, 21, i, &config.start_ik_config()).unwrap();
+                let plan = plan_trial(&planner, &trial, Policy::AllClasses).unwrap();
+                let derived = shortest_only_from_all(&trial, &plan);
+                let direct = run_trial(&planner, &trial, Policy::ShortestOnly);
+                let strip = |r: &Record| {
+                    let mut j = r.to_json(21);
+                    j["time_s"] = json!(0);
+                    if !r.solved {
+                        j["joint_variation"] = json!([]);
+                    }
+                    j
+                };
+                assert_eq!(strip(&derived), strip(&direct), "{name} trial {i}");
+                failed += usize::from(!direct.solved);
+            }
+            // The comparison covered failures of the shortest class too.
+            assert!(failed > 0, "{name}: no failed trial among 8");
+        }
     }
 
     #[test]

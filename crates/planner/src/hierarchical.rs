@@ -221,6 +221,14 @@ pub struct ClassAttempt {
     pub goals_reached: usize,
     /// `None` if the class succeeded.
     pub failure: Option<LmpFailure>,
+    /// Configurations this attempt produced (the start's included).
+    pub configurations: usize,
+    /// Generations this attempt used (its own start IK included).
+    pub generations: usize,
+    /// Fitness evaluations this attempt used (its own start IK included).
+    pub evaluations: u64,
+    /// Time since the query began, when this attempt ended.
+    pub finished_after: Duration,
 }
 
 /// The outcome of one query.
@@ -249,6 +257,8 @@ pub struct Plan {
     pub attempts: Vec<ClassAttempt>,
     /// Generations spent on the start IK.
     pub start_generations: usize,
+    /// Fitness evaluations spent on the start IK.
+    pub start_evaluations: u64,
     /// Generations per intermediate goal of the last attempt.
     pub generations_per_goal: Vec<usize>,
     /// Generations of every class attempt (their starts included), in all.
@@ -391,6 +401,7 @@ impl<'a> Planner<'a> {
             classes_found: 0,
             attempts: Vec::new(),
             start_generations: 0,
+            start_evaluations: 0,
             generations_per_goal: Vec::new(),
             attempt_generations: 0,
             evaluations: 0,
@@ -413,6 +424,7 @@ impl<'a> Planner<'a> {
             let start = lmp::solve_ik(&problem, &mut population, &start_config, &mut rng);
             plan.start_generations += start.generations;
             plan.evaluations += start.evaluations;
+            plan.start_evaluations += start.evaluations;
             attempt += 1;
             if start.reached || attempt >= cfg.start_attempts.max(1) {
                 break (start, population);
@@ -455,6 +467,7 @@ impl<'a> Planner<'a> {
                 // later attempts from a fresh IK solution, i.e. another arm
                 // shape at the start (streams k + 1 + attempt · 2^32).
                 let mut rng = stream(seed, (k as u64 + 1) | ((attempt as u64) << 32));
+                let (mut evaluations, mut generations) = (0u64, 0usize);
                 let (angles, initial) = if attempt == 0 {
                     (start.angles.clone(), population.clone())
                 } else {
@@ -462,9 +475,24 @@ impl<'a> Planner<'a> {
                         Population::random(problem.domains(), cfg.lmp.population, &mut rng)
                             .expect("valid population");
                     let other = lmp::solve_ik(&problem, &mut fresh, &start_config, &mut rng);
-                    plan.evaluations += other.evaluations;
-                    plan.attempt_generations += other.generations;
+                    evaluations += other.evaluations;
+                    generations += other.generations;
                     if !other.reached {
+                        plan.evaluations += evaluations;
+                        plan.attempt_generations += generations;
+                        plan.attempts.push(ClassAttempt {
+                            class_index: k,
+                            attempt,
+                            length: class.length,
+                            signature: class.signature.to_string(),
+                            goals: 0,
+                            goals_reached: 0,
+                            failure: Some(LmpFailure::NoStartConfiguration),
+                            configurations: 0,
+                            generations,
+                            evaluations,
+                            finished_after: t0.elapsed(),
+                        });
                         continue;
                     }
                     (other.angles, fresh)
@@ -478,8 +506,10 @@ impl<'a> Planner<'a> {
                     &cfg.lmp,
                     &mut rng,
                 );
-                plan.evaluations += run.evaluations;
-                plan.attempt_generations += run.generations_per_goal.iter().sum::<usize>();
+                evaluations += run.evaluations;
+                generations += run.generations_per_goal.iter().sum::<usize>();
+                plan.evaluations += evaluations;
+                plan.attempt_generations += generations;
                 plan.attempts.push(ClassAttempt {
                     class_index: k,
                     attempt,
@@ -488,6 +518,10 @@ impl<'a> Planner<'a> {
                     goals: run.goals.len(),
                     goals_reached: run.goals_reached,
                     failure: run.failure.clone(),
+                    configurations: run.configurations.len(),
+                    generations,
+                    evaluations,
+                    finished_after: t0.elapsed(),
                 });
                 plan.configurations = run.configurations;
                 plan.end_effector = run.end_effector;

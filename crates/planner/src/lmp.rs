@@ -398,6 +398,9 @@ pub enum LmpFailure {
         /// Index of the goal along the path, from 0.
         goal: usize,
     },
+    /// A retry of a class (see `PlannerConfig::class_attempts`) found no
+    /// other start configuration to begin from.
+    NoStartConfiguration,
     /// The final goal was not reached within the tolerance.
     GoalNotReached {
         /// The best distance to the final goal.
@@ -427,6 +430,9 @@ impl std::fmt::Display for LmpFailure {
                 f,
                 "intermediate goal {goal}: no configuration found that a free joint-space motion reaches"
             ),
+            LmpFailure::NoStartConfiguration => {
+                write!(f, "no other start configuration was found for a retry")
+            }
             LmpFailure::GoalNotReached { distance } => {
                 write!(f, "the final goal was missed by {distance:.3}")
             }
@@ -442,6 +448,7 @@ impl LmpFailure {
             LmpFailure::NoFreeConfiguration { .. } => "no-free-configuration",
             LmpFailure::SweptObstacle { .. } => "swept-obstacle",
             LmpFailure::BlockedMotion { .. } => "blocked-motion",
+            LmpFailure::NoStartConfiguration => "no-start-configuration",
             LmpFailure::GoalNotReached { .. } => "goal-not-reached",
         }
     }

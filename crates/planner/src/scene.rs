@@ -219,6 +219,10 @@ fn polygon_problem(e: &PolygonError) -> (Option<usize>, String) {
     (vertex, e.to_string())
 }
 
+/// The largest workspace side (and so coordinate) accepted: the range for which
+/// the tolerance policy of `geometry::tolerance` is sound.
+pub const MAX_COORDINATE: f64 = 1e4;
+
 /// Validates the raw file; reports every problem through `report(path, msg)`.
 /// Returns a scene only if the parts it is built from are valid.
 fn validate(raw: SceneFile, report: &mut impl FnMut(&str, String)) -> Option<Scene> {
@@ -229,6 +233,15 @@ fn validate(raw: SceneFile, report: &mut impl FnMut(&str, String)) -> Option<Sce
             report(
                 &format!("workspace.{field}"),
                 format!("the workspace {field} must be positive and finite, found {v}"),
+            );
+            ok = false;
+        } else if v > MAX_COORDINATE {
+            // The geometry's tolerances are sound up to 1e4 (geometry::tolerance).
+            report(
+                &format!("workspace.{field}"),
+                format!(
+                    "the workspace {field} is {v}; hgpp's geometric tolerances hold for sizes up to {MAX_COORDINATE}: rescale the scene"
+                ),
             );
             ok = false;
         }
