@@ -277,6 +277,13 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// Records a class attempt and adds its work to the plan's totals.
+    fn push_attempt(&mut self, attempt: ClassAttempt) {
+        self.evaluations += attempt.evaluations;
+        self.attempt_generations += attempt.generations;
+        self.attempts.push(attempt);
+    }
+
     /// How many distinct classes were tried.
     pub fn classes_tried(&self) -> usize {
         let mut seen: Vec<usize> = self.attempts.iter().map(|a| a.class_index).collect();
@@ -467,6 +474,20 @@ impl<'a> Planner<'a> {
                 // later attempts from a fresh IK solution, i.e. another arm
                 // shape at the start (streams k + 1 + attempt · 2^32).
                 let mut rng = stream(seed, (k as u64 + 1) | ((attempt as u64) << 32));
+                // What every record of this attempt shares.
+                let blank = ClassAttempt {
+                    class_index: k,
+                    attempt,
+                    length: class.length,
+                    signature: class.signature.to_string(),
+                    goals: 0,
+                    goals_reached: 0,
+                    failure: None,
+                    configurations: 0,
+                    generations: 0,
+                    evaluations: 0,
+                    finished_after: Duration::ZERO,
+                };
                 let (mut evaluations, mut generations) = (0u64, 0usize);
                 let (angles, initial) = if attempt == 0 {
                     (start.angles.clone(), population.clone())
@@ -478,20 +499,12 @@ impl<'a> Planner<'a> {
                     evaluations += other.evaluations;
                     generations += other.generations;
                     if !other.reached {
-                        plan.evaluations += evaluations;
-                        plan.attempt_generations += generations;
-                        plan.attempts.push(ClassAttempt {
-                            class_index: k,
-                            attempt,
-                            length: class.length,
-                            signature: class.signature.to_string(),
-                            goals: 0,
-                            goals_reached: 0,
+                        plan.push_attempt(ClassAttempt {
                             failure: Some(LmpFailure::NoStartConfiguration),
-                            configurations: 0,
                             generations,
                             evaluations,
                             finished_after: t0.elapsed(),
+                            ..blank
                         });
                         continue;
                     }
@@ -506,22 +519,15 @@ impl<'a> Planner<'a> {
                     &cfg.lmp,
                     &mut rng,
                 );
-                evaluations += run.evaluations;
-                generations += run.generations_per_goal.iter().sum::<usize>();
-                plan.evaluations += evaluations;
-                plan.attempt_generations += generations;
-                plan.attempts.push(ClassAttempt {
-                    class_index: k,
-                    attempt,
-                    length: class.length,
-                    signature: class.signature.to_string(),
+                plan.push_attempt(ClassAttempt {
                     goals: run.goals.len(),
                     goals_reached: run.goals_reached,
                     failure: run.failure.clone(),
                     configurations: run.configurations.len(),
-                    generations,
-                    evaluations,
+                    generations: generations + run.generations_per_goal.iter().sum::<usize>(),
+                    evaluations: evaluations + run.evaluations,
                     finished_after: t0.elapsed(),
+                    ..blank
                 });
                 plan.configurations = run.configurations;
                 plan.end_effector = run.end_effector;
