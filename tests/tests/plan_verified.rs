@@ -202,49 +202,57 @@ fn the_same_seed_gives_the_same_plan() {
     assert_eq!(a["evaluations"], b["evaluations"]);
 }
 
+/// Runs `hgpp plan` on a bundled scene with `extra` arguments and asserts
+/// the exit status and that standard error contains each of `needles`.
+fn assert_plan_refused(scene_name: &str, extra: &[&str], status: u8, needles: &[&str]) {
+    let path = scene(scene_name);
+    let mut args = vec!["plan", path.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let out = hgpp(&args);
+    assert_eq!(out.status, status, "{}", out.stderr);
+    for n in needles {
+        assert!(out.stderr.contains(n), "expected {n:?} in {}", out.stderr);
+    }
+}
+
 #[test]
 fn a_start_out_of_reach_is_a_clear_error() {
-    let path = scene("large-obstacle");
-    let out = hgpp(&["plan", path.to_str().unwrap(), "--start", "59,39"]);
-    assert_eq!(out.status, 1);
-    assert!(
-        out.stderr.contains("start is out of reach"),
-        "{}",
-        out.stderr
+    assert_plan_refused(
+        "large-obstacle",
+        &["--start", "59,39"],
+        1,
+        &["start is out of reach", "large-obstacle.ron"],
     );
-    assert!(out.stderr.contains("large-obstacle.ron"), "{}", out.stderr);
 }
 
 #[test]
 fn a_goal_inside_an_obstacle_is_a_clear_error() {
-    let path = scene("large-obstacle");
-    let out = hgpp(&["plan", path.to_str().unwrap(), "--goal", "30,30"]);
-    assert_eq!(out.status, 1);
-    assert!(
-        out.stderr.contains("goal (30, 30) is inside obstacle 0"),
-        "{}",
-        out.stderr
+    assert_plan_refused(
+        "large-obstacle",
+        &["--goal", "30,30"],
+        1,
+        &["goal (30, 30) is inside obstacle 0"],
     );
 }
 
 #[test]
 fn a_base_inside_an_obstacle_is_a_clear_error() {
-    let path = scene("narrow-passage");
-    let out = hgpp(&["plan", path.to_str().unwrap(), "--base", "16,20"]);
-    assert_eq!(out.status, 1);
-    assert!(
-        out.stderr.contains("base (16, 20) is inside obstacle 0"),
-        "{}",
-        out.stderr
+    assert_plan_refused(
+        "narrow-passage",
+        &["--base", "16,20"],
+        1,
+        &["base (16, 20) is inside obstacle 0"],
     );
 }
 
 #[test]
 fn a_malformed_point_is_a_usage_error() {
-    let path = scene("narrow-passage");
-    let out = hgpp(&["plan", path.to_str().unwrap(), "--start", "3;4"]);
-    assert_eq!(out.status, 2);
-    assert!(out.stderr.contains("expected `x,y`"), "{}", out.stderr);
+    assert_plan_refused(
+        "narrow-passage",
+        &["--start", "3;4"],
+        2,
+        &["expected `x,y`"],
+    );
 }
 
 #[test]
@@ -381,8 +389,10 @@ fn mutation_rates_are_given_as_base_comma_distal() {
 
 #[test]
 fn an_enormous_time_limit_is_refused_not_a_panic() {
-    let path = scene("large-obstacle");
-    let out = hgpp(&["plan", path.to_str().unwrap(), "--time-limit", "1e20"]);
-    assert_eq!(out.status, 1);
-    assert!(out.stderr.contains("--time-limit"), "{}", out.stderr);
+    assert_plan_refused(
+        "large-obstacle",
+        &["--time-limit", "1e20"],
+        1,
+        &["--time-limit"],
+    );
 }

@@ -285,10 +285,16 @@ impl Problem for IkProblem<'_> {
         let mut xs = [[0.0f64; BLOCK]; STACK_JOINTS];
         let mut ys = [[0.0f64; BLOCK]; STACK_JOINTS];
         let mut pts = [Point::origin(); STACK_JOINTS];
+        let mut theta = [[0.0f64; BLOCK]; STACK_JOINTS];
         for (block, outs) in genomes.chunks(n * BLOCK).zip(out.chunks_mut(BLOCK)) {
             // Transpose the block (joint-major) so the loops below run over
-            // contiguous lanes; a partial block is padded with zero angles.
-            let mut theta = [[0.0f64; BLOCK]; STACK_JOINTS];
+            // contiguous lanes. Only a partial (last) block needs its unused
+            // lanes cleared; their results are never read.
+            if outs.len() < BLOCK {
+                for row in theta.iter_mut().take(n) {
+                    row[outs.len()..].fill(0.0);
+                }
+            }
             for (i, g) in block.chunks_exact(n).enumerate() {
                 for (j, &a) in g.iter().enumerate() {
                     theta[j][i] = a;
