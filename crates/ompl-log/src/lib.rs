@@ -1,0 +1,1 @@
+//! OMPL benchmark log writer (skeleton; being moved here from xtask).
