@@ -46,11 +46,11 @@ fn verify(scene: &Scene, plan: &Value) {
         })
         .collect();
     assert!(configs.len() >= 2);
-    let obstacles: &[Polygon] = scene.obstacles.polygons();
-    let ws: Workspace = scene.workspace;
+    let obstacles: &[Polygon] = scene.obstacles().polygons();
+    let ws: Workspace = scene.workspace();
     let arms: Vec<Vec<Point>> = configs
         .iter()
-        .map(|c| joints(base, &scene.robot.links, c))
+        .map(|c| joints(base, &scene.robot().links, c))
         .collect();
     for (i, arm) in arms.iter().enumerate() {
         for w in arm.windows(2) {
@@ -351,14 +351,14 @@ fn continuous_plans_interpolate_without_collision() {
         for k in 0..=n {
             let t = k as f64 / n as f64;
             let q: Vec<f64> = w[0].iter().zip(&d).map(|(a, x)| a + t * x).collect();
-            let arm = joints(base, &s.robot.links, &q);
+            let arm = joints(base, &s.robot().links, &q);
             for link in arm.windows(2) {
                 let seg = Segment::new(link[0], link[1]);
                 assert!(
-                    s.workspace.contains_segment_strictly(&seg),
+                    s.workspace().contains_segment_strictly(&seg),
                     "motion {i} hits a wall"
                 );
-                for o in s.obstacles.polygons() {
+                for o in s.obstacles().polygons() {
                     assert!(
                         !o.intersects_segment(&seg),
                         "motion {i} at t = {t} hits an obstacle"

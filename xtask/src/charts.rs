@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use planner::svg::escape;
+use planner::escape_xml as escape;
 
 /// One group of bars (e.g. a scene), with one value per series.
 #[derive(Debug, Clone)]

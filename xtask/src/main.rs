@@ -7,9 +7,7 @@
 
 mod charts;
 mod experiments;
-mod ompl;
 mod robustness;
-mod trials;
 
 use std::path::{Path, PathBuf};
 
@@ -89,9 +87,9 @@ pub fn scene_files() -> Result<Vec<PathBuf>> {
     Ok(files)
 }
 
-/// Loads a scene, with the scene's own error message.
+/// Loads a scene.
 pub fn load(path: &Path) -> Result<Scene> {
-    Scene::load(path).map_err(|e| anyhow::anyhow!("{e}"))
+    Ok(Scene::load(path)?)
 }
 
 /// Writes a file, creating its directory, and says so.
@@ -112,8 +110,8 @@ fn render_scenes() -> Result<()> {
         let scene = load(&file)?;
         let out = root()
             .join("docs/scenes")
-            .join(format!("{}.svg", scene.name));
-        write(&out, &planner::svg::render_scene(&scene, None))?;
+            .join(format!("{}.svg", scene.name()));
+        write(&out, &planner::render_scene(&scene, None))?;
     }
     Ok(())
 }
@@ -124,40 +122,34 @@ fn figures() -> Result<()> {
     render_scenes()?;
     for file in scene_files()? {
         let scene = load(&file)?;
-        let gpp = planner::gpp::GlobalPlanner::new(&scene).map_err(|e| anyhow::anyhow!("{e}"))?;
-        let search = match scene.query {
+        let gpp = planner::GlobalPlanner::new(&scene)?;
+        let search = match scene.query() {
             Some(q) => Some((
                 q,
-                gpp.classes(q.start, q.goal, &planner::gpp::GppConfig::default())
-                    .map_err(|e| anyhow::anyhow!("{e}"))?,
+                gpp.classes(q.start, q.goal, &planner::GppConfig::default())?,
             )),
             None => None,
         };
-        let figure = planner::figures::graph_figure(
+        let figure = planner::graph_figure(
             &scene,
             &gpp,
             search.as_ref().map(|(q, s)| (q.start, q.goal, s)),
         );
+        let name = scene.name();
         write(
-            &root().join(format!("docs/figures/{}-graph.svg", scene.name)),
+            &root().join(format!("docs/figures/{name}-graph.svg")),
             &figure,
         )?;
-        if let Some(q) = scene.query {
-            let planner = planner::Planner::new(
-                &scene,
-                planner::PlannerConfig::paper(&scene, planner::Policy::AllClasses),
-            )
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
-            let plan = planner
-                .plan(&scene.robot, &q, 1)
-                .map_err(|e| anyhow::anyhow!("{e}"))?;
+        if let Some(q) = scene.query() {
+            let config = planner::PlannerConfig::paper(&scene, planner::Policy::AllClasses);
+            let plan = planner::Planner::new(&scene, config)?.plan(scene.robot(), &q, 1)?;
             write(
-                &root().join(format!("docs/figures/{}-plan.svg", scene.name)),
-                &planner::figures::plan_figure(&scene, &scene.robot, &plan, 3),
+                &root().join(format!("docs/figures/{name}-plan.svg")),
+                &planner::plan_figure(&scene, scene.robot(), &plan, 3),
             )?;
             write(
-                &root().join(format!("docs/figures/{}-plan.html", scene.name)),
-                &planner::figures::plan_html(&scene, &scene.robot, &plan),
+                &root().join(format!("docs/figures/{name}-plan.html")),
+                &planner::plan_html(&scene, scene.robot(), &plan),
             )?;
         }
     }

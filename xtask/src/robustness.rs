@@ -1,18 +1,18 @@
 //! `cargo xtask robustness`: the paper's 1000-trial robustness experiment
 //! (§III.A), both planners on the same random trials.
 
-use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use planner::{PlannerConfig, Policy, Scene};
+use evaluate::summary::Summary;
+use evaluate::{Contender, HierarchicalContender, Record, TrialProtocol, run_trials};
+use planner::{LmpConfig, Planner, PlannerConfig, Policy, Scene};
 use serde_json::{Value, json};
 
 use crate::charts::{BarGroup, bar_chart};
-use crate::trials::{Record, run_all};
 use crate::{load, root, scene_files, write};
 
 /// Arguments of the robustness task.
@@ -59,58 +59,6 @@ fn paper_figures(scene: &str) -> Option<(usize, usize, f64)> {
     }
 }
 
-/// Summary of one planner on one scene.
-#[derive(Debug, Clone)]
-struct Summary {
-    policy: Policy,
-    trials: usize,
-    solved: usize,
-    continuous_valid: usize,
-    mean_time: f64,
-    mean_time_solved: f64,
-    failures: BTreeMap<String, usize>,
-    evaluations: u64,
-}
-
-fn summarise(policy: Policy, records: &[&Record]) -> Summary {
-    let solved: Vec<&&Record> = records.iter().filter(|r| r.solved).collect();
-    let mean = |xs: &mut dyn Iterator<Item = f64>| {
-        let (s, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
-        if n > 0 { s / n as f64 } else { f64::NAN }
-    };
-    let mut failures = BTreeMap::new();
-    for r in records.iter().filter(|r| !r.solved) {
-        *failures
-            .entry(r.failure.clone().unwrap_or_else(|| "unknown".into()))
-            .or_insert(0) += 1;
-    }
-    Summary {
-        policy,
-        trials: records.len(),
-        solved: solved.len(),
-        continuous_valid: solved.iter().filter(|r| r.continuous_valid).count(),
-        mean_time: mean(&mut records.iter().map(|r| r.time_s)),
-        mean_time_solved: mean(&mut solved.iter().map(|r| r.time_s)),
-        failures,
-        evaluations: records.iter().map(|r| r.evaluations).sum(),
-    }
-}
-
-impl Summary {
-    fn to_json(&self) -> Value {
-        json!({
-            "planner": self.policy.name(),
-            "trials": self.trials,
-            "solved": self.solved,
-            "continuous_valid": self.continuous_valid,
-            "mean_time_s": self.mean_time,
-            "mean_time_solved_s": self.mean_time_solved,
-            "failures": self.failures,
-            "evaluations": self.evaluations,
-        })
-    }
-}
-
 pub fn run(args: &RobustnessArgs) -> Result<()> {
     let scenes = if args.scenes.is_empty() {
         scene_files()?
@@ -125,7 +73,6 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         .num_threads(threads)
         .build()
         .context("cannot start the worker threads")?;
-    let policies = [Policy::ShortestOnly, Policy::AllClasses];
     let t_all = Instant::now();
     let mut docs_summary = Vec::new();
     for file in &scenes {
@@ -133,16 +80,19 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         let mut config = PlannerConfig::paper(&scene, Policy::AllClasses);
         config.class_attempts = args.class_attempts as usize;
         let kind = crate::experiments::mutation_kind(&args.mutation)?;
-        config.lmp = planner::lmp::LmpConfig::paper(
+        config.lmp = LmpConfig::paper(
             &scene,
-            planner::lmp::DEFAULT_BASE_MUTATION,
-            planner::lmp::DEFAULT_DISTAL_MUTATION,
+            planner::DEFAULT_BASE_MUTATION,
+            planner::DEFAULT_DISTAL_MUTATION,
             kind,
         );
         config.lmp.continuous_motion = args.continuous;
         println!(
             "\n{}: {} trials, seed {}, {} threads",
-            scene.name, args.trials, args.seed, threads
+            scene.name(),
+            args.trials,
+            args.seed,
+            threads
         );
         let t0 = Instant::now();
         let done = AtomicUsize::new(0);
@@ -158,27 +108,25 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
                 None => {}
             }
         };
-        let results =
-            pool.install(|| run_all(&scene, &config, args.seed, args.trials, &progress))?;
+        let planner = Planner::new(&scene, config.clone())?;
+        let protocol = TrialProtocol::new(&planner, args.seed);
+        let contender = HierarchicalContender::new(&planner);
+        let outcomes =
+            pool.install(|| run_trials(&protocol, &contender, 0..args.trials, &progress))?;
         if let Some(b) = &bar {
             b.finish_and_clear();
         }
         let wall = t0.elapsed().as_secs_f64();
-        let records: Vec<&Record> = results.iter().flat_map(|(_, rs)| rs.iter()).collect();
-        let summaries: Vec<Summary> = policies
-            .iter()
-            .map(|&p| {
-                let rs: Vec<&Record> = records.iter().copied().filter(|r| r.policy == p).collect();
-                summarise(p, &rs)
-            })
-            .collect();
+        let records: Vec<&Record> = outcomes.iter().flat_map(|o| &o.records).collect();
+        let planners = contender.planners();
+        let summaries: Vec<Summary> = planners.iter().map(|p| Summary::of(p, &records)).collect();
         print_table(&scene, &summaries, wall);
         let out = args
             .out
             .clone()
             .map(|d| {
                 if scenes.len() > 1 {
-                    d.join(&scene.name)
+                    d.join(scene.name())
                 } else {
                     d
                 }
@@ -186,13 +134,19 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
             .unwrap_or_else(|| {
                 root()
                     .join("target/experiments")
-                    .join(format!("{}-{}", scene.name, args.seed))
+                    .join(format!("{}-{}", scene.name(), args.seed))
             });
-        write_outputs(
-            &out, file, &scene, args, threads, &config, &records, &summaries, wall,
-        )?;
+        let run = RunInfo {
+            file,
+            scene: &scene,
+            args,
+            threads,
+            config: &config,
+            wall,
+        };
+        write_outputs(&out, &run, &planners, &records, &summaries)?;
         docs_summary.push(json!({
-            "scene": scene.name,
+            "scene": scene.name(),
             "trials": args.trials,
             "seed": args.seed,
             "threads": threads,
@@ -236,11 +190,11 @@ fn print_table(scene: &Scene, summaries: &[Summary], wall: f64) {
         let failures: Vec<String> = s.failures.iter().map(|(k, v)| format!("{k} {v}")).collect();
         println!(
             "  {:<10} {:>12} {:>18} {:>12.1}ms {:>14.1}ms   {}",
-            s.policy.name(),
+            s.planner,
             format!("{}/{}", s.solved, s.trials),
             format!("{}/{}", s.continuous_valid, s.solved),
-            s.mean_time * 1e3,
-            s.mean_time_solved * 1e3,
+            s.mean_time_s * 1e3,
+            s.mean_time_solved_s * 1e3,
             if failures.is_empty() {
                 "-".to_string()
             } else {
@@ -248,7 +202,7 @@ fn print_table(scene: &Scene, summaries: &[Summary], wall: f64) {
             }
         );
     }
-    if let Some((short, all, t)) = paper_figures(&scene.name) {
+    if let Some((short, all, t)) = paper_figures(scene.name()) {
         println!(
             "  {:<10} {:>12} {:>18} {:>12.1}ms   (Java, 2.6 GHz Core i5; shortest {short}/1000)",
             "paper",
@@ -260,18 +214,24 @@ fn print_table(scene: &Scene, summaries: &[Summary], wall: f64) {
     println!("  wall time {wall:.1} s");
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What one scene's run was: for the files that describe it.
+struct RunInfo<'a> {
+    file: &'a Path,
+    scene: &'a Scene,
+    args: &'a RobustnessArgs,
+    threads: usize,
+    config: &'a PlannerConfig,
+    wall: f64,
+}
+
 fn write_outputs(
     out: &Path,
-    file: &Path,
-    scene: &Scene,
-    args: &RobustnessArgs,
-    threads: usize,
-    config: &PlannerConfig,
+    run: &RunInfo<'_>,
+    planners: &[String],
     records: &[&Record],
     summaries: &[Summary],
-    wall: f64,
 ) -> Result<()> {
+    let (args, scene) = (run.args, run.scene);
     let mut lines = String::new();
     for r in records {
         lines.push_str(&r.to_json(args.seed).to_string());
@@ -280,22 +240,22 @@ fn write_outputs(
     write(&out.join("records.jsonl"), &lines)?;
     let params = json!({
         "task": "robustness",
-        "scene_file": file.display().to_string(),
-        "scene": scene.name,
+        "scene_file": run.file.display().to_string(),
+        "scene": scene.name(),
         "trials": args.trials,
         "seed": args.seed,
-        "threads": threads,
+        "threads": run.threads,
         "rerun": format!(
             "cargo xtask robustness --scene {} --trials {} --seed {} --class-attempts {} --mutation {}{}",
-            file.display(),
+            run.file.display(),
             args.trials,
             args.seed,
             args.class_attempts,
             args.mutation,
             if args.continuous { " --continuous" } else { "" }
         ),
-        "planner_config": format!("{config:?}"),
-        "wall_time_s": wall,
+        "planner_config": format!("{:?}", run.config),
+        "wall_time_s": run.wall,
         "summaries": summaries.iter().map(Summary::to_json).collect::<Vec<_>>(),
         "version": env!("CARGO_PKG_VERSION"),
     });
@@ -305,16 +265,40 @@ fn write_outputs(
     )?;
     write(
         &out.join("chart.svg"),
-        &chart(&[(scene.name.clone(), summaries.to_vec())]),
+        &chart(&[(scene.name().to_string(), summaries.to_vec())]),
     )?;
-    write(
-        &out.join("benchmark.log"),
-        &ompl_log(scene, args, threads, records, wall)?,
-    )?;
+    let log = evaluate::benchmark_log(&log_header(run), planners, records)
+        .context("cannot write the OMPL log")?;
+    write(&out.join("benchmark.log"), &log)?;
     check_with_ompl(out, args.trials);
     Ok(())
 }
 
+/// The OMPL log's header: the run, this machine, now.
+fn log_header(run: &RunInfo<'_>) -> evaluate::ompl_log::Experiment {
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .map(|s| s.trim().to_string())
+        .unwrap_or_else(|_| "unknown".into());
+    let date_unix_s = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    evaluate::ompl_log::Experiment {
+        name: format!("hgpp-robustness-{}", run.scene.name()),
+        host,
+        cpu: format!("{} threads", run.threads),
+        date_unix_s,
+        seed: run.args.seed,
+        time_limit_s: 600.0,
+        memory_limit_mb: 24576.0,
+        run_count: run.args.trials,
+        total_time_s: run.wall,
+        version: format!("hgpp {}", env!("CARGO_PKG_VERSION")),
+        setup: format!(
+            "scene {}; trials drawn as in the paper: random free base, start and goal reachable by one GA inverse-kinematics run",
+            run.scene.name()
+        ),
+    }
+}
 /// If OMPL's `ompl_benchmark_statistics` is installed (`pip install ompl`),
 /// turns the log into a Planner Arena database and checks its contents with
 /// xtask/ompl_check.py; otherwise says how to.
@@ -365,8 +349,8 @@ fn chart(runs: &[(String, Vec<Summary>)]) -> String {
         .map(|(name, sums)| {
             let pct = |p: Policy| {
                 sums.iter()
-                    .find(|s| s.policy == p)
-                    .map(|s| 100.0 * s.solved as f64 / s.trials.max(1) as f64)
+                    .find(|s| s.planner == p.name())
+                    .map(Summary::solved_pct)
             };
             let paper = paper_figures(name);
             BarGroup {
@@ -410,94 +394,17 @@ pub fn redraw_docs_chart() -> Result<()> {
             .into_iter()
             .flatten()
             .map(|p| Summary {
-                policy: if p["planner"] == "shortest" {
-                    Policy::ShortestOnly
-                } else {
-                    Policy::AllClasses
-                },
+                planner: p["planner"].as_str().unwrap_or("?").to_string(),
                 trials: p["trials"].as_u64().unwrap_or(0) as usize,
                 solved: p["solved"].as_u64().unwrap_or(0) as usize,
                 continuous_valid: 0,
-                mean_time: 0.0,
-                mean_time_solved: 0.0,
-                failures: BTreeMap::new(),
+                mean_time_s: 0.0,
+                mean_time_solved_s: 0.0,
+                failures: Default::default(),
                 evaluations: 0,
             })
             .collect();
         runs.push((name, sums));
     }
     write(&root().join("docs/figures/robustness.svg"), &chart(&runs))
-}
-
-fn ompl_log(
-    scene: &Scene,
-    args: &RobustnessArgs,
-    threads: usize,
-    records: &[&Record],
-    wall: f64,
-) -> Result<String> {
-    use crate::ompl::{Experiment, PlannerBlock, PropertyType, Value as V, standard_properties};
-    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
-        .map(|s| s.trim().to_string())
-        .unwrap_or_else(|_| "unknown".into());
-    let date_unix_s = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs());
-    let experiment = Experiment {
-        name: format!("hgpp-robustness-{}", scene.name),
-        host,
-        cpu: format!("{threads} threads"),
-        date_unix_s,
-        seed: args.seed,
-        time_limit_s: 600.0,
-        memory_limit_mb: 24576.0,
-        run_count: args.trials,
-        total_time_s: wall,
-        version: format!("hgpp {}", env!("CARGO_PKG_VERSION")),
-        setup: format!(
-            "scene {}; trials drawn as in the paper: random free base, start and goal reachable by one GA inverse-kinematics run",
-            scene.name
-        ),
-    };
-    let mut properties = standard_properties();
-    properties.extend([
-        ("classes found".to_string(), PropertyType::Integer),
-        ("classes tried".to_string(), PropertyType::Integer),
-        ("generations".to_string(), PropertyType::Integer),
-        ("evaluations".to_string(), PropertyType::Integer),
-        ("continuous valid".to_string(), PropertyType::Boolean),
-    ]);
-    let blocks = [Policy::ShortestOnly, Policy::AllClasses]
-        .iter()
-        .map(|&p| PlannerBlock {
-            name: format!("hgpp-{}", p.name()),
-            params: vec![("policy".into(), p.name().into())],
-            properties: properties.clone(),
-            runs: records
-                .iter()
-                .filter(|r| r.policy == p)
-                .map(|r| {
-                    vec![
-                        V::Real(r.time_s),
-                        V::Boolean(r.solved),
-                        V::Boolean(false),
-                        V::Real(if r.solved { r.path_length } else { f64::NAN }),
-                        V::Real(f64::NAN),
-                        V::Integer(r.configurations.saturating_sub(1) as i64),
-                        V::Integer(r.classes_found as i64),
-                        V::Real(f64::NAN),
-                        V::Boolean(r.solved),
-                        V::Integer(r.classes_found as i64),
-                        V::Integer(r.classes_tried as i64),
-                        V::Integer(r.generations as i64),
-                        V::Integer(r.evaluations as i64),
-                        V::Boolean(r.continuous_valid),
-                    ]
-                })
-                .collect(),
-        })
-        .collect::<Vec<_>>();
-    // The strict writer: a malformed row is a bug here, not something to repair.
-    crate::ompl::try_write_log(&experiment, &blocks, &crate::ompl::LogExtras::default())
-        .map_err(|e| anyhow::anyhow!("cannot write the OMPL log: {e}"))
 }

@@ -3,10 +3,11 @@
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use geometry::Point;
-use planner::gpp::{GlobalPlanner, GppConfig, Search};
-use planner::lmp::{LmpConfig, MutationKind};
-use planner::{Plan, Planner, PlannerConfig, Policy, Query, Robot, Scene};
+use planner::Point;
+use planner::{
+    GlobalPlanner, GppConfig, LmpConfig, MutationKind, Plan, Planner, PlannerConfig, Policy, Query,
+    Scene, Search,
+};
 use serde_json::{Value, json};
 
 use crate::{EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PolicyArg, SearchArg, load, write_file};
@@ -23,8 +24,8 @@ fn query_of(
     goal: Option<Point>,
 ) -> Result<Query> {
     match (
-        start.or(scene.query.map(|q| q.start)),
-        goal.or(scene.query.map(|q| q.goal)),
+        start.or(scene.query().map(|q| q.start)),
+        goal.or(scene.query().map(|q| q.goal)),
     ) {
         (Some(start), Some(goal)) => Ok(Query { start, goal }),
         _ => bail!(
@@ -49,8 +50,8 @@ pub(crate) fn graph(
     if !(cutoff.is_finite() && cutoff > 0.0 && cutoff <= 6.0) {
         bail!("--cutoff must lie in (0, 6] arm lengths, found {cutoff}");
     }
-    let gpp = GlobalPlanner::new(&scene).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let query = if start.is_some() || goal.is_some() || scene.query.is_some() {
+    let gpp = GlobalPlanner::new(&scene)?;
+    let query = if start.is_some() || goal.is_some() || scene.query().is_some() {
         Some(query_of(&scene, scene_path, start, goal)?)
     } else {
         None
@@ -66,13 +67,12 @@ pub(crate) fn graph(
     let search = match query {
         Some(q) => Some(
             gpp.classes(q.start, q.goal, &config)
-                .map_err(|e| anyhow::anyhow!("{e}"))
                 .with_context(|| format!("cannot search paths in {}", scene_path.display()))?,
         ),
         None => None,
     };
     if let Some(out) = output {
-        let figure = planner::figures::graph_figure(
+        let figure = planner::graph_figure(
             &scene,
             &gpp,
             query
@@ -97,9 +97,7 @@ pub(crate) fn graph(
             .collect();
         let (nodes, edges) = match query {
             Some(q) => {
-                let g = gpp
-                    .query_graph(q.start, q.goal)
-                    .map_err(|e| anyhow::anyhow!("{e}"))?;
+                let g = gpp.query_graph(q.start, q.goal)?;
                 (
                     g.nodes().iter().map(|p| xy(*p)).collect::<Vec<_>>(),
                     g.edges()
@@ -133,7 +131,7 @@ pub(crate) fn graph(
             })
             .unwrap_or_default();
         let value = json!({
-            "scene": scene.name,
+            "scene": scene.name(),
             "free_links": links,
             "nodes": nodes,
             "edges": edges,
@@ -153,10 +151,9 @@ pub(crate) fn graph(
 pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     let scene = load(&args.scene)?;
     let query = query_of(&scene, &args.scene, args.start, args.goal)?;
-    let robot = Robot {
-        base: args.base.unwrap_or(scene.robot.base),
-        links: scene.robot.links.clone(),
-    };
+    let robot = scene
+        .robot()
+        .on_base(args.base.unwrap_or(scene.robot().base));
     let policy = match args.policy {
         PolicyArg::All => Policy::AllClasses,
         PolicyArg::Shortest => Policy::ShortestOnly,
@@ -167,8 +164,8 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         MutationArg::Reset => MutationKind::UniformReset,
     };
     let (b, d) = args.rates.unwrap_or((
-        planner::lmp::DEFAULT_BASE_MUTATION,
-        planner::lmp::DEFAULT_DISTAL_MUTATION,
+        planner::DEFAULT_BASE_MUTATION,
+        planner::DEFAULT_DISTAL_MUTATION,
     ));
     config.lmp = LmpConfig::paper(&scene, b, d, kind);
     config.lmp.reuse_population = !args.random_population;
@@ -181,19 +178,18 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
             _ => bail!("--time-limit must be a positive number of seconds, found {t}"),
         }
     }
-    let planner = Planner::new(&scene, config).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let planner = Planner::new(&scene, config)?;
     let plan = planner
         .plan(&robot, &query, args.seed)
-        .map_err(|e| anyhow::anyhow!("{e}"))
         .with_context(|| format!("cannot plan in {}", args.scene.display()))?;
     if let Some(path) = &args.svg {
         write_file(
             path,
-            &planner::figures::plan_figure(&scene, &robot, &plan, args.every),
+            &planner::plan_figure(&scene, &robot, &plan, args.every),
         )?;
     }
     if let Some(path) = &args.html {
-        write_file(path, &planner::figures::plan_html(&scene, &robot, &plan))?;
+        write_file(path, &planner::plan_html(&scene, &robot, &plan))?;
     }
     if args.json {
         writeln!(io.out, "{}", plan_json(&scene, &plan, args.seed, policy))?;
@@ -206,7 +202,7 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
 /// The plan as one JSON object (see the README for the fields).
 pub(crate) fn plan_json(scene: &Scene, plan: &Plan, seed: u64, policy: Policy) -> Value {
     json!({
-        "scene": scene.name,
+        "scene": scene.name(),
         "seed": seed,
         "policy": policy.name(),
         "solved": plan.solved,

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
-use geometry::Point;
+use planner::Point;
 use planner::Scene;
 
 mod commands;
@@ -259,9 +259,7 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
 }
 
 pub(crate) fn load(path: &Path) -> Result<Scene> {
-    Scene::load(path)
-        .map_err(|e| anyhow::anyhow!("{e}"))
-        .with_context(|| format!("invalid scene {}", path.display()))
+    Scene::load(path).with_context(|| format!("invalid scene {}", path.display()))
 }
 
 fn check(paths: &[PathBuf], io: &mut Io<'_>) -> Result<()> {
@@ -282,33 +280,34 @@ fn check(paths: &[PathBuf], io: &mut Io<'_>) -> Result<()> {
 }
 
 fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
-    let verts: usize = s.obstacles.polygons().iter().map(|p| p.len()).sum();
+    let verts: usize = s.obstacles().polygons().iter().map(|p| p.len()).sum();
     writeln!(out, "{}: ok", path.display())?;
-    writeln!(out, "  name       {}", s.name)?;
+    writeln!(out, "  name       {}", s.name())?;
     writeln!(
         out,
         "  workspace  {} × {}",
-        s.workspace.width, s.workspace.height
+        s.workspace().width,
+        s.workspace().height
     )?;
     writeln!(
         out,
         "  obstacles  {} ({} vertices)",
-        s.obstacles.len(),
+        s.obstacles().len(),
         verts
     )?;
     writeln!(
         out,
         "  robot      base ({}, {}), {} links, reach {}",
-        s.robot.base.x,
-        s.robot.base.y,
-        s.robot.dof(),
-        s.robot.reach()
+        s.robot().base.x,
+        s.robot().base.y,
+        s.robot().dof(),
+        s.robot().reach()
     )?;
-    match s.query {
+    match s.query() {
         Some(q) => {
-            let reach = s.robot.reach();
-            let note = |p: geometry::Point| {
-                let d = (p - s.robot.base).norm();
+            let reach = s.robot().reach();
+            let note = |p: Point| {
+                let d = (p - s.robot().base).norm();
                 if d <= reach {
                     format!("{d:.2} from the base")
                 } else {
@@ -334,19 +333,19 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
 fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>) -> Result<()> {
     let scene = load(scene_path)?;
     if let Some(c) = config {
-        if c.len() != scene.robot.dof() {
+        if c.len() != scene.robot().dof() {
             bail!(
                 "--config has {} angles but the robot of {} has {} joints",
                 c.len(),
                 scene_path.display(),
-                scene.robot.dof()
+                scene.robot().dof()
             );
         }
         if let Some(k) = c.iter().position(|a| !a.is_finite()) {
             bail!("--config angle {} is not finite", k + 1);
         }
     }
-    let svg = planner::svg::render_scene(&scene, config);
+    let svg = planner::render_scene(&scene, config);
     write_file(output, &svg)
 }
 

@@ -1,1 +1,47 @@
-//! Evaluation (skeleton).
+//! Evaluation of planners over many queries: the layer between the planner
+//! and the tools that report on it (`cargo xtask`, and later `hgpp assemble`).
+//!
+//! - [`trials`]: the paper's trial protocol (§III.A): a random free base, and
+//!   a start and a goal that one GA inverse-kinematics run reaches from it.
+//!   Trial `i` of seed `s` draws only from its own random stream.
+//! - [`run`]: any planner behind the [`Contender`] trait, run over trials in
+//!   parallel on the current rayon pool, giving one [`Record`] per planner
+//!   and trial; [`HierarchicalContender`] is hgpp's planner under both
+//!   policies. Records do not depend on the number of threads.
+//! - [`summary`]: solved counts, times and failure kinds per planner.
+//! - [`experiments`]: the paper's GA experiments (§III.B): the mutation-rate
+//!   sweep and population reuse against random initial populations.
+//! - [`benchmark_log`]: records as an OMPL benchmark log (through the
+//!   `ompl-log` crate), for Planner Arena.
+//!
+//! It uses only the planner's public API, and knows nothing of command lines,
+//! terminals or files: callers pass progress callbacks and write what they
+//! get. JSON values (`serde_json`) are its output format.
+//!
+//! ```no_run
+//! use evaluate::{HierarchicalContender, TrialProtocol, run_trials, summary::Summary};
+//! use planner::{Planner, PlannerConfig, Policy, Scene};
+//!
+//! let scene = Scene::load("scenes/narrow-passage.ron")?;
+//! let planner = Planner::new(&scene, PlannerConfig::paper(&scene, Policy::AllClasses))?;
+//! let protocol = TrialProtocol::new(&planner, 1);
+//! let contender = HierarchicalContender::new(&planner);
+//! let outcomes = run_trials(&protocol, &contender, 0..100, &|| {})?;
+//! let records: Vec<_> = outcomes.iter().flat_map(|o| &o.records).collect();
+//! let all = Summary::of("all", &records);
+//! println!("{} of {} solved", all.solved, all.trials);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod experiments;
+mod ompl;
+pub mod run;
+pub mod summary;
+pub mod trials;
+
+pub use ompl::benchmark_log;
+pub use run::{Contender, HierarchicalContender, Record, TrialOutcome, run_trials};
+pub use trials::{Trial, TrialError, TrialProtocol};
+
+/// The OMPL benchmark-log writer, for the header type [`ompl_log::Experiment`].
+pub use ompl_log;

@@ -1,8 +1,9 @@
 //! Cost of checking one configuration of a 6-link arm against the paper's
 //! narrow-passage scene (Fig. 4): the planner's innermost operation.
 //!
-//! Scene: workspace 67 × 53, five rectangles, base (24, 2), six links of
-//! length 8. Joint angles are relative: link k points along θ1 + … + θk.
+//! Scene (`scenes/narrow-passage.ron`, through `fixtures`): workspace 67 × 53,
+//! five rectangles, base (24, 2), six links of length 8. Joint angles are
+//! relative: link k points along θ1 + … + θk.
 //!
 //! * `chain/*` – the chain check alone on precomputed joint points, as
 //!   `chain_hits_from_free_base` and as one `segment_hits` per link (and, for
@@ -14,16 +15,11 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use geometry::{ObstacleSet, Point, Polygon, Segment, Workspace, pt};
+use fixtures::PaperScene;
+use geometry::{ObstacleSet, Point, Segment, pt};
 
-const WORKSPACE: Workspace = Workspace::new(67.0, 53.0);
-const RECTANGLES: [(f64, f64, f64, f64); 5] = [
-    (14.0, 12.0, 19.0, 41.0),
-    (30.0, 29.0, 60.0, 37.0),
-    (30.0, 17.0, 60.0, 24.0),
-    (36.0, 43.0, 52.0, 49.0),
-    (40.0, 4.0, 56.0, 10.0),
-];
+/// The scene's arm, as constants for the hot loop; [`verify`] checks them
+/// against the scene file.
 const BASE: (f64, f64) = (24.0, 2.0);
 const LINK: f64 = 8.0;
 
@@ -33,15 +29,6 @@ const FREE: [f64; 6] = [1.46, 0.3, -0.42, -1.16, -0.2, -0.09];
 /// The same, with the last link turned down into the rectangle below the
 /// passage; links 1–5 are free.
 const COLLIDING: [f64; 6] = [1.46, 0.3, -0.42, -1.16, -0.2, -0.6];
-
-fn scene() -> ObstacleSet {
-    ObstacleSet::new(
-        RECTANGLES
-            .iter()
-            .map(|&(x0, y0, x1, y1)| Polygon::rectangle(x0, y0, x1, y1).expect("valid rectangle"))
-            .collect(),
-    )
-}
 
 /// Joint points, base first, by forward kinematics with relative angles.
 #[inline]
@@ -62,12 +49,17 @@ fn links(points: &[Point]) -> impl Iterator<Item = Segment> + '_ {
 
 /// Checks the configurations the benchmarks rely on, so that a change of
 /// scene or library cannot silently turn the "free" case into a colliding one.
-fn verify(set: &ObstacleSet) {
+fn verify(scene: &PaperScene, set: &ObstacleSet) {
     let base = pt(BASE.0, BASE.1);
+    assert_eq!(scene.base, base, "the base differs from the scene file's");
+    assert_eq!(
+        scene.links, [LINK; 6],
+        "the links differ from the scene file's"
+    );
     assert!(!set.contains(base), "the base must be free");
     let free = joints(&FREE);
     assert!(
-        links(&free).all(|s| WORKSPACE.contains_segment(&s)),
+        links(&free).all(|s| scene.workspace.contains_segment(&s)),
         "free arm leaves the workspace"
     );
     assert!(
@@ -76,7 +68,7 @@ fn verify(set: &ObstacleSet) {
     );
     assert!(!set.chain_hits_from_free_base(&free));
     let colliding = joints(&COLLIDING);
-    assert!(links(&colliding).all(|s| WORKSPACE.contains_segment(&s)));
+    assert!(links(&colliding).all(|s| scene.workspace.contains_segment(&s)));
     let hits: Vec<bool> = links(&colliding).map(|s| set.segment_hits(&s)).collect();
     assert_eq!(
         hits,
@@ -87,8 +79,9 @@ fn verify(set: &ObstacleSet) {
 }
 
 fn bench_arm_check(c: &mut Criterion) {
-    let set = scene();
-    verify(&set);
+    let scene = fixtures::narrow_passage();
+    let set = ObstacleSet::new(scene.obstacles.clone());
+    verify(&scene, &set);
     let free = joints(&FREE);
     let colliding = joints(&COLLIDING);
 

@@ -1,7 +1,6 @@
 //! Simple polygons: validation, point location, vertex angles, overlap.
 
 use std::f64::consts::PI;
-use std::fmt;
 
 use crate::predicates::{cross, point_on_segment};
 use crate::tolerance::{ANGLE_EPS, EPS};
@@ -19,18 +18,25 @@ pub struct Polygon {
 
 /// Why a vertex list is not a simple polygon. Vertex indices refer to the
 /// list as given (before any reordering), counted from 0.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum PolygonError {
     /// Fewer than three vertices.
+    #[error("a polygon needs at least 3 vertices, found {0}")]
     TooFewVertices(usize),
     /// A coordinate is NaN or infinite.
+    #[error("vertex {vertex} has a coordinate that is not finite")]
     NonFinite { vertex: usize },
     /// Vertex `vertex` repeats the one before it (cyclically).
+    #[error("vertex {vertex} repeats the previous vertex")]
     RepeatedVertex { vertex: usize },
     /// The enclosed area is zero: every vertex lies within
     /// [`EPS`](crate::tolerance::EPS) of one line.
+    #[error("the polygon has zero area")]
     ZeroArea,
     /// Two non-adjacent edges meet, or adjacent edges fold back on each other.
+    #[error(
+        "the polygon intersects itself: the edge from vertex {edge_a} meets the edge from vertex {edge_b}"
+    )]
     SelfIntersection {
         /// Index of the first vertex of the first edge.
         edge_a: usize,
@@ -38,29 +44,6 @@ pub enum PolygonError {
         edge_b: usize,
     },
 }
-
-impl fmt::Display for PolygonError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            PolygonError::TooFewVertices(n) => {
-                write!(f, "a polygon needs at least 3 vertices, found {n}")
-            }
-            PolygonError::NonFinite { vertex } => {
-                write!(f, "vertex {vertex} has a coordinate that is not finite")
-            }
-            PolygonError::RepeatedVertex { vertex } => {
-                write!(f, "vertex {vertex} repeats the previous vertex")
-            }
-            PolygonError::ZeroArea => write!(f, "the polygon has zero area"),
-            PolygonError::SelfIntersection { edge_a, edge_b } => write!(
-                f,
-                "the polygon intersects itself: the edge from vertex {edge_a} meets the edge from vertex {edge_b}"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for PolygonError {}
 
 /// Where a point lies relative to a closed region.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -4,13 +4,14 @@
 
 mod common;
 
-use common::{NARROW_PASSAGE, exact_segment_meets_rect, forward_kinematics, narrow_passage};
+use common::{exact_segment_meets_rect, forward_kinematics};
+use fixtures::narrow_passage;
 use geometry::tolerance::EPS;
-use geometry::{ObstacleSet, Point, Polygon, Segment, point_segment_distance, pt};
+use geometry::{Aabb, ObstacleSet, Point, Polygon, Segment, point_segment_distance, pt};
 use proptest::prelude::*;
 
 fn scene() -> ObstacleSet {
-    ObstacleSet::new(narrow_passage())
+    ObstacleSet::new(narrow_passage().obstacles)
 }
 
 fn seg(ax: f64, ay: f64, bx: f64, by: f64) -> Segment {
@@ -46,7 +47,7 @@ fn set_keeps_its_polygons_and_lists_every_vertex() {
     let set = scene();
     assert_eq!(set.len(), 5);
     assert!(!set.is_empty());
-    assert_eq!(set.polygons(), &narrow_passage()[..]);
+    assert_eq!(set.polygons(), &narrow_passage().obstacles[..]);
     let vertices: Vec<Point> = set.vertices().collect();
     assert_eq!(vertices.len(), 20);
     assert!(vertices.contains(&pt(30.0, 29.0)) && vertices.contains(&pt(56.0, 10.0)));
@@ -184,9 +185,17 @@ fn scene_point() -> impl Strategy<Value = Point> {
 
 /// A point inside obstacle `k` of the scene (fractions of its box).
 fn point_in_obstacle() -> impl Strategy<Value = (usize, Point)> {
-    (0..NARROW_PASSAGE.len(), 0.0..=1.0f64, 0.0..=1.0f64).prop_map(|(k, u, v)| {
-        let (x0, y0, x1, y1) = NARROW_PASSAGE[k];
-        (k, pt(x0 + u * (x1 - x0), y0 + v * (y1 - y0)))
+    let boxes: Vec<Aabb> = narrow_passage()
+        .obstacles
+        .iter()
+        .map(Polygon::aabb)
+        .collect();
+    (0..boxes.len(), 0.0..=1.0f64, 0.0..=1.0f64).prop_map(move |(k, u, v)| {
+        let Aabb { min, max } = boxes[k];
+        (
+            k,
+            pt(min.x + u * (max.x - min.x), min.y + v * (max.y - min.y)),
+        )
     })
 }
 
@@ -228,8 +237,8 @@ proptest! {
     fn segment_hits_is_exact_on_grid_segments(g in grid_segment()) {
         let set = scene();
         let s = to_segment(g);
-        let want = NARROW_PASSAGE.iter().any(|&(x0, y0, x1, y1)| {
-            exact_segment_meets_rect(g, (x0 as i64, y0 as i64, x1 as i64, y1 as i64))
+        let want = set.polygons().iter().map(Polygon::aabb).any(|Aabb { min, max }| {
+            exact_segment_meets_rect(g, (min.x as i64, min.y as i64, max.x as i64, max.y as i64))
         });
         prop_assert_eq!(set.segment_hits(&s), want);
         prop_assert_eq!(polygons_hit(&set, &s), want);
@@ -243,9 +252,9 @@ proptest! {
         angles in proptest::collection::vec(-std::f64::consts::PI..std::f64::consts::PI, 6),
     ) {
         let set = scene();
-        let base = pt(24.0, 2.0);
-        prop_assert!(!set.contains(base));
-        let joints = forward_kinematics(base, &[8.0; 6], &angles);
+        let arm = narrow_passage();
+        prop_assert!(!set.contains(arm.base));
+        let joints = forward_kinematics(arm.base, &arm.links, &angles);
         let per_link = joints.windows(2).any(|w| set.segment_hits(&Segment::new(w[0], w[1])));
         prop_assert_eq!(set.chain_hits_from_free_base(&joints), per_link);
     }

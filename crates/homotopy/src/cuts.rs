@@ -139,11 +139,8 @@ pub(crate) fn cut_geometry(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fixtures::rect;
     use geometry::pt;
-
-    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
-        Polygon::rectangle(x0, y0, x1, y1).unwrap()
-    }
 
     #[test]
     fn cut_x_avoids_every_vertex_x_and_other_cuts() {

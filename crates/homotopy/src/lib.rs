@@ -95,17 +95,16 @@
 mod cuts;
 mod word;
 
-use std::fmt;
-
 use geometry::tolerance::EPS;
 use geometry::{Point, Polygon, Segment, Workspace, pt};
 
 pub use word::{HomotopySignature, Letter, PathWord};
 
 /// Why a [`HomotopyContext`] could not be built.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum HomotopyError {
     /// The workspace's width or height is not a positive finite number.
+    #[error("the workspace must have positive finite width and height, got {width} × {height}")]
     InvalidWorkspace {
         /// The width given.
         width: f64,
@@ -113,19 +112,6 @@ pub enum HomotopyError {
         height: f64,
     },
 }
-
-impl fmt::Display for HomotopyError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            HomotopyError::InvalidWorkspace { width, height } => write!(
-                f,
-                "the workspace must have positive finite width and height, got {width} × {height}"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for HomotopyError {}
 
 /// One free piece of one obstacle's cut, for drawing and inspection.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,15 +1,12 @@
 //! Tests that need the crate's private constructor: the homotopy relation
 //! must not depend on where the cuts are placed.
 
+use fixtures::rect;
 use geometry::{Point, Polygon, Segment, Workspace, pt};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::HomotopyContext;
-
-fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
-    Polygon::rectangle(x0, y0, x1, y1).unwrap()
-}
 
 fn scenes() -> Vec<(Workspace, Vec<Polygon>)> {
     vec![

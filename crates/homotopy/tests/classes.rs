@@ -5,6 +5,7 @@
 mod common;
 
 use common::*;
+use fixtures::{poly, rect};
 use geometry::{Point, Workspace, pt};
 use homotopy::{HomotopyContext, HomotopyError, HomotopySignature, Letter};
 

@@ -4,6 +4,7 @@
 mod common;
 
 use common::*;
+use fixtures::rect;
 use geometry::{Point, Polygon, Workspace, polygons_overlap, pt};
 use homotopy::{HomotopyContext, HomotopySignature, PathWord};
 use proptest::prelude::*;

@@ -10,17 +10,27 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use geometry::{Polygon, Workspace};
-use maklink::Decomposition;
+use maklink::{Decomposition, VisibilityGraph};
 
 fn build_all(ws: &Workspace, obstacles: &[Polygon]) -> usize {
     let d = Decomposition::build(ws, obstacles).expect("valid scene");
-    d.visibility_graph().edges().len()
+    VisibilityGraph::new(&d).edges().len()
+}
+
+fn workspace_and_obstacles(scene: fixtures::PaperScene) -> (Workspace, Vec<Polygon>) {
+    (scene.workspace, scene.obstacles)
 }
 
 fn scenes() -> Vec<(&'static str, (Workspace, Vec<Polygon>))> {
     vec![
-        ("narrow_passage", common::narrow_passage()),
-        ("large_obstacle", common::large_obstacle()),
+        (
+            "narrow_passage",
+            workspace_and_obstacles(fixtures::narrow_passage()),
+        ),
+        (
+            "large_obstacle",
+            workspace_and_obstacles(fixtures::large_obstacle()),
+        ),
         ("random_25", common::seeded_grid_scene(7, 5, 5)),
     ]
 }
@@ -42,10 +52,10 @@ fn bench_graph(c: &mut Criterion) {
     });
     let d = Decomposition::build(&ws, &obstacles).expect("valid scene");
     group.bench_function("visibility_graph", |b| {
-        b.iter(|| black_box(&d).visibility_graph())
+        b.iter(|| VisibilityGraph::new(black_box(&d)))
     });
     group.bench_function("query", |b| {
-        let g = d.visibility_graph();
+        let g = VisibilityGraph::new(&d);
         b.iter(|| {
             g.with_query(
                 black_box(geometry::pt(1.0, 1.0)),

@@ -84,7 +84,6 @@ use crate::angles::{Sector, angle_of, blocked_sectors_at, free_sectors, normaliz
 use crate::cells::{Cell, trace_cells};
 use crate::error::MaklinkError;
 use crate::free_space::FreeSpace;
-use crate::graph::VisibilityGraph;
 
 /// One end of a free link.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -392,11 +391,6 @@ impl Decomposition {
     /// Whether `p` is in the closed free space.
     pub fn contains_free_point(&self, p: Point) -> bool {
         self.free_space.contains(p)
-    }
-
-    /// The visibility graph on the links' midpoints.
-    pub fn visibility_graph(&self) -> VisibilityGraph {
-        VisibilityGraph::new(self)
     }
 
     pub(crate) fn free_space(&self) -> &FreeSpace {

@@ -1,13 +1,12 @@
 //! Why a scene or a query is rejected.
 
-use std::fmt;
-
 use geometry::Point;
 
 /// Why [`Decomposition::build`](crate::Decomposition::build) rejected a scene.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum MaklinkError {
     /// The workspace is not a finite rectangle wider and taller than a few `EPS`.
+    #[error("the workspace must be a finite rectangle of positive size, got {width} × {height}")]
     InvalidWorkspace {
         /// The width given.
         width: f64,
@@ -15,11 +14,13 @@ pub enum MaklinkError {
         height: f64,
     },
     /// A vertex of obstacle `obstacle` lies outside the workspace.
+    #[error("obstacle {obstacle} has a vertex outside the workspace")]
     ObstacleOutsideWorkspace {
         /// Index of the obstacle in the input slice.
         obstacle: usize,
     },
     /// The interiors of two obstacles intersect (touching is allowed).
+    #[error("the interiors of obstacles {first} and {second} overlap")]
     ObstaclesOverlap {
         /// The smaller index.
         first: usize,
@@ -27,25 +28,6 @@ pub enum MaklinkError {
         second: usize,
     },
 }
-
-impl fmt::Display for MaklinkError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            MaklinkError::InvalidWorkspace { width, height } => write!(
-                f,
-                "the workspace must be a finite rectangle of positive size, got {width} × {height}"
-            ),
-            MaklinkError::ObstacleOutsideWorkspace { obstacle } => {
-                write!(f, "obstacle {obstacle} has a vertex outside the workspace")
-            }
-            MaklinkError::ObstaclesOverlap { first, second } => {
-                write!(f, "the interiors of obstacles {first} and {second} overlap")
-            }
-        }
-    }
-}
-
-impl std::error::Error for MaklinkError {}
 
 /// Which end of a query.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -56,12 +38,28 @@ pub enum QueryEndpoint {
     Goal,
 }
 
-/// Why [`VisibilityGraph::with_query`](crate::VisibilityGraph::with_query)
-/// rejected a query.
-#[derive(Clone, Debug, PartialEq)]
-pub enum QueryError {
+impl QueryEndpoint {
+    /// The word used in messages: `"start"` or `"goal"`.
+    fn word(self) -> &'static str {
+        match self {
+            QueryEndpoint::Start => "start",
+            QueryEndpoint::Goal => "goal",
+        }
+    }
+}
+
+/// Why a start or goal point cannot be added to the visibility graph by
+/// [`VisibilityGraph::with_query`](crate::VisibilityGraph::with_query).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum QueryPointError {
     /// The point is outside the workspace, strictly inside an obstacle, or
     /// not finite.
+    #[error(
+        "the {} point ({}, {}) is not in free space",
+        .endpoint.word(),
+        .point.x,
+        .point.y
+    )]
     NotInFreeSpace {
         /// Which end of the query.
         endpoint: QueryEndpoint,
@@ -69,22 +67,3 @@ pub enum QueryError {
         point: Point,
     },
 }
-
-impl fmt::Display for QueryError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            QueryError::NotInFreeSpace { endpoint, point } => write!(
-                f,
-                "the {} point ({}, {}) is not in free space",
-                match endpoint {
-                    QueryEndpoint::Start => "start",
-                    QueryEndpoint::Goal => "goal",
-                },
-                point.x,
-                point.y
-            ),
-        }
-    }
-}
-
-impl std::error::Error for QueryError {}

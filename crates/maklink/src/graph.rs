@@ -4,7 +4,7 @@
 use geometry::{Point, Segment};
 
 use crate::decomposition::Decomposition;
-use crate::error::{QueryEndpoint, QueryError};
+use crate::error::{QueryEndpoint, QueryPointError};
 use crate::free_space::FreeSpace;
 
 /// A neighbour in an adjacency list.
@@ -124,10 +124,10 @@ impl VisibilityGraph {
     ///
     /// Fails when either point is not in the closed free space (outside the
     /// workspace, strictly inside an obstacle, or not finite).
-    pub fn with_query(&self, start: Point, goal: Point) -> Result<QueryGraph, QueryError> {
+    pub fn with_query(&self, start: Point, goal: Point) -> Result<QueryGraph, QueryPointError> {
         for (endpoint, point) in [(QueryEndpoint::Start, start), (QueryEndpoint::Goal, goal)] {
             if !self.free_space.contains(point) {
-                return Err(QueryError::NotInFreeSpace { endpoint, point });
+                return Err(QueryPointError::NotInFreeSpace { endpoint, point });
             }
         }
         let mut graph = self.graph.clone();

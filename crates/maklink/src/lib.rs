@@ -5,7 +5,7 @@
 //! obstacles and draws *free links* — segments through free space from
 //! obstacle vertices to vertices of other obstacles or to the walls — until
 //! every obstacle vertex is convex, i.e. until obstacle edges, links and walls
-//! cut the free space into convex [`Cell`]s. [`VisibilityGraph`] then joins
+//! cut the free space into convex [`Cell`]s. [`VisibilityGraph::new`] then joins
 //! the links' midpoints whenever the straight segment between them is free,
 //! and [`VisibilityGraph::with_query`] adds a start and a goal. The planner
 //! searches that graph for paths in distinct homotopy classes.
@@ -19,14 +19,14 @@
 //!
 //! ```
 //! use geometry::{Polygon, Workspace, pt};
-//! use maklink::Decomposition;
+//! use maklink::{Decomposition, VisibilityGraph};
 //!
 //! let workspace = Workspace::new(100.0, 80.0);
 //! let square = Polygon::rectangle(40.0, 30.0, 60.0, 50.0)?;
 //! let decomposition = Decomposition::build(&workspace, &[square])?;
 //! // One link from each corner to its nearest wall.
 //! assert_eq!(decomposition.free_links().len(), 4);
-//! let graph = decomposition.visibility_graph();
+//! let graph = VisibilityGraph::new(&decomposition);
 //! let query = graph.with_query(pt(10.0, 10.0), pt(90.0, 70.0))?;
 //! assert_eq!(query.start(), graph.node_count());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -43,6 +43,6 @@ mod graph;
 
 pub use cells::Cell;
 pub use decomposition::{Decomposition, FreeLink, LinkEnd};
-pub use error::{MaklinkError, QueryEndpoint, QueryError};
+pub use error::{MaklinkError, QueryEndpoint, QueryPointError};
 pub use geometry::workspace::Wall;
 pub use graph::{GraphEdge, Neighbor, QueryGraph, VisibilityGraph};

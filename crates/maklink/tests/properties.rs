@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use geometry::{Polygon, pt};
-use maklink::Decomposition;
+use maklink::{Decomposition, VisibilityGraph};
 use proptest::prelude::*;
 use proptest::sample::Index;
 
@@ -32,7 +32,7 @@ proptest! {
         let d = Decomposition::build(&ws, &obstacles).map_err(|e| fail(e.to_string()))?;
         check_all(&d).map_err(fail)?;
         check_vertices_convex(&d).map_err(fail)?;
-        let g = d.visibility_graph();
+        let g = VisibilityGraph::new(&d);
         prop_assert!(graph_is_connected(&g), "graph not connected");
         let free = free_sample_points(&d, 5.0 * scale);
         prop_assume!(free.len() >= 2);
@@ -81,6 +81,6 @@ proptest! {
         let d = Decomposition::build(&ws, &rotated).map_err(|e| fail(e.to_string()))?;
         check_all(&d).map_err(fail)?;
         check_vertices_convex(&d).map_err(fail)?;
-        prop_assert!(graph_is_connected(&d.visibility_graph()), "graph not connected");
+        prop_assert!(graph_is_connected(&VisibilityGraph::new(&d)), "graph not connected");
     }
 }

@@ -4,8 +4,11 @@
 mod common;
 
 use common::*;
+use fixtures::{large_obstacle, narrow_passage, poly, rect};
 use geometry::{Polygon, Segment, Workspace, pt};
-use maklink::{Decomposition, LinkEnd, MaklinkError, QueryEndpoint, QueryError, Wall};
+use maklink::{
+    Decomposition, LinkEnd, MaklinkError, QueryEndpoint, QueryPointError, VisibilityGraph, Wall,
+};
 
 fn build(ws: &Workspace, obstacles: &[Polygon]) -> Decomposition {
     let d = Decomposition::build(ws, obstacles).expect("valid scene");
@@ -16,7 +19,7 @@ fn build(ws: &Workspace, obstacles: &[Polygon]) -> Decomposition {
 }
 
 fn report(name: &str, d: &Decomposition) {
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(d);
     println!(
         "{name}: {} free links, {} cells, {} graph nodes, {} graph edges",
         d.free_links().len(),
@@ -28,10 +31,10 @@ fn report(name: &str, d: &Decomposition) {
 
 #[test]
 fn narrow_passage_scene_decomposes_into_convex_cells_with_a_connected_graph() {
-    let (ws, obstacles) = narrow_passage();
-    let d = build(&ws, &obstacles);
+    let scene = narrow_passage();
+    let d = build(&scene.workspace, &scene.obstacles);
     check_vertices_convex(&d).unwrap();
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     assert!(graph_is_connected(&g));
     // Every rectangle corner needs a link, so there are at least as many
     // links as the 20 corners need when links are shared by two corners.
@@ -62,10 +65,10 @@ fn narrow_passage_scene_decomposes_into_convex_cells_with_a_connected_graph() {
 
 #[test]
 fn large_obstacle_scene_decomposes_into_convex_cells_with_a_connected_graph() {
-    let (ws, obstacles) = large_obstacle();
-    let d = build(&ws, &obstacles);
+    let scene = large_obstacle();
+    let d = build(&scene.workspace, &scene.obstacles);
     check_vertices_convex(&d).unwrap();
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     assert!(graph_is_connected(&g));
     let q = g.with_query(pt(10.0, 5.0), pt(50.0, 38.0)).unwrap();
     assert!(query_connects(&q));
@@ -80,7 +83,7 @@ fn empty_scene_has_one_cell_no_links_and_the_query_joins_start_and_goal() {
     let cells = d.cells();
     assert_eq!(cells.len(), 1);
     assert_eq!(cells[0].vertices.len(), 4);
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     assert_eq!(g.node_count(), 0);
     assert!(g.edges().is_empty());
     let q = g.with_query(pt(1.0, 1.0), pt(9.0, 7.0)).unwrap();
@@ -108,7 +111,7 @@ fn free_square_gets_one_perpendicular_wall_link_per_corner() {
         assert!((l.length() - 30.0).abs() < 1e-12);
     }
     assert_eq!(d.cells().len(), 4);
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     // The two lower midpoints see each other under the square, the upper
     // ones over it, and each side pair along the square's side (grazing is
     // allowed); the diagonals cross the square.
@@ -147,7 +150,7 @@ fn obstacle_standing_on_a_wall_needs_links_only_at_its_free_corners() {
         assert!(matches!(l.ends[1], LinkEnd::Wall(Wall::Left | Wall::Right)));
     }
     assert_eq!(d.cells().len(), 3);
-    assert!(graph_is_connected(&d.visibility_graph()));
+    assert!(graph_is_connected(&VisibilityGraph::new(&d)));
 }
 
 #[test]
@@ -156,7 +159,7 @@ fn obstacle_spanning_the_workspace_splits_free_space_in_two() {
     let d = build(&ws, &[rect(40.0, 0.0, 60.0, 80.0)]);
     assert!(d.free_links().is_empty());
     assert_eq!(d.cells().len(), 2);
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     let apart = g.with_query(pt(10.0, 10.0), pt(90.0, 10.0)).unwrap();
     assert!(!query_connects(&apart));
     let together = g.with_query(pt(10.0, 10.0), pt(30.0, 70.0)).unwrap();
@@ -177,7 +180,7 @@ fn rectangles_sharing_an_edge_act_as_one_obstacle() {
         }
     }
     assert_eq!(d.free_links().len(), 4);
-    assert!(graph_is_connected(&d.visibility_graph()));
+    assert!(graph_is_connected(&VisibilityGraph::new(&d)));
 }
 
 #[test]
@@ -197,7 +200,7 @@ fn vertex_touching_another_obstacles_edge_is_handled() {
             );
         }
     }
-    assert!(graph_is_connected(&d.visibility_graph()));
+    assert!(graph_is_connected(&VisibilityGraph::new(&d)));
 }
 
 #[test]
@@ -212,7 +215,7 @@ fn graph_never_squeezes_between_obstacles_touching_at_a_corner() {
     assert!(!d.segment_is_free(&Segment::new(pt(40.0, 60.0), pt(60.0, 40.0))));
     // Touching the pinch point from one side and turning back is fine.
     assert!(d.segment_is_free(&Segment::new(pt(40.0, 60.0), pt(50.0, 50.0))));
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     for e in g.edges() {
         let s = Segment::new(g.nodes()[e.a], g.nodes()[e.b]);
         assert!(d.segment_is_free(&s));
@@ -228,7 +231,7 @@ fn graph_never_squeezes_between_an_obstacle_and_the_wall_it_touches() {
     let d = build(&ws, &[tri]);
     assert!(!d.segment_is_free(&Segment::new(pt(30.0, 0.0), pt(70.0, 0.0))));
     assert!(d.segment_is_free(&Segment::new(pt(30.0, 0.0), pt(50.0, 0.0))));
-    assert!(graph_is_connected(&d.visibility_graph()));
+    assert!(graph_is_connected(&VisibilityGraph::new(&d)));
 }
 
 #[test]
@@ -255,7 +258,7 @@ fn links_through_a_third_vertex_of_aligned_rectangles_are_rejected() {
             assert!(l.length() <= 20.0 + 1e-9, "long aligned link {l:?}");
         }
     }
-    assert!(graph_is_connected(&d.visibility_graph()));
+    assert!(graph_is_connected(&VisibilityGraph::new(&d)));
 }
 
 #[test]
@@ -295,7 +298,7 @@ fn l_shaped_obstacle_decomposes_into_convex_cells() {
     ]);
     let d = build(&ws, &[l]);
     check_vertices_convex(&d).unwrap();
-    assert!(graph_is_connected(&d.visibility_graph()));
+    assert!(graph_is_connected(&VisibilityGraph::new(&d)));
 }
 
 #[test]
@@ -313,7 +316,7 @@ fn u_shaped_obstacle_with_a_neighbour_decomposes_into_convex_cells() {
     ]);
     let d = build(&ws, &[u, rect(50.0, 20.0, 60.0, 50.0)]);
     check_vertices_convex(&d).unwrap();
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     assert!(graph_is_connected(&g));
     // The pocket is reachable.
     let q = g.with_query(pt(25.0, 25.0), pt(70.0, 5.0)).unwrap();
@@ -359,7 +362,7 @@ fn tooth_deep_in_a_pocket_links_to_its_own_obstacle() {
             .iter()
             .all(|e| matches!(e, LinkEnd::Vertex { obstacle: 0, .. }))
     }));
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     assert!(graph_is_connected(&g));
     let q = g.with_query(pt(35.0, 25.0), pt(70.0, 55.0)).unwrap();
     assert!(query_connects(&q));
@@ -397,17 +400,17 @@ fn invalid_scenes_are_rejected() {
 fn queries_outside_free_space_are_rejected() {
     let ws = Workspace::new(50.0, 50.0);
     let d = build(&ws, &[rect(10.0, 10.0, 30.0, 30.0)]);
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     assert_eq!(
         g.with_query(pt(20.0, 20.0), pt(40.0, 40.0)).unwrap_err(),
-        QueryError::NotInFreeSpace {
+        QueryPointError::NotInFreeSpace {
             endpoint: QueryEndpoint::Start,
             point: pt(20.0, 20.0)
         }
     );
     assert!(matches!(
         g.with_query(pt(40.0, 40.0), pt(60.0, 40.0)),
-        Err(QueryError::NotInFreeSpace {
+        Err(QueryPointError::NotInFreeSpace {
             endpoint: QueryEndpoint::Goal,
             ..
         })
@@ -422,7 +425,7 @@ fn queries_outside_free_space_are_rejected() {
 fn query_nodes_see_exactly_the_midpoints_they_should() {
     let ws = Workspace::new(100.0, 80.0);
     let d = build(&ws, &[rect(40.0, 30.0, 60.0, 50.0)]);
-    let g = d.visibility_graph();
+    let g = VisibilityGraph::new(&d);
     let (start, goal) = (pt(50.0, 10.0), pt(50.0, 70.0));
     let q = g.with_query(start, goal).unwrap();
     let n = g.node_count();

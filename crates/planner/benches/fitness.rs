@@ -5,10 +5,11 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use ga::{Population, Problem};
-use planner::collision::{CollisionChecker, CollisionOptions};
-use planner::lmp::{IkProblem, PAPER_V_MAX};
-use planner::{Planner, PlannerConfig, Policy, Scene};
+use ga::Problem;
+use planner::{
+    CollisionChecker, CollisionOptions, IkProblem, PAPER_V_MAX, Planner, PlannerConfig, Policy,
+    Scene,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -19,18 +20,16 @@ fn scene(name: &str) -> Scene {
 
 fn bench(c: &mut Criterion) {
     let s = scene("narrow-passage");
-    let q = s.query.unwrap();
+    let q = s.query().unwrap();
     let checker = CollisionChecker::new(&s, CollisionOptions::default());
-    let problem = IkProblem::new(&s.robot, checker, q.goal, PAPER_V_MAX);
+    let problem = IkProblem::new(s.robot(), checker, q.goal, PAPER_V_MAX);
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     // A realistic population: converged on the start point, so most members
     // are collision-free arms reaching into the scene (random genomes mostly
     // hit a wall with the first link and exit early).
-    let mut population = Population::random(problem.domains(), 100, &mut rng).unwrap();
-    let at_start = IkProblem::new(&s.robot, checker, q.start, PAPER_V_MAX);
-    let config = planner::lmp::LmpConfig::default_for(&s);
-    planner::lmp::solve_ik(&at_start, &mut population, &config, &mut rng);
-    let genomes = population.as_flat().to_vec();
+    let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
+    let start = planner.solve_start(s.robot(), q.start, 1, &mut rng);
+    let genomes = start.genomes().to_vec();
     let mut out = vec![0.0; 100];
     let mut group = c.benchmark_group("fitness");
     group.throughput(Throughput::Elements(100));
@@ -50,10 +49,10 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     for name in ["narrow-passage", "large-obstacle"] {
         let s = scene(name);
-        let q = s.query.unwrap();
+        let q = s.query().unwrap();
         let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
         group.bench_function(format!("{name}/default-query"), |b| {
-            b.iter(|| planner.plan(&s.robot, black_box(&q), 1).unwrap())
+            b.iter(|| planner.plan(s.robot(), black_box(&q), 1).unwrap())
         });
     }
     group.finish();

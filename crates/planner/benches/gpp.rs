@@ -4,8 +4,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use planner::Scene;
-use planner::gpp::{GlobalPlanner, GppConfig, Search};
+use planner::{GlobalPlanner, GppConfig, Scene, Search};
 
 fn scene(name: &str) -> Scene {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -15,7 +14,7 @@ fn scene(name: &str) -> Scene {
 fn bench(c: &mut Criterion) {
     for name in ["narrow-passage", "large-obstacle"] {
         let s = scene(name);
-        let q = s.query.unwrap();
+        let q = s.query().unwrap();
         c.bench_function(&format!("gpp/build/{name}"), |b| {
             b.iter(|| GlobalPlanner::new(black_box(&s)).unwrap())
         });
@@ -41,7 +40,7 @@ fn bench(c: &mut Criterion) {
 /// Enumeration on a random scene of 25 disjoint rectangles (a 5 × 5 jittered
 /// grid), from one corner to the opposite one.
 fn bench_cluttered(c: &mut Criterion) {
-    use geometry::{ObstacleSet, Polygon, Workspace, pt};
+    use geometry::{Polygon, Workspace, pt};
     use rand::{RngExt, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
     let mut obstacles = Vec::new();
@@ -53,16 +52,17 @@ fn bench_cluttered(c: &mut Criterion) {
             obstacles.push(Polygon::rectangle(x0, y0, x0 + w, y0 + h).unwrap());
         }
     }
-    let s = Scene {
-        name: "random-25".into(),
-        workspace: Workspace::new(64.0, 64.0),
-        obstacles: ObstacleSet::new(obstacles),
-        robot: planner::Robot {
+    let s = Scene::new(
+        "random-25",
+        Workspace::new(64.0, 64.0),
+        obstacles,
+        planner::Robot {
             base: pt(1.0, 1.0),
             links: vec![8.0; 6],
         },
-        query: None,
-    };
+        None,
+    )
+    .unwrap();
     let gpp = GlobalPlanner::new(&s).unwrap();
     let (start, goal) = (pt(2.0, 2.0), pt(62.0, 62.0));
     let found = gpp.classes(start, goal, &GppConfig::default()).unwrap();

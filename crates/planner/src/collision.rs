@@ -7,7 +7,8 @@
 //!
 //! The genetic algorithm calls this for every candidate, millions of times per
 //! second, so the thin-link path allocates nothing and relies on the base
-//! being free (validated when the scene is loaded): a chain that starts in
+//! being free (a `Scene` is valid by construction, and the planner checks
+//! any other base before it plans): a chain that starts in
 //! free space can only reach an obstacle by meeting its boundary.
 
 use geometry::{ObstacleSet, Point, Segment, Workspace};
@@ -44,8 +45,8 @@ impl<'a> CollisionChecker<'a> {
     /// The checker for `scene` with `options`.
     pub fn new(scene: &'a Scene, options: CollisionOptions) -> Self {
         CollisionChecker {
-            workspace: scene.workspace,
-            obstacles: &scene.obstacles,
+            workspace: scene.workspace(),
+            obstacles: scene.obstacles(),
             options,
         }
     }
@@ -115,19 +116,20 @@ fn segment_distance(a: &Segment, b: &Segment) -> f64 {
 mod tests {
     use super::*;
     use crate::scene::Robot;
-    use geometry::{ObstacleSet, Polygon, pt};
+    use geometry::{Polygon, pt};
 
     fn scene() -> Scene {
-        Scene {
-            name: "box".into(),
-            workspace: Workspace::new(30.0, 30.0),
-            obstacles: ObstacleSet::new(vec![Polygon::rectangle(10.0, 10.0, 12.0, 12.0).unwrap()]),
-            robot: Robot {
+        Scene::new(
+            "box",
+            Workspace::new(30.0, 30.0),
+            vec![Polygon::rectangle(10.0, 10.0, 12.0, 12.0).unwrap()],
+            Robot {
                 base: pt(5.0, 11.0),
                 links: vec![4.0, 4.0, 4.0],
             },
-            query: None,
-        }
+            None,
+        )
+        .unwrap()
     }
 
     #[test]

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use geometry::Point;
 
 use crate::gpp::{ClassSearch, GlobalPlanner};
-use crate::hierarchical::Plan;
+use crate::plan::Plan;
 use crate::scene::{Robot, Scene};
 use crate::svg::{self, Svg, draw_arm, draw_base, draw_query, palette, scene_canvas};
 
@@ -194,7 +194,7 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
                 .unwrap_or_default()
         )
     };
-    svg::caption(&mut s, &format!("{}: {status}", scene.name));
+    svg::caption(&mut s, &format!("{}: {status}", scene.name()));
     s.finish()
 }
 
@@ -233,7 +233,7 @@ pub fn plan_html(scene: &Scene, robot: &Robot, plan: &Plan) -> String {
         frames.push('"');
     }
     frames.push(']');
-    let title = svg::escape(&format!("hgpp: {}", scene.name));
+    let title = svg::escape(&format!("hgpp: {}", scene.name()));
     let n = plan.configurations.len();
     let svg_doc = s.finish();
     format!(

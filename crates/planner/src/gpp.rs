@@ -92,28 +92,19 @@ pub struct ClassSearch {
     pub cutoff: f64,
 }
 
-/// Why the global planner could not run.
-#[derive(Clone, Debug, PartialEq)]
+/// Why the global planner could not run. The cause is kept as a value.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GppError {
     /// The decomposition failed (malformed obstacles).
-    Decomposition(String),
+    #[error("MAKLINK decomposition failed")]
+    Decomposition(#[source] maklink::MaklinkError),
     /// The homotopy cuts could not be built.
-    Homotopy(String),
-    /// A query point is not in free space.
-    Query(String),
+    #[error("homotopy cuts failed")]
+    Homotopy(#[source] homotopy::HomotopyError),
+    /// A query point cannot be joined to the visibility graph.
+    #[error("invalid query")]
+    Query(#[source] maklink::QueryPointError),
 }
-
-impl std::fmt::Display for GppError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            GppError::Decomposition(m) => write!(f, "MAKLINK decomposition failed: {m}"),
-            GppError::Homotopy(m) => write!(f, "homotopy cuts failed: {m}"),
-            GppError::Query(m) => write!(f, "invalid query: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for GppError {}
 
 /// The global planner of one scene: its decomposition, visibility graph and
 /// homotopy cuts, built once and queried many times.
@@ -128,17 +119,17 @@ pub struct GlobalPlanner {
 impl GlobalPlanner {
     /// Builds the decomposition, the graph and the cuts for `scene`.
     pub fn new(scene: &Scene) -> Result<Self, GppError> {
-        let obstacles = scene.obstacles.polygons();
-        let decomposition = Decomposition::build(&scene.workspace, obstacles)
-            .map_err(|e| GppError::Decomposition(e.to_string()))?;
-        let graph = decomposition.visibility_graph();
-        let homotopy = HomotopyContext::new(&scene.workspace, obstacles)
-            .map_err(|e| GppError::Homotopy(e.to_string()))?;
+        let obstacles = scene.obstacles().polygons();
+        let decomposition =
+            Decomposition::build(&scene.workspace(), obstacles).map_err(GppError::Decomposition)?;
+        let graph = VisibilityGraph::new(&decomposition);
+        let homotopy =
+            HomotopyContext::new(&scene.workspace(), obstacles).map_err(GppError::Homotopy)?;
         Ok(GlobalPlanner {
             decomposition,
             graph,
             homotopy,
-            arm_length: scene.robot.reach(),
+            arm_length: scene.robot().reach(),
         })
     }
 
@@ -159,9 +150,7 @@ impl GlobalPlanner {
 
     /// The graph extended by a query.
     pub fn query_graph(&self, start: Point, goal: Point) -> Result<QueryGraph, GppError> {
-        self.graph
-            .with_query(start, goal)
-            .map_err(|e| GppError::Query(e.to_string()))
+        self.graph.with_query(start, goal).map_err(GppError::Query)
     }
 
     /// The shortest path of each homotopy class from `start` to `goal`.

@@ -7,23 +7,24 @@
 //! [`Policy::ShortestOnly`] is the planner of the paper's reference [1], which
 //! tries only the shortest class; [`Policy::AllClasses`] is the paper's.
 //!
-//! Everything is deterministic from the seed: the start IK draws from stream
-//! 0 of a ChaCha8 generator seeded with it, the attempt on class `k` from
-//! stream `k + 1`. Both policies therefore make identical attempts on the
-//! classes they share, and `AllClasses` solves every query `ShortestOnly` does.
-//! The one exception is [`PlannerConfig::time_limit`], which reads the wall
-//! clock; it is off by default.
+//! Everything is deterministic from the seed, through [`streams`]: the start
+//! IK draws from one stream, each attempt on each class from its own. Both
+//! policies therefore make identical attempts on the classes they share,
+//! `AllClasses` solves every query `ShortestOnly` does, and
+//! [`Plan::shortest_only`] reads one plan off the other. The one exception is
+//! [`PlannerConfig::time_limit`], which reads the wall clock; it is off by
+//! default.
 
 use std::time::{Duration, Instant};
 
 use ga::{Population, Problem};
 use geometry::Point;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+use rand::Rng;
 
 use crate::collision::CollisionChecker;
-use crate::gpp::{GlobalPlanner, GppConfig, GppError};
-use crate::lmp::{self, IkProblem, LmpConfig, LmpFailure};
+use crate::gpp::{ClassSearch, GlobalPlanner, GppConfig, GppError, PathClass};
+use crate::lmp::{self, IkProblem, LmpConfig, LmpFailure, LmpRun};
+use crate::plan::{ClassAttempt, ClassRun, Plan, PlanFailure};
 use crate::scene::{Query, Robot, Scene};
 
 /// Which homotopy classes to try.
@@ -82,21 +83,6 @@ pub struct PlannerConfig {
 }
 
 impl PlannerConfig {
-    /// The LMP configuration of the start IK: the LMP's, with the mutation
-    /// step widened to [`start_sigma`](Self::start_sigma).
-    pub fn start_ik_config(&self) -> LmpConfig {
-        let mut c = self.lmp.clone();
-        if let ga::MutationOperator::Gaussian { .. } = c.ga.mutation.operator {
-            c.ga.mutation = lmp::MutationKind::Gaussian {
-                sigma: self.start_sigma,
-            }
-            .mutation(c.ga.mutation.rates.clone());
-        }
-        c
-    }
-}
-
-impl PlannerConfig {
     /// The paper's parameters for `scene` with `policy`.
     pub fn paper(scene: &Scene, policy: Policy) -> Self {
         PlannerConfig {
@@ -110,12 +96,26 @@ impl PlannerConfig {
             time_limit: None,
         }
     }
+
+    /// The LMP configuration of the start IK: the LMP's, with the mutation
+    /// step widened to [`start_sigma`](Self::start_sigma).
+    fn start_ik_config(&self) -> LmpConfig {
+        let mut c = self.lmp.clone();
+        if let ga::MutationOperator::Gaussian { .. } = c.ga.mutation.operator {
+            c.ga.mutation = lmp::MutationKind::Gaussian {
+                sigma: self.start_sigma,
+            }
+            .mutation(c.ga.mutation.rates.clone());
+        }
+        c
+    }
 }
 
 /// Why a query was refused before planning (bad input, not a planning failure).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum QueryError {
     /// A point (`what`: "base", "start", "goal") is not in free space.
+    #[error("{reason}")]
     NotFree {
         /// Which point.
         what: &'static str,
@@ -123,6 +123,9 @@ pub enum QueryError {
         reason: String,
     },
     /// A query point is farther from the base than the arm reaches.
+    #[error(
+        "the {what} is out of reach: it is {distance:.3} from the base, and the arm reaches {reach}"
+    )]
     OutOfReach {
         /// Which point.
         what: &'static str,
@@ -132,169 +135,56 @@ pub enum QueryError {
         reach: f64,
     },
     /// The robot does not fit the planner's configuration.
+    #[error("{0}")]
     Robot(String),
-    /// The global planner could not be built or queried.
-    Gpp(GppError),
+    /// The global planner could not answer the query.
+    #[error("the global planner cannot answer the query")]
+    Gpp(#[source] GppError),
 }
 
-impl std::fmt::Display for QueryError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            QueryError::NotFree { reason, .. } => write!(f, "{reason}"),
-            QueryError::OutOfReach {
-                what,
-                distance,
-                reach,
-            } => write!(
-                f,
-                "the {what} is out of reach: it is {distance:.3} from the base, and the arm reaches {reach}"
-            ),
-            QueryError::Robot(m) => write!(f, "{m}"),
-            QueryError::Gpp(e) => write!(f, "{e}"),
-        }
-    }
-}
-
-impl std::error::Error for QueryError {}
-
-/// Why a plan failed.
-#[derive(Clone, Debug, PartialEq)]
-pub enum PlanFailure {
-    /// The GA could not solve the inverse kinematics at the start point.
-    UnreachableStart {
-        /// The best end-effector distance reached.
-        distance: f64,
-    },
-    /// The graph holds no path from start to goal within the cutoff.
-    NoPath,
-    /// Every class tried failed; each attempt records why.
-    AllClassesFailed,
-    /// The time limit ran out before a class succeeded.
-    TimeLimit,
-}
-
-impl PlanFailure {
-    /// A short machine-friendly name.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            PlanFailure::UnreachableStart { .. } => "unreachable-start",
-            PlanFailure::NoPath => "no-path",
-            PlanFailure::AllClassesFailed => "classes-failed",
-            PlanFailure::TimeLimit => "time-limit",
-        }
-    }
-}
-
-impl std::fmt::Display for PlanFailure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            PlanFailure::UnreachableStart { distance } => write!(
-                f,
-                "unreachable start: the inverse kinematics got no closer than {distance:.3}"
-            ),
-            PlanFailure::NoPath => write!(
-                f,
-                "no path: the graph joins start and goal by no path within the cutoff"
-            ),
-            PlanFailure::AllClassesFailed => write!(f, "every class tried failed"),
-            PlanFailure::TimeLimit => write!(f, "the time limit ran out before a class succeeded"),
-        }
-    }
-}
-
-/// One homotopy class the local planner tried.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ClassAttempt {
-    /// Index of the class in the GPP's order (0 = shortest).
-    pub class_index: usize,
-    /// Which attempt on this class (0 = from the plan's start configuration;
-    /// later ones from other start configurations, see
-    /// [`PlannerConfig::class_attempts`]).
-    pub attempt: usize,
-    /// Length of its path.
-    pub length: f64,
-    /// Its homotopy signature, as text.
-    pub signature: String,
-    /// Intermediate goals on the path.
-    pub goals: usize,
-    /// Goals reached within the tolerance.
-    pub goals_reached: usize,
-    /// `None` if the class succeeded.
-    pub failure: Option<LmpFailure>,
-    /// Configurations this attempt produced (the start's included).
-    pub configurations: usize,
-    /// Generations this attempt used (its own start IK included).
+/// The inverse kinematics at a start point, solved as the planner solves it:
+/// up to a number of GA runs, each from a fresh random population, with the
+/// start-IK settings ([`PlannerConfig::start_sigma`]).
+#[derive(Clone, Debug)]
+pub struct StartIk {
+    /// The best configuration of the last run.
+    pub angles: Vec<f64>,
+    /// Its end-effector distance to the point.
+    pub distance: f64,
+    /// Whether it is collision-free and within the goal tolerance.
+    pub reached: bool,
+    /// GA runs made (at most the number allowed; fewer when one reached).
+    pub runs: usize,
+    /// Generations of all runs.
     pub generations: usize,
-    /// Fitness evaluations this attempt used (its own start IK included).
+    /// Fitness evaluations of all runs.
     pub evaluations: u64,
-    /// Time since the query began, when this attempt ended.
-    pub finished_after: Duration,
+    /// The last run's final population: the initial population of the
+    /// first intermediate goal (the paper's population reuse).
+    population: Population,
 }
 
-/// The outcome of one query.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Plan {
-    /// Whether the end effector was brought to the goal.
-    pub solved: bool,
-    /// Why not, when not solved.
-    pub failure: Option<PlanFailure>,
-    /// The base used.
-    pub base: Point,
-    /// The query.
-    pub query: Query,
-    /// Joint angles (radians, relative) from the start to the goal; for a
-    /// failed plan, those of the last attempt as far as it got.
-    pub configurations: Vec<Vec<f64>>,
-    /// The end-effector position of each configuration.
-    pub end_effector: Vec<Point>,
-    /// The GPP path the successful attempt followed.
-    pub path: Vec<Point>,
-    /// The index of the class that succeeded.
-    pub class_index: Option<usize>,
-    /// How many classes the GPP found.
-    pub classes_found: usize,
-    /// The classes tried, in order.
-    pub attempts: Vec<ClassAttempt>,
-    /// Generations spent on the start IK.
-    pub start_generations: usize,
-    /// Fitness evaluations spent on the start IK.
-    pub start_evaluations: u64,
-    /// Generations per intermediate goal of the last attempt.
-    pub generations_per_goal: Vec<usize>,
-    /// Generations of every class attempt (their starts included), in all.
-    pub attempt_generations: usize,
-    /// Fitness evaluations in all (start IK and every attempt).
-    pub evaluations: u64,
-    /// Mean absolute joint change per goal, per joint, of the configurations.
-    pub joint_variation: Vec<f64>,
-    /// Whether straight-line interpolation in joint space between consecutive
-    /// configurations is collision-free at the configured step.
-    pub continuous_valid: bool,
-    /// GPP search nodes expanded.
-    pub gpp_expansions: u64,
-    /// Wall time of the whole query.
-    pub time: Duration,
+impl StartIk {
+    /// The final population's genomes, one after the other (`dof` genes each).
+    pub fn genomes(&self) -> &[f64] {
+        self.population.as_flat()
+    }
 }
 
-impl Plan {
-    /// Records a class attempt and adds its work to the plan's totals.
-    fn push_attempt(&mut self, attempt: ClassAttempt) {
-        self.evaluations += attempt.evaluations;
-        self.attempt_generations += attempt.generations;
-        self.attempts.push(attempt);
-    }
-
-    /// How many distinct classes were tried.
-    pub fn classes_tried(&self) -> usize {
-        let mut seen: Vec<usize> = self.attempts.iter().map(|a| a.class_index).collect();
-        seen.dedup();
-        seen.len()
-    }
-
-    /// Generations in all: the start IK and every class attempt.
-    pub fn total_generations(&self) -> usize {
-        self.start_generations + self.attempt_generations
-    }
+/// A query made ready for the local planner: checked, its start solved, its
+/// classes found. [`Planner::plan`] goes on from here; experiments on the
+/// local planner follow the same class from the same start under several
+/// [`LmpConfig`]s with [`Planner::follow_class`].
+#[derive(Clone, Debug)]
+pub struct PreparedQuery {
+    robot: Robot,
+    query: Query,
+    seed: u64,
+    /// The start's inverse kinematics.
+    pub start: StartIk,
+    /// The classes, shortest first; `None` when the start was not reached
+    /// (the global planner is not consulted then).
+    pub classes: Option<ClassSearch>,
 }
 
 /// A planner for one scene: the global planner is built once and serves
@@ -332,7 +222,7 @@ impl<'a> Planner<'a> {
     }
 
     /// The scene.
-    pub fn scene(&self) -> &Scene {
+    pub fn scene(&self) -> &'a Scene {
         self.scene
     }
 
@@ -378,77 +268,118 @@ impl<'a> Planner<'a> {
         Ok(())
     }
 
-    /// Plans `query` for `robot` (use `scene.robot` or one on another base).
-    pub fn plan(&self, robot: &Robot, query: &Query, seed: u64) -> Result<Plan, QueryError> {
-        self.plan_with_policy(robot, query, seed, self.config.policy)
+    /// The one entry point for the inverse kinematics at a start point:
+    /// up to `runs` GA runs with the start-IK settings, each from a fresh
+    /// random population drawn from `rng`, stopping at the first that
+    /// reaches `point`. One run is the paper's reachability test.
+    ///
+    /// `robot` must suit the planner (see [`check_query`](Self::check_query));
+    /// its base is not checked here.
+    pub fn solve_start<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        point: Point,
+        runs: usize,
+        rng: &mut R,
+    ) -> StartIk {
+        let config = self.config.start_ik_config();
+        let checker = CollisionChecker::new(self.scene, config.collision);
+        let problem = IkProblem::new(robot, checker, point, config.v_max)
+            .with_collision_floor(config.goal_tolerance);
+        let (mut generations, mut evaluations) = (0, 0);
+        let mut made = 0;
+        loop {
+            let mut population = random_population(&problem, &config, rng);
+            let solution = lmp::solve_ik(&problem, &mut population, &config, rng);
+            generations += solution.generations;
+            evaluations += solution.evaluations;
+            made += 1;
+            if solution.reached || made >= runs.max(1) {
+                return StartIk {
+                    angles: solution.angles,
+                    distance: solution.distance,
+                    reached: solution.reached,
+                    runs: made,
+                    generations,
+                    evaluations,
+                    population,
+                };
+            }
+        }
     }
 
-    /// Like [`plan`](Self::plan) with another policy than the configured one.
-    pub fn plan_with_policy(
+    /// Checks `query`, solves its start (from the plan's start stream, up to
+    /// [`PlannerConfig::start_attempts`] runs) and, if the start is reached,
+    /// finds its classes.
+    pub fn prepare(
         &self,
         robot: &Robot,
         query: &Query,
         seed: u64,
-        policy: Policy,
-    ) -> Result<Plan, QueryError> {
-        let t0 = Instant::now();
+    ) -> Result<PreparedQuery, QueryError> {
         self.check_query(robot, query)?;
-        let cfg = &self.config;
-        let scene = self.scene;
-        let checker = CollisionChecker::new(scene, cfg.lmp.collision);
-        let mut plan = Plan {
-            solved: false,
-            failure: None,
-            base: robot.base,
+        let start = self.solve_start(
+            robot,
+            query.start,
+            self.config.start_attempts,
+            &mut streams::start(seed),
+        );
+        let classes = if start.reached {
+            Some(
+                self.gpp
+                    .classes_for_arm(query.start, query.goal, robot.reach(), &self.config.gpp)
+                    .map_err(QueryError::Gpp)?,
+            )
+        } else {
+            None
+        };
+        Ok(PreparedQuery {
+            robot: robot.clone(),
             query: *query,
-            configurations: Vec::new(),
-            end_effector: Vec::new(),
-            path: Vec::new(),
-            class_index: None,
-            classes_found: 0,
-            attempts: Vec::new(),
-            start_generations: 0,
-            start_evaluations: 0,
-            generations_per_goal: Vec::new(),
-            attempt_generations: 0,
-            evaluations: 0,
-            joint_variation: Vec::new(),
-            continuous_valid: false,
-            gpp_expansions: 0,
-            time: Duration::ZERO,
-        };
+            seed,
+            start,
+            classes,
+        })
+    }
 
-        // The start: the paper's reachability check.
-        let mut rng = stream(seed, 0);
-        let problem = IkProblem::new(robot, checker, query.start, cfg.lmp.v_max)
-            .with_collision_floor(cfg.lmp.goal_tolerance);
-        let start_config = cfg.start_ik_config();
-        let mut attempt = 0;
-        let (start, population) = loop {
-            let mut population =
-                Population::random(problem.domains(), cfg.lmp.population, &mut rng)
-                    .expect("a robot has at least one joint and the population is at least 2");
-            let start = lmp::solve_ik(&problem, &mut population, &start_config, &mut rng);
-            plan.start_generations += start.generations;
-            plan.evaluations += start.evaluations;
-            plan.start_evaluations += start.evaluations;
-            attempt += 1;
-            if start.reached || attempt >= cfg.start_attempts.max(1) {
-                break (start, population);
-            }
-        };
-        if !start.reached {
+    /// Follows class `class` of a prepared query from its start, with the
+    /// local planner configured by `lmp` and the random stream the plan's
+    /// first attempt on that class uses. `None` if there is no such class.
+    pub fn follow_class(
+        &self,
+        prepared: &PreparedQuery,
+        class: usize,
+        lmp: &LmpConfig,
+    ) -> Option<LmpRun> {
+        let path = &prepared.classes.as_ref()?.classes.get(class)?.path;
+        Some(lmp::follow_path(
+            self.scene,
+            &prepared.robot,
+            path,
+            &prepared.start.angles,
+            prepared.start.population.clone(),
+            lmp,
+            &mut streams::class_attempt(prepared.seed, class, 0),
+        ))
+    }
+
+    /// Plans `query` for `robot` (use `scene.robot()` or one on another base)
+    /// with the configured policy.
+    pub fn plan(&self, robot: &Robot, query: &Query, seed: u64) -> Result<Plan, QueryError> {
+        let t0 = Instant::now();
+        let prepared = self.prepare(robot, query, seed)?;
+        let mut plan = Plan::new(robot.base, *query);
+        let start = &prepared.start;
+        plan.start_generations = start.generations;
+        plan.start_evaluations = start.evaluations;
+        plan.evaluations = start.evaluations;
+        let Some(search) = &prepared.classes else {
             plan.failure = Some(PlanFailure::UnreachableStart {
                 distance: start.distance,
             });
             plan.time = t0.elapsed();
             return Ok(plan);
-        }
-
-        let search = self
-            .gpp
-            .classes_for_arm(query.start, query.goal, robot.reach(), &cfg.gpp)
-            .map_err(QueryError::Gpp)?;
+        };
         plan.gpp_expansions = search.expansions;
         plan.classes_found = search.classes.len();
         if search.classes.is_empty() {
@@ -458,125 +389,169 @@ impl<'a> Planner<'a> {
             plan.time = t0.elapsed();
             return Ok(plan);
         }
-        let tries = match policy {
+        self.try_classes(&prepared, &search.classes, &mut plan, t0);
+        self.finish(robot, &mut plan, t0);
+        Ok(plan)
+    }
+
+    /// Tries the classes the policy allows, in order, each up to
+    /// [`PlannerConfig::class_attempts`] times, until one is followed to the
+    /// goal or the time runs out.
+    fn try_classes(
+        &self,
+        prepared: &PreparedQuery,
+        classes: &[PathClass],
+        plan: &mut Plan,
+        t0: Instant,
+    ) {
+        let cfg = &self.config;
+        let tries = match cfg.policy {
             Policy::ShortestOnly => 1,
-            Policy::AllClasses => search.classes.len(),
+            Policy::AllClasses => classes.len(),
         }
         .min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
-        let mut out_of_time = false;
-        'classes: for (k, class) in search.classes.iter().take(tries).enumerate() {
+        for (k, class) in classes.iter().enumerate().take(tries) {
             for attempt in 0..cfg.class_attempts.max(1) {
                 if cfg.time_limit.is_some_and(|limit| t0.elapsed() > limit) {
-                    out_of_time = true;
-                    break 'classes;
+                    plan.failure = Some(PlanFailure::TimeLimit);
+                    return;
                 }
-                // Attempt 0 follows from the start configuration found above;
-                // later attempts from a fresh IK solution, i.e. another arm
-                // shape at the start (streams k + 1 + attempt · 2^32).
-                let mut rng = stream(seed, (k as u64 + 1) | ((attempt as u64) << 32));
-                // What every record of this attempt shares.
-                let blank = ClassAttempt {
-                    class_index: k,
-                    attempt,
-                    length: class.length,
-                    signature: class.signature.to_string(),
-                    goals: 0,
-                    goals_reached: 0,
-                    failure: None,
-                    configurations: 0,
-                    generations: 0,
-                    evaluations: 0,
-                    finished_after: Duration::ZERO,
-                };
-                let (mut evaluations, mut generations) = (0u64, 0usize);
-                let (angles, initial) = if attempt == 0 {
-                    (start.angles.clone(), population.clone())
-                } else {
-                    let mut fresh =
-                        Population::random(problem.domains(), cfg.lmp.population, &mut rng)
-                            .expect("valid population");
-                    let other = lmp::solve_ik(&problem, &mut fresh, &start_config, &mut rng);
-                    evaluations += other.evaluations;
-                    generations += other.generations;
-                    if !other.reached {
-                        plan.push_attempt(ClassAttempt {
-                            failure: Some(LmpFailure::NoStartConfiguration),
-                            generations,
-                            evaluations,
-                            finished_after: t0.elapsed(),
-                            ..blank
-                        });
-                        continue;
-                    }
-                    (other.angles, fresh)
-                };
-                let run = lmp::follow_path(
-                    scene,
-                    robot,
-                    &class.path,
-                    &angles,
-                    initial,
-                    &cfg.lmp,
-                    &mut rng,
-                );
-                plan.push_attempt(ClassAttempt {
-                    goals: run.goals.len(),
-                    goals_reached: run.goals_reached,
-                    failure: run.failure.clone(),
-                    configurations: run.configurations.len(),
-                    generations: generations + run.generations_per_goal.iter().sum::<usize>(),
-                    evaluations: evaluations + run.evaluations,
-                    finished_after: t0.elapsed(),
-                    ..blank
-                });
-                plan.configurations = run.configurations;
-                plan.end_effector = run.end_effector;
-                plan.generations_per_goal = run.generations_per_goal;
-                plan.path = class.path.clone();
-                if run.failure.is_none() {
+                let (record, run) = self.attempt_class(prepared, k, class, attempt, t0);
+                plan.push_attempt(record);
+                let Some(run) = run else { continue };
+                if k == 0 && run.failure.is_some() && tries > 1 {
+                    plan.shortest_class_run = Some(Box::new(ClassRun::from_run(&run, class)));
+                }
+                let solved = run.failure.is_none();
+                plan.adopt(ClassRun::from_run(&run, class));
+                if solved {
                     plan.solved = true;
                     plan.class_index = Some(k);
-                    break 'classes;
+                    return;
                 }
             }
+            if k == 0 {
+                plan.shortest_class_done = true;
+            }
         }
-        if !plan.solved {
-            plan.failure = Some(if out_of_time {
-                PlanFailure::TimeLimit
-            } else {
-                PlanFailure::AllClassesFailed
-            });
-        }
+        plan.failure = Some(PlanFailure::AllClassesFailed);
+    }
+
+    /// One attempt on class `k`: attempt 0 follows the class from the
+    /// prepared start configuration; later attempts from a fresh IK solution,
+    /// i.e. another arm shape at the start. The run is `None` when no such
+    /// solution was found.
+    fn attempt_class(
+        &self,
+        prepared: &PreparedQuery,
+        k: usize,
+        class: &PathClass,
+        attempt: usize,
+        t0: Instant,
+    ) -> (ClassAttempt, Option<LmpRun>) {
+        let cfg = &self.config;
+        let mut rng = streams::class_attempt(prepared.seed, k, attempt);
+        let mut record = ClassAttempt {
+            class_index: k,
+            attempt,
+            length: class.length,
+            signature: class.signature.to_string(),
+            goals: 0,
+            goals_reached: 0,
+            failure: None,
+            configurations: 0,
+            generations: 0,
+            evaluations: 0,
+            finished_after: Duration::ZERO,
+        };
+        let fresh;
+        let (angles, initial) = if attempt == 0 {
+            (&prepared.start.angles, prepared.start.population.clone())
+        } else {
+            fresh = self.solve_start(&prepared.robot, prepared.query.start, 1, &mut rng);
+            record.generations += fresh.generations;
+            record.evaluations += fresh.evaluations;
+            if !fresh.reached {
+                record.failure = Some(LmpFailure::NoStartConfiguration);
+                record.finished_after = t0.elapsed();
+                return (record, None);
+            }
+            (&fresh.angles, fresh.population.clone())
+        };
+        let run = lmp::follow_path(
+            self.scene,
+            &prepared.robot,
+            &class.path,
+            angles,
+            initial,
+            &cfg.lmp,
+            &mut rng,
+        );
+        record.goals = run.goals.len();
+        record.goals_reached = run.goals_reached;
+        record.failure = run.failure.clone();
+        record.configurations = run.configurations.len();
+        record.generations += run.generations_per_goal.iter().sum::<usize>();
+        record.evaluations += run.evaluations;
+        record.finished_after = t0.elapsed();
+        (record, Some(run))
+    }
+
+    /// The figures of the finished plan: joint variation, the joint-space
+    /// continuity check, the wall time.
+    fn finish(&self, robot: &Robot, plan: &mut Plan, t0: Instant) {
+        let checker = CollisionChecker::new(self.scene, self.config.lmp.collision);
         plan.joint_variation = lmp::mean_joint_variation(&plan.configurations);
         plan.continuous_valid = plan.solved
-            && continuous_valid(
+            && lmp::continuous_valid(
                 robot,
                 &checker,
                 &plan.configurations,
-                cfg.lmp.continuous_step,
+                self.config.lmp.continuous_step,
             );
         plan.time = t0.elapsed();
-        Ok(plan)
     }
 }
 
-/// The ChaCha8 stream `stream` of `seed`: independent draws per purpose.
-pub fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    rng.set_stream(stream);
-    rng
+impl ClassRun {
+    fn from_run(run: &LmpRun, class: &PathClass) -> ClassRun {
+        ClassRun {
+            configurations: run.configurations.clone(),
+            end_effector: run.end_effector.clone(),
+            generations_per_goal: run.generations_per_goal.clone(),
+            path: class.path.clone(),
+        }
+    }
 }
 
-/// Whether joint-space linear interpolation between consecutive
-/// configurations, each joint along its shorter way round, is collision-free
-/// when checked at steps of at most `step` radians of the largest joint change.
-pub fn continuous_valid(
-    robot: &Robot,
-    checker: &CollisionChecker<'_>,
-    configurations: &[Vec<f64>],
-    step: f64,
-) -> bool {
-    configurations
-        .windows(2)
-        .all(|w| lmp::motion_is_free(robot, checker, &w[0], &w[1], step))
+fn random_population<R: Rng + ?Sized>(
+    problem: &IkProblem<'_>,
+    config: &LmpConfig,
+    rng: &mut R,
+) -> Population {
+    Population::random(problem.domains(), config.population, rng)
+        .expect("a robot has at least one joint and the population is at least 2")
+}
+
+/// The layout of a plan's random streams: private to the planner, so that no
+/// caller depends on it. Every stream is a ChaCha8 stream of the plan's seed.
+mod streams {
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(stream);
+        rng
+    }
+
+    /// The start IK: stream 0.
+    pub(super) fn start(seed: u64) -> ChaCha8Rng {
+        stream(seed, 0)
+    }
+
+    /// Attempt `attempt` on class `k`: stream `k + 1 + attempt · 2^32`.
+    pub(super) fn class_attempt(seed: u64, k: usize, attempt: usize) -> ChaCha8Rng {
+        stream(seed, (k as u64 + 1) | ((attempt as u64) << 32))
+    }
 }

@@ -1,37 +1,85 @@
 //! The hierarchical planner of hgpp, and the scene it plans in.
 //!
-//! A [`Scene`] (workspace, obstacles, robot, optional query) is loaded and
-//! validated from RON. The planner proper is layered as in the paper: a global
-//! path planner finds end-effector paths in the workspace, one per homotopy
-//! class, and a local motion planner follows them with a genetic inverse
-//! kinematics solver. This crate is the only one that knows about all of them;
-//! the `hgpp` binary and the `xtask` experiments sit on top of it.
+//! A [`Scene`] (workspace, obstacles, robot, optional query) is loaded from
+//! RON or built with [`Scene::new`], and is valid by construction. The
+//! planner proper is layered as in the paper: a global path planner finds
+//! end-effector paths in the workspace, one per homotopy class, and a local
+//! motion planner follows them with a genetic inverse kinematics solver.
+//! This crate is the only one that knows about all of them; the evaluation
+//! library, the `hgpp` binary and the `xtask` experiments sit on top of it
+//! and use only the surface listed below.
 //!
 //! This crate depends on `geometry`, `maklink`, `homotopy` and `ga`; nothing of
-//! ours depends on it except the binary, the xtask and the tests.
+//! ours depends on it except the evaluation library, the binary, the xtask and
+//! the tests.
 //!
 //! ```
 //! use planner::{Planner, PlannerConfig, Policy, Scene};
 //!
 //! let scene = Scene::load("../../scenes/large-obstacle.ron")?;
 //! let planner = Planner::new(&scene, PlannerConfig::paper(&scene, Policy::AllClasses))?;
-//! let plan = planner.plan(&scene.robot, &scene.query.unwrap(), 1)?;
+//! let plan = planner.plan(scene.robot(), &scene.query().unwrap(), 1)?;
 //! assert!(plan.solved);
 //! // The first configuration puts the end effector at the start.
-//! let tip = scene.robot.end_effector(&plan.configurations[0]);
-//! assert!((tip - scene.query.unwrap().start).norm() < 0.1);
+//! let tip = scene.robot().end_effector(&plan.configurations[0]);
+//! assert!((tip - scene.query().unwrap().start).norm() < 0.1);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! # The public surface
+//!
+//! Scenes
+//! - [`Scene`], [`Robot`], [`Query`]: the validated scene, the arm (with its
+//!   forward kinematics), an end-effector query.
+//! - [`SceneError`], [`SceneProblem`], [`Position`]: every problem of a scene
+//!   file, with its line and column.
+//! - [`MAX_COORDINATE`]: the largest workspace side accepted.
+//! - [`Point`], [`Polygon`], [`Workspace`]: the geometry types scenes are made of.
+//!
+//! Planning
+//! - [`Planner`], [`PlannerConfig`], [`Policy`]: the hierarchical planner of
+//!   one scene and its parameters.
+//! - [`Plan`], [`ClassAttempt`], [`PlanFailure`], [`QueryError`]: what a query
+//!   gave, what it tried, why it failed or was refused.
+//! - [`StartIk`], [`PreparedQuery`]: the start's inverse kinematics (the one
+//!   entry point, [`Planner::solve_start`]) and a query made ready for the
+//!   local planner ([`Planner::prepare`], [`Planner::follow_class`]).
+//!
+//! The two levels
+//! - [`GlobalPlanner`], [`GppConfig`], [`Search`], [`ClassSearch`],
+//!   [`PathClass`], [`GppError`]: MAKLINK graph and homotopy classes.
+//! - [`LmpConfig`], [`MutationKind`], [`LmpRun`], [`LmpFailure`] and the
+//!   default constants: the local planner.
+//! - [`IkProblem`], [`CollisionChecker`], [`CollisionOptions`]: the GA's
+//!   objective and the collision model (public for benchmarks and tests of
+//!   the hot loop).
+//!
+//! Pictures
+//! - [`render_scene`], [`graph_figure`], [`plan_figure`], [`plan_html`]: SVG
+//!   and HTML; [`escape_xml`] for callers that draw their own.
 
-pub mod collision;
-pub mod figures;
-pub mod gpp;
-pub mod hierarchical;
-pub mod kinematics;
-pub mod lmp;
-pub mod scene;
-pub mod source_map;
-pub mod svg;
+mod collision;
+mod figures;
+mod gpp;
+mod hierarchical;
+mod kinematics;
+mod lmp;
+mod plan;
+mod scene;
+mod source_map;
+mod svg;
 
-pub use hierarchical::{Plan, PlanFailure, Planner, PlannerConfig, Policy, QueryError};
-pub use scene::{Problem, Query, Robot, Scene, SceneError};
+pub use geometry::{Point, Polygon, Workspace};
+
+pub use collision::{CollisionChecker, CollisionOptions};
+pub use figures::{graph_figure, plan_figure, plan_html};
+pub use gpp::{ClassSearch, GlobalPlanner, GppConfig, GppError, PathClass, Search};
+pub use hierarchical::{Planner, PlannerConfig, Policy, PreparedQuery, QueryError, StartIk};
+pub use lmp::{
+    DEFAULT_BASE_MUTATION, DEFAULT_DISTAL_MUTATION, DEFAULT_MUTATION_SIGMA, IkProblem, LmpConfig,
+    LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,
+};
+pub use plan::{ClassAttempt, Plan, PlanFailure};
+pub use scene::{MAX_COORDINATE, Query, Robot, Scene, SceneError, SceneProblem};
+pub use source_map::Position;
+pub use svg::{escape as escape_xml, render_scene};

@@ -5,7 +5,6 @@
 //! of the offending value, and what is wrong. Serde types stay in this module:
 //! the rest of the planner works on the validated [`Scene`].
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 use geometry::{ObstacleSet, Point, Polygon, PolygonError, Workspace, polygons_overlap};
@@ -13,27 +12,57 @@ use serde::Deserialize;
 
 use crate::source_map::{Position, SourceMap};
 
-/// A validated scene.
+/// A validated scene: valid by construction. The only ways to make one are
+/// [`Scene::new`] and the loaders, which share one validation: the workspace
+/// is a positive rectangle no larger than [`MAX_COORDINATE`]; obstacles are
+/// simple, counter-clockwise, inside the workspace and pairwise
+/// interior-disjoint; the robot has at least one link, each of positive
+/// finite length; the base and the query points lie in free space. The
+/// planner relies on these facts (the collision check, for one, assumes the
+/// base is free).
 #[derive(Clone, Debug)]
 pub struct Scene {
+    name: String,
+    workspace: Workspace,
+    obstacles: ObstacleSet,
+    robot: Robot,
+    query: Option<Query>,
+}
+
+impl Scene {
     /// Human-readable name.
-    pub name: String,
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
     /// The workspace rectangle.
-    pub workspace: Workspace,
-    /// The obstacles, counter-clockwise, pairwise interior-disjoint, inside the workspace.
-    pub obstacles: ObstacleSet,
-    /// The manipulator.
-    pub robot: Robot,
-    /// The default query, if the file gives one.
-    pub query: Option<Query>,
+    pub fn workspace(&self) -> Workspace {
+        self.workspace
+    }
+
+    /// The obstacles: counter-clockwise, pairwise interior-disjoint, inside the workspace.
+    pub fn obstacles(&self) -> &ObstacleSet {
+        &self.obstacles
+    }
+
+    /// The manipulator, its base in free space.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The default query, if the scene has one.
+    pub fn query(&self) -> Option<Query> {
+        self.query
+    }
 }
 
 /// A planar serial manipulator with revolute joints.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
-    /// The fixed base, in free space.
+    /// The fixed base (the scene's is in free space; the planner checks any other).
     pub base: Point,
-    /// Link lengths from the base outwards; all positive and finite.
+    /// Link lengths from the base outwards; positive and finite (checked by
+    /// the scene's validation and by the planner before each query).
     pub links: Vec<f64>,
 }
 
@@ -41,6 +70,14 @@ impl Robot {
     /// The total arm length: the radius of the reachable disc.
     pub fn reach(&self) -> f64 {
         self.links.iter().sum()
+    }
+
+    /// The same arm on another base.
+    pub fn on_base(&self, base: Point) -> Robot {
+        Robot {
+            base,
+            links: self.links.clone(),
+        }
     }
 }
 
@@ -53,47 +90,43 @@ pub struct Query {
     pub goal: Point,
 }
 
-/// One problem found in a scene file.
+/// One problem found in a scene.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Problem {
-    /// Where in the file, when known.
+pub struct SceneProblem {
+    /// Where in the file, when known (never for [`Scene::new`]).
     pub position: Option<Position>,
     /// What is wrong, naming the value (e.g. "obstacle 2, vertex 1: ...").
     pub message: String,
 }
 
-/// A scene that could not be loaded: the file and every problem found.
-#[derive(Clone, Debug, PartialEq)]
+/// A scene that could not be loaded or built: the file and every problem found.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{}", render_problems(self.file.as_deref(), &self.problems))]
 pub struct SceneError {
-    /// The file (or `<string>` for text given directly).
-    pub file: PathBuf,
+    /// The file (`<string>` for text given directly), or `None` for a scene
+    /// built with [`Scene::new`].
+    pub file: Option<PathBuf>,
     /// Problems, in file order where possible. Never empty.
-    pub problems: Vec<Problem>,
+    pub problems: Vec<SceneProblem>,
 }
 
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (k, p) in self.problems.iter().enumerate() {
-            if k > 0 {
-                writeln!(f)?;
-            }
-            match p.position {
-                Some(pos) => write!(
-                    f,
-                    "{}:{}:{}: {}",
-                    self.file.display(),
-                    pos.line,
-                    pos.col,
-                    p.message
-                )?,
-                None => write!(f, "{}: {}", self.file.display(), p.message)?,
-            }
+/// One line per problem: `file:line:col: message`, as compilers write them.
+fn render_problems(file: Option<&Path>, problems: &[SceneProblem]) -> String {
+    let mut out = String::new();
+    for (k, p) in problems.iter().enumerate() {
+        if k > 0 {
+            out.push('\n');
         }
-        Ok(())
+        let at = match (file, p.position) {
+            (Some(f), Some(pos)) => format!("{}:{}:{}: ", f.display(), pos.line, pos.col),
+            (Some(f), None) => format!("{}: ", f.display()),
+            (None, _) => String::new(),
+        };
+        out.push_str(&at);
+        out.push_str(&p.message);
     }
+    out
 }
-
-impl std::error::Error for SceneError {}
 
 // ---- The file format (serde) ------------------------------------------------
 
@@ -133,12 +166,52 @@ struct QueryFile {
 // ---- Loading and validation --------------------------------------------------
 
 impl Scene {
+    /// Builds a scene from its parts, with the validation of the loader (see
+    /// [`Scene`]); problems are reported without positions.
+    pub fn new(
+        name: impl Into<String>,
+        workspace: Workspace,
+        obstacles: Vec<Polygon>,
+        robot: Robot,
+        query: Option<Query>,
+    ) -> Result<Scene, SceneError> {
+        let parts = SceneParts {
+            name: name.into(),
+            width: workspace.width,
+            height: workspace.height,
+            obstacles: obstacles
+                .into_iter()
+                .map(|p| ObstacleInput {
+                    vertices: p.vertices().to_vec(),
+                    polygon: Ok(p),
+                })
+                .collect(),
+            base: robot.base,
+            links: robot.links,
+            query,
+        };
+        let mut problems = Vec::new();
+        let scene = validate(parts, &mut |_: &str, message| {
+            problems.push(SceneProblem {
+                position: None,
+                message,
+            })
+        });
+        match scene {
+            Some(scene) if problems.is_empty() => Ok(scene),
+            _ => Err(SceneError {
+                file: None,
+                problems,
+            }),
+        }
+    }
+
     /// Reads and validates the scene file at `path`.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-            file: path.to_path_buf(),
-            problems: vec![Problem {
+            file: Some(path.to_path_buf()),
+            problems: vec![SceneProblem {
                 position: None,
                 message: format!("cannot read the file: {e}"),
             }],
@@ -150,8 +223,8 @@ impl Scene {
     pub fn parse(text: &str, file: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let file = file.as_ref().to_path_buf();
         let raw: SceneFile = ron::from_str(text).map_err(|e| SceneError {
-            file: file.clone(),
-            problems: vec![Problem {
+            file: Some(file.clone()),
+            problems: vec![SceneProblem {
                 position: Some(Position {
                     line: e.span.start.line,
                     col: e.span.start.col,
@@ -162,15 +235,18 @@ impl Scene {
         let map = SourceMap::build(text);
         let mut problems = Vec::new();
         let mut report = |path: &str, message: String| {
-            problems.push(Problem {
+            problems.push(SceneProblem {
                 position: map.find(path),
                 message,
             });
         };
-        let scene = validate(raw, &mut report);
+        let scene = validate(raw.into_parts(), &mut report);
         match scene {
             Some(scene) if problems.is_empty() => Ok(scene),
-            _ => Err(SceneError { file, problems }),
+            _ => Err(SceneError {
+                file: Some(file),
+                problems,
+            }),
         }
     }
 
@@ -179,6 +255,52 @@ impl Scene {
     pub fn check_free_point(&self, p: Point, what: &str) -> Result<(), String> {
         free_point_problem(&self.workspace, self.obstacles.polygons(), p)
             .map_or(Ok(()), |m| Err(format!("{what} {m}")))
+    }
+}
+
+/// A scene before validation, whether read from a file or given in code.
+struct SceneParts {
+    name: String,
+    width: f64,
+    height: f64,
+    obstacles: Vec<ObstacleInput>,
+    base: Point,
+    links: Vec<f64>,
+    query: Option<Query>,
+}
+
+/// One obstacle as given: its vertices in the given order (for error
+/// positions) and the polygon built from them, or why none could be.
+struct ObstacleInput {
+    vertices: Vec<Point>,
+    polygon: Result<Polygon, PolygonError>,
+}
+
+impl SceneFile {
+    fn into_parts(self) -> SceneParts {
+        let pt = |(x, y): (f64, f64)| Point::new(x, y);
+        SceneParts {
+            name: self.name,
+            width: self.workspace.width,
+            height: self.workspace.height,
+            obstacles: self
+                .obstacles
+                .into_iter()
+                .map(|verts| {
+                    let vertices: Vec<Point> = verts.into_iter().map(pt).collect();
+                    ObstacleInput {
+                        polygon: Polygon::new(vertices.clone()),
+                        vertices,
+                    }
+                })
+                .collect(),
+            base: pt(self.robot.base),
+            links: self.robot.links,
+            query: self.query.map(|q| Query {
+                start: pt(q.start),
+                goal: pt(q.goal),
+            }),
+        }
     }
 }
 
@@ -223,10 +345,10 @@ fn polygon_problem(e: &PolygonError) -> (Option<usize>, String) {
 /// the tolerance policy of `geometry::tolerance` is sound.
 pub const MAX_COORDINATE: f64 = 1e4;
 
-/// Validates the raw file; reports every problem through `report(path, msg)`.
+/// Validates a scene; reports every problem through `report(path, msg)`.
 /// Returns a scene only if the parts it is built from are valid.
-fn validate(raw: SceneFile, report: &mut impl FnMut(&str, String)) -> Option<Scene> {
-    let (w, h) = (raw.workspace.width, raw.workspace.height);
+fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Scene> {
+    let (w, h) = (raw.width, raw.height);
     let mut ok = true;
     for (field, v) in [("width", w), ("height", h)] {
         if !(v.is_finite() && v > 0.0) {
@@ -252,9 +374,15 @@ fn validate(raw: SceneFile, report: &mut impl FnMut(&str, String)) -> Option<Sce
     let ws = Workspace::new(w, h);
 
     let mut polygons = Vec::with_capacity(raw.obstacles.len());
-    for (k, verts) in raw.obstacles.iter().enumerate() {
-        let pts: Vec<Point> = verts.iter().map(|&(x, y)| Point::new(x, y)).collect();
-        match Polygon::new(pts.clone()) {
+    for (
+        k,
+        ObstacleInput {
+            vertices: pts,
+            polygon,
+        },
+    ) in raw.obstacles.into_iter().enumerate()
+    {
+        match polygon {
             Err(e) => {
                 let (vertex, msg) = polygon_problem(&e);
                 let path = match vertex {
@@ -296,14 +424,14 @@ fn validate(raw: SceneFile, report: &mut impl FnMut(&str, String)) -> Option<Sce
     }
     let polygons: Vec<Polygon> = polygons.into_iter().map(|(_, p)| p).collect();
 
-    if raw.robot.links.is_empty() {
+    if raw.links.is_empty() {
         report(
             "robot.links",
             "the robot needs at least one link, the list is empty".into(),
         );
         ok = false;
     }
-    for (k, &l) in raw.robot.links.iter().enumerate() {
+    for (k, &l) in raw.links.iter().enumerate() {
         if !(l.is_finite() && l > 0.0) {
             report(
                 &format!("robot.links[{k}]"),
@@ -312,16 +440,13 @@ fn validate(raw: SceneFile, report: &mut impl FnMut(&str, String)) -> Option<Sce
             ok = false;
         }
     }
-    let base = Point::new(raw.robot.base.0, raw.robot.base.1);
+    let base = raw.base;
     // Obstacle checks for points are meaningful only on valid obstacles.
     if let Some(m) = free_point_problem(&ws, &polygons, base) {
         report("robot.base", format!("the robot base {m}"));
         ok = false;
     }
-    let query = raw.query.map(|q| Query {
-        start: Point::new(q.start.0, q.start.1),
-        goal: Point::new(q.goal.0, q.goal.1),
-    });
+    let query = raw.query;
     if let Some(q) = &query {
         for (field, p) in [("start", q.start), ("goal", q.goal)] {
             if let Some(m) = free_point_problem(&ws, &polygons, p) {
@@ -336,7 +461,7 @@ fn validate(raw: SceneFile, report: &mut impl FnMut(&str, String)) -> Option<Sce
         obstacles: ObstacleSet::new(polygons),
         robot: Robot {
             base,
-            links: raw.robot.links,
+            links: raw.links,
         },
         query,
     })

@@ -64,11 +64,6 @@ impl Svg {
         )
     }
 
-    /// World length to pixels.
-    pub fn px(&self, len: f64) -> f64 {
-        len * self.scale
-    }
-
     /// Pixel height of the drawing area including margins (not the legend).
     pub fn drawing_height_px(&self) -> f64 {
         self.height * self.scale + 2.0 * self.margin
@@ -162,12 +157,12 @@ pub fn escape(s: &str) -> String {
 
 /// Pixels per workspace unit that make a scene about `target_px` wide.
 pub fn scale_for(scene: &Scene, target_px: f64) -> f64 {
-    target_px / scene.workspace.width.max(scene.workspace.height)
+    target_px / scene.workspace().width.max(scene.workspace().height)
 }
 
 /// A canvas for `scene` with the workspace and obstacles drawn.
 pub fn scene_canvas(scene: &Scene, target_px: f64) -> Svg {
-    let ws = scene.workspace;
+    let ws = scene.workspace();
     let mut svg = Svg::new(ws.width, ws.height, scale_for(scene, target_px));
     svg.polygon(
         &ws.corners(),
@@ -176,7 +171,7 @@ pub fn scene_canvas(scene: &Scene, target_px: f64) -> Svg {
             palette::FREE
         ),
     );
-    for (k, poly) in scene.obstacles.polygons().iter().enumerate() {
+    for (k, poly) in scene.obstacles().polygons().iter().enumerate() {
         svg.polygon(
             poly.vertices(),
             &format!(
@@ -242,16 +237,16 @@ pub fn draw_query(svg: &mut Svg, start: Point, goal: Point) {
 /// configuration, and the query markers.
 pub fn render_scene(scene: &Scene, config: Option<&[f64]>) -> String {
     let mut svg = scene_canvas(scene, 640.0);
-    if let Some(q) = scene.query {
+    if let Some(q) = scene.query() {
         draw_query(&mut svg, q.start, q.goal);
     }
     if let Some(theta) = config {
-        draw_arm(&mut svg, &scene.robot.joint_points(theta), 1.0);
+        draw_arm(&mut svg, &scene.robot().joint_points(theta), 1.0);
     }
-    draw_base(&mut svg, scene.robot.base);
+    draw_base(&mut svg, scene.robot().base);
     let title = match config {
-        Some(_) => format!("{} (configuration shown)", scene.name),
-        None => scene.name.clone(),
+        Some(_) => format!("{} (configuration shown)", scene.name()),
+        None => scene.name().to_string(),
     };
     let h = svg.drawing_height_px();
     svg.reserve_bottom(22.0);

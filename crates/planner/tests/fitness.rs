@@ -1,32 +1,34 @@
-//! The IK fitness: the batched path the GA calls agrees with the scalar one,
-//! and no colliding arm ever counts as having reached a goal.
+//! The IK fitness: the batched path the GA calls agrees with the scalar one.
+//! (That no colliding arm ever counts as having reached a goal is pinned by
+//! the unit tests of `lmp::ik`, which reach the crate-private GA solver.)
 
 use ga::{Population, Problem};
-use geometry::{ObstacleSet, Point, Polygon, Workspace, pt};
-use planner::collision::{CollisionChecker, CollisionOptions};
-use planner::lmp::{IkProblem, LmpConfig, PAPER_GOAL_TOLERANCE, PAPER_V_MAX, solve_ik};
-use planner::{Robot, Scene};
+use geometry::pt;
+use planner::{
+    CollisionChecker, CollisionOptions, IkProblem, PAPER_V_MAX, Polygon, Robot, Scene, Workspace,
+};
 use proptest::prelude::*;
 use rand::SeedableRng;
 
 fn narrow_passage_with(links: usize) -> Scene {
     let rect = |x0, y0, x1, y1| Polygon::rectangle(x0, y0, x1, y1).unwrap();
-    Scene {
-        name: format!("narrow-passage-{links}"),
-        workspace: Workspace::new(67.0, 53.0),
-        obstacles: ObstacleSet::new(vec![
+    Scene::new(
+        format!("narrow-passage-{links}"),
+        Workspace::new(67.0, 53.0),
+        vec![
             rect(14.0, 12.0, 19.0, 41.0),
             rect(30.0, 29.0, 60.0, 37.0),
             rect(30.0, 17.0, 60.0, 24.0),
             rect(36.0, 43.0, 52.0, 49.0),
             rect(40.0, 4.0, 56.0, 10.0),
-        ]),
-        robot: Robot {
+        ],
+        Robot {
             base: pt(24.0, 2.0),
             links: vec![48.0 / links as f64; links],
         },
-        query: None,
-    }
+        None,
+    )
+    .unwrap()
 }
 
 proptest! {
@@ -44,7 +46,7 @@ proptest! {
     ) {
         let scene = narrow_passage_with(joints);
         let checker = CollisionChecker::new(&scene, CollisionOptions::default());
-        let problem = IkProblem::new(&scene.robot, checker, pt(gx, gy), PAPER_V_MAX);
+        let problem = IkProblem::new(scene.robot(), checker, pt(gx, gy), PAPER_V_MAX);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let population = Population::random(problem.domains(), count.max(2), &mut rng).unwrap();
         let genomes = population.as_flat();
@@ -53,40 +55,5 @@ proptest! {
         for (g, b) in genomes.chunks_exact(joints).zip(&batch) {
             prop_assert_eq!(problem.fitness(g).to_bits(), b.to_bits());
         }
-    }
-}
-
-/// Pins the GA stall: a goal that only a colliding arm reaches exactly must
-/// end the run within its budget, unreached, instead of stopping on (or
-/// restarting forever from) the colliding arm.
-#[test]
-fn regression_a_goal_reached_only_through_an_obstacle_is_not_reported_reached() {
-    // A wall the arm cannot pass, and a goal right behind it.
-    let scene = Scene {
-        name: "wall".into(),
-        workspace: Workspace::new(40.0, 40.0),
-        obstacles: ObstacleSet::new(vec![Polygon::rectangle(10.0, 0.0, 12.0, 39.0).unwrap()]),
-        robot: Robot {
-            base: pt(5.0, 5.0),
-            links: vec![4.0, 4.0],
-        },
-        query: None,
-    };
-    let goal: Point = pt(12.5, 5.0);
-    let checker = CollisionChecker::new(&scene, CollisionOptions::default());
-    let problem = IkProblem::new(&scene.robot, checker, goal, PAPER_V_MAX)
-        .with_collision_floor(PAPER_GOAL_TOLERANCE);
-    let mut config = LmpConfig::default_for(&scene);
-    config.ga.max_generations = 200;
-    config.ga.mutation.rates = vec![0.5, 0.8];
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-    let mut population = Population::random(problem.domains(), 100, &mut rng).unwrap();
-    let sol = solve_ik(&problem, &mut population, &config, &mut rng);
-    assert!(!sol.reached);
-    assert!(sol.generations <= 200);
-    // Independently: the returned arm, if it is close, must be in collision.
-    let tip = scene.robot.end_effector(&sol.angles);
-    if (tip - goal).norm() < PAPER_GOAL_TOLERANCE {
-        assert!(!sol.free);
     }
 }

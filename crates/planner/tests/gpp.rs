@@ -2,8 +2,7 @@
 //! searches, and the behaviour on cluttered random scenes.
 
 use geometry::{Point, Polygon, Workspace, pt};
-use planner::gpp::{GlobalPlanner, GppConfig, Search};
-use planner::{Robot, Scene};
+use planner::{GlobalPlanner, GppConfig, Robot, Scene, Search};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -31,7 +30,7 @@ fn path_length(p: &[Point]) -> f64 {
 #[test]
 fn large_obstacle_query_has_a_class_above_and_a_class_below_the_big_obstacle() {
     let s = scene("large-obstacle");
-    let q = s.query.unwrap();
+    let q = s.query().unwrap();
     let gpp = GlobalPlanner::new(&s).unwrap();
     let found = gpp.classes(q.start, q.goal, &GppConfig::default()).unwrap();
     // The big obstacle is (20,12)–(40,36); look where each path crosses x = 30.
@@ -56,7 +55,7 @@ fn large_obstacle_query_has_a_class_above_and_a_class_below_the_big_obstacle() {
 fn classes_are_distinct_sorted_free_and_within_the_cutoff() {
     for name in ["narrow-passage", "large-obstacle"] {
         let s = scene(name);
-        let q = s.query.unwrap();
+        let q = s.query().unwrap();
         let gpp = GlobalPlanner::new(&s).unwrap();
         let found = gpp.classes(q.start, q.goal, &GppConfig::default()).unwrap();
         assert!(found.classes.len() >= 2, "{name}");
@@ -72,7 +71,7 @@ fn classes_are_distinct_sorted_free_and_within_the_cutoff() {
             assert_eq!(*a.path.last().unwrap(), q.goal);
             for w in a.path.windows(2) {
                 let seg = geometry::Segment::new(w[0], w[1]);
-                for o in s.obstacles.polygons() {
+                for o in s.obstacles().polygons() {
                     assert!(
                         !o.segment_enters_interior(&seg),
                         "{name}: class {i} enters an obstacle"
@@ -90,7 +89,7 @@ fn classes_are_distinct_sorted_free_and_within_the_cutoff() {
 #[test]
 fn the_cutoff_is_configurable() {
     let s = scene("large-obstacle");
-    let q = s.query.unwrap();
+    let q = s.query().unwrap();
     let gpp = GlobalPlanner::new(&s).unwrap();
     let wide = gpp.classes(q.start, q.goal, &GppConfig::default()).unwrap();
     let narrow = gpp
@@ -108,7 +107,7 @@ fn the_cutoff_is_configurable() {
         narrow
             .classes
             .iter()
-            .all(|c| c.length <= 1.2 * s.robot.reach() + 1e-9)
+            .all(|c| c.length <= 1.2 * s.robot().reach() + 1e-9)
     );
 }
 
@@ -131,16 +130,17 @@ fn random_scene(n: usize, seed: u64) -> Scene {
             obstacles.push(Polygon::rectangle(x0, y0, x0 + w, y0 + h).unwrap());
         }
     }
-    Scene {
-        name: format!("random-{n}-{seed}"),
-        workspace: Workspace::new(size, size),
-        obstacles: geometry::ObstacleSet::new(obstacles),
-        robot: Robot {
+    Scene::new(
+        format!("random-{n}-{seed}"),
+        Workspace::new(size, size),
+        obstacles,
+        Robot {
             base: pt(1.0, 1.0),
             links: vec![8.0; 6],
         },
-        query: None,
-    }
+        None,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -150,7 +150,7 @@ fn best_first_finds_every_class_the_depth_first_search_finds_no_longer() {
         let gpp = GlobalPlanner::new(&s).unwrap();
         let (start, goal) = (
             pt(2.0, 2.0),
-            pt(s.workspace.width - 2.0, s.workspace.height - 2.0),
+            pt(s.workspace().width - 2.0, s.workspace().height - 2.0),
         );
         let config = |search| GppConfig {
             cutoff_factor: 1.6,
@@ -184,7 +184,7 @@ fn enumeration_on_a_25_obstacle_scene_completes_without_truncation() {
     let gpp = GlobalPlanner::new(&s).unwrap();
     let (start, goal) = (
         pt(2.0, 2.0),
-        pt(s.workspace.width - 2.0, s.workspace.height - 2.0),
+        pt(s.workspace().width - 2.0, s.workspace().height - 2.0),
     );
     let found = gpp.classes(start, goal, &GppConfig::default()).unwrap();
     assert!(!found.truncated);

@@ -334,24 +334,6 @@ pub fn convex_polygon(center_range: f64, radius: f64) -> impl Strategy<Value = V
         })
 }
 
-/// The rectangles of the paper's narrow-passage scene (Fig. 4), as
-/// `(x0, y0, x1, y1)`, in a 67 × 53 workspace with the arm base at (24, 2).
-pub const NARROW_PASSAGE: [(f64, f64, f64, f64); 5] = [
-    (14.0, 12.0, 19.0, 41.0),
-    (30.0, 29.0, 60.0, 37.0),
-    (30.0, 17.0, 60.0, 24.0),
-    (36.0, 43.0, 52.0, 49.0),
-    (40.0, 4.0, 56.0, 10.0),
-];
-
-/// The narrow-passage obstacles as polygons.
-pub fn narrow_passage() -> Vec<Polygon> {
-    NARROW_PASSAGE
-        .iter()
-        .map(|&(x0, y0, x1, y1)| Polygon::rectangle(x0, y0, x1, y1).expect("valid rectangle"))
-        .collect()
-}
-
 /// Joint points of a planar arm with relative joint angles: link `k` points
 /// along `θ1 + … + θk` from +x.
 pub fn forward_kinematics(base: Point, lengths: &[f64], angles: &[f64]) -> Vec<Point> {

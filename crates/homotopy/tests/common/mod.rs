@@ -5,18 +5,11 @@
 
 #![allow(dead_code)]
 
+use fixtures::{poly, rect};
 use geometry::{Point, Polygon, Segment, Workspace, orientation, pt};
 use homotopy::HomotopySignature;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
-
-pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
-    Polygon::rectangle(x0, y0, x1, y1).unwrap()
-}
-
-pub fn poly(vs: &[(f64, f64)]) -> Polygon {
-    Polygon::new(vs.iter().map(|&(x, y)| pt(x, y)).collect()).unwrap()
-}
 
 pub fn path(vs: &[(f64, f64)]) -> Vec<Point> {
     vs.iter().map(|&(x, y)| pt(x, y)).collect()

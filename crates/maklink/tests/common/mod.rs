@@ -27,40 +27,6 @@ pub fn config(cases: u32) -> ProptestConfig {
     }
 }
 
-pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
-    Polygon::rectangle(x0, y0, x1, y1).expect("valid rectangle")
-}
-
-pub fn poly(points: &[(f64, f64)]) -> Polygon {
-    Polygon::new(points.iter().map(|&(x, y)| pt(x, y)).collect()).expect("valid polygon")
-}
-
-/// The paper's Fig. 4 scene (a reconstruction): a narrow passage.
-pub fn narrow_passage() -> (Workspace, Vec<Polygon>) {
-    (
-        Workspace::new(67.0, 53.0),
-        vec![
-            rect(14.0, 12.0, 19.0, 41.0),
-            rect(30.0, 29.0, 60.0, 37.0),
-            rect(30.0, 17.0, 60.0, 24.0),
-            rect(36.0, 43.0, 52.0, 49.0),
-            rect(40.0, 4.0, 56.0, 10.0),
-        ],
-    )
-}
-
-/// The paper's Fig. 3 scene (a reconstruction): a large obstacle.
-pub fn large_obstacle() -> (Workspace, Vec<Polygon>) {
-    (
-        Workspace::new(60.0, 40.0),
-        vec![
-            rect(20.0, 12.0, 40.0, 36.0),
-            rect(46.0, 6.0, 52.0, 14.0),
-            rect(4.0, 28.0, 9.0, 35.0),
-        ],
-    )
-}
-
 // ---------------------------------------------------------------------------
 // Random scenes on a grid of cells: one obstacle (or none) per cell, so that
 // obstacles never overlap. Coordinates sit on a coarse lattice, so that
@@ -513,7 +479,7 @@ pub fn check_all(d: &Decomposition) -> Result<(), String> {
     }
     check_links(d)?;
     check_cells(d)?;
-    check_graph(d, &d.visibility_graph())
+    check_graph(d, &VisibilityGraph::new(d))
 }
 
 /// Points of a regular grid that lie strictly inside the free space.

@@ -1,0 +1,212 @@
+//! Planners run over trials: the [`Contender`] trait, hgpp's own contender,
+//! and the records they produce.
+
+use std::ops::Range;
+
+use planner::{Plan, PlanFailure, Planner, Point, Policy, QueryError};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+
+use crate::trials::{Trial, TrialError, TrialProtocol};
+
+/// Anything that plans trials: one or more named planners, each giving one
+/// [`Record`] per trial. Implementations must be deterministic in the trial
+/// (its `plan_seed` is the seed to use), so that results do not depend on the
+/// thread that runs them.
+pub trait Contender: Sync {
+    /// The names of its planners, in the order of the records of [`run`](Self::run).
+    fn planners(&self) -> Vec<String>;
+    /// Plans `trial`: one record per planner.
+    fn run(&self, trial: &Trial) -> Vec<Record>;
+}
+
+/// hgpp's hierarchical planner under both policies, `shortest` and `all`.
+/// Each trial is planned once, with [`Policy::AllClasses`]; the `shortest`
+/// record is read off that plan ([`Plan::shortest_only`]), which is exactly
+/// what a separate [`Policy::ShortestOnly`] run gives, at a fifth less work.
+#[derive(Debug)]
+pub struct HierarchicalContender<'p> {
+    planner: Planner<'p>,
+}
+
+impl<'p> HierarchicalContender<'p> {
+    /// The contender of `planner`'s scene and configuration (its policy is
+    /// replaced by [`Policy::AllClasses`]).
+    pub fn new(planner: &Planner<'p>) -> Self {
+        let mut planner = planner.clone();
+        let mut config = planner.config().clone();
+        config.policy = Policy::AllClasses;
+        planner.set_config(config);
+        HierarchicalContender { planner }
+    }
+}
+
+impl Contender for HierarchicalContender<'_> {
+    fn planners(&self) -> Vec<String> {
+        vec![
+            Policy::ShortestOnly.name().to_string(),
+            Policy::AllClasses.name().to_string(),
+        ]
+    }
+
+    fn run(&self, trial: &Trial) -> Vec<Record> {
+        let robot = trial.robot(self.planner.scene().robot());
+        let all = self.planner.plan(&robot, &trial.query(), trial.plan_seed);
+        let shortest = all.as_ref().map(Plan::shortest_only).map_err(Clone::clone);
+        vec![
+            Record::of_plan(trial, Policy::ShortestOnly.name(), shortest),
+            Record::of_plan(trial, Policy::AllClasses.name(), all),
+        ]
+    }
+}
+
+/// One trial and what every planner did on it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialOutcome {
+    /// The trial.
+    pub trial: Trial,
+    /// One record per planner, in the contender's order.
+    pub records: Vec<Record>,
+}
+
+/// Draws trials `indices` of `protocol` and runs `contender` on each, in
+/// parallel on the current rayon pool; `progress` is called once per
+/// finished trial. The outcomes are in trial order and the same for any
+/// number of threads.
+pub fn run_trials(
+    protocol: &TrialProtocol<'_>,
+    contender: &dyn Contender,
+    indices: Range<usize>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<TrialOutcome>, TrialError> {
+    indices
+        .into_par_iter()
+        .map(|i| {
+            let trial = protocol.draw(i)?;
+            let records = contender.run(&trial);
+            progress();
+            Ok(TrialOutcome { trial, records })
+        })
+        .collect()
+}
+
+/// What one planner did on one trial.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Record {
+    /// The trial.
+    pub trial: Trial,
+    /// The planner's name.
+    pub planner: String,
+    /// Whether solved.
+    pub solved: bool,
+    /// The failure kind, if not solved.
+    pub failure: Option<String>,
+    /// The failure, in words.
+    pub failure_text: Option<String>,
+    /// Wall time in seconds.
+    pub time_s: f64,
+    /// The class that succeeded.
+    pub class_index: Option<usize>,
+    /// Classes found by the GPP.
+    pub classes_found: usize,
+    /// Classes tried.
+    pub classes_tried: usize,
+    /// Generations in all.
+    pub generations: usize,
+    /// Fitness evaluations in all.
+    pub evaluations: u64,
+    /// Whether the motion is continuously collision-free.
+    pub continuous_valid: bool,
+    /// End-effector path length of the class followed.
+    pub path_length: f64,
+    /// Number of configurations.
+    pub configurations: usize,
+    /// Mean joint variation per goal, per joint.
+    pub joint_variation: Vec<f64>,
+}
+
+impl Record {
+    /// The record of `planner`'s plan (or refusal) of `trial`.
+    pub fn of_plan(trial: &Trial, planner: &str, plan: Result<Plan, QueryError>) -> Record {
+        let plan = match plan {
+            Ok(plan) => plan,
+            Err(e) => return Record::refused(trial, planner, &e),
+        };
+        let failure_kind = plan.failure.as_ref().map(|f| f.kind().to_string());
+        // "All classes failed" hides why; name the last class's reason.
+        let failure = match (&plan.failure, plan.attempts.last()) {
+            (Some(PlanFailure::AllClassesFailed), Some(a)) => a
+                .failure
+                .as_ref()
+                .map(|f| format!("classes-failed:{}", f.kind()))
+                .or(failure_kind),
+            _ => failure_kind,
+        };
+        Record {
+            trial: trial.clone(),
+            planner: planner.to_string(),
+            solved: plan.solved,
+            failure,
+            failure_text: plan.failure.as_ref().map(|f| f.to_string()),
+            time_s: plan.time.as_secs_f64(),
+            class_index: plan.class_index,
+            classes_found: plan.classes_found,
+            classes_tried: plan.classes_tried(),
+            generations: plan.total_generations(),
+            evaluations: plan.evaluations,
+            continuous_valid: plan.continuous_valid,
+            path_length: plan.attempts.last().map_or(0.0, |a| a.length),
+            configurations: plan.configurations.len(),
+            joint_variation: plan.joint_variation,
+        }
+    }
+
+    /// The record of a query the planner refused.
+    fn refused(trial: &Trial, planner: &str, e: &QueryError) -> Record {
+        Record {
+            trial: trial.clone(),
+            planner: planner.to_string(),
+            solved: false,
+            failure: Some("invalid-query".into()),
+            failure_text: Some(e.to_string()),
+            time_s: 0.0,
+            class_index: None,
+            classes_found: 0,
+            classes_tried: 0,
+            generations: 0,
+            evaluations: 0,
+            continuous_valid: false,
+            path_length: 0.0,
+            configurations: 0,
+            joint_variation: Vec::new(),
+        }
+    }
+
+    /// The JSON line of this record; `seed` is the run's. The wall time is
+    /// the only field that differs between identical runs.
+    pub fn to_json(&self, seed: u64) -> Value {
+        let xy = |p: Point| json!([p.x, p.y]);
+        json!({
+            "seed": seed,
+            "trial": self.trial.index,
+            "plan_seed": self.trial.plan_seed,
+            "base": xy(self.trial.base),
+            "start": xy(self.trial.start),
+            "goal": xy(self.trial.goal),
+            "planner": self.planner,
+            "solved": self.solved,
+            "failure": self.failure,
+            "failure_text": self.failure_text,
+            "time_s": self.time_s,
+            "class_index": self.class_index,
+            "classes_found": self.classes_found,
+            "classes_tried": self.classes_tried,
+            "generations": self.generations,
+            "evaluations": self.evaluations,
+            "continuous_valid": self.continuous_valid,
+            "path_length": self.path_length,
+            "configurations": self.configurations,
+            "joint_variation": self.joint_variation,
+        })
+    }
+}

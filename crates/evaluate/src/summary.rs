@@ -1,0 +1,82 @@
+//! Summaries of records: solved counts, times and failure kinds per planner.
+
+use std::collections::BTreeMap;
+
+use serde_json::{Value, json};
+
+use crate::run::Record;
+
+/// One planner's results over a set of trials.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// The planner's name.
+    pub planner: String,
+    /// Trials run.
+    pub trials: usize,
+    /// Trials solved.
+    pub solved: usize,
+    /// Solved trials whose motion is continuously collision-free.
+    pub continuous_valid: usize,
+    /// Mean wall time per trial, seconds (NaN for no trials).
+    pub mean_time_s: f64,
+    /// Mean wall time per solved trial, seconds (NaN for none solved).
+    pub mean_time_solved_s: f64,
+    /// Unsolved trials by failure kind.
+    pub failures: BTreeMap<String, usize>,
+    /// Fitness evaluations in all.
+    pub evaluations: u64,
+}
+
+impl Summary {
+    /// The summary of `planner`'s records among `records` (records of other
+    /// planners are ignored).
+    pub fn of(planner: &str, records: &[&Record]) -> Summary {
+        let mine: Vec<&Record> = records
+            .iter()
+            .copied()
+            .filter(|r| r.planner == planner)
+            .collect();
+        let solved: Vec<&Record> = mine.iter().copied().filter(|r| r.solved).collect();
+        let mut failures = BTreeMap::new();
+        for r in mine.iter().filter(|r| !r.solved) {
+            *failures
+                .entry(r.failure.clone().unwrap_or_else(|| "unknown".into()))
+                .or_insert(0) += 1;
+        }
+        Summary {
+            planner: planner.to_string(),
+            trials: mine.len(),
+            solved: solved.len(),
+            continuous_valid: solved.iter().filter(|r| r.continuous_valid).count(),
+            mean_time_s: mean(mine.iter().map(|r| r.time_s)),
+            mean_time_solved_s: mean(solved.iter().map(|r| r.time_s)),
+            failures,
+            evaluations: mine.iter().map(|r| r.evaluations).sum(),
+        }
+    }
+
+    /// The fraction of trials solved, in percent (0 for no trials).
+    pub fn solved_pct(&self) -> f64 {
+        100.0 * self.solved as f64 / self.trials.max(1) as f64
+    }
+
+    /// As JSON.
+    pub fn to_json(&self) -> Value {
+        json!({
+            "planner": self.planner,
+            "trials": self.trials,
+            "solved": self.solved,
+            "continuous_valid": self.continuous_valid,
+            "mean_time_s": self.mean_time_s,
+            "mean_time_solved_s": self.mean_time_solved_s,
+            "failures": self.failures,
+            "evaluations": self.evaluations,
+        })
+    }
+}
+
+/// The mean, NaN for none.
+fn mean(xs: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    if n > 0 { s / n as f64 } else { f64::NAN }
+}

@@ -1,0 +1,98 @@
+//! The evaluation library: trials follow the paper's protocol and are
+//! reproducible, outcomes do not depend on the thread count, records and
+//! summaries agree with the plans they come from.
+
+use evaluate::summary::Summary;
+use evaluate::{Contender, HierarchicalContender, Record, TrialOutcome, TrialProtocol, run_trials};
+use planner::{Planner, PlannerConfig, Policy, Scene};
+use serde_json::{Value, json};
+
+fn scene(name: &str) -> Scene {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    Scene::load(root.join(format!("scenes/{name}.ron"))).unwrap()
+}
+
+fn untimed(outcomes: &[TrialOutcome], seed: u64) -> Vec<Value> {
+    outcomes
+        .iter()
+        .flat_map(|o| &o.records)
+        .map(|r| {
+            let mut j = r.to_json(seed);
+            j["time_s"] = json!(0);
+            j
+        })
+        .collect()
+}
+
+#[test]
+fn outcomes_do_not_depend_on_the_thread_count() {
+    let s = scene("large-obstacle");
+    let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
+    let protocol = TrialProtocol::new(&planner, 11);
+    let contender = HierarchicalContender::new(&planner);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| run_trials(&protocol, &contender, 0..4, &|| {}).unwrap())
+    };
+    let one = untimed(&run(1), 11);
+    assert_eq!(one.len(), 8);
+    assert_eq!(one, untimed(&run(2), 11));
+}
+
+#[test]
+fn trials_are_valid_reproducible_and_independent_of_each_other() {
+    let s = scene("narrow-passage");
+    let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
+    let protocol = TrialProtocol::new(&planner, 5);
+    let a = protocol.draw(3).unwrap();
+    assert_eq!(a, protocol.draw(3).unwrap());
+    assert_ne!(a, protocol.draw(4).unwrap());
+    assert_ne!(a, TrialProtocol::new(&planner, 6).draw(3).unwrap());
+    for p in [a.base, a.start, a.goal] {
+        assert!(s.check_free_point(p, "p").is_ok());
+    }
+    let reach = s.robot().reach();
+    assert!((a.start - a.base).norm() <= reach);
+    assert!((a.goal - a.base).norm() <= reach);
+}
+
+#[test]
+fn records_and_summaries_agree_with_the_plans() {
+    let s = scene("narrow-passage");
+    let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
+    let protocol = TrialProtocol::new(&planner, 2);
+    let contender = HierarchicalContender::new(&planner);
+    assert_eq!(contender.planners(), ["shortest", "all"]);
+    let outcomes = run_trials(&protocol, &contender, 0..6, &|| {}).unwrap();
+    for o in &outcomes {
+        // The record of `all` is the plan made directly.
+        let robot = o.trial.robot(s.robot());
+        let plan = planner
+            .plan(&robot, &o.trial.query(), o.trial.plan_seed)
+            .unwrap();
+        let all = &o.records[1];
+        assert_eq!(all.planner, "all");
+        assert_eq!(all.solved, plan.solved);
+        assert_eq!(all.configurations, plan.configurations.len());
+        assert_eq!(all.evaluations, plan.evaluations);
+        // A solved record's configurations end at the goal.
+        if plan.solved {
+            let tip = robot.end_effector(plan.configurations.last().unwrap());
+            assert!((tip - o.trial.goal).norm() < 0.1);
+        }
+        // AllClasses solves whatever ShortestOnly solves.
+        assert!(!o.records[0].solved || all.solved);
+    }
+    let records: Vec<&Record> = outcomes.iter().flat_map(|o| &o.records).collect();
+    for name in ["shortest", "all"] {
+        let summary = Summary::of(name, &records);
+        let mine: Vec<&&Record> = records.iter().filter(|r| r.planner == name).collect();
+        assert_eq!(summary.trials, 6);
+        assert_eq!(summary.solved, mine.iter().filter(|r| r.solved).count());
+        let failures: usize = summary.failures.values().sum();
+        assert_eq!(failures + summary.solved, summary.trials);
+    }
+}

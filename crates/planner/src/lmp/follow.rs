@@ -1,0 +1,289 @@
+//! Following one end-effector path: intermediate goals, one IK per goal with
+//! population reuse, early failure, the swept-region check, and the optional
+//! joint-space motion requirement.
+
+use ga::{Population, Problem};
+use geometry::{Point, SweptRegion};
+use rand::Rng;
+
+use super::LmpConfig;
+use super::ik::{IkProblem, IkSolution, solve_ik};
+use super::motion::motion_is_free;
+use crate::collision::CollisionChecker;
+use crate::scene::{Robot, Scene};
+
+/// Points spaced equally along `path`, at most `spacing` apart, ending at the
+/// path's last point; the first point (the start) is not included.
+pub fn intermediate_goals(path: &[Point], spacing: f64) -> Vec<Point> {
+    let lengths: Vec<f64> = path.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    let total: f64 = lengths.iter().sum();
+    if path.len() < 2 || total <= 0.0 {
+        return path.last().copied().into_iter().collect();
+    }
+    // Round down a count that is integral up to rounding, so that a path of
+    // exactly k spacings gets k goals, not k + 1.
+    let count = ((total / spacing) - 1e-9).ceil().max(1.0) as usize;
+    let step = total / count as f64;
+    let mut goals = Vec::with_capacity(count);
+    let (mut seg, mut seg_start) = (0usize, 0.0f64);
+    for k in 1..count {
+        let s = step * k as f64;
+        while seg + 1 < lengths.len() && seg_start + lengths[seg] < s {
+            seg_start += lengths[seg];
+            seg += 1;
+        }
+        let t = if lengths[seg] > 0.0 {
+            ((s - seg_start) / lengths[seg]).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        goals.push(path[seg] + (path[seg + 1] - path[seg]) * t);
+    }
+    goals.push(*path.last().expect("len >= 2"));
+    goals
+}
+
+/// Why the LMP gave up on a path.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LmpFailure {
+    /// The best configuration for intermediate goal `goal` stayed farther
+    /// than `fail_factor` spacings from it.
+    #[error(
+        "intermediate goal {goal}: the end effector stayed {distance:.3} away, more than the allowed distance"
+    )]
+    TooFar {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+        /// The best distance reached.
+        distance: f64,
+    },
+    /// No collision-free configuration was found for goal `goal`.
+    #[error("intermediate goal {goal}: no collision-free configuration found")]
+    NoFreeConfiguration {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+    },
+    /// The motion to goal `goal` sweeps over obstacle vertex `vertex`.
+    #[error(
+        "intermediate goal {goal}: the motion sweeps over obstacle vertex ({}, {})",
+        vertex.x,
+        vertex.y
+    )]
+    SweptObstacle {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+        /// The obstacle vertex inside the swept region.
+        vertex: Point,
+    },
+    /// With [`LmpConfig::continuous_motion`]: no configuration for goal
+    /// `goal` can be reached from the last one by a free joint-space motion.
+    #[error(
+        "intermediate goal {goal}: no configuration found that a free joint-space motion reaches"
+    )]
+    BlockedMotion {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+    },
+    /// A retry of a class (see `PlannerConfig::class_attempts`) found no
+    /// other start configuration to begin from.
+    #[error("no other start configuration was found for a retry")]
+    NoStartConfiguration,
+    /// The final goal was not reached within the tolerance.
+    #[error("the final goal was missed by {distance:.3}")]
+    GoalNotReached {
+        /// The best distance to the final goal.
+        distance: f64,
+    },
+}
+
+impl LmpFailure {
+    /// A short machine-friendly name of the failure kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            LmpFailure::TooFar { .. } => "too-far",
+            LmpFailure::NoFreeConfiguration { .. } => "no-free-configuration",
+            LmpFailure::SweptObstacle { .. } => "swept-obstacle",
+            LmpFailure::BlockedMotion { .. } => "blocked-motion",
+            LmpFailure::NoStartConfiguration => "no-start-configuration",
+            LmpFailure::GoalNotReached { .. } => "goal-not-reached",
+        }
+    }
+}
+
+/// What following one path produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LmpRun {
+    /// The intermediate goals, the last being the final goal.
+    pub goals: Vec<Point>,
+    /// Configurations: the start configuration, then one per goal processed.
+    pub configurations: Vec<Vec<f64>>,
+    /// The end-effector position of each configuration.
+    pub end_effector: Vec<Point>,
+    /// Generations spent on each goal processed.
+    pub generations_per_goal: Vec<usize>,
+    /// How many goals were reached within the tolerance.
+    pub goals_reached: usize,
+    /// Fitness evaluations in all.
+    pub evaluations: u64,
+    /// `None` when the whole path was followed.
+    pub failure: Option<LmpFailure>,
+}
+
+impl LmpRun {
+    /// The mean absolute change of each joint per goal (the paper's joint
+    /// variation, Fig. 11); empty for fewer than two configurations.
+    pub fn joint_variation(&self) -> Vec<f64> {
+        super::motion::mean_joint_variation(&self.configurations)
+    }
+}
+
+/// Follows `path` (end-effector points, from the start to the goal) with
+/// `robot` (the scene's, or one on another base) from the configuration
+/// `start` with initial population `population`.
+pub fn follow_path<R: Rng + ?Sized>(
+    scene: &Scene,
+    robot: &Robot,
+    path: &[Point],
+    start: &[f64],
+    mut population: Population,
+    config: &LmpConfig,
+    rng: &mut R,
+) -> LmpRun {
+    let checker = CollisionChecker::new(scene, config.collision);
+    let goals = intermediate_goals(path, config.spacing);
+    let mut run = LmpRun {
+        goals: goals.clone(),
+        configurations: vec![start.to_vec()],
+        end_effector: vec![robot.end_effector(start)],
+        generations_per_goal: Vec::with_capacity(goals.len()),
+        goals_reached: 0,
+        evaluations: 0,
+        failure: None,
+    };
+    let mut previous_points = robot.joint_points(start);
+    let last = goals.len() - 1;
+    for (k, &goal) in goals.iter().enumerate() {
+        let problem = IkProblem::new(robot, checker, goal, config.v_max)
+            .with_collision_floor(config.goal_tolerance);
+        if !config.reuse_population {
+            population = Population::random(problem.domains(), config.population, rng)
+                .expect("valid domains and size");
+        }
+        let sol = solve_ik(&problem, &mut population, config, rng);
+        run.generations_per_goal.push(sol.generations);
+        run.evaluations += sol.evaluations;
+        if sol.reached {
+            run.goals_reached += 1;
+        }
+        let failure = if !sol.free {
+            Some(LmpFailure::NoFreeConfiguration { goal: k })
+        } else if sol.distance > config.fail_factor * config.spacing {
+            Some(LmpFailure::TooFar {
+                goal: k,
+                distance: sol.distance,
+            })
+        } else {
+            None
+        };
+        if let Some(f) = failure {
+            run.failure = Some(f);
+            return run;
+        }
+        let mut sol = sol;
+        if config.continuous_motion {
+            let previous = run.configurations.last().expect("starts with the start");
+            if !motion_is_free(
+                robot,
+                &checker,
+                previous,
+                &sol.angles,
+                config.continuous_step,
+            ) {
+                match continuous_alternative(&problem, &population, previous, &sol, config) {
+                    Some((angles, distance)) => {
+                        sol.angles = angles;
+                        sol.distance = distance;
+                    }
+                    None => {
+                        run.failure = Some(LmpFailure::BlockedMotion { goal: k });
+                        return run;
+                    }
+                }
+            }
+        }
+        let points = robot.joint_points(&sol.angles);
+        if config.swept_region_check {
+            let region = SweptRegion::new(&previous_points, &points);
+            if let Some(v) = scene.obstacles().vertices().find(|&v| region.contains(v)) {
+                run.failure = Some(LmpFailure::SweptObstacle { goal: k, vertex: v });
+                return run;
+            }
+        }
+        run.end_effector.push(points[points.len() - 1]);
+        run.configurations.push(sol.angles);
+        previous_points = points;
+        if k == last && !sol.reached {
+            run.failure = Some(LmpFailure::GoalNotReached {
+                distance: sol.distance,
+            });
+        }
+    }
+    run
+}
+
+/// The fittest member of `population` that is free, as good as `sol` by the
+/// goal test (reached if `sol` reached, else within the fail-early distance),
+/// and reachable from `previous` by a free joint-space motion.
+fn continuous_alternative(
+    problem: &IkProblem<'_>,
+    population: &Population,
+    previous: &[f64],
+    sol: &IkSolution,
+    config: &LmpConfig,
+) -> Option<(Vec<f64>, f64)> {
+    let fitness = population.fitness()?;
+    let mut order: Vec<usize> = (0..population.len()).collect();
+    order.sort_by(|&a, &b| fitness[a].total_cmp(&fitness[b]).then(a.cmp(&b)));
+    let limit = if sol.reached {
+        config.goal_tolerance
+    } else {
+        config.fail_factor * config.spacing
+    };
+    order.into_iter().find_map(|i| {
+        let genome = population.genome(i)?;
+        let (distance, free) = problem.evaluate(genome);
+        (free
+            && distance <= limit
+            && motion_is_free(
+                problem.robot,
+                &problem.checker,
+                previous,
+                genome,
+                config.continuous_step,
+            ))
+        .then(|| (genome.to_vec(), distance))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use geometry::pt;
+
+    #[test]
+    fn goals_are_equally_spaced_and_end_at_the_goal() {
+        let path = [pt(0.0, 0.0), pt(3.0, 0.0), pt(3.0, 4.0)];
+        let goals = intermediate_goals(&path, 2.5);
+        // Length 7 → 3 steps of 7/3.
+        assert_eq!(goals.len(), 3);
+        assert!((goals[0] - pt(7.0 / 3.0, 0.0)).norm() < 1e-12);
+        assert!((goals[1] - pt(3.0, 14.0 / 3.0 - 3.0)).norm() < 1e-12);
+        assert_eq!(goals[2], pt(3.0, 4.0));
+    }
+
+    #[test]
+    fn a_path_of_whole_spacings_gets_one_goal_per_spacing() {
+        let goals = intermediate_goals(&[pt(0.0, 0.0), pt(5.0, 0.0)], 2.5);
+        assert_eq!(goals, vec![pt(2.5, 0.0), pt(5.0, 0.0)]);
+    }
+}

@@ -1,0 +1,86 @@
+//! Joint-space motions between configurations: the straight interpolation,
+//! each joint the shorter way round, and its sampled collision check.
+
+use crate::collision::CollisionChecker;
+use crate::scene::Robot;
+
+/// Whether the straight joint-space motion from `a` to `b`, each joint the
+/// shorter way round, is collision-free when checked at steps of at most
+/// `step` radians of the largest joint change (both ends included).
+pub fn motion_is_free(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    a: &[f64],
+    b: &[f64],
+    step: f64,
+) -> bool {
+    let deltas: Vec<f64> = a
+        .iter()
+        .zip(b)
+        .map(|(&x, &y)| angle_difference(x, y))
+        .collect();
+    let largest = deltas.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
+    let steps = ((largest / step.max(1e-6)).ceil() as usize).max(1);
+    let mut angles = vec![0.0; a.len()];
+    let mut pts = Vec::with_capacity(a.len() + 1);
+    (0..=steps).all(|i| {
+        let t = i as f64 / steps as f64;
+        for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
+            *x = start + t * d;
+        }
+        robot.joint_points_into(&angles, &mut pts);
+        !checker.collides(&pts)
+    })
+}
+
+/// The smallest signed difference `b − a` of two angles, in `(−π, π]`.
+pub fn angle_difference(a: f64, b: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let d = (b - a).rem_euclid(tau);
+    if d > std::f64::consts::PI { d - tau } else { d }
+}
+
+/// The mean absolute change of each joint between consecutive configurations
+/// (the paper's "joint variation", Fig. 11). Empty for fewer than two.
+pub fn mean_joint_variation(configurations: &[Vec<f64>]) -> Vec<f64> {
+    let Some(first) = configurations.first() else {
+        return Vec::new();
+    };
+    let steps = configurations.len().saturating_sub(1);
+    if steps == 0 {
+        return Vec::new();
+    }
+    let mut sum = vec![0.0; first.len()];
+    for w in configurations.windows(2) {
+        for (j, s) in sum.iter_mut().enumerate() {
+            *s += angle_difference(w[0][j], w[1][j]).abs();
+        }
+    }
+    sum.iter().map(|s| s / steps as f64).collect()
+}
+
+/// Whether joint-space linear interpolation between consecutive
+/// configurations, each joint along its shorter way round, is collision-free
+/// when checked at steps of at most `step` radians of the largest joint change.
+pub fn continuous_valid(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    configurations: &[Vec<f64>],
+    step: f64,
+) -> bool {
+    configurations
+        .windows(2)
+        .all(|w| motion_is_free(robot, checker, &w[0], &w[1], step))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn angle_difference_takes_the_shorter_way_round() {
+        let tau = std::f64::consts::TAU;
+        assert!((angle_difference(0.1, tau - 0.1) + 0.2).abs() < 1e-12);
+        assert!((angle_difference(tau - 0.1, 0.1) - 0.2).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,232 @@
+//! The outcome of a query: [`Plan`], the classes it tried, why it failed.
+
+use std::time::Duration;
+
+use geometry::Point;
+
+#[cfg(doc)]
+use crate::Policy;
+use crate::lmp::LmpFailure;
+use crate::scene::Query;
+
+/// Why a plan failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PlanFailure {
+    /// The GA could not solve the inverse kinematics at the start point.
+    #[error("unreachable start: the inverse kinematics got no closer than {distance:.3}")]
+    UnreachableStart {
+        /// The best end-effector distance reached.
+        distance: f64,
+    },
+    /// The graph holds no path from start to goal within the cutoff.
+    #[error("no path: the graph joins start and goal by no path within the cutoff")]
+    NoPath,
+    /// Every class tried failed; each attempt records why.
+    #[error("every class tried failed")]
+    AllClassesFailed,
+    /// The time limit ran out before a class succeeded.
+    #[error("the time limit ran out before a class succeeded")]
+    TimeLimit,
+}
+
+impl PlanFailure {
+    /// A short machine-friendly name.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            PlanFailure::UnreachableStart { .. } => "unreachable-start",
+            PlanFailure::NoPath => "no-path",
+            PlanFailure::AllClassesFailed => "classes-failed",
+            PlanFailure::TimeLimit => "time-limit",
+        }
+    }
+}
+
+/// One homotopy class the local planner tried.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClassAttempt {
+    /// Index of the class in the GPP's order (0 = shortest).
+    pub class_index: usize,
+    /// Which attempt on this class (0 = from the plan's start configuration;
+    /// later ones from other start configurations, see
+    /// [`PlannerConfig::class_attempts`]).
+    pub attempt: usize,
+    /// Length of its path.
+    pub length: f64,
+    /// Its homotopy signature, as text.
+    pub signature: String,
+    /// Intermediate goals on the path.
+    pub goals: usize,
+    /// Goals reached within the tolerance.
+    pub goals_reached: usize,
+    /// `None` if the class succeeded.
+    pub failure: Option<LmpFailure>,
+    /// Configurations this attempt produced (the start's included).
+    pub configurations: usize,
+    /// Generations this attempt used (its own start IK included).
+    pub generations: usize,
+    /// Fitness evaluations this attempt used (its own start IK included).
+    pub evaluations: u64,
+    /// Time since the query began, when this attempt ended.
+    pub finished_after: Duration,
+}
+
+/// The outcome of one query.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Whether the end effector was brought to the goal.
+    pub solved: bool,
+    /// Why not, when not solved.
+    pub failure: Option<PlanFailure>,
+    /// The base used.
+    pub base: Point,
+    /// The query.
+    pub query: Query,
+    /// Joint angles (radians, relative) from the start to the goal; for a
+    /// failed plan, those of the last attempt as far as it got.
+    pub configurations: Vec<Vec<f64>>,
+    /// The end-effector position of each configuration.
+    pub end_effector: Vec<Point>,
+    /// The GPP path the successful attempt followed.
+    pub path: Vec<Point>,
+    /// The index of the class that succeeded.
+    pub class_index: Option<usize>,
+    /// How many classes the GPP found.
+    pub classes_found: usize,
+    /// The classes tried, in order.
+    pub attempts: Vec<ClassAttempt>,
+    /// Generations spent on the start IK.
+    pub start_generations: usize,
+    /// Fitness evaluations spent on the start IK.
+    pub start_evaluations: u64,
+    /// Generations per intermediate goal of the last attempt.
+    pub generations_per_goal: Vec<usize>,
+    /// Generations of every class attempt (their starts included), in all.
+    pub attempt_generations: usize,
+    /// Fitness evaluations in all (start IK and every attempt).
+    pub evaluations: u64,
+    /// Mean absolute joint change per goal, per joint, of the configurations.
+    pub joint_variation: Vec<f64>,
+    /// Whether straight-line interpolation in joint space between consecutive
+    /// configurations is collision-free at the configured step.
+    pub continuous_valid: bool,
+    /// GPP search nodes expanded.
+    pub gpp_expansions: u64,
+    /// Wall time of the whole query.
+    pub time: Duration,
+    /// The last run on the shortest class, kept when that class failed and
+    /// another was tried, so that [`Plan::shortest_only`] can give the plan
+    /// `ShortestOnly` would have made.
+    pub(crate) shortest_class_run: Option<Box<ClassRun>>,
+    /// Whether every attempt on the shortest class was made (none cut off by
+    /// the time limit).
+    pub(crate) shortest_class_done: bool,
+}
+
+/// What one run of the local planner on a class left: the fields a plan
+/// takes from its last run.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ClassRun {
+    pub(crate) configurations: Vec<Vec<f64>>,
+    pub(crate) end_effector: Vec<Point>,
+    pub(crate) generations_per_goal: Vec<usize>,
+    pub(crate) path: Vec<Point>,
+}
+
+impl Plan {
+    /// An empty, unsolved plan of `query` from `base`.
+    pub(crate) fn new(base: Point, query: Query) -> Plan {
+        Plan {
+            solved: false,
+            failure: None,
+            base,
+            query,
+            configurations: Vec::new(),
+            end_effector: Vec::new(),
+            path: Vec::new(),
+            class_index: None,
+            classes_found: 0,
+            attempts: Vec::new(),
+            start_generations: 0,
+            start_evaluations: 0,
+            generations_per_goal: Vec::new(),
+            attempt_generations: 0,
+            evaluations: 0,
+            joint_variation: Vec::new(),
+            continuous_valid: false,
+            gpp_expansions: 0,
+            time: Duration::ZERO,
+            shortest_class_run: None,
+            shortest_class_done: false,
+        }
+    }
+
+    /// Records a class attempt and adds its work to the plan's totals.
+    pub(crate) fn push_attempt(&mut self, attempt: ClassAttempt) {
+        self.evaluations += attempt.evaluations;
+        self.attempt_generations += attempt.generations;
+        self.attempts.push(attempt);
+    }
+
+    /// How many distinct classes were tried.
+    pub fn classes_tried(&self) -> usize {
+        let mut seen: Vec<usize> = self.attempts.iter().map(|a| a.class_index).collect();
+        seen.dedup();
+        seen.len()
+    }
+
+    /// Generations in all: the start IK and every class attempt.
+    pub fn total_generations(&self) -> usize {
+        self.start_generations + self.attempt_generations
+    }
+
+    /// Takes the configurations, trace and path of a run as the plan's own.
+    pub(crate) fn adopt(&mut self, run: ClassRun) {
+        self.configurations = run.configurations;
+        self.end_effector = run.end_effector;
+        self.generations_per_goal = run.generations_per_goal;
+        self.path = run.path;
+    }
+
+    /// The plan [`Policy::ShortestOnly`] makes of the same query with the
+    /// same seed, read off this [`Policy::AllClasses`] plan without planning
+    /// again.
+    ///
+    /// Both policies draw from the same random streams, so `ShortestOnly`
+    /// makes exactly the attempts this plan made on class 0 and stops where
+    /// they end. Only the wall time differs: it is the time at which the last
+    /// attempt on class 0 ended. On a plan made with `ShortestOnly` this
+    /// returns the plan itself.
+    pub fn shortest_only(&self) -> Plan {
+        let class0 = || self.attempts.iter().filter(|a| a.class_index == 0);
+        if self.attempts.iter().all(|a| a.class_index == 0) {
+            // Unreachable start, no path, the time limit before or during
+            // class 0, class 0 solved, or class 0 the only class tried: the
+            // outcome is the same for both policies.
+            let mut plan = self.clone();
+            plan.shortest_class_run = None;
+            if self.failure == Some(PlanFailure::TimeLimit) && self.shortest_class_done {
+                // The limit struck before class 1, which ShortestOnly never
+                // reaches: it reports that its one class failed.
+                plan.failure = Some(PlanFailure::AllClassesFailed);
+            }
+            return plan;
+        }
+        let mut plan = Plan::new(self.base, self.query);
+        plan.failure = Some(PlanFailure::AllClassesFailed);
+        plan.shortest_class_done = true;
+        plan.classes_found = self.classes_found;
+        plan.gpp_expansions = self.gpp_expansions;
+        plan.start_generations = self.start_generations;
+        plan.start_evaluations = self.start_evaluations;
+        plan.evaluations = self.start_evaluations;
+        for attempt in class0() {
+            plan.push_attempt(attempt.clone());
+        }
+        if let Some(run) = &self.shortest_class_run {
+            plan.adopt((**run).clone());
+        }
+        plan.joint_variation = crate::lmp::mean_joint_variation(&plan.configurations);
+        plan.time = class0().next_back().map_or(self.time, |a| a.finished_after);
+        plan
+    }
+}
