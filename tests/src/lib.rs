@@ -39,7 +39,7 @@ pub fn root() -> PathBuf {
 
 /// A bundled scene file by name, e.g. `scene("narrow-passage")`.
 pub fn scene(name: &str) -> PathBuf {
-    root().join("scenes").join(format!("{name}.ron"))
+    fixtures::scene_file(name)
 }
 
 /// A fresh temporary directory for one test (under target/, removed first).

@@ -13,8 +13,8 @@ use evaluate::experiments::{ReuseComparison, SweepCell, prepare_trials, rank_cel
 use planner::{MutationKind, Planner, PlannerConfig, Policy};
 use serde_json::json;
 
-use crate::charts::{BarGroup, bar_chart, heat_map};
 use crate::{load, root, write};
+use evaluate::charts::{BarGroup, bar_chart, heat_map};
 
 fn default_scene() -> PathBuf {
     root().join("scenes/narrow-passage.ron")

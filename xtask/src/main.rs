@@ -5,7 +5,6 @@
 //! tasks rerun the paper's experiments (§III) and regenerate every figure in
 //! docs/.
 
-mod charts;
 mod experiments;
 mod robustness;
 

@@ -12,8 +12,8 @@ use evaluate::{Contender, HierarchicalContender, Record, TrialProtocol, run_tria
 use planner::{LmpConfig, Planner, PlannerConfig, Policy, Scene};
 use serde_json::{Value, json};
 
-use crate::charts::{BarGroup, bar_chart};
 use crate::{load, root, scene_files, write};
+use evaluate::charts::{BarGroup, bar_chart};
 
 /// Arguments of the robustness task.
 #[derive(clap::Args, Debug)]

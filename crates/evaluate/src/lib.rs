@@ -11,6 +11,7 @@
 //! - [`summary`]: solved counts, times and failure kinds per planner.
 //! - [`experiments`]: the paper's GA experiments (§III.B): the mutation-rate
 //!   sweep and population reuse against random initial populations.
+//! - [`charts`]: SVG bar charts and heat maps of results.
 //! - [`benchmark_log`]: records as an OMPL benchmark log (through the
 //!   `ompl-log` crate), for Planner Arena.
 //!
@@ -33,6 +34,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod charts;
 pub mod experiments;
 mod ompl;
 pub mod run;

@@ -8,8 +8,7 @@ use planner::{Planner, PlannerConfig, Policy, Scene};
 use serde_json::{Value, json};
 
 fn scene(name: &str) -> Scene {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    Scene::load(root.join(format!("scenes/{name}.ron"))).unwrap()
+    Scene::load(fixtures::scene_file(name)).unwrap()
 }
 
 fn untimed(outcomes: &[TrialOutcome], seed: u64) -> Vec<Value> {

@@ -14,8 +14,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 fn scene(name: &str) -> Scene {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    Scene::load(root.join(format!("scenes/{name}.ron"))).unwrap()
+    Scene::load(fixtures::scene_file(name)).unwrap()
 }
 
 fn bench(c: &mut Criterion) {

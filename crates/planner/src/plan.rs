@@ -4,8 +4,6 @@ use std::time::Duration;
 
 use geometry::Point;
 
-#[cfg(doc)]
-use crate::Policy;
 use crate::lmp::LmpFailure;
 use crate::scene::Query;
 
@@ -187,8 +185,8 @@ impl Plan {
         self.path = run.path;
     }
 
-    /// The plan [`Policy::ShortestOnly`] makes of the same query with the
-    /// same seed, read off this [`Policy::AllClasses`] plan without planning
+    /// The plan `Policy::ShortestOnly` makes of the same query with the
+    /// same seed, read off this `Policy::AllClasses` plan without planning
     /// again.
     ///
     /// Both policies draw from the same random streams, so `ShortestOnly`

@@ -4,28 +4,23 @@
 
 use ga::{Population, Problem};
 use geometry::pt;
-use planner::{
-    CollisionChecker, CollisionOptions, IkProblem, PAPER_V_MAX, Polygon, Robot, Scene, Workspace,
-};
+use planner::{CollisionChecker, CollisionOptions, IkProblem, PAPER_V_MAX, Robot, Scene};
 use proptest::prelude::*;
 use rand::SeedableRng;
 
+/// The narrow-passage scene (from its file) with an arm of `links` equal
+/// links of the same total length.
 fn narrow_passage_with(links: usize) -> Scene {
-    let rect = |x0, y0, x1, y1| Polygon::rectangle(x0, y0, x1, y1).unwrap();
+    let paper = fixtures::narrow_passage();
+    let robot = Robot {
+        base: paper.base,
+        links: vec![paper.links.iter().sum::<f64>() / links as f64; links],
+    };
     Scene::new(
         format!("narrow-passage-{links}"),
-        Workspace::new(67.0, 53.0),
-        vec![
-            rect(14.0, 12.0, 19.0, 41.0),
-            rect(30.0, 29.0, 60.0, 37.0),
-            rect(30.0, 17.0, 60.0, 24.0),
-            rect(36.0, 43.0, 52.0, 49.0),
-            rect(40.0, 4.0, 56.0, 10.0),
-        ],
-        Robot {
-            base: pt(24.0, 2.0),
-            links: vec![48.0 / links as f64; links],
-        },
+        paper.workspace,
+        paper.obstacles,
+        robot,
         None,
     )
     .unwrap()

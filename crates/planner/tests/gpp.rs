@@ -1,14 +1,11 @@
 //! The global planner: classes of the paper scenes, agreement of the two
 //! searches, and the behaviour on cluttered random scenes.
 
-use geometry::{Point, Polygon, Workspace, pt};
+use geometry::{Point, pt};
 use planner::{GlobalPlanner, GppConfig, Robot, Scene, Search};
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 fn scene(name: &str) -> Scene {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    Scene::load(root.join(format!("scenes/{name}.ron"))).unwrap()
+    Scene::load(fixtures::scene_file(name)).unwrap()
 }
 
 /// The height at which a polyline crosses the vertical line `x`, if it does.
@@ -113,31 +110,16 @@ fn the_cutoff_is_configurable() {
 
 /// A random scene of `n` disjoint rectangles (on a jittered grid).
 fn random_scene(n: usize, seed: u64) -> Scene {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let side = (n as f64).sqrt().ceil() as usize;
-    let cell = 12.0;
-    let size = side as f64 * cell + 4.0;
-    let mut obstacles = Vec::new();
-    'outer: for i in 0..side {
-        for j in 0..side {
-            if obstacles.len() == n {
-                break 'outer;
-            }
-            let x0 = 4.0 + i as f64 * cell + rng.random_range(0.0..3.0);
-            let y0 = 4.0 + j as f64 * cell + rng.random_range(0.0..3.0);
-            let w = rng.random_range(2.0..6.0);
-            let h = rng.random_range(2.0..6.0);
-            obstacles.push(Polygon::rectangle(x0, y0, x0 + w, y0 + h).unwrap());
-        }
-    }
+    let (workspace, obstacles) = fixtures::jittered_grid(n, seed);
+    let robot = Robot {
+        base: pt(1.0, 1.0),
+        links: vec![8.0; 6],
+    };
     Scene::new(
         format!("random-{n}-{seed}"),
-        Workspace::new(size, size),
+        workspace,
         obstacles,
-        Robot {
-            base: pt(1.0, 1.0),
-            links: vec![8.0; 6],
-        },
+        robot,
         None,
     )
     .unwrap()

@@ -9,8 +9,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn scene(name: &str) -> Scene {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    Scene::load(root.join(format!("scenes/{name}.ron"))).unwrap()
+    Scene::load(fixtures::scene_file(name)).unwrap()
 }
 
 /// The plan with its wall-clock fields zeroed: they are the only ones that

@@ -1,4 +1,6 @@
-//! SVG charts for the experiments: grouped bars and heat maps.
+//! SVG charts of evaluation results: grouped bars and heat maps. They live
+//! in the library, not in `xtask`, because every tool that evaluates (the
+//! experiments, and `hgpp assemble` with its Pareto chart) draws them.
 
 use std::fmt::Write as _;
 
