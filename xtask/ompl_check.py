@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Sanity check of a benchmark database made by OMPL's ompl_benchmark_statistics.
 
-`cargo xtask robustness` writes OMPL-format benchmark logs (xtask/src/ompl.rs);
+`cargo xtask robustness` writes OMPL-format benchmark logs (the `ompl-log` crate, crates/ompl-log);
 OMPL's `ompl_benchmark_statistics` (from `pip install ompl`) turns them into
 an SQLite database. This script checks that the database holds what the logs
 should have put there, using only the Python standard library.

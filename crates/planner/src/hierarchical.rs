@@ -30,7 +30,7 @@ use crate::scene::{Query, Robot, Scene};
 /// Which homotopy classes to try.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Policy {
-    /// Only the shortest class (the planner of the paper's reference [1]).
+    /// Only the shortest class (the planner of the paper's reference \[1\]).
     ShortestOnly,
     /// Every class in order of length until one succeeds (the paper's).
     AllClasses,

@@ -16,7 +16,7 @@ impl Robot {
 
     /// Walks the chain, calling `visit(k, p)` with joint point `k` (the base
     /// is 0, the end effector `dof()`). The one forward kinematics of hgpp:
-    /// every caller, the GA's batch path included, uses [`sin_cos_fast`], so
+    /// every caller, the GA's batch path included, uses `sin_cos_fast`, so
     /// the planner checks exactly the arm the GA evaluated.
     #[inline]
     pub fn walk_joints(&self, angles: &[f64], mut visit: impl FnMut(usize, Point)) {

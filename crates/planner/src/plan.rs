@@ -46,7 +46,7 @@ pub struct ClassAttempt {
     pub class_index: usize,
     /// Which attempt on this class (0 = from the plan's start configuration;
     /// later ones from other start configurations, see
-    /// [`PlannerConfig::class_attempts`]).
+    /// `PlannerConfig::class_attempts`).
     pub attempt: usize,
     /// Length of its path.
     pub length: f64,

@@ -100,7 +100,7 @@ impl Problem for IkProblem<'_> {
         self.score(d, free)
     }
 
-    /// Forward kinematics for blocks of [`BLOCK`] genomes at once, joint by
+    /// Forward kinematics for blocks of `BLOCK` (16) genomes at once, joint by
     /// joint across the block, so the trigonometry runs on several lanes;
     /// then the collision test per genome. Same results as [`Self::fitness`].
     fn fitness_batch(&self, genomes: &[f64], out: &mut [f64]) {
