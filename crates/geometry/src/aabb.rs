@@ -51,4 +51,16 @@ impl Aabb {
     pub fn contains(&self, p: Point) -> bool {
         p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
     }
+
+    /// Euclidean distance from the box to the box `other` (0 when they meet).
+    #[inline]
+    pub fn distance(&self, other: &Aabb) -> f64 {
+        let dx = (other.min.x - self.max.x)
+            .max(self.min.x - other.max.x)
+            .max(0.0);
+        let dy = (other.min.y - self.max.y)
+            .max(self.min.y - other.max.y)
+            .max(0.0);
+        dx.hypot(dy)
+    }
 }

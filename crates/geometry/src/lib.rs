@@ -26,7 +26,7 @@ pub use aabb::Aabb;
 pub use nalgebra::{Point2, Vector2};
 pub use obstacles::ObstacleSet;
 pub use polygon::{Location, Polygon, PolygonError, VertexKind, polygons_overlap};
-pub use predicates::{Orientation, orientation, point_segment_distance};
+pub use predicates::{Orientation, orientation, point_segment_distance, segment_distance};
 pub use segment::{Segment, SegmentIntersection};
 pub use swept::SweptRegion;
 pub use workspace::Workspace;

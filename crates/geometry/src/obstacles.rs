@@ -139,6 +139,32 @@ impl ObstacleSet {
         false
     }
 
+    /// A lower bound on the distance from the closed segment `s` to the
+    /// nearest obstacle: the exact distance when it is below `limit`, else
+    /// some value at least `limit`. 0 when `s` touches an obstacle or starts
+    /// inside one. Obstacles whose bounding box lies `limit` or farther away
+    /// are skipped, so a small `limit` makes the query cheap.
+    pub fn segment_clearance(&self, s: &Segment, limit: f64) -> f64 {
+        let sb = s.aabb();
+        let mut best = limit;
+        for ((bb, range), poly) in self.entries.iter().zip(&self.polygons) {
+            if sb.distance(bb) >= best {
+                continue;
+            }
+            if poly.contains(s.a) {
+                return 0.0;
+            }
+            for e in &self.edges[range.clone()] {
+                let edge = Segment::new(Point::new(e[0], e[1]), Point::new(e[2], e[3]));
+                best = best.min(crate::predicates::segment_distance(s, &edge));
+                if best <= 0.0 {
+                    return 0.0;
+                }
+            }
+        }
+        best
+    }
+
     /// Whether a link of thickness `2 * radius` around `s` (a capsule) touches
     /// some obstacle. Uses parry's distance query against each boundary.
     pub fn capsule_hits(&self, s: &Segment, radius: f64) -> bool {

@@ -55,6 +55,18 @@ pub fn point_segment_distance(p: Point, s: &Segment) -> f64 {
     (p - s.closest_point(p)).norm()
 }
 
+/// Euclidean distance between two closed segments: 0 when they meet (within
+/// [`EPS`]), else the smallest distance from an end point of one to the other.
+pub fn segment_distance(a: &Segment, b: &Segment) -> f64 {
+    if a.intersects(b) {
+        return 0.0;
+    }
+    point_segment_distance(a.a, b)
+        .min(point_segment_distance(a.b, b))
+        .min(point_segment_distance(b.a, a))
+        .min(point_segment_distance(b.b, a))
+}
+
 /// Whether `p` lies on the closed segment `s`, within [`EPS`].
 #[inline]
 pub fn point_on_segment(p: Point, s: &Segment) -> bool {

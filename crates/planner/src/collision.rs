@@ -56,6 +56,16 @@ impl<'a> CollisionChecker<'a> {
         self.options
     }
 
+    /// The workspace whose walls the arm must not reach.
+    pub(crate) fn workspace(&self) -> Workspace {
+        self.workspace
+    }
+
+    /// The obstacles.
+    pub(crate) fn obstacles(&self) -> &'a ObstacleSet {
+        self.obstacles
+    }
+
     /// Whether the arm through `points` (base first, as from forward
     /// kinematics) collides with an obstacle, a wall, or (optionally) itself.
     #[inline]
@@ -89,27 +99,12 @@ fn self_intersects(points: &[Point], r: f64) -> bool {
         (i + 2..n).any(|j| {
             let b = Segment::new(points[j], points[j + 1]);
             if r > 0.0 {
-                segment_distance(&a, &b) <= 2.0 * r
+                geometry::segment_distance(&a, &b) <= 2.0 * r
             } else {
                 a.intersects(&b)
             }
         })
     })
-}
-
-/// Distance between two segments (0 when they meet).
-fn segment_distance(a: &Segment, b: &Segment) -> f64 {
-    if a.intersects(b) {
-        return 0.0;
-    }
-    [
-        geometry::point_segment_distance(a.a, b),
-        geometry::point_segment_distance(a.b, b),
-        geometry::point_segment_distance(b.a, a),
-        geometry::point_segment_distance(b.b, a),
-    ]
-    .into_iter()
-    .fold(f64::INFINITY, f64::min)
 }
 
 #[cfg(test)]

@@ -54,10 +54,24 @@ impl Robot {
     }
 }
 
+/// The smallest signed difference `b − a` of two angles, in `(−π, π]`.
+pub fn angle_difference(a: f64, b: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let d = (b - a).rem_euclid(tau);
+    if d > std::f64::consts::PI { d - tau } else { d }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn angle_difference_takes_the_shorter_way_round() {
+        let tau = std::f64::consts::TAU;
+        assert!((angle_difference(0.1, tau - 0.1) + 0.2).abs() < 1e-12);
+        assert!((angle_difference(tau - 0.1, 0.1) - 0.2).abs() < 1e-12);
+    }
 
     #[test]
     fn relative_angles_accumulate_along_the_chain() {

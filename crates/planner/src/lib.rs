@@ -58,6 +58,7 @@
 //! - [`render_scene`], [`graph_figure`], [`plan_figure`], [`plan_html`]: SVG
 //!   and HTML; [`escape_xml`] for callers that draw their own.
 
+mod certify;
 mod collision;
 mod figures;
 mod gpp;
@@ -71,6 +72,7 @@ mod svg;
 
 pub use geometry::{Point, Polygon, Workspace};
 
+pub use certify::{MotionCertificate, certify_motion};
 pub use collision::{CollisionChecker, CollisionOptions};
 pub use figures::{graph_figure, plan_figure, plan_html};
 pub use gpp::{ClassSearch, GlobalPlanner, GppConfig, GppError, PathClass, Search};

@@ -24,6 +24,8 @@ pub use ik::IkProblem;
 
 pub(crate) use follow::follow_path;
 pub(crate) use ik::solve_ik;
+#[cfg(test)]
+pub(crate) use motion::motion_is_free;
 pub(crate) use motion::{continuous_valid, mean_joint_variation};
 
 use ga::GaConfig;

@@ -2,6 +2,7 @@
 //! each joint the shorter way round, and its sampled collision check.
 
 use crate::collision::CollisionChecker;
+use crate::kinematics::angle_difference;
 use crate::scene::Robot;
 
 /// Whether the straight joint-space motion from `a` to `b`, each joint the
@@ -31,13 +32,6 @@ pub fn motion_is_free(
         robot.joint_points_into(&angles, &mut pts);
         !checker.collides(&pts)
     })
-}
-
-/// The smallest signed difference `b − a` of two angles, in `(−π, π]`.
-pub fn angle_difference(a: f64, b: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let d = (b - a).rem_euclid(tau);
-    if d > std::f64::consts::PI { d - tau } else { d }
 }
 
 /// The mean absolute change of each joint between consecutive configurations
@@ -71,16 +65,4 @@ pub fn continuous_valid(
     configurations
         .windows(2)
         .all(|w| motion_is_free(robot, checker, &w[0], &w[1], step))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn angle_difference_takes_the_shorter_way_round() {
-        let tau = std::f64::consts::TAU;
-        assert!((angle_difference(0.1, tau - 0.1) + 0.2).abs() < 1e-12);
-        assert!((angle_difference(tau - 0.1, 0.1) - 0.2).abs() < 1e-12);
-    }
 }

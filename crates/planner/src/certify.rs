@@ -1,0 +1,230 @@
+//! Certified joint-space motions: a proof, not a sampled check, that the
+//! straight interpolation between two configurations (each joint the shorter
+//! way round) is collision-free for every t in [0, 1].
+//!
+//! The proof is conservative advancement. At the current t it takes, for
+//! every link k, a lower bound `c_k` on its clearance (to the walls, to the
+//! obstacles, and with self-collision on to every non-adjacent link), and an
+//! upper bound on how fast any point of link k can move with t:
+//! `M_k = Σ_{i ≤ k} |Δθ_i| · R_ik`, where `R_ik = l_i + … + l_k` bounds the
+//! distance from joint i to any point of link k in every configuration. No
+//! point of link k can then travel `c_k` before `t + c_k / M_k`, so the
+//! motion is free up to `t + min_k c_k / M_k` (for a pair of links, the sum of
+//! their speeds against their distance). It advances by that step until it
+//! passes t = 1; if the step falls below [`MIN_STEP`] (the motion grazes an
+//! obstacle) or more than [`MAX_STEPS`] are needed, the motion is not
+//! certified.
+//!
+//! Clearances are taken in the collision checker's own terms: a joint within
+//! `r + EPS` of a wall collides, a link within `r + EPS` of an obstacle
+//! collides (r the link radius), so the margins subtract `r + EPS`.
+
+use geometry::tolerance::EPS;
+use geometry::{Point, Segment};
+
+use crate::collision::CollisionChecker;
+use crate::kinematics::angle_difference;
+use crate::scene::Robot;
+
+/// Steps of t below this mean the motion grazes an obstacle: not certified.
+pub const MIN_STEP: f64 = 1e-6;
+/// At most this many advancement steps per motion.
+pub const MAX_STEPS: usize = 20_000;
+
+/// The certificate of one joint-space motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionCertificate {
+    /// Whether the whole motion is proven collision-free.
+    pub certified: bool,
+    /// The smallest clearance bound met along the motion (0 when a
+    /// configuration collides): how close the arm came, at worst.
+    pub min_clearance: f64,
+    /// Advancement steps taken.
+    pub steps: usize,
+}
+
+/// Certifies the straight joint-space motion from `a` to `b`, each joint
+/// the shorter way round ([`angle_difference`]).
+pub fn certify_motion(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    a: &[f64],
+    b: &[f64],
+) -> MotionCertificate {
+    let n = robot.dof();
+    let deltas: Vec<f64> = a
+        .iter()
+        .zip(b)
+        .map(|(&x, &y)| angle_difference(x, y))
+        .collect();
+    // Speed bound of each link: Σ_{i ≤ k} |Δθ_i| · (l_i + … + l_k).
+    let speed: Vec<f64> = (0..n)
+        .map(|k| {
+            (0..=k)
+                .map(|i| deltas[i].abs() * robot.links[i..=k].iter().sum::<f64>())
+                .sum()
+        })
+        .collect();
+    let mut angles = a.to_vec();
+    let mut points: Vec<Point> = Vec::with_capacity(n + 1);
+    let mut clearance = vec![0.0; n];
+    let mut t = 0.0_f64;
+    let mut min_clearance = f64::INFINITY;
+    let options = checker.options();
+    let margin = options.link_radius + EPS;
+    let ws = checker.workspace();
+    for steps in 1..=MAX_STEPS {
+        for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
+            *x = start + t * d;
+        }
+        robot.joint_points_into(&angles, &mut points);
+        if checker.collides(&points) {
+            return MotionCertificate {
+                certified: false,
+                min_clearance: 0.0,
+                steps,
+            };
+        }
+        let remaining = 1.0 - t;
+        let mut step = f64::INFINITY;
+        for k in 0..n {
+            let link = Segment::new(points[k], points[k + 1]);
+            // Walls: the checker tests the joints (the workspace is convex,
+            // so joints inside keep links inside). Joint k + 1 ends link k
+            // and moves no faster than it.
+            let tip = points[k + 1];
+            let wall = tip
+                .x
+                .min(tip.y)
+                .min(ws.width - tip.x)
+                .min(ws.height - tip.y);
+            // Obstacles farther than this link can travel in the rest of the
+            // motion need no exact distance.
+            let reach = speed[k] * remaining + margin;
+            let obstacle = checker.obstacles().segment_clearance(&link, reach + 1.0);
+            let c = wall.min(obstacle) - margin;
+            clearance[k] = c;
+            min_clearance = min_clearance.min(c);
+            if speed[k] > 0.0 {
+                step = step.min(c / speed[k]);
+            }
+        }
+        if options.self_collision {
+            for j in 0..n {
+                for k in j + 2..n {
+                    let d = geometry::segment_distance(
+                        &Segment::new(points[j], points[j + 1]),
+                        &Segment::new(points[k], points[k + 1]),
+                    ) - 2.0 * options.link_radius
+                        - EPS;
+                    min_clearance = min_clearance.min(d);
+                    let relative = speed[j] + speed[k];
+                    if relative > 0.0 {
+                        step = step.min(d / relative);
+                    }
+                }
+            }
+        }
+        if step > remaining {
+            // Nothing can reach an obstacle before t = 1 (strictly).
+            return MotionCertificate {
+                certified: true,
+                min_clearance,
+                steps,
+            };
+        }
+        if !(step >= MIN_STEP) {
+            return MotionCertificate {
+                certified: false,
+                min_clearance,
+                steps,
+            };
+        }
+        t += step;
+    }
+    MotionCertificate {
+        certified: false,
+        min_clearance,
+        steps: MAX_STEPS,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::CollisionOptions;
+    use crate::scene::Scene;
+    use geometry::{Polygon, Workspace, pt};
+
+    fn checker_scene(obstacles: Vec<Polygon>, links: Vec<f64>) -> Scene {
+        Scene::new(
+            "certify",
+            Workspace::new(40.0, 40.0),
+            obstacles,
+            Robot {
+                base: pt(20.0, 20.0),
+                links,
+            },
+            None,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_motion_in_empty_space_is_certified_in_few_steps() {
+        let s = checker_scene(vec![], vec![5.0, 5.0, 5.0]);
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        let cert = certify_motion(s.robot(), &c, &[0.0, 0.0, 0.0], &[1.0, -0.5, 0.5]);
+        assert!(cert.certified, "{cert:?}");
+        assert!(cert.steps < 10, "{cert:?}");
+        assert!(cert.min_clearance > 1.0, "{cert:?}");
+    }
+
+    #[test]
+    fn a_motion_between_identical_configurations_is_certified_at_once() {
+        let s = checker_scene(vec![], vec![5.0, 5.0]);
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        let cert = certify_motion(s.robot(), &c, &[0.3, 0.2], &[0.3, 0.2]);
+        assert_eq!((cert.certified, cert.steps), (true, 1));
+    }
+
+    /// A speck of 0.05 that only the last 0.05 of the arm passes, between
+    /// two free configurations 10° apart: the arm covers it for 0.29°, so a
+    /// check every 1° (or 0.5°) misses it; the certificate does not.
+    #[test]
+    fn regression_a_speck_between_one_degree_samples_is_caught_by_the_certificate() {
+        // At radius 9.98 and 0.25° from the base at (20, 20).
+        let (r, phi) = (9.98_f64, 0.25_f64.to_radians());
+        let (cx, cy) = (20.0 + r * phi.cos(), 20.0 + r * phi.sin());
+        let speck = Polygon::rectangle(cx - 0.025, cy - 0.025, cx + 0.025, cy + 0.025).unwrap();
+        let s = checker_scene(vec![speck], vec![10.0]);
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        let (a, b) = ([0.0], [10.0_f64.to_radians()]);
+        let sampled = |step_deg: f64| {
+            crate::lmp::motion_is_free(s.robot(), &c, &a, &b, step_deg.to_radians())
+        };
+        assert!(
+            sampled(1.0) && sampled(0.5),
+            "the samples should miss the speck"
+        );
+        assert!(!sampled(0.05), "a fine check sees it");
+        let cert = certify_motion(s.robot(), &c, &a, &b);
+        assert!(!cert.certified, "{cert:?}");
+    }
+
+    /// A sliver obstacle that the arm sweeps across between two
+    /// configurations, both free: the certificate refuses the motion.
+    #[test]
+    fn a_motion_through_an_obstacle_between_free_ends_is_not_certified() {
+        // Link of length 10 from (20, 20); the sliver stands at x in [27, 27.01]
+        // above y = 21, which the tip crosses when rotating from -30° to 60°.
+        let sliver = Polygon::rectangle(27.0, 21.0, 27.01, 40.0 - 1.0).unwrap();
+        let s = checker_scene(vec![sliver], vec![10.0]);
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        let (a, b) = ([(-30.0f64).to_radians()], [60.0f64.to_radians()]);
+        assert!(!c.collides(&s.robot().joint_points(&a)));
+        assert!(!c.collides(&s.robot().joint_points(&b)));
+        let cert = certify_motion(s.robot(), &c, &a, &b);
+        assert!(!cert.certified, "{cert:?}");
+    }
+}

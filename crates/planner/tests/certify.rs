@@ -1,0 +1,119 @@
+//! Certified motions: whatever the certificate accepts, a sampled check at
+//! 0.05° (the independent oracle) finds free; and it accepts most free
+//! motions, so the property is not vacuous.
+
+use planner::{CollisionChecker, CollisionOptions, Robot, Scene, certify_motion};
+use proptest::prelude::*;
+
+fn scene() -> Scene {
+    Scene::load(fixtures::scene_file("narrow-passage")).unwrap()
+}
+
+/// The oracle: the straight motion (shorter way round) sampled every
+/// `step_deg` degrees of the largest joint change, ends included.
+fn sampled_free(
+    robot: &Robot,
+    c: &CollisionChecker<'_>,
+    a: &[f64],
+    b: &[f64],
+    step_deg: f64,
+) -> bool {
+    let tau = std::f64::consts::TAU;
+    let d: Vec<f64> = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| {
+            let d = (y - x).rem_euclid(tau);
+            if d > std::f64::consts::PI { d - tau } else { d }
+        })
+        .collect();
+    let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let n = ((largest / step_deg.to_radians()).ceil() as usize).max(1);
+    (0..=n).all(|i| {
+        let t = i as f64 / n as f64;
+        let q: Vec<f64> = a.iter().zip(&d).map(|(x, dx)| x + t * dx).collect();
+        !c.collides(&robot.joint_points(&q))
+    })
+}
+
+fn options(kind: u8) -> CollisionOptions {
+    CollisionOptions {
+        link_radius: if kind & 1 == 1 { 0.3 } else { 0.0 },
+        self_collision: kind & 2 == 2,
+    }
+}
+
+/// A free configuration near the arm's folded-up shapes, and a free one
+/// within `spread` radians per joint of it, from the stream of `seed`.
+fn free_pair(
+    c: &CollisionChecker<'_>,
+    robot: &Robot,
+    seed: u64,
+    spread: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let free = |q: &[f64]| !c.collides(&robot.joint_points(q));
+    loop {
+        let a: Vec<f64> = (0..6).map(|_| rng.random_range(-3.2..3.2)).collect();
+        if !free(&a) {
+            continue;
+        }
+        for _ in 0..50 {
+            let b: Vec<f64> = a
+                .iter()
+                .map(|x| x + rng.random_range(-spread..spread))
+                .collect();
+            if free(&b) {
+                return (a, b);
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_certified_motion_is_free_under_a_fine_sampled_check(
+        seed in any::<u64>(),
+        spread in 0.05f64..1.5,
+        kind in 0u8..4,
+    ) {
+        let s = scene();
+        let c = CollisionChecker::new(&s, options(kind));
+        let robot = s.robot();
+        let (a, b) = free_pair(&c, robot, seed, spread);
+        let cert = certify_motion(robot, &c, &a, &b);
+        if cert.certified {
+            prop_assert!(sampled_free(robot, &c, &a, &b, 0.05), "{cert:?}");
+            prop_assert!(cert.min_clearance > 0.0);
+        }
+    }
+}
+
+#[test]
+fn most_free_short_motions_are_certified() {
+    use rand::{RngExt, SeedableRng};
+    let s = scene();
+    let c = CollisionChecker::new(&s, CollisionOptions::default());
+    let robot = s.robot();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    let (mut free, mut certified) = (0, 0);
+    while free < 200 {
+        let a: Vec<f64> = (0..6).map(|_| rng.random_range(-3.2..3.2)).collect();
+        let b: Vec<f64> = a.iter().map(|x| x + rng.random_range(-0.3..0.3)).collect();
+        let ends_free =
+            !c.collides(&robot.joint_points(&a)) && !c.collides(&robot.joint_points(&b));
+        if !ends_free || !sampled_free(robot, &c, &a, &b, 0.05) {
+            continue;
+        }
+        free += 1;
+        certified += usize::from(certify_motion(robot, &c, &a, &b).certified);
+    }
+    // Conservative, but not uselessly so.
+    assert!(
+        certified >= 180,
+        "{certified} of {free} free motions certified"
+    );
+}
