@@ -133,7 +133,7 @@ pub fn certify_motion(
                 steps,
             };
         }
-        if !(step >= MIN_STEP) {
+        if step.is_nan() || step < MIN_STEP {
             return MotionCertificate {
                 certified: false,
                 min_clearance,
