@@ -167,13 +167,23 @@ fn all_classes_solves_what_shortest_only_cannot() {
             "--json",
             "--seed",
             seed,
+            "--planner",
+            "paper",
             "--policy",
             "shortest",
         ]);
         assert_eq!(status, 3, "seed {seed}: {shortest}");
         assert_eq!(shortest["solved"], false);
         assert_eq!(shortest["classes_tried"], 1);
-        let (status, all) = plan_json(&["plan", path.to_str().unwrap(), "--json", "--seed", seed]);
+        let (status, all) = plan_json(&[
+            "plan",
+            path.to_str().unwrap(),
+            "--json",
+            "--seed",
+            seed,
+            "--planner",
+            "paper",
+        ]);
         assert_eq!(status, 0, "seed {seed}");
         verify(&s, &all);
         assert!(all["class_index"].as_u64().unwrap() >= 1);
@@ -284,6 +294,8 @@ fn max_classes_limits_the_classes_tried() {
         "--json",
         "--max-classes",
         "1",
+        "--planner",
+        "paper",
     ]);
     // The only class tried is the one above the obstacle, which fails.
     assert_eq!(status, 3);
@@ -392,7 +404,19 @@ fn an_enormous_time_limit_is_refused_not_a_panic() {
     assert_plan_refused(
         "large-obstacle",
         &["--time-limit", "1e20"],
-        1,
+        2,
         &["--time-limit"],
     );
+}
+
+#[test]
+fn a_zero_negative_or_nan_time_limit_is_a_usage_error() {
+    for t in ["0", "-1", "nan", "inf", "soon"] {
+        assert_plan_refused("large-obstacle", &["--time-limit", t], 2, &["--time-limit"]);
+    }
+}
+
+#[test]
+fn an_unknown_planner_is_a_usage_error() {
+    assert_plan_refused("large-obstacle", &["--planner", "prm"], 2, &["--planner"]);
 }

@@ -5,12 +5,14 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use planner::Point;
 use planner::{
-    GlobalPlanner, GppConfig, LmpConfig, MutationKind, Plan, Planner, PlannerConfig, Policy, Query,
-    Scene, Search,
+    GlobalPlanner, GppConfig, LmpConfig, MutationKind, Plan, Planner, PlannerConfig, PlannerKind,
+    Policy, Query, Scene, Search,
 };
 use serde_json::{Value, json};
 
-use crate::{EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PolicyArg, SearchArg, load, write_file};
+use crate::{
+    EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PlannerArg, PolicyArg, SearchArg, load, write_file,
+};
 
 fn xy(p: Point) -> Value {
     json!([p.x, p.y])
@@ -158,8 +160,14 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         PolicyArg::All => Policy::AllClasses,
         PolicyArg::Shortest => Policy::ShortestOnly,
     };
+    let kind = match args.planner {
+        PlannerArg::Hgpp => PlannerKind::Hgpp,
+        PlannerArg::Paper => PlannerKind::Paper,
+        PlannerArg::RrtConnect => PlannerKind::RrtConnect,
+    };
     let mut config = PlannerConfig::paper(&scene, policy);
-    let kind = match args.mutation {
+    config.kind = kind;
+    let mutation = match args.mutation {
         MutationArg::Gaussian => MutationKind::default(),
         MutationArg::Reset => MutationKind::UniformReset,
     };
@@ -167,21 +175,18 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         planner::DEFAULT_BASE_MUTATION,
         planner::DEFAULT_DISTAL_MUTATION,
     ));
-    config.lmp = LmpConfig::paper(&scene, b, d, kind);
+    config.lmp = LmpConfig::paper(&scene, b, d, mutation);
     config.lmp.reuse_population = !args.random_population;
     config.lmp.continuous_motion = args.continuous;
     config.class_attempts = args.class_attempts as usize;
     config.max_classes = args.max_classes.map(|m| m as usize);
-    if let Some(t) = args.time_limit {
-        match std::time::Duration::try_from_secs_f64(t) {
-            Ok(d) if t > 0.0 => config.time_limit = Some(d),
-            _ => bail!("--time-limit must be a positive number of seconds, found {t}"),
-        }
-    }
+    config.time_limit = args.time_limit;
     let planner = Planner::new(&scene, config)?;
-    let plan = planner
-        .plan(&robot, &query, args.seed)
-        .with_context(|| format!("cannot plan in {}", args.scene.display()))?;
+    let plan = match &args.start_config {
+        Some(q) => planner.plan_from(&robot, q, query.goal, args.seed),
+        None => planner.plan(&robot, &query, args.seed),
+    };
+    let plan = plan.with_context(|| format!("cannot plan in {}", args.scene.display()))?;
     if let Some(path) = &args.svg {
         write_file(
             path,
@@ -192,7 +197,11 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         write_file(path, &planner::plan_html(&scene, &robot, &plan))?;
     }
     if args.json {
-        writeln!(io.out, "{}", plan_json(&scene, &plan, args.seed, policy))?;
+        writeln!(
+            io.out,
+            "{}",
+            plan_json(&scene, &plan, args.seed, kind, policy)
+        )?;
     } else {
         print_plan(&plan, io)?;
     }
@@ -200,12 +209,28 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
 }
 
 /// The plan as one JSON object (see the README for the fields).
-pub(crate) fn plan_json(scene: &Scene, plan: &Plan, seed: u64, policy: Policy) -> Value {
+pub(crate) fn plan_json(
+    scene: &Scene,
+    plan: &Plan,
+    seed: u64,
+    kind: PlannerKind,
+    policy: Policy,
+) -> Value {
     json!({
         "scene": scene.name(),
         "seed": seed,
+        "planner": kind.name(),
         "policy": policy.name(),
         "solved": plan.solved,
+        "stage": plan.stage.map(|s| s.name()),
+        "certified": plan.certified,
+        "interpolation": "straight in joint space, each joint the shorter way round",
+        "motions": plan.motions.iter().map(|m| json!({
+            "certified": m.certificate.certified,
+            "min_clearance": m.certificate.min_clearance,
+            "steps": m.certificate.steps,
+            "stage": m.stage.name(),
+        })).collect::<Vec<_>>(),
         "base": xy(plan.base),
         "start": xy(plan.query.start),
         "goal": xy(plan.query.goal),

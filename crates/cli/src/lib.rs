@@ -93,7 +93,16 @@ pub(crate) struct PlanArgs {
     /// Seed of every random choice.
     #[arg(long, default_value_t = 1)]
     pub(crate) seed: u64,
-    /// Which homotopy classes to try.
+    /// Which planner: hgpp (certified, GPP-guided, with repair and a c-space
+    /// fallback), paper (the paper's GA pipeline, faithfully) or rrt-connect
+    /// (the joint-space baseline).
+    #[arg(long, value_enum, default_value_t = PlannerArg::Hgpp)]
+    pub(crate) planner: PlannerArg,
+    /// Start from this joint configuration `θ1,…,θn` (radians) instead of a
+    /// start point (not with `--planner paper`).
+    #[arg(long, value_parser = parse_angles, allow_hyphen_values = true)]
+    pub(crate) start_config: Option<Vec<f64>>,
+    /// Which homotopy classes to try (the paper's planner).
     #[arg(long, value_enum, default_value_t = PolicyArg::All)]
     pub(crate) policy: PolicyArg,
     /// Draw the plan (Fig. 8 style) into this SVG file.
@@ -125,9 +134,9 @@ pub(crate) struct PlanArgs {
     /// Try at most this many homotopy classes.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub(crate) max_classes: Option<u32>,
-    /// Stop trying further classes after this many seconds.
-    #[arg(long)]
-    pub(crate) time_limit: Option<f64>,
+    /// Stop after this many seconds (a positive number).
+    #[arg(long, value_parser = parse_seconds, allow_hyphen_values = true)]
+    pub(crate) time_limit: Option<std::time::Duration>,
     /// Mutation rates of the base and distal joints, `base,distal`.
     #[arg(long, value_parser = parse_rates)]
     pub(crate) rates: Option<(f64, f64)>,
@@ -148,6 +157,16 @@ pub(crate) enum SearchArg {
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum PlannerArg {
+    /// Certified motions along the GPP's classes, repair, c-space fallback.
+    Hgpp,
+    /// The paper's pipeline: GA LMP, swept-region check, no repair.
+    Paper,
+    /// Bidirectional RRT-Connect in joint space.
+    RrtConnect,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum MutationArg {
     Gaussian,
     Reset,
@@ -161,6 +180,34 @@ fn parse_rates(s: &str) -> std::result::Result<(f64, f64), String> {
         }
     }
     Ok((p.x, p.y))
+}
+
+fn parse_seconds(s: &str) -> std::result::Result<std::time::Duration, String> {
+    let t: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number of seconds"))?;
+    if !(t.is_finite() && t > 0.0) {
+        return Err(format!(
+            "the time limit must be a positive number of seconds, found `{s}`"
+        ));
+    }
+    std::time::Duration::try_from_secs_f64(t)
+        .ok()
+        .filter(|d| d.as_secs() <= 1_000_000)
+        .ok_or_else(|| format!("the time limit of `{s}` seconds is out of range (at most 1e6)"))
+}
+
+fn parse_angles(s: &str) -> std::result::Result<Vec<f64>, String> {
+    s.split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|f| f.is_finite())
+                .ok_or_else(|| format!("`{}` is not a finite angle", v.trim()))
+        })
+        .collect()
 }
 
 fn parse_point(s: &str) -> std::result::Result<Point, String> {

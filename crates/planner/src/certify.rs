@@ -67,6 +67,15 @@ pub fn certify_motion(
         .collect();
     let mut angles = a.to_vec();
     let mut points: Vec<Point> = Vec::with_capacity(n + 1);
+    // A colliding end is the common way to fail: find it before advancing.
+    robot.joint_points_into(b, &mut points);
+    if checker.collides(&points) {
+        return MotionCertificate {
+            certified: false,
+            min_clearance: 0.0,
+            steps: 0,
+        };
+    }
     let mut clearance = vec![0.0; n];
     let mut t = 0.0_f64;
     let mut min_clearance = f64::INFINITY;

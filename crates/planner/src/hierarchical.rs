@@ -21,10 +21,13 @@ use ga::{Population, Problem};
 use geometry::Point;
 use rand::Rng;
 
+use crate::certify::certify_motion;
 use crate::collision::CollisionChecker;
+use crate::cspace::ik::CcdConfig;
+use crate::cspace::rrt::RrtConfig;
 use crate::gpp::{ClassSearch, GlobalPlanner, GppConfig, GppError, PathClass};
 use crate::lmp::{self, IkProblem, LmpConfig, LmpFailure, LmpRun};
-use crate::plan::{ClassAttempt, ClassRun, Plan, PlanFailure};
+use crate::plan::{ClassAttempt, ClassRun, Motion, Plan, PlanFailure, Stage};
 use crate::scene::{Query, Robot, Scene};
 
 /// Which homotopy classes to try.
@@ -46,10 +49,36 @@ impl Policy {
     }
 }
 
+/// Which planner runs a query.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PlannerKind {
+    /// hgpp's default: certified motions, GPP-guided, with repair and a
+    /// c-space fallback.
+    Hgpp,
+    /// The paper's pipeline, faithfully: GA LMP, the swept-region criterion,
+    /// no repair, no fallback (with [`Policy`]).
+    Paper,
+    /// The RRT-Connect baseline in joint space, with certified edges.
+    RrtConnect,
+}
+
+impl PlannerKind {
+    /// A short name: `hgpp`, `paper`, `rrt-connect`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Hgpp => "hgpp",
+            PlannerKind::Paper => "paper",
+            PlannerKind::RrtConnect => "rrt-connect",
+        }
+    }
+}
+
 /// All parameters of a planning run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlannerConfig {
-    /// Which classes to try.
+    /// Which planner.
+    pub kind: PlannerKind,
+    /// Which classes to try (the paper's planner).
     pub policy: Policy,
     /// The global planner's parameters.
     pub gpp: GppConfig,
@@ -80,12 +109,20 @@ pub struct PlannerConfig {
     /// before each class attempt, so one attempt (tens of milliseconds) may
     /// overrun it.
     pub time_limit: Option<Duration>,
+    /// The c-space search (the RRT-Connect planner, hgpp's repair and fallback).
+    pub rrt: RrtConfig,
+    /// The CCD inverse kinematics (hgpp's and RRT-Connect's).
+    pub ccd: CcdConfig,
+    /// How many times hgpp halves a motion it cannot certify before it
+    /// searches c-space between the two configurations.
+    pub repair_depth: usize,
 }
 
 impl PlannerConfig {
     /// The paper's parameters for `scene` with `policy`.
     pub fn paper(scene: &Scene, policy: Policy) -> Self {
         PlannerConfig {
+            kind: PlannerKind::Paper,
             policy,
             gpp: GppConfig::default(),
             lmp: LmpConfig::default_for(scene),
@@ -94,6 +131,19 @@ impl PlannerConfig {
             start_sigma: 0.4,
             max_classes: None,
             time_limit: None,
+            rrt: RrtConfig::default(),
+            ccd: CcdConfig::default(),
+            repair_depth: 3,
+        }
+    }
+
+    /// The parameters of `kind` for `scene`: the paper's for
+    /// [`PlannerKind::Paper`] (all classes), and for the others the paper's
+    /// GPP and scene scale with their own search settings.
+    pub fn for_kind(scene: &Scene, kind: PlannerKind) -> Self {
+        PlannerConfig {
+            kind,
+            ..PlannerConfig::paper(scene, Policy::AllClasses)
         }
     }
 
@@ -191,9 +241,9 @@ pub struct PreparedQuery {
 /// every query (bases may differ per query; the obstacles may not).
 #[derive(Clone, Debug)]
 pub struct Planner<'a> {
-    scene: &'a Scene,
-    gpp: GlobalPlanner,
-    config: PlannerConfig,
+    pub(crate) scene: &'a Scene,
+    pub(crate) gpp: GlobalPlanner,
+    pub(crate) config: PlannerConfig,
 }
 
 impl<'a> Planner<'a> {
@@ -366,6 +416,36 @@ impl<'a> Planner<'a> {
     /// Plans `query` for `robot` (use `scene.robot()` or one on another base)
     /// with the configured policy.
     pub fn plan(&self, robot: &Robot, query: &Query, seed: u64) -> Result<Plan, QueryError> {
+        match self.config.kind {
+            PlannerKind::Paper => self.plan_paper(robot, query, seed),
+            PlannerKind::Hgpp | PlannerKind::RrtConnect => {
+                self.plan_certified(robot, query, None, seed)
+            }
+        }
+    }
+
+    /// Plans from a known start configuration `start` (the robot's joint
+    /// angles) to `goal`.
+    pub fn plan_from(
+        &self,
+        robot: &Robot,
+        start: &[f64],
+        goal: Point,
+        seed: u64,
+    ) -> Result<Plan, QueryError> {
+        let query = self.check_start_configuration(robot, start, goal)?;
+        match self.config.kind {
+            PlannerKind::Paper => Err(QueryError::Robot(
+                "the paper's planner solves the start's inverse kinematics itself: give a start point, or use another planner".into(),
+            )),
+            PlannerKind::Hgpp | PlannerKind::RrtConnect => {
+                self.plan_certified(robot, &query, Some(start), seed)
+            }
+        }
+    }
+
+    /// The paper's pipeline.
+    fn plan_paper(&self, robot: &Robot, query: &Query, seed: u64) -> Result<Plan, QueryError> {
         let t0 = Instant::now();
         let prepared = self.prepare(robot, query, seed)?;
         let mut plan = Plan::new(robot.base, *query);
@@ -501,6 +581,11 @@ impl<'a> Planner<'a> {
     /// continuity check, the wall time.
     fn finish(&self, robot: &Robot, plan: &mut Plan, t0: Instant) {
         let checker = CollisionChecker::new(self.scene, self.config.lmp.collision);
+        if plan.solved {
+            plan.stage = Some(Stage::Lmp);
+            plan.motions = certify_all(robot, &checker, &plan.configurations, Stage::Lmp);
+            plan.certified = plan.motions.iter().all(|m| m.certificate.certified);
+        }
         plan.joint_variation = lmp::mean_joint_variation(&plan.configurations);
         plan.continuous_valid = plan.solved
             && lmp::continuous_valid(
@@ -511,6 +596,23 @@ impl<'a> Planner<'a> {
             );
         plan.time = t0.elapsed();
     }
+}
+
+/// The certificates of the motions between consecutive `configurations`,
+/// all credited to `stage`.
+pub(crate) fn certify_all(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    configurations: &[Vec<f64>],
+    stage: Stage,
+) -> Vec<Motion> {
+    configurations
+        .windows(2)
+        .map(|w| Motion {
+            certificate: certify_motion(robot, checker, &w[0], &w[1]),
+            stage,
+        })
+        .collect()
 }
 
 impl ClassRun {
@@ -535,7 +637,7 @@ fn random_population<R: Rng + ?Sized>(
 
 /// The layout of a plan's random streams: private to the planner, so that no
 /// caller depends on it. Every stream is a ChaCha8 stream of the plan's seed.
-mod streams {
+pub(crate) mod streams {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
@@ -553,5 +655,11 @@ mod streams {
     /// Attempt `attempt` on class `k`: stream `k + 1 + attempt · 2^32`.
     pub(super) fn class_attempt(seed: u64, k: usize, attempt: usize) -> ChaCha8Rng {
         stream(seed, (k as u64 + 1) | ((attempt as u64) << 32))
+    }
+
+    /// The certified planners (hgpp, RRT-Connect): one stream, apart from
+    /// every stream the paper's pipeline uses.
+    pub(crate) fn certified(seed: u64) -> ChaCha8Rng {
+        stream(seed, u64::MAX)
     }
 }

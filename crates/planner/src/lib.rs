@@ -58,8 +58,10 @@
 //! - [`render_scene`], [`graph_figure`], [`plan_figure`], [`plan_html`]: SVG
 //!   and HTML; [`escape_xml`] for callers that draw their own.
 
+mod certified;
 mod certify;
 mod collision;
+mod cspace;
 mod figures;
 mod gpp;
 mod hierarchical;
@@ -74,14 +76,18 @@ pub use geometry::{Point, Polygon, Workspace};
 
 pub use certify::{MotionCertificate, certify_motion};
 pub use collision::{CollisionChecker, CollisionOptions};
+pub use cspace::ik::CcdConfig;
+pub use cspace::rrt::RrtConfig;
 pub use figures::{graph_figure, plan_figure, plan_html};
 pub use gpp::{ClassSearch, GlobalPlanner, GppConfig, GppError, PathClass, Search};
-pub use hierarchical::{Planner, PlannerConfig, Policy, PreparedQuery, QueryError, StartIk};
+pub use hierarchical::{
+    Planner, PlannerConfig, PlannerKind, Policy, PreparedQuery, QueryError, StartIk,
+};
 pub use lmp::{
     DEFAULT_BASE_MUTATION, DEFAULT_DISTAL_MUTATION, DEFAULT_MUTATION_SIGMA, IkProblem, LmpConfig,
     LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,
 };
-pub use plan::{ClassAttempt, Plan, PlanFailure};
+pub use plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
 pub use scene::{MAX_COORDINATE, Query, Robot, Scene, SceneError, SceneProblem};
 pub use source_map::Position;
 pub use svg::{escape as escape_xml, render_scene};

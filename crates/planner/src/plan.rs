@@ -4,8 +4,44 @@ use std::time::Duration;
 
 use geometry::Point;
 
+use crate::certify::MotionCertificate;
 use crate::lmp::LmpFailure;
 use crate::scene::Query;
+
+/// Which stage of a planner produced a motion, or solved a plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Stage {
+    /// The local motion planner following a GPP path.
+    Lmp,
+    /// A repair of a motion the LMP could not certify (subdivision or a
+    /// local c-space search).
+    Repair,
+    /// The c-space fallback search after every class failed.
+    Fallback,
+    /// The RRT-Connect baseline.
+    RrtConnect,
+}
+
+impl Stage {
+    /// A short name: `lmp`, `repair`, `fallback`, `rrt-connect`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Lmp => "lmp",
+            Stage::Repair => "repair",
+            Stage::Fallback => "fallback",
+            Stage::RrtConnect => "rrt-connect",
+        }
+    }
+}
+
+/// One motion of a plan: between two consecutive configurations.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion {
+    /// Its certificate.
+    pub certificate: MotionCertificate,
+    /// The stage that made it.
+    pub stage: Stage,
+}
 
 /// Why a plan failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -111,6 +147,13 @@ pub struct Plan {
     pub gpp_expansions: u64,
     /// Wall time of the whole query.
     pub time: Duration,
+    /// The stage that solved it (`None` when not solved).
+    pub stage: Option<Stage>,
+    /// One entry per pair of consecutive configurations: its certificate
+    /// and the stage that made it.
+    pub motions: Vec<Motion>,
+    /// Whether the plan is solved and every motion certified.
+    pub certified: bool,
     /// The last run on the shortest class, kept when that class failed and
     /// another was tried, so that [`Plan::shortest_only`] can give the plan
     /// `ShortestOnly` would have made.
@@ -153,6 +196,9 @@ impl Plan {
             continuous_valid: false,
             gpp_expansions: 0,
             time: Duration::ZERO,
+            stage: None,
+            motions: Vec::new(),
+            certified: false,
             shortest_class_run: None,
             shortest_class_done: false,
         }

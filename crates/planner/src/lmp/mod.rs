@@ -22,7 +22,7 @@ mod motion;
 pub use follow::{LmpFailure, LmpRun};
 pub use ik::IkProblem;
 
-pub(crate) use follow::follow_path;
+pub(crate) use follow::{follow_path, intermediate_goals};
 pub(crate) use ik::solve_ik;
 #[cfg(test)]
 pub(crate) use motion::motion_is_free;

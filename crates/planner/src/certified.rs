@@ -1,0 +1,415 @@
+//! The certified planners: hgpp's default and the RRT-Connect baseline.
+//! Every motion they return carries a certificate ([`crate::certify`]).
+//!
+//! **hgpp** follows the GPP's classes, shortest first, like the paper, but
+//! tracks the intermediate goals with CCD inverse kinematics from the
+//! previous configuration (small joint motions, microseconds per goal) and
+//! accepts a motion only when it certifies. A motion that does not is
+//! repaired: halved at the midpoint of its end-effector positions, up to
+//! [`PlannerConfig::repair_depth`] times, then bridged by a short c-space
+//! search between its two configurations. When every class tried fails, the
+//! fallback searches c-space with RRT-Connect from the start and every
+//! configuration the classes reached, toward goal configurations sampled by
+//! IK, with samples pulled along the shortest class's workspace path.
+//!
+//! **RRT-Connect** is the plain bidirectional search from the start
+//! configuration to IK-sampled goal configurations.
+
+use std::time::Instant;
+
+use geometry::Point;
+use rand::Rng;
+
+use crate::certify::{MotionCertificate, certify_motion};
+use crate::collision::CollisionChecker;
+use crate::cspace::ik::{CcdConfig, ccd, free_ik};
+use crate::cspace::rrt::{RrtConfig, rrt_connect};
+use crate::gpp::PathClass;
+use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
+use crate::lmp::{self, LmpFailure};
+use crate::plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
+use crate::scene::{Query, Robot};
+
+/// Classes hgpp follows before its fallback.
+const HGPP_CLASSES: usize = 3;
+/// Random restarts of the CCD inverse kinematics per goal sample.
+const GOAL_SAMPLE_RESTARTS: usize = 20;
+/// Iterations of the c-space search that bridges one motion in a repair.
+const REPAIR_ITERATIONS: usize = 150;
+
+/// A chain of configurations, each motion certified, with the stage that
+/// made it.
+struct Chain {
+    configurations: Vec<Vec<f64>>,
+    motions: Vec<Motion>,
+}
+
+impl Chain {
+    fn new(start: Vec<f64>) -> Self {
+        Chain {
+            configurations: vec![start],
+            motions: Vec::new(),
+        }
+    }
+    fn last(&self) -> &[f64] {
+        self.configurations.last().expect("a chain has a start")
+    }
+    fn push(&mut self, q: Vec<f64>, certificate: MotionCertificate, stage: Stage) {
+        self.configurations.push(q);
+        self.motions.push(Motion { certificate, stage });
+    }
+}
+
+impl Planner<'_> {
+    /// Checks a start configuration: the joint count, finite angles, no
+    /// collision; gives the query from its end effector to `goal`.
+    pub(crate) fn check_start_configuration(
+        &self,
+        robot: &Robot,
+        start: &[f64],
+        goal: Point,
+    ) -> Result<Query, QueryError> {
+        if start.len() != robot.dof() {
+            return Err(QueryError::Robot(format!(
+                "the start configuration has {} angles but the robot has {} joints",
+                start.len(),
+                robot.dof()
+            )));
+        }
+        if let Some(k) = start.iter().position(|a| !a.is_finite()) {
+            return Err(QueryError::Robot(format!(
+                "angle {k} of the start configuration is not finite"
+            )));
+        }
+        let query = Query {
+            start: robot.end_effector(start),
+            goal,
+        };
+        self.check_query(robot, &query)?;
+        let checker = CollisionChecker::new(self.scene, self.config.lmp.collision);
+        if checker.collides(&robot.joint_points(start)) {
+            return Err(QueryError::Robot(
+                "the start configuration collides with an obstacle, a wall or itself".into(),
+            ));
+        }
+        Ok(query)
+    }
+
+    /// hgpp's planner or the RRT-Connect baseline, by the configured kind.
+    pub(crate) fn plan_certified(
+        &self,
+        robot: &Robot,
+        query: &Query,
+        start: Option<&[f64]>,
+        seed: u64,
+    ) -> Result<Plan, QueryError> {
+        let t0 = Instant::now();
+        self.check_query(robot, query)?;
+        let cfg = &self.config;
+        let deadline = cfg.time_limit.map(|limit| t0 + limit);
+        let checker = CollisionChecker::new(self.scene, cfg.lmp.collision);
+        let mut rng = streams::certified(seed);
+        let mut plan = Plan::new(robot.base, *query);
+        let start = match start {
+            Some(q) => q.to_vec(),
+            None => match free_ik(robot, &checker, query.start, None, &cfg.ccd, &mut rng) {
+                Some(q) => q,
+                None => {
+                    plan.failure = Some(PlanFailure::UnreachableStart {
+                        distance: f64::INFINITY,
+                    });
+                    plan.time = t0.elapsed();
+                    return Ok(plan);
+                }
+            },
+        };
+        let mut goal_ik = CcdConfig {
+            restarts: GOAL_SAMPLE_RESTARTS,
+            ..cfg.ccd
+        };
+        goal_ik.restarts = goal_ik.restarts.max(1);
+        let mut sample_goal = |rng: &mut rand_chacha::ChaCha8Rng| {
+            free_ik(robot, &checker, query.goal, None, &goal_ik, rng)
+        };
+        let mut class_path = Vec::new();
+        let (chain, stage) = match cfg.kind {
+            PlannerKind::RrtConnect => {
+                let out = rrt_connect(
+                    robot,
+                    &checker,
+                    std::slice::from_ref(&start),
+                    &mut sample_goal,
+                    None,
+                    &cfg.rrt,
+                    deadline,
+                    &mut rng,
+                );
+                if std::env::var_os("HGPP_DEBUG").is_some() {
+                    eprintln!(
+                        "rrt: {} iterations, {} nodes, {} goals",
+                        out.iterations, out.nodes, out.goals
+                    );
+                }
+                match out.path {
+                    Some(path) => (
+                        Some(certified_chain(robot, &checker, path, Stage::RrtConnect)),
+                        Stage::RrtConnect,
+                    ),
+                    None => (None, Stage::RrtConnect),
+                }
+            }
+            _ => {
+                let search = self
+                    .gpp
+                    .classes_for_arm(query.start, query.goal, robot.reach(), &cfg.gpp)
+                    .map_err(QueryError::Gpp)?;
+                plan.classes_found = search.classes.len();
+                plan.gpp_expansions = search.expansions;
+                let tries = HGPP_CLASSES.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
+                let mut best = Chain::new(start.clone());
+                let mut solved = None;
+                for (k, class) in search.classes.iter().enumerate().take(tries) {
+                    if deadline.is_some_and(|d| Instant::now() > d) {
+                        break;
+                    }
+                    let (chain, attempt) =
+                        self.follow_certified(robot, &checker, &start, k, class, &mut rng);
+                    plan.attempts.push(ClassAttempt {
+                        finished_after: t0.elapsed(),
+                        ..attempt
+                    });
+                    if plan.attempts.last().is_some_and(|a| a.failure.is_none()) {
+                        solved = Some(chain);
+                        break;
+                    }
+                    if chain.configurations.len() > best.configurations.len() {
+                        best = chain;
+                    }
+                }
+                match solved {
+                    Some(chain) => {
+                        let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
+                            Stage::Repair
+                        } else {
+                            Stage::Lmp
+                        };
+                        plan.class_index = plan.attempts.last().map(|a| a.class_index);
+                        if let Some(k) = plan.class_index {
+                            class_path = search.classes[k].path.clone();
+                        }
+                        (Some(chain), stage)
+                    }
+                    None => {
+                        // The fallback grows from every configuration reached.
+                        let guide = search.classes.first().map(|c| c.path.as_slice());
+                        let out = rrt_connect(
+                            robot,
+                            &checker,
+                            &best.configurations,
+                            &mut sample_goal,
+                            guide,
+                            &cfg.rrt,
+                            deadline,
+                            &mut rng,
+                        );
+                        let chain = out.path.map(|path| {
+                            let mut chain = certified_chain(robot, &checker, path, Stage::Fallback);
+                            // Motions kept from the classes keep their stage.
+                            for (m, w) in chain
+                                .motions
+                                .iter_mut()
+                                .zip(chain.configurations.windows(2))
+                            {
+                                let kept = best
+                                    .configurations
+                                    .iter()
+                                    .position(|q| *q == w[0])
+                                    .filter(|&i| best.configurations.get(i + 1) == Some(&w[1]));
+                                if let Some(i) = kept {
+                                    m.stage = best.motions[i].stage;
+                                }
+                            }
+                            chain
+                        });
+                        (chain, Stage::Fallback)
+                    }
+                }
+            }
+        };
+        match chain {
+            Some(chain) => {
+                plan.solved = true;
+                plan.stage = Some(stage);
+                plan.certified = chain.motions.iter().all(|m| m.certificate.certified);
+                plan.end_effector = chain
+                    .configurations
+                    .iter()
+                    .map(|q| robot.end_effector(q))
+                    .collect();
+                plan.configurations = chain.configurations;
+                plan.motions = chain.motions;
+            }
+            None => {
+                plan.failure = Some(if deadline.is_some_and(|d| Instant::now() > d) {
+                    PlanFailure::TimeLimit
+                } else if plan.classes_found == 0 && cfg.kind == PlannerKind::Hgpp {
+                    PlanFailure::NoPath
+                } else {
+                    PlanFailure::AllClassesFailed
+                });
+                plan.configurations = vec![start.clone()];
+                plan.end_effector = vec![robot.end_effector(&start)];
+            }
+        }
+        plan.path = class_path;
+        plan.joint_variation = lmp::mean_joint_variation(&plan.configurations);
+        plan.continuous_valid = plan.solved
+            && lmp::continuous_valid(
+                robot,
+                &checker,
+                &plan.configurations,
+                cfg.lmp.continuous_step,
+            );
+        plan.time = t0.elapsed();
+        Ok(plan)
+    }
+
+    /// Follows class `k` from `start` with CCD tracking and certified,
+    /// repaired motions; the chain as far as it got, and the attempt.
+    fn follow_certified<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        start: &[f64],
+        k: usize,
+        class: &PathClass,
+        rng: &mut R,
+    ) -> (Chain, ClassAttempt) {
+        let cfg = &self.config;
+        let goals = lmp::intermediate_goals(&class.path, cfg.lmp.spacing);
+        let mut chain = Chain::new(start.to_vec());
+        let mut attempt = ClassAttempt {
+            class_index: k,
+            attempt: 0,
+            length: class.length,
+            signature: class.signature.to_string(),
+            goals: goals.len(),
+            goals_reached: 0,
+            failure: None,
+            configurations: 0,
+            generations: 0,
+            evaluations: 0,
+            finished_after: std::time::Duration::ZERO,
+        };
+        let near_ik = CcdConfig {
+            restarts: GOAL_SAMPLE_RESTARTS,
+            ..cfg.ccd
+        };
+        for (g, &goal) in goals.iter().enumerate() {
+            let previous = chain.last().to_vec();
+            let mut q = previous.clone();
+            let reached = ccd(robot, goal, &mut q, &cfg.ccd) < cfg.ccd.tolerance
+                && !checker.collides(&robot.joint_points(&q));
+            let q = if reached {
+                q
+            } else {
+                match free_ik(robot, checker, goal, Some(&previous), &near_ik, rng) {
+                    Some(q) => q,
+                    None => {
+                        attempt.failure = Some(LmpFailure::NoFreeConfiguration { goal: g });
+                        break;
+                    }
+                }
+            };
+            if !self.connect(robot, checker, &mut chain, q, cfg.repair_depth, rng) {
+                attempt.failure = Some(LmpFailure::BlockedMotion { goal: g });
+                break;
+            }
+            attempt.goals_reached += 1;
+        }
+        attempt.configurations = chain.configurations.len();
+        (chain, attempt)
+    }
+
+    /// Appends a certified way from the chain's last configuration to `q`:
+    /// the straight motion, or halves of it (depth permitting), or a short
+    /// c-space search. `false` if none was found.
+    fn connect<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        chain: &mut Chain,
+        q: Vec<f64>,
+        depth: usize,
+        rng: &mut R,
+    ) -> bool {
+        let from = chain.last().to_vec();
+        let certificate = certify_motion(robot, checker, &from, &q);
+        if certificate.certified {
+            let stage = if depth == self.config.repair_depth {
+                Stage::Lmp
+            } else {
+                Stage::Repair
+            };
+            chain.push(q, certificate, stage);
+            return true;
+        }
+        let top = depth == self.config.repair_depth;
+        if depth > 0 {
+            // Subdivision: a goal halfway between the two end-effector
+            // positions, solved by CCD from the first configuration.
+            let mid = robot.end_effector(&from)
+                + (robot.end_effector(&q) - robot.end_effector(&from)) * 0.5;
+            let mut m = from.clone();
+            let ok = ccd(robot, mid, &mut m, &self.config.ccd) < self.config.ccd.tolerance
+                && !checker.collides(&robot.joint_points(&m));
+            if ok {
+                let saved = chain.configurations.len();
+                if self.connect(robot, checker, chain, m, depth - 1, rng)
+                    && self.connect(robot, checker, chain, q.clone(), depth - 1, rng)
+                {
+                    return true;
+                }
+                chain.configurations.truncate(saved);
+                chain.motions.truncate(saved - 1);
+            }
+        }
+        if !top {
+            return false;
+        }
+        // A short bidirectional search between the two configurations.
+        let mut target = Some(q);
+        let mut goal = |_: &mut R| target.take();
+        let bridge = RrtConfig {
+            max_iterations: REPAIR_ITERATIONS,
+            max_goals: 1,
+            ..self.config.rrt.clone()
+        };
+        let out = rrt_connect(robot, checker, &[from], &mut goal, None, &bridge, None, rng);
+        match out.path {
+            Some(path) => {
+                for w in path.windows(2) {
+                    let certificate = certify_motion(robot, checker, &w[0], &w[1]);
+                    chain.push(w[1].clone(), certificate, Stage::Repair);
+                }
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+/// A path of certified edges as a chain, each motion credited to `stage`.
+fn certified_chain(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    path: Vec<Vec<f64>>,
+    stage: Stage,
+) -> Chain {
+    let mut chain = Chain::new(path[0].clone());
+    for w in path.windows(2) {
+        let certificate = certify_motion(robot, checker, &w[0], &w[1]);
+        chain.push(w[1].clone(), certificate, stage);
+    }
+    chain
+}

@@ -1,0 +1,315 @@
+//! Bidirectional RRT-Connect in joint space (Kuffner and LaValle, 2000), as
+//! OMPL's `RRTConnect` runs it, with certified edges.
+//!
+//! Angles live on the circle: the distance of two configurations is the sum
+//! of their joints' shorter-way differences (OMPL's compound SO(2) metric),
+//! and a step moves every joint the shorter way round. One tree grows from the
+//! start (and from any certified chain of configurations the caller already
+//! reached), the other from goal configurations sampled by inverse
+//! kinematics, added as new roots as the search goes on. Every edge is a
+//! [certified motion](crate::certify), so a path found is certified whole.
+//! Optionally, a workspace path guides the sampling: some samples are arm
+//! configurations whose end effector is pulled onto a point of that path, the
+//! way task-space RRTs follow workspace paths.
+
+use std::time::Instant;
+
+use geometry::Point;
+use rand::{Rng, RngExt};
+
+use super::ik::{CcdConfig, ccd, random_angle, wrap};
+use crate::certify::certify_motion;
+use crate::collision::CollisionChecker;
+use crate::kinematics::angle_difference;
+use crate::scene::Robot;
+
+const RANGE_FACTOR: f64 = 0.025;
+
+/// Parameters of RRT-Connect.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RrtConfig {
+    /// The largest step, as a fraction of the space's extent `n · π` (OMPL's
+    /// default range is 0.2 of the extent).
+    pub range_factor: f64,
+    /// Iterations (one extension of each tree) before giving up.
+    pub max_iterations: usize,
+    /// Goal configurations to sample at most.
+    pub max_goals: usize,
+    /// Random shortcut attempts on a path found.
+    pub shortcut_attempts: usize,
+    /// With a guiding workspace path: the fraction of samples pulled onto it.
+    pub guide_probability: f64,
+}
+
+impl Default for RrtConfig {
+    fn default() -> Self {
+        RrtConfig {
+            range_factor: RANGE_FACTOR,
+            max_iterations: 20_000,
+            max_goals: 24,
+            shortcut_attempts: 64,
+            guide_probability: 0.3,
+        }
+    }
+}
+
+/// What a search produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RrtOutcome {
+    /// The path, start first, every edge certified; `None` if not found.
+    pub path: Option<Vec<Vec<f64>>>,
+    /// Iterations made.
+    pub iterations: usize,
+    /// Tree nodes in all.
+    pub nodes: usize,
+    /// Goal configurations sampled.
+    pub goals: usize,
+    /// Whether the deadline stopped it.
+    pub timed_out: bool,
+}
+
+/// One tree: configurations and their parents (`usize::MAX` for roots).
+struct Tree {
+    dof: usize,
+    q: Vec<f64>,
+    parent: Vec<usize>,
+}
+
+impl Tree {
+    fn new(dof: usize) -> Self {
+        Tree {
+            dof,
+            q: Vec::new(),
+            parent: Vec::new(),
+        }
+    }
+    fn len(&self) -> usize {
+        self.parent.len()
+    }
+    fn node(&self, i: usize) -> &[f64] {
+        &self.q[i * self.dof..(i + 1) * self.dof]
+    }
+    fn push(&mut self, q: &[f64], parent: usize) -> usize {
+        self.q.extend_from_slice(q);
+        self.parent.push(parent);
+        self.len() - 1
+    }
+    fn nearest(&self, q: &[f64]) -> usize {
+        (0..self.len())
+            .map(|i| (distance(self.node(i), q), i))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .map_or(0, |(_, i)| i)
+    }
+    /// The configurations from the root to node `i`.
+    fn branch(&self, mut i: usize) -> Vec<Vec<f64>> {
+        let mut out = vec![self.node(i).to_vec()];
+        while self.parent[i] != usize::MAX {
+            i = self.parent[i];
+            out.push(self.node(i).to_vec());
+        }
+        out.reverse();
+        out
+    }
+}
+
+/// The circle metric: the sum of the joints' shorter-way differences.
+pub fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(&x, &y)| angle_difference(x, y).abs())
+        .sum()
+}
+
+enum Step {
+    Trapped,
+    Advanced(usize),
+    Reached(usize),
+}
+
+/// The search of one query.
+struct Search<'s, 'c> {
+    robot: &'s Robot,
+    checker: &'s CollisionChecker<'c>,
+    range: f64,
+}
+
+impl Search<'_, '_> {
+    /// Extends `tree` from its node nearest `target` by at most one range.
+    fn extend(&self, tree: &mut Tree, target: &[f64]) -> Step {
+        let near = tree.nearest(target);
+        let from = tree.node(near).to_vec();
+        let d = distance(&from, target);
+        let (q, reached) = if d <= self.range {
+            (target.to_vec(), true)
+        } else {
+            let s = self.range / d;
+            let q = from
+                .iter()
+                .zip(target)
+                .map(|(&x, &y)| wrap(x + s * angle_difference(x, y)))
+                .collect();
+            (q, false)
+        };
+        if !certify_motion(self.robot, self.checker, &from, &q).certified {
+            return Step::Trapped;
+        }
+        let i = tree.push(&q, near);
+        if reached {
+            Step::Reached(i)
+        } else {
+            Step::Advanced(i)
+        }
+    }
+
+    /// Extends `tree` toward `target` until it gets there or is trapped.
+    fn connect(&self, tree: &mut Tree, target: &[f64]) -> Step {
+        loop {
+            match self.extend(tree, target) {
+                Step::Advanced(_) => continue,
+                other => return other,
+            }
+        }
+    }
+}
+
+/// RRT-Connect from `start` (a certified chain of configurations, the first
+/// being the start; the tree grows from all of them) to configurations that
+/// `goal` samples, within `config.max_iterations` and the `deadline`.
+/// `guide`, a workspace path of the end effector, biases the sampling.
+#[allow(clippy::too_many_arguments)]
+pub fn rrt_connect<R: Rng + ?Sized>(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    start: &[Vec<f64>],
+    goal: &mut dyn FnMut(&mut R) -> Option<Vec<f64>>,
+    guide: Option<&[Point]>,
+    config: &RrtConfig,
+    deadline: Option<Instant>,
+    rng: &mut R,
+) -> RrtOutcome {
+    let n = robot.dof();
+    let search = Search {
+        robot,
+        checker,
+        range: config.range_factor * n as f64 * std::f64::consts::PI,
+    };
+    let mut start_tree = Tree::new(n);
+    for (k, q) in start.iter().enumerate() {
+        start_tree.push(q, if k == 0 { usize::MAX } else { k - 1 });
+    }
+    let mut goal_tree = Tree::new(n);
+    let mut outcome = RrtOutcome {
+        path: None,
+        iterations: 0,
+        nodes: 0,
+        goals: 0,
+        timed_out: false,
+    };
+    let guide_cum = guide.map(cumulative_lengths);
+    let mut sample = vec![0.0; n];
+    // `a` is the tree extended toward the random sample, `b` the other;
+    // they swap every iteration. `a_is_start` says which is which.
+    let mut a_is_start = true;
+    for it in 0..config.max_iterations {
+        outcome.iterations = it + 1;
+        if deadline.is_some_and(|d| it % 32 == 0 && Instant::now() > d) {
+            outcome.timed_out = true;
+            break;
+        }
+        // A new goal root now and then (always while there is none).
+        if outcome.goals < config.max_goals && (goal_tree.len() == 0 || it % 8 == 0) {
+            if let Some(q) = goal(rng) {
+                goal_tree.push(&q, usize::MAX);
+                outcome.goals += 1;
+            } else if goal_tree.len() == 0 {
+                continue;
+            }
+        }
+        let (a, b) = if a_is_start {
+            (&mut start_tree, &mut goal_tree)
+        } else {
+            (&mut goal_tree, &mut start_tree)
+        };
+        match (guide, &guide_cum) {
+            (Some(path), Some(cum)) if rng.random_bool(config.guide_probability) => {
+                // Pull a random node of the tree toward a random point of
+                // the workspace path with a few CCD sweeps.
+                let s = rng.random_range(0.0..=cum[cum.len() - 1]);
+                let target = point_at(path, cum, s);
+                let from = rng.random_range(0..a.len());
+                sample.copy_from_slice(a.node(from));
+                let pull = CcdConfig {
+                    tolerance: 1e-3,
+                    max_sweeps: 2,
+                    restarts: 0,
+                };
+                ccd(robot, target, &mut sample, &pull);
+            }
+            _ => sample.iter_mut().for_each(|x| *x = random_angle(rng)),
+        }
+        let reached_a = match search.extend(a, &sample) {
+            Step::Trapped => None,
+            Step::Advanced(i) | Step::Reached(i) => Some(i),
+        };
+        if let Some(i) = reached_a {
+            let q = a.node(i).to_vec();
+            if let Step::Reached(j) = search.connect(b, &q) {
+                let (si, gi) = if a_is_start { (i, j) } else { (j, i) };
+                let mut path = start_tree.branch(si);
+                let mut back = goal_tree.branch(gi);
+                back.reverse();
+                path.extend(back.into_iter().skip(1));
+                shortcut(&search, &mut path, config.shortcut_attempts, rng);
+                outcome.path = Some(path);
+                break;
+            }
+        }
+        a_is_start = !a_is_start;
+    }
+    outcome.nodes = start_tree.len() + goal_tree.len();
+    outcome
+}
+
+/// Random shortcuts: replace the stretch between two waypoints by their
+/// straight motion when it certifies.
+fn shortcut<R: Rng + ?Sized>(
+    search: &Search<'_, '_>,
+    path: &mut Vec<Vec<f64>>,
+    attempts: usize,
+    rng: &mut R,
+) {
+    for _ in 0..attempts {
+        if path.len() < 3 {
+            return;
+        }
+        let i = rng.random_range(0..path.len() - 2);
+        let j = rng.random_range(i + 2..path.len());
+        if certify_motion(search.robot, search.checker, &path[i], &path[j]).certified {
+            path.drain(i + 1..j);
+        }
+    }
+}
+
+fn cumulative_lengths(path: &[Point]) -> Vec<f64> {
+    let mut cum = vec![0.0];
+    for w in path.windows(2) {
+        cum.push(cum[cum.len() - 1] + (w[1] - w[0]).norm());
+    }
+    cum
+}
+
+fn point_at(path: &[Point], cum: &[f64], s: f64) -> Point {
+    let k = cum
+        .partition_point(|&c| c < s)
+        .clamp(1, path.len().max(2) - 1);
+    if path.len() < 2 {
+        return path[0];
+    }
+    let len = cum[k] - cum[k - 1];
+    let t = if len > 0.0 {
+        (s - cum[k - 1]) / len
+    } else {
+        0.0
+    };
+    path[k - 1] + (path[k] - path[k - 1]) * t.clamp(0.0, 1.0)
+}
