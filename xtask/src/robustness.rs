@@ -8,8 +8,11 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use evaluate::summary::Summary;
-use evaluate::{Contender, HierarchicalContender, Record, TrialProtocol, run_trials};
-use planner::{LmpConfig, Planner, PlannerConfig, Policy, Scene};
+use evaluate::{
+    CertifiedContender, Contender, Contenders, HierarchicalContender, Record, TrialProtocol,
+    run_trials,
+};
+use planner::{LmpConfig, Planner, PlannerConfig, PlannerKind, Policy, Scene};
 use serde_json::{Value, json};
 
 use crate::{load, root, scene_files, write};
@@ -45,9 +48,27 @@ pub struct RobustnessArgs {
     /// read literally: a uniformly random new angle).
     #[arg(long, default_value = "gaussian")]
     mutation: String,
+    /// Planners to run side by side on the same trials: hgpp, paper (both
+    /// policies, the reproduction), rrt-connect.
+    #[arg(long, value_delimiter = ',', default_value = "hgpp,paper,rrt-connect")]
+    planners: Vec<PlannerArg>,
+    /// Time limit per query of the certified planners, seconds.
+    #[arg(long, default_value_t = 2.0)]
+    time_limit: f64,
     /// Also write the summary into docs/data/ and the chart into docs/figures/.
     #[arg(long)]
     docs: bool,
+}
+
+/// A planner of the side-by-side run.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlannerArg {
+    /// hgpp's default planner.
+    Hgpp,
+    /// The paper's pipeline, both policies.
+    Paper,
+    /// The RRT-Connect baseline.
+    RrtConnect,
 }
 
 /// The paper's numbers for a scene: (shortest solved, all solved, mean time s).
@@ -108,9 +129,28 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
                 None => {}
             }
         };
+        config.time_limit = Some(
+            std::time::Duration::try_from_secs_f64(args.time_limit)
+                .ok()
+                .filter(|d| !d.is_zero())
+                .context("--time-limit must be a positive number of seconds")?,
+        );
         let planner = Planner::new(&scene, config.clone())?;
         let protocol = TrialProtocol::new(&planner, args.seed);
-        let contender = HierarchicalContender::new(&planner);
+        let mut contender = Contenders::new();
+        for p in &args.planners {
+            contender = match p {
+                PlannerArg::Hgpp => {
+                    contender.with(CertifiedContender::new(&planner, PlannerKind::Hgpp))
+                }
+                PlannerArg::Paper => {
+                    contender.with(HierarchicalContender::new(&paper_planner(&planner)))
+                }
+                PlannerArg::RrtConnect => {
+                    contender.with(CertifiedContender::new(&planner, PlannerKind::RrtConnect))
+                }
+            };
+        }
         let outcomes =
             pool.install(|| run_trials(&protocol, &contender, 0..args.trials, &progress))?;
         if let Some(b) = &bar {
@@ -167,6 +207,15 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     Ok(())
 }
 
+/// The paper's planner as the paper runs it: no time limit.
+fn paper_planner<'s>(planner: &Planner<'s>) -> Planner<'s> {
+    let mut paper = planner.clone();
+    let mut config = planner.config().clone();
+    config.time_limit = None;
+    paper.set_config(config);
+    paper
+}
+
 fn progress_bar(n: usize) -> Option<indicatif::ProgressBar> {
     if !std::io::stderr().is_terminal() {
         return None;
@@ -183,18 +232,23 @@ fn progress_bar(n: usize) -> Option<indicatif::ProgressBar> {
 
 fn print_table(scene: &Scene, summaries: &[Summary], wall: f64) {
     println!(
-        "  {:<10} {:>12} {:>18} {:>14} {:>16}   failures",
-        "planner", "solved", "continuous-valid", "mean time", "mean (solved)"
+        "  {:<12} {:>10} {:>10} {:>10} {:>10} {:>10}   failures",
+        "planner", "solved", "certified", "median", "mean", "p95"
     );
     for s in summaries {
         let failures: Vec<String> = s.failures.iter().map(|(k, v)| format!("{k} {v}")).collect();
+        let name = match s.planner.as_str() {
+            "shortest" | "all" => format!("paper-{}", s.planner),
+            other => other.to_string(),
+        };
         println!(
-            "  {:<10} {:>12} {:>18} {:>12.1}ms {:>14.1}ms   {}",
-            s.planner,
+            "  {:<12} {:>10} {:>10} {:>8.2}ms {:>8.2}ms {:>8.2}ms   {}",
+            name,
             format!("{}/{}", s.solved, s.trials),
-            format!("{}/{}", s.continuous_valid, s.solved),
+            format!("{}/{}", s.certified, s.solved),
+            s.median_time_s * 1e3,
             s.mean_time_s * 1e3,
-            s.mean_time_solved_s * 1e3,
+            s.p95_time_s * 1e3,
             if failures.is_empty() {
                 "-".to_string()
             } else {
@@ -204,11 +258,13 @@ fn print_table(scene: &Scene, summaries: &[Summary], wall: f64) {
     }
     if let Some((short, all, t)) = paper_figures(scene.name()) {
         println!(
-            "  {:<10} {:>12} {:>18} {:>12.1}ms   (Java, 2.6 GHz Core i5; shortest {short}/1000)",
-            "paper",
+            "  {:<12} {:>10} {:>10} {:>10} {:>8.1}ms {:>10}   (Java, 2.6 GHz Core i5; shortest {short}/1000)",
+            "the paper",
             format!("{all}/1000"),
             "-",
-            t * 1e3
+            "-",
+            t * 1e3,
+            "-"
         );
     }
     println!("  wall time {wall:.1} s");
@@ -246,12 +302,18 @@ fn write_outputs(
         "seed": args.seed,
         "threads": run.threads,
         "rerun": format!(
-            "cargo xtask robustness --scene {} --trials {} --seed {} --class-attempts {} --mutation {}{}",
+            "cargo xtask robustness --scene {} --trials {} --seed {} --class-attempts {} --mutation {} --time-limit {} --planners {}{}",
             run.file.display(),
             args.trials,
             args.seed,
             args.class_attempts,
             args.mutation,
+            args.time_limit,
+            args.planners.iter().map(|p| match p {
+                PlannerArg::Hgpp => "hgpp",
+                PlannerArg::Paper => "paper",
+                PlannerArg::RrtConnect => "rrt-connect",
+            }).collect::<Vec<_>>().join(","),
             if args.continuous { " --continuous" } else { "" }
         ),
         "planner_config": format!("{:?}", run.config),
@@ -347,31 +409,35 @@ fn chart(runs: &[(String, Vec<Summary>)]) -> String {
     let groups: Vec<BarGroup> = runs
         .iter()
         .map(|(name, sums)| {
-            let pct = |p: Policy| {
+            let pct = |name: &str| {
                 sums.iter()
-                    .find(|s| s.planner == p.name())
+                    .find(|s| s.planner == name)
                     .map(Summary::solved_pct)
             };
             let paper = paper_figures(name);
             BarGroup {
                 label: name.clone(),
                 values: vec![
-                    pct(Policy::ShortestOnly),
-                    pct(Policy::AllClasses),
+                    pct(Policy::ShortestOnly.name()),
+                    pct(Policy::AllClasses.name()),
                     paper.map(|(s, _, _)| s as f64 / 10.0),
                     paper.map(|(_, a, _)| a as f64 / 10.0),
+                    pct("hgpp"),
+                    pct("rrt-connect"),
                 ],
             }
         })
         .collect();
     bar_chart(
-        "Solved trials (%): shortest class only vs all classes",
+        "Solved trials (%): the paper's planner (shortest class, all classes), hgpp and RRT-Connect",
         "solved (%)",
         &[
             ("hgpp, shortest only", "#e76f51", false),
             ("hgpp, all classes", "#2a9d8f", false),
             ("paper, shortest only", "#e76f51", true),
             ("paper, all classes", "#2a9d8f", true),
+            ("hgpp (certified)", "#264653", false),
+            ("rrt-connect (certified)", "#e9c46a", false),
         ],
         &groups,
         Some(100.0),
@@ -398,6 +464,9 @@ pub fn redraw_docs_chart() -> Result<()> {
                 trials: p["trials"].as_u64().unwrap_or(0) as usize,
                 solved: p["solved"].as_u64().unwrap_or(0) as usize,
                 continuous_valid: 0,
+                certified: 0,
+                median_time_s: 0.0,
+                p95_time_s: 0.0,
                 mean_time_s: 0.0,
                 mean_time_solved_s: 0.0,
                 failures: Default::default(),

@@ -180,7 +180,7 @@ pub struct ReuseComparison {
 }
 
 impl ReuseComparison {
-    /// Follows every prepared trial with the planner's LMP configuration,
+    /// Follows every prepared trial with the paper's LMP configuration for the scene,
     /// once with population reuse and once without, in parallel.
     pub fn measure(planner: &Planner<'_>, trials: &[PreparedTrial]) -> ReuseComparison {
         let reuse = LmpConfig::default_for(planner.scene());

@@ -12,7 +12,7 @@
 //! - [`experiments`]: the paper's GA experiments (§III.B): the mutation-rate
 //!   sweep and population reuse against random initial populations.
 //! - [`charts`]: SVG bar charts and heat maps of results.
-//! - [`benchmark_log`]: records as an OMPL benchmark log (through the
+//! - the function [`benchmark_log`]: records as an OMPL benchmark log (through the
 //!   `ompl-log` crate), for Planner Arena.
 //!
 //! It uses only the planner's public API, and knows nothing of command lines,
@@ -42,7 +42,10 @@ pub mod summary;
 pub mod trials;
 
 pub use ompl::benchmark_log;
-pub use run::{Contender, HierarchicalContender, Record, TrialOutcome, run_trials};
+pub use run::{
+    CertifiedContender, Contender, Contenders, HierarchicalContender, Record, TrialOutcome,
+    run_trials,
+};
 pub use trials::{Trial, TrialError, TrialProtocol};
 
 /// The OMPL benchmark-log writer, for the header type [`ompl_log::Experiment`].

@@ -11,7 +11,8 @@ use crate::run::Record;
 ///
 /// Besides OMPL's standard properties, each run has hgpp's: classes found
 /// and tried, generations, evaluations, and whether the motion is
-/// continuously valid. Planners are named `hgpp-<name>`.
+/// continuously valid (sampled). OMPL's "correct solution" is whether the
+/// plan is certified. Planners are named `hgpp-<name>`.
 pub fn benchmark_log(
     experiment: &Experiment,
     planners: &[String],
@@ -29,7 +30,7 @@ pub fn benchmark_log(
         .iter()
         .map(|name| PlannerBlock {
             name: format!("hgpp-{name}"),
-            params: vec![("policy".into(), name.clone())],
+            params: vec![("planner".into(), name.clone())],
             properties: properties.clone(),
             runs: records
                 .iter()
@@ -52,7 +53,7 @@ fn run_row(r: &Record) -> Vec<Value> {
         Value::Integer(r.configurations.saturating_sub(1) as i64),
         Value::Integer(r.classes_found as i64),
         Value::Real(f64::NAN),
-        Value::Boolean(r.solved),
+        Value::Boolean(r.certified),
         Value::Integer(r.classes_found as i64),
         Value::Integer(r.classes_tried as i64),
         Value::Integer(r.generations as i64),

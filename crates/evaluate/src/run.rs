@@ -3,7 +3,7 @@
 
 use std::ops::Range;
 
-use planner::{Plan, PlanFailure, Planner, Point, Policy, QueryError};
+use planner::{Plan, PlanFailure, Planner, PlannerKind, Point, Policy, QueryError};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
@@ -57,6 +57,75 @@ impl Contender for HierarchicalContender<'_> {
             Record::of_plan(trial, Policy::ShortestOnly.name(), shortest),
             Record::of_plan(trial, Policy::AllClasses.name(), all),
         ]
+    }
+}
+
+/// One of the certified planners ([`PlannerKind::Hgpp`] or
+/// [`PlannerKind::RrtConnect`]), named by its kind.
+#[derive(Debug)]
+pub struct CertifiedContender<'p> {
+    planner: Planner<'p>,
+}
+
+impl<'p> CertifiedContender<'p> {
+    /// The contender of `planner`'s scene with its configuration, run as `kind`.
+    pub fn new(planner: &Planner<'p>, kind: PlannerKind) -> Self {
+        let mut planner = planner.clone();
+        let mut config = planner.config().clone();
+        config.kind = kind;
+        planner.set_config(config);
+        CertifiedContender { planner }
+    }
+}
+
+impl Contender for CertifiedContender<'_> {
+    fn planners(&self) -> Vec<String> {
+        vec![self.planner.config().kind.name().to_string()]
+    }
+
+    fn run(&self, trial: &Trial) -> Vec<Record> {
+        let robot = trial.robot(self.planner.scene().robot());
+        let plan = self.planner.plan(&robot, &trial.query(), trial.plan_seed);
+        vec![Record::of_plan(
+            trial,
+            self.planner.config().kind.name(),
+            plan,
+        )]
+    }
+}
+
+/// Several contenders side by side, their records in order.
+#[derive(Default)]
+pub struct Contenders<'c> {
+    members: Vec<Box<dyn Contender + 'c>>,
+}
+
+impl std::fmt::Debug for Contenders<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.planners()).finish()
+    }
+}
+
+impl<'c> Contenders<'c> {
+    /// No contender yet.
+    pub fn new() -> Self {
+        Contenders::default()
+    }
+
+    /// Adds `contender` after the others.
+    pub fn with(mut self, contender: impl Contender + 'c) -> Self {
+        self.members.push(Box::new(contender));
+        self
+    }
+}
+
+impl Contender for Contenders<'_> {
+    fn planners(&self) -> Vec<String> {
+        self.members.iter().flat_map(|c| c.planners()).collect()
+    }
+
+    fn run(&self, trial: &Trial) -> Vec<Record> {
+        self.members.iter().flat_map(|c| c.run(trial)).collect()
     }
 }
 
@@ -115,8 +184,12 @@ pub struct Record {
     pub generations: usize,
     /// Fitness evaluations in all.
     pub evaluations: u64,
-    /// Whether the motion is continuously collision-free.
+    /// Whether the motion is continuously collision-free (sampled check).
     pub continuous_valid: bool,
+    /// Whether the plan is solved and every motion certified.
+    pub certified: bool,
+    /// The stage that solved it (`lmp`, `repair`, `fallback`, `rrt-connect`).
+    pub stage: Option<&'static str>,
     /// End-effector path length of the class followed.
     pub path_length: f64,
     /// Number of configurations.
@@ -155,6 +228,8 @@ impl Record {
             generations: plan.total_generations(),
             evaluations: plan.evaluations,
             continuous_valid: plan.continuous_valid,
+            certified: plan.certified,
+            stage: plan.stage.map(|s| s.name()),
             path_length: plan.attempts.last().map_or(0.0, |a| a.length),
             configurations: plan.configurations.len(),
             joint_variation: plan.joint_variation,
@@ -176,6 +251,8 @@ impl Record {
             generations: 0,
             evaluations: 0,
             continuous_valid: false,
+            certified: false,
+            stage: None,
             path_length: 0.0,
             configurations: 0,
             joint_variation: Vec::new(),
@@ -204,6 +281,8 @@ impl Record {
             "generations": self.generations,
             "evaluations": self.evaluations,
             "continuous_valid": self.continuous_valid,
+            "certified": self.certified,
+            "stage": self.stage,
             "path_length": self.path_length,
             "configurations": self.configurations,
             "joint_variation": self.joint_variation,

@@ -15,8 +15,14 @@ pub struct Summary {
     pub trials: usize,
     /// Trials solved.
     pub solved: usize,
-    /// Solved trials whose motion is continuously collision-free.
+    /// Solved trials whose motion is continuously collision-free (sampled).
     pub continuous_valid: usize,
+    /// Solved trials whose every motion is certified.
+    pub certified: usize,
+    /// Median wall time per trial, seconds (NaN for no trials).
+    pub median_time_s: f64,
+    /// 95th-percentile wall time per trial, seconds (NaN for no trials).
+    pub p95_time_s: f64,
     /// Mean wall time per trial, seconds (NaN for no trials).
     pub mean_time_s: f64,
     /// Mean wall time per solved trial, seconds (NaN for none solved).
@@ -48,6 +54,9 @@ impl Summary {
             trials: mine.len(),
             solved: solved.len(),
             continuous_valid: solved.iter().filter(|r| r.continuous_valid).count(),
+            certified: solved.iter().filter(|r| r.certified).count(),
+            median_time_s: quantile(mine.iter().map(|r| r.time_s), 0.5),
+            p95_time_s: quantile(mine.iter().map(|r| r.time_s), 0.95),
             mean_time_s: mean(mine.iter().map(|r| r.time_s)),
             mean_time_solved_s: mean(solved.iter().map(|r| r.time_s)),
             failures,
@@ -67,12 +76,26 @@ impl Summary {
             "trials": self.trials,
             "solved": self.solved,
             "continuous_valid": self.continuous_valid,
+            "certified": self.certified,
+            "median_time_s": self.median_time_s,
+            "p95_time_s": self.p95_time_s,
             "mean_time_s": self.mean_time_s,
             "mean_time_solved_s": self.mean_time_solved_s,
             "failures": self.failures,
             "evaluations": self.evaluations,
         })
     }
+}
+
+/// The `q`-quantile (nearest rank), NaN for none.
+fn quantile(xs: impl Iterator<Item = f64>, q: f64) -> f64 {
+    let mut v: Vec<f64> = xs.collect();
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let rank = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len());
+    v[rank - 1]
 }
 
 /// The mean, NaN for none.

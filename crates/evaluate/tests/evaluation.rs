@@ -74,6 +74,14 @@ fn records_and_summaries_agree_with_the_plans() {
             .unwrap();
         let all = &o.records[1];
         assert_eq!(all.planner, "all");
+        // The record of `shortest` is the plan read off it.
+        let shortest = Record::of_plan(&o.trial, "shortest", Ok(plan.shortest_only()));
+        let strip = |r: &Record| {
+            let mut j = r.to_json(0);
+            j["time_s"] = json!(0);
+            j
+        };
+        assert_eq!(strip(&o.records[0]), strip(&shortest));
         assert_eq!(all.solved, plan.solved);
         assert_eq!(all.configurations, plan.configurations.len());
         assert_eq!(all.evaluations, plan.evaluations);

@@ -1,9 +1,8 @@
 //! Writes hgpp's benchmark results in OMPL's benchmark-log format, so that
 //! OMPL's `ompl_benchmark_statistics` can load them (it turns logs into an
 //! SQLite database) and Planner Arena can show them next to OMPL planners.
-//! The crate is std-only at run time: its one dependency, `thiserror`, is a
-//! derive macro that generates [`LogError`]'s `Display` and `Error` impls at
-//! compile time.
+//! It depends on std and on `thiserror` alone (which derives [`LogError`]'s
+//! `Display` and `Error` impls).
 //!
 //! The format is the text that `ompl::tools::Benchmark::saveResultsToStream`
 //! writes and that `readBenchmarkLog` in OMPL's `ompl_benchmark_statistics.py`

@@ -95,6 +95,41 @@ impl Planner<'_> {
         Ok(query)
     }
 
+    /// A collision-free configuration reaching `point`: CCD from a few
+    /// random restarts (microseconds each), then up to `ga_runs` runs of the
+    /// GA start IK, which searches around obstacles where CCD's solutions
+    /// collide; a GA solution is refined by CCD when that stays free. The
+    /// error is the best distance the GA reached.
+    pub(crate) fn thorough_ik<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        point: Point,
+        ga_runs: usize,
+        rng: &mut R,
+    ) -> Result<Vec<f64>, f64> {
+        let quick = CcdConfig {
+            restarts: GOAL_SAMPLE_RESTARTS,
+            ..self.config.ccd
+        };
+        if let Some(q) = free_ik(robot, checker, point, None, &quick, rng) {
+            return Ok(q);
+        }
+        let mut best = f64::INFINITY;
+        for _ in 0..ga_runs.max(1) {
+            let s = self.solve_start(robot, point, 1, rng);
+            if s.reached {
+                let mut q = s.angles.clone();
+                let refined = ccd(robot, point, &mut q, &self.config.ccd)
+                    < self.config.ccd.tolerance
+                    && !checker.collides(&robot.joint_points(&q));
+                return Ok(if refined { q } else { s.angles });
+            }
+            best = best.min(s.distance);
+        }
+        Err(best)
+    }
+
     /// hgpp's planner or the RRT-Connect baseline, by the configured kind.
     pub(crate) fn plan_certified(
         &self,
@@ -112,24 +147,23 @@ impl Planner<'_> {
         let mut plan = Plan::new(robot.base, *query);
         let start = match start {
             Some(q) => q.to_vec(),
-            None => match free_ik(robot, &checker, query.start, None, &cfg.ccd, &mut rng) {
-                Some(q) => q,
-                None => {
-                    plan.failure = Some(PlanFailure::UnreachableStart {
-                        distance: f64::INFINITY,
-                    });
+            None => match self.thorough_ik(
+                robot,
+                &checker,
+                query.start,
+                cfg.start_attempts.max(5),
+                &mut rng,
+            ) {
+                Ok(q) => q,
+                Err(distance) => {
+                    plan.failure = Some(PlanFailure::UnreachableStart { distance });
                     plan.time = t0.elapsed();
                     return Ok(plan);
                 }
             },
         };
-        let mut goal_ik = CcdConfig {
-            restarts: GOAL_SAMPLE_RESTARTS,
-            ..cfg.ccd
-        };
-        goal_ik.restarts = goal_ik.restarts.max(1);
         let mut sample_goal = |rng: &mut rand_chacha::ChaCha8Rng| {
-            free_ik(robot, &checker, query.goal, None, &goal_ik, rng)
+            self.thorough_ik(robot, &checker, query.goal, 1, rng).ok()
         };
         let mut class_path = Vec::new();
         let (chain, stage) = match cfg.kind {

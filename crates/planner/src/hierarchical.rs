@@ -500,7 +500,7 @@ impl<'a> Planner<'a> {
                 plan.push_attempt(record);
                 let Some(run) = run else { continue };
                 if k == 0 && run.failure.is_some() && tries > 1 {
-                    plan.shortest_class_run = Some(Box::new(ClassRun::from_run(&run, class)));
+                    plan.shortest.run = Some(Box::new(ClassRun::from_run(&run, class)));
                 }
                 let solved = run.failure.is_none();
                 plan.adopt(ClassRun::from_run(&run, class));
@@ -511,7 +511,7 @@ impl<'a> Planner<'a> {
                 }
             }
             if k == 0 {
-                plan.shortest_class_done = true;
+                plan.shortest.done = true;
             }
         }
         plan.failure = Some(PlanFailure::AllClassesFailed);

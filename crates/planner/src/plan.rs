@@ -154,13 +154,24 @@ pub struct Plan {
     pub motions: Vec<Motion>,
     /// Whether the plan is solved and every motion certified.
     pub certified: bool,
-    /// The last run on the shortest class, kept when that class failed and
-    /// another was tried, so that [`Plan::shortest_only`] can give the plan
-    /// `ShortestOnly` would have made.
-    pub(crate) shortest_class_run: Option<Box<ClassRun>>,
-    /// Whether every attempt on the shortest class was made (none cut off by
-    /// the time limit).
-    pub(crate) shortest_class_done: bool,
+    /// What [`Plan::shortest_only`] needs beyond the public fields.
+    pub(crate) shortest: ShortestMemo,
+}
+
+/// Bookkeeping for [`Plan::shortest_only`]: the last run on the shortest
+/// class, kept when that class failed and another was tried (one copy of
+/// its configurations), and whether every attempt on it was made (none cut
+/// off by the time limit). Not part of a plan's value: equal for all plans.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ShortestMemo {
+    pub(crate) run: Option<Box<ClassRun>>,
+    pub(crate) done: bool,
+}
+
+impl PartialEq for ShortestMemo {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// What one run of the local planner on a class left: the fields a plan
@@ -199,8 +210,7 @@ impl Plan {
             stage: None,
             motions: Vec::new(),
             certified: false,
-            shortest_class_run: None,
-            shortest_class_done: false,
+            shortest: ShortestMemo::default(),
         }
     }
 
@@ -247,8 +257,8 @@ impl Plan {
             // class 0, class 0 solved, or class 0 the only class tried: the
             // outcome is the same for both policies.
             let mut plan = self.clone();
-            plan.shortest_class_run = None;
-            if self.failure == Some(PlanFailure::TimeLimit) && self.shortest_class_done {
+            plan.shortest.run = None;
+            if self.failure == Some(PlanFailure::TimeLimit) && self.shortest.done {
                 // The limit struck before class 1, which ShortestOnly never
                 // reaches: it reports that its one class failed.
                 plan.failure = Some(PlanFailure::AllClassesFailed);
@@ -257,7 +267,7 @@ impl Plan {
         }
         let mut plan = Plan::new(self.base, self.query);
         plan.failure = Some(PlanFailure::AllClassesFailed);
-        plan.shortest_class_done = true;
+        plan.shortest.done = true;
         plan.classes_found = self.classes_found;
         plan.gpp_expansions = self.gpp_expansions;
         plan.start_generations = self.start_generations;
@@ -266,7 +276,7 @@ impl Plan {
         for attempt in class0() {
             plan.push_attempt(attempt.clone());
         }
-        if let Some(run) = &self.shortest_class_run {
+        if let Some(run) = &self.shortest.run {
             plan.adopt((**run).clone());
         }
         plan.joint_variation = crate::lmp::mean_joint_variation(&plan.configurations);

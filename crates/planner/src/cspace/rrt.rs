@@ -216,8 +216,10 @@ pub fn rrt_connect<R: Rng + ?Sized>(
             outcome.timed_out = true;
             break;
         }
-        // A new goal root now and then (always while there is none).
-        if outcome.goals < config.max_goals && (goal_tree.len() == 0 || it % 8 == 0) {
+        // A new goal root now and then (always while there is none), less
+        // often as the goal tree grows: sampling one can cost milliseconds.
+        let every = 16 << outcome.goals.min(6);
+        if outcome.goals < config.max_goals && (goal_tree.len() == 0 || it % every == 0) {
             if let Some(q) = goal(rng) {
                 goal_tree.push(&q, usize::MAX);
                 outcome.goals += 1;
