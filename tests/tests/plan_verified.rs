@@ -26,8 +26,10 @@ fn point(v: &Value) -> Point {
 }
 
 /// Checks a solved plan: every configuration free of obstacles (closed) and
-/// walls, the ends within 0.1, and no obstacle vertex swept between
-/// consecutive configurations.
+/// walls, the ends within 0.1; for the paper's planner no obstacle vertex
+/// swept between consecutive configurations (its criterion), for the
+/// certified planners every motion free at 0.05° steps (the joint-space
+/// interpolation, each joint the shorter way round) and `certified` true.
 fn verify(scene: &Scene, plan: &Value) {
     assert_eq!(plan["solved"], true, "{plan}");
     let base = point(&plan["base"]);
@@ -79,11 +81,40 @@ fn verify(scene: &Scene, plan: &Value) {
         "goal missed by {}",
         (last - goal).norm()
     );
-    for (i, w) in arms.windows(2).enumerate() {
-        let region = SweptRegion::new(&w[0], &w[1]);
-        for o in obstacles {
-            for v in o.vertices() {
-                assert!(!region.contains(*v), "motion {i} sweeps over vertex {v:?}");
+    if plan["planner"] == "paper" {
+        for (i, w) in arms.windows(2).enumerate() {
+            let region = SweptRegion::new(&w[0], &w[1]);
+            for o in obstacles {
+                for v in o.vertices() {
+                    assert!(!region.contains(*v), "motion {i} sweeps over vertex {v:?}");
+                }
+            }
+        }
+    } else {
+        assert_eq!(plan["certified"], true);
+        for (i, w) in configs.windows(2).enumerate() {
+            let tau = std::f64::consts::TAU;
+            let d: Vec<f64> = w[0]
+                .iter()
+                .zip(&w[1])
+                .map(|(a, b)| {
+                    let d = (b - a).rem_euclid(tau);
+                    if d > std::f64::consts::PI { d - tau } else { d }
+                })
+                .collect();
+            let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let steps = ((largest / 0.05f64.to_radians()).ceil() as usize).max(1);
+            for k in 0..=steps {
+                let t = k as f64 / steps as f64;
+                let q: Vec<f64> = w[0].iter().zip(&d).map(|(a, dx)| a + t * dx).collect();
+                let arm = joints(base, &scene.robot().links, &q);
+                for link in arm.windows(2).map(|p| Segment::new(p[0], p[1])) {
+                    assert!(
+                        ws.contains_segment_strictly(&link)
+                            && obstacles.iter().all(|o| !o.intersects_segment(&link)),
+                        "motion {i} collides at t = {t}"
+                    );
+                }
             }
         }
     }
@@ -419,4 +450,70 @@ fn a_zero_negative_or_nan_time_limit_is_a_usage_error() {
 #[test]
 fn an_unknown_planner_is_a_usage_error() {
     assert_plan_refused("large-obstacle", &["--planner", "prm"], 2, &["--planner"]);
+}
+
+#[test]
+fn every_planner_solves_the_default_queries_and_the_plans_verify() {
+    for name in ["narrow-passage", "large-obstacle"] {
+        let path = scene(name);
+        let s = Scene::load(&path).unwrap();
+        for planner in ["hgpp", "rrt-connect", "paper"] {
+            let (status, plan) = plan_json(&[
+                "plan",
+                path.to_str().unwrap(),
+                "--json",
+                "--planner",
+                planner,
+            ]);
+            assert_eq!(status, 0, "{name} {planner}: {plan}");
+            assert_eq!(plan["planner"], planner);
+            verify(&s, &plan);
+            let motions = plan["motions"].as_array().unwrap();
+            assert_eq!(
+                motions.len() + 1,
+                plan["configurations"].as_array().unwrap().len()
+            );
+        }
+    }
+}
+
+/// A start given as joint angles: the plan begins exactly there.
+#[test]
+fn a_plan_from_a_start_configuration_begins_there() {
+    let path = scene("large-obstacle");
+    let s = Scene::load(&path).unwrap();
+    let (_, first) = plan_json(&["plan", path.to_str().unwrap(), "--json"]);
+    let q0: Vec<f64> = first["configurations"][0]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_f64().unwrap())
+        .collect();
+    let angles = q0
+        .iter()
+        .map(|a| a.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    for planner in ["hgpp", "rrt-connect"] {
+        let (status, plan) = plan_json(&[
+            "plan",
+            path.to_str().unwrap(),
+            "--json",
+            "--planner",
+            planner,
+            "--start-config",
+            &angles,
+        ]);
+        assert_eq!(status, 0, "{planner}: {plan}");
+        verify(&s, &plan);
+        assert_eq!(plan["configurations"][0], first["configurations"][0]);
+    }
+    // A configuration of the wrong length is refused clearly.
+    let out = hgpp(&["plan", path.to_str().unwrap(), "--start-config", "0.1,0.2"]);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("2 angles but the robot has 6 joints"),
+        "{}",
+        out.stderr
+    );
 }

@@ -3,8 +3,11 @@
 //! summaries agree with the plans they come from.
 
 use evaluate::summary::Summary;
-use evaluate::{Contender, HierarchicalContender, Record, TrialOutcome, TrialProtocol, run_trials};
-use planner::{Planner, PlannerConfig, Policy, Scene};
+use evaluate::{
+    CertifiedContender, Contender, Contenders, HierarchicalContender, Record, TrialOutcome,
+    TrialProtocol, run_trials,
+};
+use planner::{Planner, PlannerConfig, PlannerKind, Policy, Scene};
 use serde_json::{Value, json};
 
 fn scene(name: &str) -> Scene {
@@ -28,7 +31,14 @@ fn outcomes_do_not_depend_on_the_thread_count() {
     let s = scene("large-obstacle");
     let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
     let protocol = TrialProtocol::new(&planner, 11);
-    let contender = HierarchicalContender::new(&planner);
+    let contender = Contenders::new()
+        .with(HierarchicalContender::new(&planner))
+        .with(CertifiedContender::new(&planner, PlannerKind::Hgpp))
+        .with(CertifiedContender::new(&planner, PlannerKind::RrtConnect));
+    assert_eq!(
+        contender.planners(),
+        ["shortest", "all", "hgpp", "rrt-connect"]
+    );
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -37,7 +47,7 @@ fn outcomes_do_not_depend_on_the_thread_count() {
         pool.install(|| run_trials(&protocol, &contender, 0..4, &|| {}).unwrap())
     };
     let one = untimed(&run(1), 11);
-    assert_eq!(one.len(), 8);
+    assert_eq!(one.len(), 16);
     assert_eq!(one, untimed(&run(2), 11));
 }
 
