@@ -183,7 +183,7 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     config.time_limit = args.time_limit;
     let planner = Planner::new(&scene, config)?;
     let plan = match &args.start_config {
-        Some(q) => planner.plan_from(&robot, q, query.goal, args.seed),
+        Some(q) => planner.plan_from(&robot, &q.0, query.goal, args.seed),
         None => planner.plan(&robot, &query, args.seed),
     };
     let plan = plan.with_context(|| format!("cannot plan in {}", args.scene.display()))?;

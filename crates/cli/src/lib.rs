@@ -101,7 +101,7 @@ pub(crate) struct PlanArgs {
     /// Start from this joint configuration `θ1,…,θn` (radians) instead of a
     /// start point (not with `--planner paper`).
     #[arg(long, value_parser = parse_angles, allow_hyphen_values = true)]
-    pub(crate) start_config: Option<Vec<f64>>,
+    pub(crate) start_config: Option<Angles>,
     /// Which homotopy classes to try (the paper's planner).
     #[arg(long, value_enum, default_value_t = PolicyArg::All)]
     pub(crate) policy: PolicyArg,
@@ -198,7 +198,11 @@ fn parse_seconds(s: &str) -> std::result::Result<std::time::Duration, String> {
         .ok_or_else(|| format!("the time limit of `{s}` seconds is out of range (at most 1e6)"))
 }
 
-fn parse_angles(s: &str) -> std::result::Result<Vec<f64>, String> {
+/// Joint angles given on the command line, in radians.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Angles(pub(crate) Vec<f64>);
+
+fn parse_angles(s: &str) -> std::result::Result<Angles, String> {
     s.split(',')
         .map(|v| {
             v.trim()
@@ -207,7 +211,8 @@ fn parse_angles(s: &str) -> std::result::Result<Vec<f64>, String> {
                 .filter(|f| f.is_finite())
                 .ok_or_else(|| format!("`{}` is not a finite angle", v.trim()))
         })
-        .collect()
+        .collect::<std::result::Result<Vec<f64>, String>>()
+        .map(Angles)
 }
 
 fn parse_point(s: &str) -> std::result::Result<Point, String> {
