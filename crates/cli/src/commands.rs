@@ -264,12 +264,24 @@ pub(crate) fn plan_json(
 fn print_plan(plan: &Plan, io: &mut Io<'_>) -> Result<()> {
     let o = &mut io.out;
     if plan.solved {
+        let by = match (plan.stage, plan.class_index) {
+            (Some(stage), Some(k)) => format!(
+                "by the {} along class {k} of {} found",
+                stage.name(),
+                plan.classes_found
+            ),
+            (Some(stage), None) => format!("by the {}", stage.name()),
+            (None, _) => String::new(),
+        };
         writeln!(
             o,
-            "solved: class {} of {} found, {} configurations, {:.1} ms",
-            plan.class_index.unwrap_or(0),
-            plan.classes_found,
+            "solved {by}: {} configurations, {}, {:.1} ms",
             plan.configurations.len(),
+            if plan.certified {
+                "every motion certified"
+            } else {
+                "not every motion certified"
+            },
             plan.time.as_secs_f64() * 1e3
         )?;
     } else {

@@ -31,7 +31,7 @@ use crate::plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
 use crate::scene::{Query, Robot};
 
 /// Classes hgpp follows before its fallback.
-const HGPP_CLASSES: usize = 3;
+const HGPP_CLASSES: usize = 1;
 /// Random restarts of the CCD inverse kinematics per goal sample.
 const GOAL_SAMPLE_RESTARTS: usize = 20;
 /// Iterations of the c-space search that bridges one motion in a repair.
@@ -286,10 +286,8 @@ impl Planner<'_> {
             None => {
                 plan.failure = Some(if deadline.is_some_and(|d| Instant::now() > d) {
                     PlanFailure::TimeLimit
-                } else if plan.classes_found == 0 && cfg.kind == PlannerKind::Hgpp {
-                    PlanFailure::NoPath
                 } else {
-                    PlanFailure::AllClassesFailed
+                    PlanFailure::SearchFailed
                 });
                 plan.configurations = vec![start.clone()];
                 plan.end_effector = vec![robot.end_effector(&start)];
@@ -347,7 +345,10 @@ impl Planner<'_> {
             let q = if reached {
                 q
             } else {
-                match free_ik(robot, checker, goal, Some(&previous), &near_ik, rng) {
+                // Near the previous configuration first (small motions),
+                // then anywhere, the GA included.
+                let near = free_ik(robot, checker, goal, Some(&previous), &near_ik, rng);
+                match near.or_else(|| self.thorough_ik(robot, checker, goal, 1, rng).ok()) {
                     Some(q) => q,
                     None => {
                         attempt.failure = Some(LmpFailure::NoFreeConfiguration { goal: g });

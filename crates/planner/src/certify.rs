@@ -27,9 +27,9 @@ use crate::kinematics::angle_difference;
 use crate::scene::Robot;
 
 /// Steps of t below this mean the motion grazes an obstacle: not certified.
-pub const MIN_STEP: f64 = 1e-6;
+pub const MIN_STEP: f64 = 1e-5;
 /// At most this many advancement steps per motion.
-pub const MAX_STEPS: usize = 20_000;
+pub const MAX_STEPS: usize = 5_000;
 
 /// The certificate of one joint-space motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -67,14 +67,22 @@ pub fn certify_motion(
         .collect();
     let mut angles = a.to_vec();
     let mut points: Vec<Point> = Vec::with_capacity(n + 1);
-    // A colliding end is the common way to fail: find it before advancing.
-    robot.joint_points_into(b, &mut points);
-    if checker.collides(&points) {
-        return MotionCertificate {
-            certified: false,
-            min_clearance: 0.0,
-            steps: 0,
-        };
+    // A colliding end, or a colliding configuration halfway, is the common
+    // way to fail: look for one at a few points before advancing (a
+    // collision found is a proof of failure; advancing toward it would
+    // take ever smaller steps).
+    for t in [1.0, 0.5, 0.25, 0.75] {
+        for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
+            *x = start + t * d;
+        }
+        robot.joint_points_into(&angles, &mut points);
+        if checker.collides(&points) {
+            return MotionCertificate {
+                certified: false,
+                min_clearance: 0.0,
+                steps: 0,
+            };
+        }
     }
     let mut clearance = vec![0.0; n];
     let mut t = 0.0_f64;

@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 use geometry::Point;
 
 use crate::gpp::{ClassSearch, GlobalPlanner};
-use crate::plan::Plan;
+use crate::kinematics::angle_difference;
+use crate::plan::{Plan, Stage};
 use crate::scene::{Robot, Scene};
 use crate::svg::{self, Svg, draw_arm, draw_base, draw_query, palette, scene_canvas};
 
@@ -168,21 +169,23 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
             draw_arm(&mut s, &robot.joint_points(c), 0.25 + 0.75 * t);
         }
     }
-    s.polyline(
-        &plan.end_effector,
-        r##"stroke="#1d3557" stroke-width="1.6""##,
-    );
+    draw_trace(&mut s, robot, plan, 1.6, 1.0);
     for p in &plan.end_effector {
         s.circle(*p, 1.6, r##"fill="#1d3557""##);
     }
     draw_query(&mut s, plan.query.start, plan.query.goal);
     draw_base(&mut s, robot.base);
     let status = if plan.solved {
+        let by = match (plan.stage, plan.class_index) {
+            (Some(Stage::Lmp | Stage::Repair) | None, Some(k)) => {
+                format!("with class {k} of {}", plan.classes_found)
+            }
+            (Some(stage), _) => format!("by the {}", stage.name()),
+            (None, None) => String::new(),
+        };
         format!(
-            "solved with class {} of {} ({} configurations, {:.0} ms)",
-            plan.class_index.unwrap_or(0),
-            plan.classes_found,
-            n,
+            "solved {by} ({n} configurations{}, {:.0} ms)",
+            if plan.certified { ", certified" } else { "" },
             plan.time.as_secs_f64() * 1e3
         )
     } else {
@@ -195,7 +198,52 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
         )
     };
     svg::caption(&mut s, &format!("{}: {status}", scene.name()));
+    if plan.motions.iter().any(|m| m.stage != Stage::Lmp) {
+        svg::caption_line(
+            &mut s,
+            1,
+            "end-effector trace: blue LMP, orange repair, purple fallback, gold RRT-Connect",
+        );
+    }
     s.finish()
+}
+
+/// The colour of the trace of motions made by `stage`.
+fn stage_colour(stage: Stage) -> &'static str {
+    match stage {
+        Stage::Lmp => "#1d3557",
+        Stage::Repair => "#f4a261",
+        Stage::Fallback => "#7b2cbf",
+        Stage::RrtConnect => "#c9a227",
+    }
+}
+
+/// The end effector's true path along each motion (the straight joint-space
+/// interpolation, sampled), coloured by the stage that made the motion.
+fn draw_trace(s: &mut Svg, robot: &Robot, plan: &Plan, width: f64, opacity: f64) {
+    const SAMPLES: usize = 24;
+    for (k, w) in plan.configurations.windows(2).enumerate() {
+        let stage = plan.motions.get(k).map_or(Stage::Lmp, |m| m.stage);
+        let d: Vec<f64> = w[0]
+            .iter()
+            .zip(&w[1])
+            .map(|(&a, &b)| angle_difference(a, b))
+            .collect();
+        let tip: Vec<Point> = (0..=SAMPLES)
+            .map(|i| {
+                let t = i as f64 / SAMPLES as f64;
+                let q: Vec<f64> = w[0].iter().zip(&d).map(|(a, dx)| a + t * dx).collect();
+                robot.end_effector(&q)
+            })
+            .collect();
+        s.polyline(
+            &tip,
+            &format!(
+                r#"stroke="{}" stroke-width="{width}" opacity="{opacity}""#,
+                stage_colour(stage)
+            ),
+        );
+    }
 }
 
 /// A self-contained HTML page animating the plan, with play, pause and a slider.
@@ -207,10 +255,7 @@ pub fn plan_html(scene: &Scene, robot: &Robot, plan: &Plan) -> String {
             r##"stroke="#888" stroke-width="1.5" stroke-dasharray="6 4""##,
         );
     }
-    s.polyline(
-        &plan.end_effector,
-        r##"stroke="#1d3557" stroke-width="1.2" opacity="0.6""##,
-    );
+    draw_trace(&mut s, robot, plan, 1.2, 0.7);
     draw_query(&mut s, plan.query.start, plan.query.goal);
     draw_base(&mut s, robot.base);
     s.raw(&format!(

@@ -61,6 +61,10 @@ pub enum PlanFailure {
     /// The time limit ran out before a class succeeded.
     #[error("the time limit ran out before a class succeeded")]
     TimeLimit,
+    /// The c-space search (RRT-Connect, or hgpp's fallback after its
+    /// classes failed) found no path within its iteration budget.
+    #[error("the c-space search found no path within its budget")]
+    SearchFailed,
 }
 
 impl PlanFailure {
@@ -71,6 +75,7 @@ impl PlanFailure {
             PlanFailure::NoPath => "no-path",
             PlanFailure::AllClassesFailed => "classes-failed",
             PlanFailure::TimeLimit => "time-limit",
+            PlanFailure::SearchFailed => "search-failed",
         }
     }
 }

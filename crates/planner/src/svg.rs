@@ -296,7 +296,12 @@ pub fn hstack(panels: &[Svg]) -> String {
 
 /// Adds a caption below the drawing.
 pub fn caption(svg: &mut Svg, text: &str) {
+    caption_line(svg, 0, text);
+}
+
+/// Writes caption line `line` (0 first) under the drawing.
+pub fn caption_line(svg: &mut Svg, line: usize, text: &str) {
     let h = svg.drawing_height_px();
-    svg.reserve_bottom(24.0);
-    svg.text_px(12.0, h + 10.0, 13.0, text);
+    svg.reserve_bottom(24.0 + 18.0 * line as f64);
+    svg.text_px(12.0, h + 10.0 + 18.0 * line as f64, 13.0, text);
 }

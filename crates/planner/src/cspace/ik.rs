@@ -109,8 +109,16 @@ pub fn random_angle<R: Rng + ?Sized>(rng: &mut R) -> f64 {
 
 /// `x` wrapped into `[-π, π)`.
 pub fn wrap(x: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    (x + std::f64::consts::PI).rem_euclid(tau) - std::f64::consts::PI
+    use std::f64::consts::{PI, TAU};
+    if (-PI..PI).contains(&x) {
+        x
+    } else if (PI..3.0 * PI).contains(&x) {
+        x - TAU
+    } else if (-3.0 * PI..-PI).contains(&x) {
+        x + TAU
+    } else {
+        (x + PI).rem_euclid(TAU) - PI
+    }
 }
 
 #[cfg(test)]

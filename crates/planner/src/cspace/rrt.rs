@@ -23,7 +23,7 @@ use crate::collision::CollisionChecker;
 use crate::kinematics::angle_difference;
 use crate::scene::Robot;
 
-const RANGE_FACTOR: f64 = 0.025;
+const RANGE_FACTOR: f64 = 0.1;
 
 /// Parameters of RRT-Connect.
 #[derive(Clone, Debug, PartialEq)]
@@ -116,8 +116,25 @@ impl Tree {
 pub fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
-        .map(|(&x, &y)| angle_difference(x, y).abs())
+        .map(|(&x, &y)| circle_difference(x, y).abs())
         .sum()
+}
+
+/// [`angle_difference`] without a division for the common case: angles
+/// within a few turns of each other (tree nodes are wrapped into one turn).
+#[inline]
+fn circle_difference(a: f64, b: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let d = b - a;
+    if d > PI && d <= 3.0 * PI {
+        d - TAU
+    } else if d <= -PI && d > -3.0 * PI {
+        d + TAU
+    } else if d.abs() <= PI {
+        d
+    } else {
+        angle_difference(a, b)
+    }
 }
 
 enum Step {
@@ -146,7 +163,7 @@ impl Search<'_, '_> {
             let q = from
                 .iter()
                 .zip(target)
-                .map(|(&x, &y)| wrap(x + s * angle_difference(x, y)))
+                .map(|(&x, &y)| wrap(x + s * circle_difference(x, y)))
                 .collect();
             (q, false)
         };
