@@ -181,6 +181,9 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     config.class_attempts = args.class_attempts as usize;
     config.max_classes = args.max_classes.map(|m| m as usize);
     config.time_limit = args.time_limit;
+    if let Some(n) = args.iterations {
+        config.rrt.max_iterations = n as usize;
+    }
     let planner = Planner::new(&scene, config)?;
     let plan = match &args.start_config {
         Some(q) => planner.plan_from(&robot, &q.0, query.goal, args.seed),

@@ -102,6 +102,9 @@ pub(crate) struct PlanArgs {
     /// start point (not with `--planner paper`).
     #[arg(long, value_parser = parse_angles, allow_hyphen_values = true)]
     pub(crate) start_config: Option<Angles>,
+    /// Iterations of the c-space search (RRT-Connect; hgpp's fallback).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000_000))]
+    pub(crate) iterations: Option<u32>,
     /// Which homotopy classes to try (the paper's planner).
     #[arg(long, value_enum, default_value_t = PolicyArg::All)]
     pub(crate) policy: PolicyArg,

@@ -33,7 +33,7 @@ use crate::scene::{Query, Robot};
 /// Classes hgpp follows before its fallback.
 const HGPP_CLASSES: usize = 1;
 /// Random restarts of the CCD inverse kinematics per goal sample.
-const GOAL_SAMPLE_RESTARTS: usize = 20;
+const GOAL_SAMPLE_RESTARTS: usize = 100;
 /// Iterations of the c-space search that bridges one motion in a repair.
 const REPAIR_ITERATIONS: usize = 150;
 
