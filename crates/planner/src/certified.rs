@@ -346,9 +346,9 @@ impl Planner<'_> {
                 q
             } else {
                 // Near the previous configuration first (small motions),
-                // then anywhere, the GA included.
-                let near = free_ik(robot, checker, goal, Some(&previous), &near_ik, rng);
-                match near.or_else(|| self.thorough_ik(robot, checker, goal, 1, rng).ok()) {
+                // then from random restarts; where CCD finds nothing free the
+                // fallback's search does better than a GA here.
+                match free_ik(robot, checker, goal, Some(&previous), &near_ik, rng) {
                     Some(q) => q,
                     None => {
                         attempt.failure = Some(LmpFailure::NoFreeConfiguration { goal: g });
