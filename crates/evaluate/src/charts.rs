@@ -26,8 +26,22 @@ pub fn bar_chart(
     groups: &[BarGroup],
     y_max: Option<f64>,
 ) -> String {
-    let (w, h) = (720.0, 420.0);
-    let (left, right, top, bottom) = (70.0, 20.0, 50.0, 80.0);
+    let (w, left, right) = (720.0, 70.0, 20.0);
+    // Legend rows (see the legend below), each 16 px; the drawing grows
+    // downwards for every row beyond two.
+    let entry_width = |name: &str| 34.0 + 6.6 * name.chars().count() as f64;
+    let mut rows = 1;
+    let mut x = left + 10.0;
+    for (name, _, _) in series {
+        if x + entry_width(name) > w - right && x > left + 10.0 {
+            rows += 1;
+            x = left + 10.0;
+        }
+        x += entry_width(name);
+    }
+    let extra = 16.0 * (rows.max(2) - 2) as f64;
+    let h = 420.0 + extra;
+    let (top, bottom) = (50.0, 80.0 + extra);
     let plot_w = w - left - right;
     let plot_h = h - top - bottom;
     let max = y_max.unwrap_or_else(|| {
@@ -107,9 +121,9 @@ pub fn bar_chart(
     // Legend.
     // Legend entries side by side, each as wide as its text needs, wrapping
     // onto a second row when the first is full.
-    let (mut x, mut y) = (left + 10.0, h - 30.0);
+    let (mut x, mut y) = (left + 10.0, h - 30.0 - extra);
     for (name, colour, hollow) in series.iter() {
-        let width = 34.0 + 6.6 * name.chars().count() as f64;
+        let width = entry_width(name);
         if x + width > w - right && x > left + 10.0 {
             x = left + 10.0;
             y += 16.0;
