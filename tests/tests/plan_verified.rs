@@ -21,6 +21,42 @@ fn joints(base: Point, links: &[f64], angles: &[f64]) -> Vec<Point> {
     pts
 }
 
+/// Asserts that the straight joint-space motions between consecutive
+/// `configs` (each joint the shorter way round), sampled every `step_deg`
+/// degrees of the largest joint change, keep every link inside the
+/// workspace and off every obstacle.
+fn assert_interpolation_free(scene: &Scene, base: Point, configs: &[Vec<f64>], step_deg: f64) {
+    let tau = std::f64::consts::TAU;
+    for (i, w) in configs.windows(2).enumerate() {
+        let d: Vec<f64> = w[0]
+            .iter()
+            .zip(&w[1])
+            .map(|(a, b)| {
+                let x = (b - a).rem_euclid(tau);
+                if x > std::f64::consts::PI { x - tau } else { x }
+            })
+            .collect();
+        let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let n = ((largest / step_deg.to_radians()).ceil() as usize).max(1);
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let q: Vec<f64> = w[0].iter().zip(&d).map(|(a, x)| a + t * x).collect();
+            let arm = joints(base, &scene.robot().links, &q);
+            for link in arm.windows(2).map(|p| Segment::new(p[0], p[1])) {
+                assert!(
+                    scene.workspace().contains_segment_strictly(&link)
+                        && scene
+                            .obstacles()
+                            .polygons()
+                            .iter()
+                            .all(|o| !o.intersects_segment(&link)),
+                    "motion {i} collides at t = {t}"
+                );
+            }
+        }
+    }
+}
+
 fn point(v: &Value) -> Point {
     pt(v[0].as_f64().unwrap(), v[1].as_f64().unwrap())
 }
@@ -92,31 +128,7 @@ fn verify(scene: &Scene, plan: &Value) {
         }
     } else {
         assert_eq!(plan["certified"], true);
-        for (i, w) in configs.windows(2).enumerate() {
-            let tau = std::f64::consts::TAU;
-            let d: Vec<f64> = w[0]
-                .iter()
-                .zip(&w[1])
-                .map(|(a, b)| {
-                    let d = (b - a).rem_euclid(tau);
-                    if d > std::f64::consts::PI { d - tau } else { d }
-                })
-                .collect();
-            let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let steps = ((largest / 0.05f64.to_radians()).ceil() as usize).max(1);
-            for k in 0..=steps {
-                let t = k as f64 / steps as f64;
-                let q: Vec<f64> = w[0].iter().zip(&d).map(|(a, dx)| a + t * dx).collect();
-                let arm = joints(base, &scene.robot().links, &q);
-                for link in arm.windows(2).map(|p| Segment::new(p[0], p[1])) {
-                    assert!(
-                        ws.contains_segment_strictly(&link)
-                            && obstacles.iter().all(|o| !o.intersects_segment(&link)),
-                        "motion {i} collides at t = {t}"
-                    );
-                }
-            }
-        }
+        assert_interpolation_free(scene, base, &configs, 0.05);
     }
     // The reported end-effector trace matches the configurations.
     let trace = plan["end_effector"].as_array().unwrap();
@@ -378,38 +390,7 @@ fn continuous_plans_interpolate_without_collision() {
                 .collect()
         })
         .collect();
-    let tau = std::f64::consts::TAU;
-    let step = 0.25_f64.to_radians();
-    for (i, w) in configs.windows(2).enumerate() {
-        let d: Vec<f64> = w[0]
-            .iter()
-            .zip(&w[1])
-            .map(|(a, b)| {
-                let x = (b - a).rem_euclid(tau);
-                if x > std::f64::consts::PI { x - tau } else { x }
-            })
-            .collect();
-        let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let n = (largest / step).ceil().max(1.0) as usize;
-        for k in 0..=n {
-            let t = k as f64 / n as f64;
-            let q: Vec<f64> = w[0].iter().zip(&d).map(|(a, x)| a + t * x).collect();
-            let arm = joints(base, &s.robot().links, &q);
-            for link in arm.windows(2) {
-                let seg = Segment::new(link[0], link[1]);
-                assert!(
-                    s.workspace().contains_segment_strictly(&seg),
-                    "motion {i} hits a wall"
-                );
-                for o in s.obstacles().polygons() {
-                    assert!(
-                        !o.intersects_segment(&seg),
-                        "motion {i} at t = {t} hits an obstacle"
-                    );
-                }
-            }
-        }
-    }
+    assert_interpolation_free(&s, base, &configs, 0.25);
 }
 
 #[test]

@@ -294,14 +294,7 @@ impl Planner<'_> {
             }
         }
         plan.path = class_path;
-        plan.joint_variation = lmp::mean_joint_variation(&plan.configurations);
-        plan.continuous_valid = plan.solved
-            && lmp::continuous_valid(
-                robot,
-                &checker,
-                &plan.configurations,
-                cfg.lmp.continuous_step,
-            );
+        plan.measure_motions(robot, &checker, cfg.lmp.continuous_step);
         plan.time = t0.elapsed();
         Ok(plan)
     }

@@ -71,17 +71,21 @@ pub fn certify_motion(
     // way to fail: look for one at a few points before advancing (a
     // collision found is a proof of failure; advancing toward it would
     // take ever smaller steps).
-    for t in [1.0, 0.5, 0.25, 0.75] {
+    let collides_at = |t: f64, angles: &mut Vec<f64>, points: &mut Vec<Point>| {
         for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
             *x = start + t * d;
         }
-        robot.joint_points_into(&angles, &mut points);
-        if checker.collides(&points) {
-            return MotionCertificate {
-                certified: false,
-                min_clearance: 0.0,
-                steps: 0,
-            };
+        robot.joint_points_into(angles, points);
+        checker.collides(points)
+    };
+    let collision = |steps| MotionCertificate {
+        certified: false,
+        min_clearance: 0.0,
+        steps,
+    };
+    for t in [1.0, 0.5, 0.25, 0.75] {
+        if collides_at(t, &mut angles, &mut points) {
+            return collision(0);
         }
     }
     let mut clearance = vec![0.0; n];
@@ -91,16 +95,8 @@ pub fn certify_motion(
     let margin = options.link_radius + EPS;
     let ws = checker.workspace();
     for steps in 1..=MAX_STEPS {
-        for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
-            *x = start + t * d;
-        }
-        robot.joint_points_into(&angles, &mut points);
-        if checker.collides(&points) {
-            return MotionCertificate {
-                certified: false,
-                min_clearance: 0.0,
-                steps,
-            };
+        if collides_at(t, &mut angles, &mut points) {
+            return collision(steps);
         }
         let remaining = 1.0 - t;
         let mut step = f64::INFINITY;

@@ -586,14 +586,7 @@ impl<'a> Planner<'a> {
             plan.motions = certify_all(robot, &checker, &plan.configurations, Stage::Lmp);
             plan.certified = plan.motions.iter().all(|m| m.certificate.certified);
         }
-        plan.joint_variation = lmp::mean_joint_variation(&plan.configurations);
-        plan.continuous_valid = plan.solved
-            && lmp::continuous_valid(
-                robot,
-                &checker,
-                &plan.configurations,
-                self.config.lmp.continuous_step,
-            );
+        plan.measure_motions(robot, &checker, self.config.lmp.continuous_step);
         plan.time = t0.elapsed();
     }
 }

@@ -238,6 +238,20 @@ impl Plan {
         self.start_generations + self.attempt_generations
     }
 
+    /// The figures of the finished plan that depend only on its
+    /// configurations: the joint variation and the sampled joint-space check
+    /// (`continuous_valid`, every `step` radians).
+    pub(crate) fn measure_motions(
+        &mut self,
+        robot: &crate::scene::Robot,
+        checker: &crate::collision::CollisionChecker<'_>,
+        step: f64,
+    ) {
+        self.joint_variation = crate::lmp::mean_joint_variation(&self.configurations);
+        self.continuous_valid =
+            self.solved && crate::lmp::continuous_valid(robot, checker, &self.configurations, step);
+    }
+
     /// Takes the configurations, trace and path of a run as the plan's own.
     pub(crate) fn adopt(&mut self, run: ClassRun) {
         self.configurations = run.configurations;
