@@ -498,3 +498,97 @@ fn a_plan_from_a_start_configuration_begins_there() {
         out.stderr
     );
 }
+
+/// The large-obstacle query's shortest class runs above the big obstacle,
+/// out of the arm's reach: hgpp's LMP stage fails on it, and its c-space
+/// fallback solves the query, certified, on every seed tried.
+#[test]
+fn the_fallback_solves_what_the_lmp_stage_fails() {
+    let path = scene("large-obstacle");
+    let s = Scene::load(&path).unwrap();
+    for seed in ["1", "2", "3"] {
+        let (status, plan) = plan_json(&["plan", path.to_str().unwrap(), "--json", "--seed", seed]);
+        assert_eq!(status, 0, "seed {seed}: {plan}");
+        assert_eq!(plan["stage"], "fallback");
+        assert!(plan["attempts"][0]["failure_kind"].is_string(), "{plan}");
+        verify(&s, &plan);
+        let stages: Vec<&str> = plan["motions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["stage"].as_str().unwrap())
+            .collect();
+        assert!(stages.contains(&"fallback"), "{stages:?}");
+    }
+}
+
+/// Trial 2 of the robustness run (seed 1): a motion along the shortest class
+/// does not certify, and a repair (subdivision or a short c-space search)
+/// replaces it; the plan stays certified.
+#[test]
+fn a_motion_that_does_not_certify_is_repaired() {
+    let path = scene("large-obstacle");
+    let s = Scene::load(&path).unwrap();
+    let (status, plan) = plan_json(&[
+        "plan",
+        path.to_str().unwrap(),
+        "--json",
+        "--base",
+        "52.58364735032212,27.30963446125103",
+        "--start",
+        "46.927357409588225,21.875280039355694",
+        "--goal",
+        "44.6419359847174,5.8149988427192625",
+        "--seed",
+        "9416239355138253506",
+    ]);
+    assert_eq!(status, 0, "{plan}");
+    assert_eq!(plan["stage"], "repair");
+    verify(&s, &plan);
+    let repaired = plan["motions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| m["stage"] == "repair")
+        .count();
+    assert!(repaired > 0);
+}
+
+/// A scene's query may start from a joint configuration (`start_config`):
+/// the plan begins exactly there, and a configuration of the wrong length is
+/// a scene error with its position.
+#[test]
+fn a_scene_query_may_give_a_start_configuration() {
+    let dir = hgpp_tests::temp_dir("scene-start-config");
+    let text = std::fs::read_to_string(scene("narrow-passage")).unwrap();
+    let q = "2.0631791040344853, 2.239362482528437, -2.5609358072084336, 0.6979662288309757, -0.4735692155775801, -0.5860818346401956";
+    let with = |config: &str| {
+        text.replace(
+            "query: Some((start: (8.0, 30.0), goal: (46.0, 26.5))),",
+            &format!("query: Some((start_config: Some([{config}]), goal: (46.0, 26.5))),"),
+        )
+    };
+    let good = dir.join("good.ron");
+    std::fs::write(&good, with(q)).unwrap();
+    let s = Scene::load(&good).unwrap();
+    assert_eq!(s.start_config().unwrap().len(), 6);
+    let (status, plan) = plan_json(&["plan", good.to_str().unwrap(), "--json"]);
+    assert_eq!(status, 0, "{plan}");
+    verify(&s, &plan);
+    let first: Vec<f64> = plan["configurations"][0]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_f64().unwrap())
+        .collect();
+    assert_eq!(first.as_slice(), s.start_config().unwrap());
+    let bad = dir.join("bad.ron");
+    std::fs::write(&bad, with("0.1, 0.2")).unwrap();
+    let out = hgpp(&["check", bad.to_str().unwrap()]);
+    assert_eq!(out.status, 1);
+    assert!(
+        out.stderr.contains("bad.ron:14:") && out.stderr.contains("needs 6 finite angles"),
+        "{}",
+        out.stderr
+    );
+}

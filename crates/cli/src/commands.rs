@@ -185,8 +185,15 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         config.rrt.max_iterations = n as usize;
     }
     let planner = Planner::new(&scene, config)?;
-    let plan = match &args.start_config {
-        Some(q) => planner.plan_from(&robot, &q.0, query.goal, args.seed),
+    // A start configuration: the command line's, else the scene's when the
+    // start is the scene's too (the paper's planner takes its point).
+    let start_config = match (&args.start_config, args.start, kind) {
+        (Some(q), _, _) => Some(q.0.as_slice()),
+        (None, None, PlannerKind::Hgpp | PlannerKind::RrtConnect) => scene.start_config(),
+        _ => None,
+    };
+    let plan = match start_config {
+        Some(q) => planner.plan_from(&robot, q, query.goal, args.seed),
         None => planner.plan(&robot, &query, args.seed),
     };
     let plan = plan.with_context(|| format!("cannot plan in {}", args.scene.display()))?;

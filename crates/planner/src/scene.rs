@@ -27,6 +27,7 @@ pub struct Scene {
     obstacles: ObstacleSet,
     robot: Robot,
     query: Option<Query>,
+    start_config: Option<Vec<f64>>,
 }
 
 impl Scene {
@@ -53,6 +54,13 @@ impl Scene {
     /// The default query, if the scene has one.
     pub fn query(&self) -> Option<Query> {
         self.query
+    }
+
+    /// The joint configuration the default query starts from, when the file
+    /// gives one (`start_config`); the query's start is then its end
+    /// effector.
+    pub fn start_config(&self) -> Option<&[f64]> {
+        self.start_config.as_deref()
     }
 }
 
@@ -159,8 +167,16 @@ struct RobotFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct QueryFile {
+    /// Optional when `start_config` is given (NaN marks it absent).
+    #[serde(default = "absent_point")]
     start: (f64, f64),
     goal: (f64, f64),
+    #[serde(default)]
+    start_config: Option<Vec<f64>>,
+}
+
+fn absent_point() -> (f64, f64) {
+    (f64::NAN, f64::NAN)
 }
 
 // ---- Loading and validation --------------------------------------------------
@@ -189,6 +205,7 @@ impl Scene {
             base: robot.base,
             links: robot.links,
             query,
+            start_config: None,
         };
         let mut problems = Vec::new();
         let scene = validate(parts, &mut |_: &str, message| {
@@ -267,6 +284,8 @@ struct SceneParts {
     base: Point,
     links: Vec<f64>,
     query: Option<Query>,
+    /// A start configuration, and the start point the file gave beside it.
+    start_config: Option<(Vec<f64>, Option<Point>)>,
 }
 
 /// One obstacle as given: its vertices in the given order (for error
@@ -296,7 +315,13 @@ impl SceneFile {
                 .collect(),
             base: pt(self.robot.base),
             links: self.robot.links,
+            start_config: self.query.as_ref().and_then(|q| {
+                let given = (!q.start.0.is_nan()).then(|| pt(q.start));
+                q.start_config.clone().map(|c| (c, given))
+            }),
             query: self.query.map(|q| Query {
+                // Without a start point, the start configuration's end
+                // effector is the start (filled in by the validation).
                 start: pt(q.start),
                 goal: pt(q.goal),
             }),
@@ -446,8 +471,49 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
         report("robot.base", format!("the robot base {m}"));
         ok = false;
     }
-    let query = raw.query;
-    if let Some(q) = &query {
+    let mut query = raw.query;
+    let mut start_config = None;
+    if let (Some((angles, given)), Some(q)) = (raw.start_config, query.as_mut()) {
+        let robot = Robot {
+            base,
+            links: raw.links.clone(),
+        };
+        if angles.len() != robot.links.len() || angles.iter().any(|a| !a.is_finite()) {
+            report(
+                "query.start_config",
+                format!(
+                    "the start configuration needs {} finite angles (one per link), found {}",
+                    robot.links.len(),
+                    angles.len()
+                ),
+            );
+            ok = false;
+        } else if ok {
+            let tip = robot.end_effector(&angles);
+            match given {
+                Some(p) if (p - tip).norm() > 1e-6 => {
+                    report(
+                        "query.start",
+                        format!(
+                            "the query start {} is not where the start configuration puts the end effector, {}",
+                            fmt_point(p),
+                            fmt_point(tip)
+                        ),
+                    );
+                    ok = false;
+                }
+                _ => q.start = tip,
+            }
+            start_config = Some(angles);
+        }
+    } else if query.as_ref().is_some_and(|q| q.start.x.is_nan()) {
+        report(
+            "query",
+            "the query needs a start point or a start configuration".into(),
+        );
+        ok = false;
+    }
+    if let Some(q) = query.as_ref().filter(|q| !q.start.x.is_nan()) {
         for (field, p) in [("start", q.start), ("goal", q.goal)] {
             if let Some(m) = free_point_problem(&ws, &polygons, p) {
                 report(&format!("query.{field}"), format!("the query {field} {m}"));
@@ -456,6 +522,7 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
         }
     }
     ok.then(|| Scene {
+        start_config,
         name: raw.name,
         workspace: ws,
         obstacles: ObstacleSet::new(polygons),
