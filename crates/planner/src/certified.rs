@@ -34,6 +34,9 @@ use crate::scene::{Query, Robot};
 const HGPP_CLASSES: usize = 1;
 /// Random restarts of the CCD inverse kinematics per goal sample.
 const GOAL_SAMPLE_RESTARTS: usize = 100;
+/// GA runs behind CCD for the start configuration: a start the trial
+/// protocol found reachable with one GA run should not be given up on.
+const START_GA_RUNS: usize = 12;
 /// Iterations of the c-space search that bridges one motion in a repair.
 const REPAIR_ITERATIONS: usize = 150;
 
@@ -147,13 +150,7 @@ impl Planner<'_> {
         let mut plan = Plan::new(robot.base, *query);
         let start = match start {
             Some(q) => q.to_vec(),
-            None => match self.thorough_ik(
-                robot,
-                &checker,
-                query.start,
-                cfg.start_attempts.max(5),
-                &mut rng,
-            ) {
+            None => match self.thorough_ik(robot, &checker, query.start, START_GA_RUNS, &mut rng) {
                 Ok(q) => q,
                 Err(distance) => {
                     plan.failure = Some(PlanFailure::UnreachableStart { distance });
