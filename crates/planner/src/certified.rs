@@ -148,6 +148,7 @@ impl Planner<'_> {
         let checker = CollisionChecker::new(self.scene, cfg.lmp.collision);
         let mut rng = streams::certified(seed);
         let mut plan = Plan::new(robot.base, *query);
+        let start_is_a_point = start.is_none();
         let start = match start {
             Some(q) => q.to_vec(),
             None => match self.thorough_ik(robot, &checker, query.start, START_GA_RUNS, &mut rng) {
@@ -162,6 +163,12 @@ impl Planner<'_> {
         let mut sample_goal = |rng: &mut rand_chacha::ChaCha8Rng| {
             self.thorough_ik(robot, &checker, query.goal, 1, rng).ok()
         };
+        // Other start configurations, when the start is a point.
+        let mut sample_start = |rng: &mut rand_chacha::ChaCha8Rng| {
+            self.thorough_ik(robot, &checker, query.start, 1, rng).ok()
+        };
+        type Sampler<'s> = &'s mut dyn FnMut(&mut rand_chacha::ChaCha8Rng) -> Option<Vec<f64>>;
+        let mut other_starts: Option<Sampler<'_>> = start_is_a_point.then_some(&mut sample_start);
         let mut class_path = Vec::new();
         let (chain, stage) = match cfg.kind {
             PlannerKind::RrtConnect => {
@@ -169,6 +176,7 @@ impl Planner<'_> {
                     robot,
                     &checker,
                     std::slice::from_ref(&start),
+                    other_starts.take(),
                     &mut sample_goal,
                     None,
                     &cfg.rrt,
@@ -237,6 +245,7 @@ impl Planner<'_> {
                             robot,
                             &checker,
                             &best.configurations,
+                            other_starts.take(),
                             &mut sample_goal,
                             guide,
                             &cfg.rrt,
@@ -410,7 +419,17 @@ impl Planner<'_> {
             max_goals: 1,
             ..self.config.rrt.clone()
         };
-        let out = rrt_connect(robot, checker, &[from], &mut goal, None, &bridge, None, rng);
+        let out = rrt_connect(
+            robot,
+            checker,
+            &[from],
+            None,
+            &mut goal,
+            None,
+            &bridge,
+            None,
+            rng,
+        );
         match out.path {
             Some(path) => {
                 for w in path.windows(2) {

@@ -64,6 +64,8 @@ pub struct RrtOutcome {
     pub nodes: usize,
     /// Goal configurations sampled.
     pub goals: usize,
+    /// Further start configurations sampled.
+    pub starts: usize,
     /// Whether the deadline stopped it.
     pub timed_out: bool,
 }
@@ -215,12 +217,17 @@ impl Search<'_, '_> {
 /// RRT-Connect from `start` (a certified chain of configurations, the first
 /// being the start; the tree grows from all of them) to configurations that
 /// `goal` samples, within `config.max_iterations` and the `deadline`.
-/// `guide`, a workspace path of the end effector, biases the sampling.
+/// `other_starts`, when the start is a point rather than a configuration,
+/// samples further start configurations, added as roots of the start tree
+/// the way goal configurations are: a start configuration boxed in by the
+/// obstacles then does not doom the search. `guide`, a workspace path of the
+/// end effector, biases the sampling.
 #[allow(clippy::too_many_arguments)]
 pub fn rrt_connect<R: Rng + ?Sized>(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
     start: &[Vec<f64>],
+    mut other_starts: Option<&mut dyn FnMut(&mut R) -> Option<Vec<f64>>>,
     goal: &mut dyn FnMut(&mut R) -> Option<Vec<f64>>,
     guide: Option<&[Point]>,
     config: &RrtConfig,
@@ -243,6 +250,7 @@ pub fn rrt_connect<R: Rng + ?Sized>(
         iterations: 0,
         nodes: 0,
         goals: 0,
+        starts: 0,
         timed_out: false,
     };
     let guide_cum = guide.map(cumulative_lengths);
@@ -255,6 +263,16 @@ pub fn rrt_connect<R: Rng + ?Sized>(
         if deadline.is_some_and(|d| it % 32 == 0 && Instant::now() > d) {
             outcome.timed_out = true;
             break;
+        }
+        // Another start root now and then, on the goal roots' schedule.
+        if let Some(sample_start) = other_starts.as_mut() {
+            let every = 16 << outcome.starts.min(6);
+            if outcome.starts < config.max_goals && it % every == every / 2 {
+                if let Some(q) = sample_start(rng) {
+                    start_tree.push(&q, usize::MAX);
+                    outcome.starts += 1;
+                }
+            }
         }
         // A new goal root now and then (always while there is none), less
         // often as the goal tree grows: sampling one can cost milliseconds.
