@@ -23,7 +23,7 @@ use rand::Rng;
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
 use crate::cspace::ik::{CcdConfig, ccd, free_ik};
-use crate::cspace::rrt::{RrtConfig, rrt_connect};
+use crate::cspace::rrt::{RrtConfig, Sampler, rrt_connect};
 use crate::gpp::PathClass;
 use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
 use crate::lmp::{self, LmpFailure};
@@ -167,8 +167,8 @@ impl Planner<'_> {
         let mut sample_start = |rng: &mut rand_chacha::ChaCha8Rng| {
             self.thorough_ik(robot, &checker, query.start, 1, rng).ok()
         };
-        type Sampler<'s> = &'s mut dyn FnMut(&mut rand_chacha::ChaCha8Rng) -> Option<Vec<f64>>;
-        let mut other_starts: Option<Sampler<'_>> = start_is_a_point.then_some(&mut sample_start);
+        let mut other_starts: Option<Sampler<'_, rand_chacha::ChaCha8Rng>> =
+            start_is_a_point.then_some(&mut sample_start);
         let mut class_path = Vec::new();
         let (chain, stage) = match cfg.kind {
             PlannerKind::RrtConnect => {

@@ -214,6 +214,9 @@ impl Search<'_, '_> {
     }
 }
 
+/// Draws a configuration (an IK solution) from the random stream, or none.
+pub type Sampler<'s, R> = &'s mut dyn FnMut(&mut R) -> Option<Vec<f64>>;
+
 /// RRT-Connect from `start` (a certified chain of configurations, the first
 /// being the start; the tree grows from all of them) to configurations that
 /// `goal` samples, within `config.max_iterations` and the `deadline`.
@@ -227,8 +230,8 @@ pub fn rrt_connect<R: Rng + ?Sized>(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
     start: &[Vec<f64>],
-    mut other_starts: Option<&mut dyn FnMut(&mut R) -> Option<Vec<f64>>>,
-    goal: &mut dyn FnMut(&mut R) -> Option<Vec<f64>>,
+    mut other_starts: Option<Sampler<'_, R>>,
+    goal: Sampler<'_, R>,
     guide: Option<&[Point]>,
     config: &RrtConfig,
     deadline: Option<Instant>,
@@ -267,11 +270,12 @@ pub fn rrt_connect<R: Rng + ?Sized>(
         // Another start root now and then, on the goal roots' schedule.
         if let Some(sample_start) = other_starts.as_mut() {
             let every = 16 << outcome.starts.min(6);
-            if outcome.starts < config.max_goals && it % every == every / 2 {
-                if let Some(q) = sample_start(rng) {
-                    start_tree.push(&q, usize::MAX);
-                    outcome.starts += 1;
-                }
+            if outcome.starts < config.max_goals
+                && it % every == every / 2
+                && let Some(q) = sample_start(rng)
+            {
+                start_tree.push(&q, usize::MAX);
+                outcome.starts += 1;
             }
         }
         // A new goal root now and then (always while there is none), less
