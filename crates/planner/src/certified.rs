@@ -432,8 +432,14 @@ impl Planner<'_> {
         );
         match out.path {
             Some(path) => {
+                let saved = chain.configurations.len();
                 for w in path.windows(2) {
                     let certificate = certify_motion(robot, checker, &w[0], &w[1]);
+                    if !certificate.certified {
+                        chain.configurations.truncate(saved);
+                        chain.motions.truncate(saved - 1);
+                        return false;
+                    }
                     chain.push(w[1].clone(), certificate, Stage::Repair);
                 }
                 true

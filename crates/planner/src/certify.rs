@@ -17,7 +17,9 @@
 //!
 //! Clearances are taken in the collision checker's own terms: a joint within
 //! `r + EPS` of a wall collides, a link within `r + EPS` of an obstacle
-//! collides (r the link radius), so the margins subtract `r + EPS`.
+//! collides (r the link radius; the thin-link tests are fuzzy by a few EPS),
+//! so the margins subtract `r + 4 EPS`. Non-finite angles are refused, and
+//! the start is wrapped into one turn first.
 
 use geometry::tolerance::EPS;
 use geometry::{Point, Segment};
@@ -36,8 +38,9 @@ pub const MAX_STEPS: usize = 5_000;
 pub struct MotionCertificate {
     /// Whether the whole motion is proven collision-free.
     pub certified: bool,
-    /// The smallest clearance bound met along the motion (0 when a
-    /// configuration collides): how close the arm came, at worst.
+    /// The smallest clearance bound at the configurations where the
+    /// advancement stopped (0 when one collides). Between them the arm may
+    /// come closer, but by construction never to an obstacle.
     pub min_clearance: f64,
     /// Advancement steps taken.
     pub steps: usize,
@@ -52,6 +55,17 @@ pub fn certify_motion(
     b: &[f64],
 ) -> MotionCertificate {
     let n = robot.dof();
+    let refused = MotionCertificate {
+        certified: false,
+        min_clearance: 0.0,
+        steps: 0,
+    };
+    if a.len() != n || b.len() != n || a.iter().chain(b).any(|x| !x.is_finite()) {
+        return refused;
+    }
+    // One turn: huge angles would make the interpolated arm inexact.
+    let a: Vec<f64> = a.iter().map(|&x| crate::cspace::ik::wrap(x)).collect();
+    let a = a.as_slice();
     let deltas: Vec<f64> = a
         .iter()
         .zip(b)
@@ -78,11 +92,7 @@ pub fn certify_motion(
         robot.joint_points_into(angles, points);
         checker.collides(points)
     };
-    let collision = |steps| MotionCertificate {
-        certified: false,
-        min_clearance: 0.0,
-        steps,
-    };
+    let collision = |steps| MotionCertificate { steps, ..refused };
     for t in [1.0, 0.5, 0.25, 0.75] {
         if collides_at(t, &mut angles, &mut points) {
             return collision(0);
@@ -92,7 +102,9 @@ pub fn certify_motion(
     let mut t = 0.0_f64;
     let mut min_clearance = f64::INFINITY;
     let options = checker.options();
-    let margin = options.link_radius + EPS;
+    // The checker's thin-link tests are fuzzy by a few EPS (inflated boxes,
+    // near-collinear touching), so the margin covers 4 EPS.
+    let margin = options.link_radius + 4.0 * EPS;
     let ws = checker.workspace();
     for steps in 1..=MAX_STEPS {
         if collides_at(t, &mut angles, &mut points) {
@@ -239,5 +251,56 @@ mod tests {
         assert!(!c.collides(&s.robot().joint_points(&b)));
         let cert = certify_motion(s.robot(), &c, &a, &b);
         assert!(!cert.certified, "{cert:?}");
+    }
+
+    #[test]
+    fn regression_non_finite_angles_are_never_certified() {
+        let s = checker_scene(vec![], vec![5.0, 5.0]);
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        for (a, b) in [
+            ([f64::NAN, 0.0], [0.0, 0.0]),
+            ([0.0, 0.0], [0.0, f64::NAN]),
+            ([0.0, 0.0], [f64::INFINITY, 0.0]),
+        ] {
+            assert!(!certify_motion(s.robot(), &c, &a, &b).certified);
+        }
+    }
+
+    /// A thin link whose tip passes within a few EPS of an obstacle corner,
+    /// where the checker's thin-link tests (inflated boxes) already report a
+    /// collision: a certified motion never has a sampled configuration the
+    /// checker calls colliding.
+    #[test]
+    fn regression_certified_motions_agree_with_the_checker_at_eps_scale() {
+        let eps = geometry::tolerance::EPS;
+        let corner = pt(10.0, 10.0);
+        let square = Polygon::rectangle(10.0, 10.0, 12.0, 12.0).unwrap();
+        let diagonal = std::f64::consts::FRAC_PI_4;
+        let base = corner - geometry::Vector2::new(1.0, 1.0) * ((10.0 + 1.28 * eps) / 2f64.sqrt());
+        let s = Scene::new(
+            "corner",
+            Workspace::new(40.0, 40.0),
+            vec![square],
+            Robot {
+                base,
+                links: vec![10.0],
+            },
+            None,
+        )
+        .unwrap();
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        for k in 0..200 {
+            let (da, db) = (k as f64 * 1.3e-11 - 1.1e-9, 1.0e-9 - k as f64 * 0.7e-11);
+            let (a, b) = ([diagonal + da], [diagonal + db]);
+            if certify_motion(s.robot(), &c, &a, &b).certified {
+                for i in 0..=100 {
+                    let q = [a[0] + (b[0] - a[0]) * i as f64 / 100.0];
+                    assert!(
+                        !c.collides(&s.robot().joint_points(&q)),
+                        "motion {k}, sample {i}"
+                    );
+                }
+            }
+        }
     }
 }

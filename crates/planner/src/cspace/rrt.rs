@@ -24,6 +24,8 @@ use crate::kinematics::angle_difference;
 use crate::scene::Robot;
 
 const RANGE_FACTOR: f64 = 0.1;
+/// Goal samples to try while the goal tree is still empty.
+const MAX_EMPTY_GOAL_ATTEMPTS: usize = 8;
 
 /// Parameters of RRT-Connect.
 #[derive(Clone, Debug, PartialEq)]
@@ -177,7 +179,7 @@ impl Search<'_, '_> {
     /// (Shorter retries of a blocked step were measured: on 200 trials they
     /// solved 1 to 2 more at 2.5 times the time, so a blocked step is simply
     /// trapped, as in OMPL.)
-    fn extend(&self, tree: &mut Tree, target: &[f64]) -> Step {
+    fn extend(&self, tree: &mut Tree, target: &[f64], toward_root: bool) -> Step {
         let near = tree.nearest(target);
         let from = tree.node(near).to_vec();
         let d = distance(&from, target);
@@ -192,7 +194,14 @@ impl Search<'_, '_> {
                 .collect();
             (q, false)
         };
-        if !certify_motion(self.robot, self.checker, &from, &q).certified {
+        // Certify the edge in the direction a path will travel it: away
+        // from the root in the start tree, toward it in the goal tree.
+        let certificate = if toward_root {
+            certify_motion(self.robot, self.checker, &q, &from)
+        } else {
+            certify_motion(self.robot, self.checker, &from, &q)
+        };
+        if !certificate.certified {
             return Step::Trapped;
         }
         let i = tree.push(&q, near);
@@ -204,9 +213,9 @@ impl Search<'_, '_> {
     }
 
     /// Extends `tree` toward `target` until it gets there or is trapped.
-    fn connect(&self, tree: &mut Tree, target: &[f64]) -> Step {
+    fn connect(&self, tree: &mut Tree, target: &[f64], toward_root: bool) -> Step {
         loop {
-            match self.extend(tree, target) {
+            match self.extend(tree, target, toward_root) {
                 Step::Advanced(_) => continue,
                 other => return other,
             }
@@ -261,6 +270,7 @@ pub fn rrt_connect<R: Rng + ?Sized>(
     // `a` is the tree extended toward the random sample, `b` the other;
     // they swap every iteration. `a_is_start` says which is which.
     let mut a_is_start = true;
+    let mut goal_attempts = 0;
     for it in 0..config.max_iterations {
         outcome.iterations = it + 1;
         if deadline.is_some_and(|d| it % 32 == 0 && Instant::now() > d) {
@@ -281,11 +291,16 @@ pub fn rrt_connect<R: Rng + ?Sized>(
         // A new goal root now and then (always while there is none), less
         // often as the goal tree grows: sampling one can cost milliseconds.
         let every = 16 << outcome.goals.min(6);
-        if outcome.goals < config.max_goals && (goal_tree.len() == 0 || it % every == 0) {
+        if outcome.goals < config.max_goals.max(1) && (goal_tree.len() == 0 || it % every == 0) {
+            goal_attempts += 1;
             if let Some(q) = goal(rng) {
                 goal_tree.push(&q, usize::MAX);
                 outcome.goals += 1;
             } else if goal_tree.len() == 0 {
+                if goal_attempts >= MAX_EMPTY_GOAL_ATTEMPTS {
+                    // No collision-free IK solution at the goal turns up.
+                    break;
+                }
                 continue;
             }
         }
@@ -311,13 +326,13 @@ pub fn rrt_connect<R: Rng + ?Sized>(
             }
             _ => sample.iter_mut().for_each(|x| *x = random_angle(rng)),
         }
-        let reached_a = match search.extend(a, &sample) {
+        let reached_a = match search.extend(a, &sample, !a_is_start) {
             Step::Trapped => None,
             Step::Advanced(i) | Step::Reached(i) => Some(i),
         };
         if let Some(i) = reached_a {
             let q = a.node(i).to_vec();
-            if let Step::Reached(j) = search.connect(b, &q) {
+            if let Step::Reached(j) = search.connect(b, &q, a_is_start) {
                 let (si, gi) = if a_is_start { (i, j) } else { (j, i) };
                 let mut path = start_tree.branch(si);
                 let mut back = goal_tree.branch(gi);
