@@ -25,7 +25,7 @@ use crate::scene::Robot;
 
 const RANGE_FACTOR: f64 = 0.1;
 /// Goal samples to try while the goal tree is still empty.
-const MAX_EMPTY_GOAL_ATTEMPTS: usize = 8;
+const MAX_EMPTY_GOAL_ATTEMPTS: usize = 64;
 
 /// Parameters of RRT-Connect.
 #[derive(Clone, Debug, PartialEq)]
