@@ -23,7 +23,7 @@ struct Args {
 
 #[derive(Subcommand, Debug)]
 enum Task {
-    /// The main job: 1000-trial robustness runs of both planners on every scene (paper §III.A).
+    /// The main job: 1000-trial robustness runs of every planner side by side on every scene (paper §III.A).
     Robustness(robustness::RobustnessArgs),
     /// Mutation-rate sweep over base and distal rates (paper Fig. 10).
     MutationSweep(experiments::SweepArgs),
