@@ -183,12 +183,6 @@ impl Planner<'_> {
                     deadline,
                     &mut rng,
                 );
-                if std::env::var_os("HGPP_DEBUG").is_some() {
-                    eprintln!(
-                        "rrt: {} iterations, {} nodes, {} goals",
-                        out.iterations, out.nodes, out.goals
-                    );
-                }
                 match out.path {
                     Some(path) => (
                         Some(certified_chain(robot, &checker, path, Stage::RrtConnect)),
