@@ -13,7 +13,7 @@ use evaluate::experiments::{ReuseComparison, SweepCell, prepare_trials, rank_cel
 use planner::{MutationKind, Planner, PlannerConfig, Policy};
 use serde_json::json;
 
-use crate::{load, root, write};
+use crate::files::{load, root, write};
 use evaluate::charts::{BarGroup, bar_chart, heat_map};
 
 fn default_scene() -> PathBuf {

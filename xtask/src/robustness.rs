@@ -15,7 +15,7 @@ use evaluate::{
 use planner::{LmpConfig, Planner, PlannerConfig, PlannerKind, Policy, Scene};
 use serde_json::{Value, json};
 
-use crate::{load, root, scene_files, write};
+use crate::files::{load, root, scene_files, write};
 use evaluate::charts::{BarGroup, bar_chart};
 
 /// Arguments of the robustness task.

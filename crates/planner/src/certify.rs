@@ -25,7 +25,7 @@ use geometry::tolerance::EPS;
 use geometry::{Point, Segment};
 
 use crate::collision::CollisionChecker;
-use crate::kinematics::angle_difference;
+use crate::kinematics::{angle_difference, wrap};
 use crate::scene::Robot;
 
 /// Steps of t below this mean the motion grazes an obstacle: not certified.
@@ -64,7 +64,7 @@ pub fn certify_motion(
         return refused;
     }
     // One turn: huge angles would make the interpolated arm inexact.
-    let a: Vec<f64> = a.iter().map(|&x| crate::cspace::ik::wrap(x)).collect();
+    let a: Vec<f64> = a.iter().map(|&x| wrap(x)).collect();
     let a = a.as_slice();
     let deltas: Vec<f64> = a
         .iter()

@@ -61,6 +61,20 @@ pub fn angle_difference(a: f64, b: f64) -> f64 {
     if d > std::f64::consts::PI { d - tau } else { d }
 }
 
+/// `x` wrapped into `[-π, π)`.
+pub fn wrap(x: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if (-PI..PI).contains(&x) {
+        x
+    } else if (PI..3.0 * PI).contains(&x) {
+        x - TAU
+    } else if (-3.0 * PI..-PI).contains(&x) {
+        x + TAU
+    } else {
+        (x + PI).rem_euclid(TAU) - PI
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

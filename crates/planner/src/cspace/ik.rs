@@ -12,6 +12,7 @@ use geometry::Point;
 use rand::{Rng, RngExt};
 
 use crate::collision::CollisionChecker;
+use crate::kinematics::wrap;
 use crate::scene::Robot;
 
 /// Parameters of the CCD solver.
@@ -105,20 +106,6 @@ pub fn free_ik<R: Rng + ?Sized>(
 /// A uniformly random angle in `[-π, π)`.
 pub fn random_angle<R: Rng + ?Sized>(rng: &mut R) -> f64 {
     rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
-}
-
-/// `x` wrapped into `[-π, π)`.
-pub fn wrap(x: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    if (-PI..PI).contains(&x) {
-        x
-    } else if (PI..3.0 * PI).contains(&x) {
-        x - TAU
-    } else if (-3.0 * PI..-PI).contains(&x) {
-        x + TAU
-    } else {
-        (x + PI).rem_euclid(TAU) - PI
-    }
 }
 
 #[cfg(test)]

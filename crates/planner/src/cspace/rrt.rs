@@ -17,10 +17,10 @@ use std::time::Instant;
 use geometry::Point;
 use rand::{Rng, RngExt};
 
-use super::ik::{CcdConfig, ccd, random_angle, wrap};
+use super::ik::{CcdConfig, ccd, random_angle};
 use crate::certify::certify_motion;
 use crate::collision::CollisionChecker;
-use crate::kinematics::angle_difference;
+use crate::kinematics::{angle_difference, wrap};
 use crate::scene::Robot;
 
 const RANGE_FACTOR: f64 = 0.1;
