@@ -23,7 +23,7 @@ use rand::Rng;
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
 use crate::cspace::ik::{CcdConfig, ccd, free_ik};
-use crate::cspace::rrt::{RrtConfig, Sampler, rrt_connect};
+use crate::cspace::rrt::{RrtConfig, RrtOutcome, Sampler, rrt_connect};
 use crate::gpp::PathClass;
 use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
 use crate::lmp::{self, LmpFailure};
@@ -176,6 +176,7 @@ impl Planner<'_> {
                     robot,
                     &checker,
                     std::slice::from_ref(&start),
+                    &[],
                     other_starts.take(),
                     &mut sample_goal,
                     None,
@@ -183,13 +184,7 @@ impl Planner<'_> {
                     deadline,
                     &mut rng,
                 );
-                match out.path {
-                    Some(path) => (
-                        Some(certified_chain(robot, &checker, path, Stage::RrtConnect)),
-                        Stage::RrtConnect,
-                    ),
-                    None => (None, Stage::RrtConnect),
-                }
+                (certified_chain(out, Stage::RrtConnect), Stage::RrtConnect)
             }
             _ => {
                 let search = self
@@ -239,6 +234,11 @@ impl Planner<'_> {
                             robot,
                             &checker,
                             &best.configurations,
+                            &best
+                                .motions
+                                .iter()
+                                .map(|m| m.certificate)
+                                .collect::<Vec<_>>(),
                             other_starts.take(),
                             &mut sample_goal,
                             guide,
@@ -246,8 +246,7 @@ impl Planner<'_> {
                             deadline,
                             &mut rng,
                         );
-                        let chain = out.path.map(|path| {
-                            let mut chain = certified_chain(robot, &checker, path, Stage::Fallback);
+                        let chain = certified_chain(out, Stage::Fallback).map(|mut chain| {
                             // Motions kept from the classes keep their stage.
                             for (m, w) in chain
                                 .motions
@@ -417,6 +416,7 @@ impl Planner<'_> {
             robot,
             checker,
             &[from],
+            &[],
             None,
             &mut goal,
             None,
@@ -424,36 +424,23 @@ impl Planner<'_> {
             None,
             rng,
         );
-        match out.path {
-            Some(path) => {
-                let saved = chain.configurations.len();
-                for w in path.windows(2) {
-                    let certificate = certify_motion(robot, checker, &w[0], &w[1]);
-                    if !certificate.certified {
-                        chain.configurations.truncate(saved);
-                        chain.motions.truncate(saved - 1);
-                        return false;
-                    }
-                    chain.push(w[1].clone(), certificate, Stage::Repair);
-                }
-                true
-            }
-            None => false,
+        let Some(path) = out.path else {
+            return false;
+        };
+        for (q, certificate) in path.into_iter().skip(1).zip(out.certificates) {
+            chain.push(q, certificate, Stage::Repair);
         }
+        true
     }
 }
 
-/// A path of certified edges as a chain, each motion credited to `stage`.
-fn certified_chain(
-    robot: &Robot,
-    checker: &CollisionChecker<'_>,
-    path: Vec<Vec<f64>>,
-    stage: Stage,
-) -> Chain {
-    let mut chain = Chain::new(path[0].clone());
-    for w in path.windows(2) {
-        let certificate = certify_motion(robot, checker, &w[0], &w[1]);
-        chain.push(w[1].clone(), certificate, stage);
+/// The path a search found, with the certificates it proved for its edges,
+/// as a chain, each motion credited to `stage`.
+fn certified_chain(out: RrtOutcome, stage: Stage) -> Option<Chain> {
+    let mut path = out.path?.into_iter();
+    let mut chain = Chain::new(path.next()?);
+    for (q, certificate) in path.zip(out.certificates) {
+        chain.push(q, certificate, stage);
     }
-    chain
+    Some(chain)
 }

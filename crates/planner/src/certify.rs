@@ -98,7 +98,6 @@ pub fn certify_motion(
             return collision(0);
         }
     }
-    let mut clearance = vec![0.0; n];
     let mut t = 0.0_f64;
     let mut min_clearance = f64::INFINITY;
     let options = checker.options();
@@ -128,7 +127,6 @@ pub fn certify_motion(
             let reach = speed[k] * remaining + margin;
             let obstacle = checker.obstacles().segment_clearance(&link, reach + 1.0);
             let c = wall.min(obstacle) - margin;
-            clearance[k] = c;
             min_clearance = min_clearance.min(c);
             if speed[k] > 0.0 {
                 step = step.min(c / speed[k]);

@@ -18,7 +18,7 @@ use geometry::Point;
 use rand::{Rng, RngExt};
 
 use super::ik::{CcdConfig, ccd, random_angle};
-use crate::certify::certify_motion;
+use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
 use crate::kinematics::{angle_difference, wrap};
 use crate::scene::Robot;
@@ -60,6 +60,8 @@ impl Default for RrtConfig {
 pub struct RrtOutcome {
     /// The path, start first, every edge certified; `None` if not found.
     pub path: Option<Vec<Vec<f64>>>,
+    /// The certificate of each edge of the path, in order (empty without one).
+    pub certificates: Vec<MotionCertificate>,
     /// Iterations made.
     pub iterations: usize,
     /// Tree nodes in all.
@@ -74,13 +76,22 @@ pub struct RrtOutcome {
 
 /// One tree: configurations and their parents (`usize::MAX` for roots),
 /// with a copy of each configuration wrapped into `[-π, π)` for the
-/// nearest-neighbour scan.
+/// nearest-neighbour scan, and the certificate of each node's edge to its
+/// parent, taken in the direction a path travels it.
 struct Tree {
     dof: usize,
     q: Vec<f64>,
     wrapped: Vec<f64>,
     parent: Vec<usize>,
+    edge: Vec<MotionCertificate>,
 }
+
+/// The placeholder certificate of a root, which has no edge.
+const ROOT: MotionCertificate = MotionCertificate {
+    certified: true,
+    min_clearance: f64::INFINITY,
+    steps: 0,
+};
 
 impl Tree {
     fn new(dof: usize) -> Self {
@@ -89,6 +100,7 @@ impl Tree {
             q: Vec::new(),
             wrapped: Vec::new(),
             parent: Vec::new(),
+            edge: Vec::new(),
         }
     }
     fn len(&self) -> usize {
@@ -97,10 +109,11 @@ impl Tree {
     fn node(&self, i: usize) -> &[f64] {
         &self.q[i * self.dof..(i + 1) * self.dof]
     }
-    fn push(&mut self, q: &[f64], parent: usize) -> usize {
+    fn push(&mut self, q: &[f64], parent: usize, edge: MotionCertificate) -> usize {
         self.q.extend_from_slice(q);
         self.wrapped.extend(q.iter().map(|&x| wrap(x)));
         self.parent.push(parent);
+        self.edge.push(edge);
         self.len() - 1
     }
     /// The node nearest `q` in the circle metric (the first of equals).
@@ -124,15 +137,17 @@ impl Tree {
         }
         best
     }
-    /// The configurations from the root to node `i`.
-    fn branch(&self, mut i: usize) -> Vec<Vec<f64>> {
-        let mut out = vec![self.node(i).to_vec()];
+    /// The configurations from node `i` up to its root, and the
+    /// certificates of the edges between them, in that order.
+    fn branch(&self, mut i: usize) -> (Vec<Vec<f64>>, Vec<MotionCertificate>) {
+        let mut configurations = vec![self.node(i).to_vec()];
+        let mut edges = Vec::new();
         while self.parent[i] != usize::MAX {
+            edges.push(self.edge[i]);
             i = self.parent[i];
-            out.push(self.node(i).to_vec());
+            configurations.push(self.node(i).to_vec());
         }
-        out.reverse();
-        out
+        (configurations, edges)
     }
 }
 
@@ -204,7 +219,7 @@ impl Search<'_, '_> {
         if !certificate.certified {
             return Step::Trapped;
         }
-        let i = tree.push(&q, near);
+        let i = tree.push(&q, near, certificate);
         if reached {
             Step::Reached(i)
         } else {
@@ -239,6 +254,7 @@ pub fn rrt_connect<R: Rng + ?Sized>(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
     start: &[Vec<f64>],
+    start_certificates: &[MotionCertificate],
     mut other_starts: Option<Sampler<'_, R>>,
     goal: Sampler<'_, R>,
     guide: Option<&[Point]>,
@@ -254,11 +270,15 @@ pub fn rrt_connect<R: Rng + ?Sized>(
     };
     let mut start_tree = Tree::new(n);
     for (k, q) in start.iter().enumerate() {
-        start_tree.push(q, if k == 0 { usize::MAX } else { k - 1 });
+        match k.checked_sub(1) {
+            None => start_tree.push(q, usize::MAX, ROOT),
+            Some(parent) => start_tree.push(q, parent, start_certificates[parent]),
+        };
     }
     let mut goal_tree = Tree::new(n);
     let mut outcome = RrtOutcome {
         path: None,
+        certificates: Vec::new(),
         iterations: 0,
         nodes: 0,
         goals: 0,
@@ -284,7 +304,7 @@ pub fn rrt_connect<R: Rng + ?Sized>(
                 && it % every == every / 2
                 && let Some(q) = sample_start(rng)
             {
-                start_tree.push(&q, usize::MAX);
+                start_tree.push(&q, usize::MAX, ROOT);
                 outcome.starts += 1;
             }
         }
@@ -294,7 +314,7 @@ pub fn rrt_connect<R: Rng + ?Sized>(
         if outcome.goals < config.max_goals.max(1) && (goal_tree.len() == 0 || it % every == 0) {
             goal_attempts += 1;
             if let Some(q) = goal(rng) {
-                goal_tree.push(&q, usize::MAX);
+                goal_tree.push(&q, usize::MAX, ROOT);
                 outcome.goals += 1;
             } else if goal_tree.len() == 0 {
                 if goal_attempts >= MAX_EMPTY_GOAL_ATTEMPTS {
@@ -334,12 +354,23 @@ pub fn rrt_connect<R: Rng + ?Sized>(
             let q = a.node(i).to_vec();
             if let Step::Reached(j) = search.connect(b, &q, a_is_start) {
                 let (si, gi) = if a_is_start { (i, j) } else { (j, i) };
-                let mut path = start_tree.branch(si);
-                let mut back = goal_tree.branch(gi);
-                back.reverse();
+                // Root to si in the start tree, then gi (the same
+                // configuration) up to its root in the goal tree.
+                let (mut path, mut edges) = start_tree.branch(si);
+                path.reverse();
+                edges.reverse();
+                let (back, back_edges) = goal_tree.branch(gi);
                 path.extend(back.into_iter().skip(1));
-                shortcut(&search, &mut path, config.shortcut_attempts, rng);
+                edges.extend(back_edges);
+                shortcut(
+                    &search,
+                    &mut path,
+                    &mut edges,
+                    config.shortcut_attempts,
+                    rng,
+                );
                 outcome.path = Some(path);
+                outcome.certificates = edges;
                 break;
             }
         }
@@ -354,6 +385,7 @@ pub fn rrt_connect<R: Rng + ?Sized>(
 fn shortcut<R: Rng + ?Sized>(
     search: &Search<'_, '_>,
     path: &mut Vec<Vec<f64>>,
+    edges: &mut Vec<MotionCertificate>,
     attempts: usize,
     rng: &mut R,
 ) {
@@ -363,8 +395,10 @@ fn shortcut<R: Rng + ?Sized>(
         }
         let i = rng.random_range(0..path.len() - 2);
         let j = rng.random_range(i + 2..path.len());
-        if certify_motion(search.robot, search.checker, &path[i], &path[j]).certified {
+        let certificate = certify_motion(search.robot, search.checker, &path[i], &path[j]);
+        if certificate.certified {
             path.drain(i + 1..j);
+            edges.splice(i..j, [certificate]);
         }
     }
 }
