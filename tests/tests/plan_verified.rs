@@ -26,22 +26,12 @@ fn joints(base: Point, links: &[f64], angles: &[f64]) -> Vec<Point> {
 /// degrees of the largest joint change, keep every link inside the
 /// workspace and off every obstacle.
 fn assert_interpolation_free(scene: &Scene, base: Point, configs: &[Vec<f64>], step_deg: f64) {
-    let tau = std::f64::consts::TAU;
     for (i, w) in configs.windows(2).enumerate() {
-        let d: Vec<f64> = w[0]
+        for (k, q) in fixtures::joint_motion_samples(&w[0], &w[1], step_deg)
             .iter()
-            .zip(&w[1])
-            .map(|(a, b)| {
-                let x = (b - a).rem_euclid(tau);
-                if x > std::f64::consts::PI { x - tau } else { x }
-            })
-            .collect();
-        let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let n = ((largest / step_deg.to_radians()).ceil() as usize).max(1);
-        for k in 0..=n {
-            let t = k as f64 / n as f64;
-            let q: Vec<f64> = w[0].iter().zip(&d).map(|(a, x)| a + t * x).collect();
-            let arm = joints(base, &scene.robot().links, &q);
+            .enumerate()
+        {
+            let arm = joints(base, &scene.robot().links, q);
             for link in arm.windows(2).map(|p| Segment::new(p[0], p[1])) {
                 assert!(
                     scene.workspace().contains_segment_strictly(&link)
@@ -50,7 +40,7 @@ fn assert_interpolation_free(scene: &Scene, base: Point, configs: &[Vec<f64>], s
                             .polygons()
                             .iter()
                             .all(|o| !o.intersects_segment(&link)),
-                    "motion {i} collides at t = {t}"
+                    "motion {i} collides at sample {k}"
                 );
             }
         }

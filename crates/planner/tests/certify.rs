@@ -18,22 +18,9 @@ fn sampled_free(
     b: &[f64],
     step_deg: f64,
 ) -> bool {
-    let tau = std::f64::consts::TAU;
-    let d: Vec<f64> = a
+    fixtures::joint_motion_samples(a, b, step_deg)
         .iter()
-        .zip(b)
-        .map(|(x, y)| {
-            let d = (y - x).rem_euclid(tau);
-            if d > std::f64::consts::PI { d - tau } else { d }
-        })
-        .collect();
-    let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let n = ((largest / step_deg.to_radians()).ceil() as usize).max(1);
-    (0..=n).all(|i| {
-        let t = i as f64 / n as f64;
-        let q: Vec<f64> = a.iter().zip(&d).map(|(x, dx)| x + t * dx).collect();
-        !c.collides(&robot.joint_points(&q))
-    })
+        .all(|q| !c.collides(&robot.joint_points(q)))
 }
 
 fn options(kind: u8) -> CollisionOptions {
