@@ -47,6 +47,22 @@ fn assert_interpolation_free(scene: &Scene, base: Point, configs: &[Vec<f64>], s
     }
 }
 
+/// The plan's configurations, as joint-angle lists.
+fn configurations(plan: &Value) -> Vec<Vec<f64>> {
+    plan["configurations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            c.as_array()
+                .unwrap()
+                .iter()
+                .map(|a| a.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
 fn point(v: &Value) -> Point {
     pt(v[0].as_f64().unwrap(), v[1].as_f64().unwrap())
 }
@@ -61,18 +77,7 @@ fn verify(scene: &Scene, plan: &Value) {
     let base = point(&plan["base"]);
     let start = point(&plan["start"]);
     let goal = point(&plan["goal"]);
-    let configs: Vec<Vec<f64>> = plan["configurations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| {
-            c.as_array()
-                .unwrap()
-                .iter()
-                .map(|a| a.as_f64().unwrap())
-                .collect()
-        })
-        .collect();
+    let configs = configurations(plan);
     assert!(configs.len() >= 2);
     let obstacles: &[Polygon] = scene.obstacles().polygons();
     let ws: Workspace = scene.workspace();
@@ -368,18 +373,7 @@ fn continuous_plans_interpolate_without_collision() {
     verify(&s, &plan);
     assert_eq!(plan["continuous_valid"], true);
     let base = point(&plan["base"]);
-    let configs: Vec<Vec<f64>> = plan["configurations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| {
-            c.as_array()
-                .unwrap()
-                .iter()
-                .map(|a| a.as_f64().unwrap())
-                .collect()
-        })
-        .collect();
+    let configs = configurations(&plan);
     assert_interpolation_free(&s, base, &configs, 0.25);
 }
 
@@ -454,12 +448,7 @@ fn a_plan_from_a_start_configuration_begins_there() {
     let path = scene("large-obstacle");
     let s = Scene::load(&path).unwrap();
     let (_, first) = plan_json(&["plan", path.to_str().unwrap(), "--json"]);
-    let q0: Vec<f64> = first["configurations"][0]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|a| a.as_f64().unwrap())
-        .collect();
+    let q0 = configurations(&first).swap_remove(0);
     let angles = q0
         .iter()
         .map(|a| a.to_string())
@@ -565,12 +554,7 @@ fn a_scene_query_may_give_a_start_configuration() {
     let (status, plan) = plan_json(&["plan", good.to_str().unwrap(), "--json"]);
     assert_eq!(status, 0, "{plan}");
     verify(&s, &plan);
-    let first: Vec<f64> = plan["configurations"][0]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|a| a.as_f64().unwrap())
-        .collect();
+    let first = configurations(&plan).swap_remove(0);
     assert_eq!(first.as_slice(), s.start_config().unwrap());
     let bad = dir.join("bad.ron");
     std::fs::write(&bad, with("0.1, 0.2")).unwrap();
