@@ -133,7 +133,9 @@ impl Planner<'_> {
         Err(best)
     }
 
-    /// hgpp's planner or the RRT-Connect baseline, by the configured kind.
+    /// hgpp's planner or the RRT-Connect baseline, by the configured kind, on
+    /// a query its callers checked (`check_query`, or
+    /// `check_start_configuration` for a start configuration).
     pub(crate) fn plan_certified(
         &self,
         robot: &Robot,
@@ -142,7 +144,6 @@ impl Planner<'_> {
         seed: u64,
     ) -> Result<Plan, QueryError> {
         let t0 = Instant::now();
-        self.check_query(robot, query)?;
         let cfg = &self.config;
         let deadline = cfg.time_limit.map(|limit| t0 + limit);
         let checker = CollisionChecker::new(self.scene, cfg.lmp.collision);

@@ -419,6 +419,7 @@ impl<'a> Planner<'a> {
         match self.config.kind {
             PlannerKind::Paper => self.plan_paper(robot, query, seed),
             PlannerKind::Hgpp | PlannerKind::RrtConnect => {
+                self.check_query(robot, query)?;
                 self.plan_certified(robot, query, None, seed)
             }
         }
