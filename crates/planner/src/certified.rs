@@ -22,7 +22,7 @@ use rand::Rng;
 
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
-use crate::cspace::ik::{CcdConfig, ccd, free_ik};
+use crate::cspace::ik::{CcdConfig, ccd, free_ik, near_ik, sampled_ik};
 use crate::cspace::rrt::{RrtConfig, RrtOutcome, Sampler, rrt_connect};
 use crate::gpp::PathClass;
 use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
@@ -34,6 +34,20 @@ use crate::scene::{Query, Robot};
 const HGPP_CLASSES: usize = 1;
 /// Random restarts of the CCD inverse kinematics per goal sample.
 const GOAL_SAMPLE_RESTARTS: usize = 100;
+/// Attempts of the sampled (analytic-tail) IK in a thorough search.
+const SAMPLED_IK_ATTEMPTS: usize = 3000;
+/// Attempts of the sampled IK for a further goal or start root, once the
+/// search has one: another root helps, but is not worth milliseconds.
+const QUICK_IK_ATTEMPTS: usize = 300;
+
+/// How hard [`Planner::thorough_ik`] tries.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum IkEffort {
+    /// The sampled IK, briefly.
+    Quick,
+    /// The sampled IK, CCD restarts, then GA runs.
+    Thorough { ga_runs: usize },
+}
 /// GA runs behind CCD for the start configuration: a start the trial
 /// protocol found reachable with one GA run should not be given up on.
 const START_GA_RUNS: usize = 12;
@@ -98,23 +112,36 @@ impl Planner<'_> {
         Ok(query)
     }
 
-    /// A collision-free configuration reaching `point`: CCD from a few
-    /// random restarts (microseconds each), then up to `ga_runs` runs of the
-    /// GA start IK, which searches around obstacles where CCD's solutions
-    /// collide; a GA solution is refined by CCD when that stays free. The
-    /// error is the best distance the GA reached.
+    /// A collision-free configuration reaching `point`. The sampled
+    /// (analytic-tail) IK first, about a microsecond an attempt; with
+    /// [`IkEffort::Thorough`], then CCD from random restarts and up to
+    /// `ga_runs` runs of the GA start IK, which searches around obstacles
+    /// where the others' solutions collide; a GA solution is refined by CCD
+    /// when that stays free. The error is the best distance the GA reached
+    /// (infinite when it did not run).
     pub(crate) fn thorough_ik<R: Rng + ?Sized>(
         &self,
         robot: &Robot,
         checker: &CollisionChecker<'_>,
         point: Point,
-        ga_runs: usize,
+        effort: IkEffort,
         rng: &mut R,
     ) -> Result<Vec<f64>, f64> {
+        let tolerance = self.config.ccd.tolerance;
+        let ga_runs = match effort {
+            IkEffort::Quick => {
+                return sampled_ik(robot, checker, point, QUICK_IK_ATTEMPTS, tolerance, rng)
+                    .ok_or(f64::INFINITY);
+            }
+            IkEffort::Thorough { ga_runs } => ga_runs,
+        };
         let quick = CcdConfig {
             restarts: GOAL_SAMPLE_RESTARTS,
             ..self.config.ccd
         };
+        if let Some(q) = sampled_ik(robot, checker, point, SAMPLED_IK_ATTEMPTS, tolerance, rng) {
+            return Ok(q);
+        }
         if let Some(q) = free_ik(robot, checker, point, None, &quick, rng) {
             return Ok(q);
         }
@@ -152,7 +179,15 @@ impl Planner<'_> {
         let start_is_a_point = start.is_none();
         let start = match start {
             Some(q) => q.to_vec(),
-            None => match self.thorough_ik(robot, &checker, query.start, START_GA_RUNS, &mut rng) {
+            None => match self.thorough_ik(
+                robot,
+                &checker,
+                query.start,
+                IkEffort::Thorough {
+                    ga_runs: START_GA_RUNS,
+                },
+                &mut rng,
+            ) {
                 Ok(q) => q,
                 Err(distance) => {
                     plan.failure = Some(PlanFailure::UnreachableStart { distance });
@@ -161,12 +196,23 @@ impl Planner<'_> {
                 }
             },
         };
+        // The first goal configuration thoroughly, further ones quickly.
+        let mut goals_found = 0;
         let mut sample_goal = |rng: &mut rand_chacha::ChaCha8Rng| {
-            self.thorough_ik(robot, &checker, query.goal, 1, rng).ok()
+            let effort = match goals_found {
+                0 => IkEffort::Thorough { ga_runs: 1 },
+                _ => IkEffort::Quick,
+            };
+            let q = self
+                .thorough_ik(robot, &checker, query.goal, effort, rng)
+                .ok();
+            goals_found += usize::from(q.is_some());
+            q
         };
         // Other start configurations, when the start is a point.
         let mut sample_start = |rng: &mut rand_chacha::ChaCha8Rng| {
-            self.thorough_ik(robot, &checker, query.start, 1, rng).ok()
+            self.thorough_ik(robot, &checker, query.start, IkEffort::Quick, rng)
+                .ok()
         };
         let mut other_starts: Option<Sampler<'_, rand_chacha::ChaCha8Rng>> =
             start_is_a_point.then_some(&mut sample_start);
@@ -326,7 +372,7 @@ impl Planner<'_> {
             evaluations: 0,
             finished_after: std::time::Duration::ZERO,
         };
-        let near_ik = CcdConfig {
+        let near_ik_cfg = CcdConfig {
             restarts: GOAL_SAMPLE_RESTARTS,
             ..cfg.ccd
         };
@@ -341,7 +387,9 @@ impl Planner<'_> {
                 // Near the previous configuration first (small motions),
                 // then from random restarts; where CCD finds nothing free the
                 // fallback's search does better than a GA here.
-                match free_ik(robot, checker, goal, Some(&previous), &near_ik, rng) {
+                let found = near_ik(robot, checker, goal, &previous, cfg.ccd.tolerance, rng)
+                    .or_else(|| free_ik(robot, checker, goal, Some(&previous), &near_ik_cfg, rng));
+                match found {
                     Some(q) => q,
                     None => {
                         attempt.failure = Some(LmpFailure::NoFreeConfiguration { goal: g });

@@ -98,72 +98,98 @@ pub fn certify_motion(
             return collision(0);
         }
     }
-    let mut t = 0.0_f64;
-    let mut min_clearance = f64::INFINITY;
+    // The start must be free (the probes did not look at it); from a free
+    // configuration no link can enter an obstacle without first closing its
+    // clearance, which the bounds below forbid.
+    if collides_at(0.0, &mut angles, &mut points) {
+        return collision(0);
+    }
     let options = checker.options();
     // The checker's thin-link tests are fuzzy by a few EPS (inflated boxes,
     // near-collinear touching), so the margin covers 4 EPS.
     let margin = options.link_radius + 4.0 * EPS;
     let ws = checker.workspace();
+    // One bound per link (against walls and obstacles) and, with
+    // self-collision, one per pair of non-adjacent links; each is proven
+    // free up to its own `until`. A step goes to the earliest `until` and
+    // renews only the bounds that end there: a link far from everything
+    // keeps its long certificate while one near an obstacle takes small
+    // steps, so a motion costs about one clearance per step, not one per
+    // link.
+    let pairs: Vec<(usize, usize)> = if options.self_collision {
+        (0..n)
+            .flat_map(|j| (j + 2..n).map(move |k| (j, k)))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut until = vec![0.0_f64; n + pairs.len()];
+    let mut min_clearance = f64::INFINITY;
+    let mut t = 0.0_f64;
     for steps in 1..=MAX_STEPS {
-        if collides_at(t, &mut angles, &mut points) {
-            return collision(steps);
+        if steps > 1 {
+            for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
+                *x = start + t * d;
+            }
+            robot.joint_points_into(&angles, &mut points);
         }
         let remaining = 1.0 - t;
-        let mut step = f64::INFINITY;
-        for k in 0..n {
-            let link = Segment::new(points[k], points[k + 1]);
-            // Walls: the checker tests the joints (the workspace is convex,
-            // so joints inside keep links inside). Joint k + 1 ends link k
-            // and moves no faster than it.
-            let tip = points[k + 1];
-            let wall = tip
-                .x
-                .min(tip.y)
-                .min(ws.width - tip.x)
-                .min(ws.height - tip.y);
-            // Obstacles farther than this link can travel in the rest of the
-            // motion need no exact distance.
-            let reach = speed[k] * remaining + margin;
-            let obstacle = checker.obstacles().segment_clearance(&link, reach + 1.0);
-            let c = wall.min(obstacle) - margin;
+        for (b, end) in until.iter_mut().enumerate() {
+            if *end > t {
+                continue;
+            }
+            let (c, speed) = if b < n {
+                let k = b;
+                let link = Segment::new(points[k], points[k + 1]);
+                // Walls: the checker tests the joints (the workspace is
+                // convex, so joints inside keep links inside). Joint k + 1
+                // ends link k and moves no faster than it.
+                let tip = points[k + 1];
+                let wall = tip
+                    .x
+                    .min(tip.y)
+                    .min(ws.width - tip.x)
+                    .min(ws.height - tip.y);
+                // Obstacles farther than this link can travel in the rest
+                // of the motion need no exact distance.
+                let reach = speed[k] * remaining + margin;
+                let obstacle = checker.obstacles().segment_clearance(&link, reach + 1.0);
+                (wall.min(obstacle) - margin, speed[k])
+            } else {
+                let (j, k) = pairs[b - n];
+                let d = geometry::segment_distance(
+                    &Segment::new(points[j], points[j + 1]),
+                    &Segment::new(points[k], points[k + 1]),
+                ) - 2.0 * options.link_radius
+                    - EPS;
+                (d, speed[j] + speed[k])
+            };
             min_clearance = min_clearance.min(c);
-            if speed[k] > 0.0 {
-                step = step.min(c / speed[k]);
+            let step = if speed > 0.0 {
+                c / speed
+            } else {
+                f64::INFINITY
+            };
+            if step.is_nan() || step < MIN_STEP || c <= 0.0 {
+                // The motion grazes an obstacle here (or the bound is lost).
+                return MotionCertificate {
+                    certified: false,
+                    min_clearance,
+                    steps,
+                };
             }
+            *end = t + step;
         }
-        if options.self_collision {
-            for j in 0..n {
-                for k in j + 2..n {
-                    let d = geometry::segment_distance(
-                        &Segment::new(points[j], points[j + 1]),
-                        &Segment::new(points[k], points[k + 1]),
-                    ) - 2.0 * options.link_radius
-                        - EPS;
-                    min_clearance = min_clearance.min(d);
-                    let relative = speed[j] + speed[k];
-                    if relative > 0.0 {
-                        step = step.min(d / relative);
-                    }
-                }
-            }
-        }
-        if step > remaining {
-            // Nothing can reach an obstacle before t = 1 (strictly).
+        let next = until.iter().fold(f64::INFINITY, |m, &u| m.min(u));
+        if next > 1.0 {
+            // No bound ends before t = 1 (strictly): free throughout.
             return MotionCertificate {
                 certified: true,
                 min_clearance,
                 steps,
             };
         }
-        if step.is_nan() || step < MIN_STEP {
-            return MotionCertificate {
-                certified: false,
-                min_clearance,
-                steps,
-            };
-        }
-        t += step;
+        t = next;
     }
     MotionCertificate {
         certified: false,

@@ -91,6 +91,27 @@ impl<'a> CollisionChecker<'a> {
     }
 }
 
+impl CollisionChecker<'_> {
+    /// Whether the one link from `a` to `b` collides with an obstacle, or
+    /// its far joint `b` with a wall: the test [`Self::collides`] makes of
+    /// each link, for building an arm link by link (self-collision aside).
+    #[inline]
+    pub(crate) fn link_collides(&self, a: Point, b: Point) -> bool {
+        let r = self.options.link_radius;
+        let ws = &self.workspace;
+        let m = r + geometry::tolerance::EPS;
+        if b.x <= m || b.y <= m || b.x >= ws.width - m || b.y >= ws.height - m {
+            return true;
+        }
+        let link = Segment::new(a, b);
+        if r > 0.0 {
+            self.obstacles.capsule_hits(&link, r)
+        } else {
+            self.obstacles.segment_hits(&link)
+        }
+    }
+}
+
 /// Whether two non-adjacent links of the chain come within `2 r` of each other.
 fn self_intersects(points: &[Point], r: f64) -> bool {
     let n = points.len().saturating_sub(1);

@@ -103,6 +103,175 @@ pub fn free_ik<R: Rng + ?Sized>(
     None
 }
 
+/// A collision-free configuration reaching `target` exactly, drawn close to
+/// uniformly over the arm's self-motion manifold: random angles for every
+/// joint but the last two, then the last two links closed analytically
+/// (two-link inverse kinematics, either elbow). The proximal links are laid
+/// one by one, a joint redrawn while its link collides. Where the wrist falls
+/// out of the two links' annulus around the target, a few CCD sweeps of the
+/// proximal joints pull it to a random point of the annulus first. Each
+/// attempt costs one forward kinematics and one collision check (about a
+/// microsecond for six links), against CCD's tens of sweeps, and its
+/// solutions are spread over every arm shape, not curled at the target the
+/// way CCD's are, so in clutter far more of them are free.
+pub fn sampled_ik<R: Rng + ?Sized>(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    target: Point,
+    attempts: usize,
+    tolerance: f64,
+    rng: &mut R,
+) -> Option<Vec<f64>> {
+    let n = robot.dof();
+    if n < 2 {
+        return None;
+    }
+    let (a, b) = (robot.links[n - 2], robot.links[n - 1]);
+    let (inner, outer) = ((a - b).abs(), a + b);
+    let proximal = Robot {
+        base: robot.base,
+        links: robot.links[..n - 2].to_vec(),
+    };
+    // The aim lies at least 5% of the annulus's width inside it, so the
+    // wrist need only come within 4% of the width: a few sweeps.
+    let pull = CcdConfig {
+        tolerance: 0.04 * (outer - inner),
+        max_sweeps: 8,
+        restarts: 0,
+    };
+    let mut q = vec![0.0; n];
+    let mut points = Vec::with_capacity(n + 1);
+    'attempt: for _ in 0..attempts {
+        // The proximal links one by one, each joint redrawn a few times
+        // while its link collides: near a wall or an obstacle most random
+        // angles fail, and one bad joint should not waste the others.
+        let (mut p, mut heading) = (robot.base, 0.0_f64);
+        for (angle, &length) in q[..n - 2].iter_mut().zip(&robot.links) {
+            let mut placed = false;
+            for _ in 0..LINK_REDRAWS {
+                *angle = random_angle(rng);
+                let (s, c) = (heading + *angle).sin_cos();
+                let next = p + geometry::Vector2::new(c, s) * length;
+                if !checker.link_collides(p, next) {
+                    (p, heading, placed) = (next, heading + *angle, true);
+                    break;
+                }
+            }
+            if !placed {
+                continue 'attempt;
+            }
+        }
+        q[n - 2..].iter_mut().for_each(|x| *x = random_angle(rng));
+        let d = (target - p).norm();
+        if n > 2 && !(d > inner && d < outer) {
+            // A random point of the annulus, then the proximal joints to it.
+            let r = inner + (outer - inner) * rng.random_range(0.05..0.95);
+            let phi = random_angle(rng);
+            let aim = target + geometry::Vector2::new(r * phi.cos(), r * phi.sin());
+            ccd(&proximal, aim, &mut q[..n - 2], &pull);
+        }
+        if !close_tail(robot, &proximal, &mut q, target, rng.random_bool(0.5)) {
+            continue;
+        }
+        robot.joint_points_into(&q, &mut points);
+        if (points[n] - target).norm() < tolerance && !checker.collides(&points) {
+            return Some(q);
+        }
+    }
+    None
+}
+
+/// Draws of one joint of [`sampled_ik`] before the attempt is given up.
+const LINK_REDRAWS: usize = 8;
+
+/// The closure of the last two links: sets `q[n−2]` and `q[n−1]` so that the
+/// end effector reaches `target` from the wrist that `q[..n−2]` places,
+/// with the elbow bent the way `elbow_up` says. `false` if the wrist is out
+/// of the two links' reach.
+fn close_tail(
+    robot: &Robot,
+    proximal: &Robot,
+    q: &mut [f64],
+    target: Point,
+    elbow_up: bool,
+) -> bool {
+    let n = q.len();
+    let (a, b) = (robot.links[n - 2], robot.links[n - 1]);
+    let wrist = proximal.end_effector(&q[..n - 2]);
+    let v = target - wrist;
+    let d = v.norm();
+    if !(d >= (a - b).abs() && d <= a + b) {
+        return false;
+    }
+    let heading: f64 = q[..n - 2].iter().sum();
+    let cos_elbow = ((d * d - a * a - b * b) / (2.0 * a * b)).clamp(-1.0, 1.0);
+    let elbow = if elbow_up {
+        cos_elbow.acos()
+    } else {
+        -cos_elbow.acos()
+    };
+    let shoulder = v.y.atan2(v.x) - (b * elbow.sin()).atan2(a + b * elbow.cos());
+    q[n - 2] = wrap(shoulder - heading);
+    q[n - 1] = wrap(elbow);
+    true
+}
+
+/// A collision-free configuration reaching `target` close to `previous`
+/// in joint space: the proximal joints of `previous` perturbed by up to
+/// ±σ, for σ growing from a small value, and the last two links closed
+/// exactly (the elbow as in `previous` first); of the free solutions at the
+/// first σ that yields any, the nearest to `previous`. Where CCD from
+/// `previous` curls the arm into an obstacle, this finds the small motion
+/// around it that tracking a path needs.
+pub fn near_ik<R: Rng + ?Sized>(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    target: Point,
+    previous: &[f64],
+    tolerance: f64,
+    rng: &mut R,
+) -> Option<Vec<f64>> {
+    let n = robot.dof();
+    if n < 3 {
+        return None;
+    }
+    let proximal = Robot {
+        base: robot.base,
+        links: robot.links[..n - 2].to_vec(),
+    };
+    let elbow_up = wrap(previous[n - 1]) >= 0.0;
+    let mut q = previous.to_vec();
+    let mut points = Vec::with_capacity(n + 1);
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for sigma in NEAR_IK_SIGMAS {
+        for m in 0..NEAR_IK_SAMPLES {
+            for (x, &p) in q[..n - 2].iter_mut().zip(&previous[..n - 2]) {
+                *x = p + rng.random_range(-sigma..=sigma);
+            }
+            let elbow = if m % 4 == 3 { !elbow_up } else { elbow_up };
+            if !close_tail(robot, &proximal, &mut q, target, elbow) {
+                continue;
+            }
+            robot.joint_points_into(&q, &mut points);
+            if (points[n] - target).norm() < tolerance && !checker.collides(&points) {
+                let d = super::rrt::distance(previous, &q);
+                if best.as_ref().is_none_or(|(bd, _)| d < *bd) {
+                    best = Some((d, q.clone()));
+                }
+            }
+        }
+        if best.is_some() {
+            break;
+        }
+    }
+    best.map(|(_, q)| q)
+}
+
+/// The perturbation scales of [`near_ik`], radians per joint.
+const NEAR_IK_SIGMAS: [f64; 5] = [0.05, 0.15, 0.4, 1.0, std::f64::consts::PI];
+/// Samples per scale.
+const NEAR_IK_SAMPLES: usize = 64;
+
 /// A uniformly random angle in `[-π, π)`.
 pub fn random_angle<R: Rng + ?Sized>(rng: &mut R) -> f64 {
     rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
@@ -132,6 +301,71 @@ mod tests {
             assert!((tip - target).norm() < 1e-4);
             assert!(!c.collides(&s.robot().joint_points(&sol)));
         }
+    }
+
+    /// The two narrow-passage query points, and the scene's checker.
+    fn narrow_passage() -> Scene {
+        Scene::load(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/narrow-passage.ron"
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn sampled_ik_solutions_reach_the_target_exactly_and_are_free() {
+        let s = narrow_passage();
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        let q = s.query().unwrap();
+        let mut shapes = Vec::new();
+        for target in [q.start, q.goal] {
+            for _ in 0..20 {
+                let sol = sampled_ik(s.robot(), &c, target, 3000, 1e-6, &mut rng).expect("free IK");
+                let points = s.robot().joint_points(&sol);
+                assert!((points[points.len() - 1] - target).norm() < 1e-9);
+                // Re-checked link by link against the obstacles' polygons.
+                for w in points.windows(2) {
+                    let link = geometry::Segment::new(w[0], w[1]);
+                    assert!(
+                        !s.obstacles()
+                            .polygons()
+                            .iter()
+                            .any(|p| p.intersects_segment(&link))
+                    );
+                }
+                shapes.push(sol);
+            }
+        }
+        // Spread over the self-motion manifold, not one shape twenty times.
+        let far = shapes[..20]
+            .iter()
+            .flat_map(|a| {
+                shapes[..20]
+                    .iter()
+                    .map(move |b| crate::cspace::rrt::distance(a, b))
+            })
+            .fold(0.0_f64, f64::max);
+        assert!(far > 1.0, "largest joint distance between solutions {far}");
+    }
+
+    #[test]
+    fn near_ik_moves_the_joints_less_than_a_fresh_solution() {
+        let s = narrow_passage();
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let q = s.query().unwrap();
+        let from = sampled_ik(s.robot(), &c, q.start, 3000, 1e-9, &mut rng).unwrap();
+        // A target a small step away from the start.
+        let target = q.start + (q.goal - q.start).normalize() * 0.5;
+        let near = near_ik(s.robot(), &c, target, &from, 1e-9, &mut rng).expect("a near solution");
+        assert!((s.robot().end_effector(&near) - target).norm() < 1e-9);
+        assert!(!c.collides(&s.robot().joint_points(&near)));
+        let moved = crate::cspace::rrt::distance(&from, &near);
+        assert!(
+            moved < 1.0,
+            "joints moved {moved} rad in all for a 0.5 step"
+        );
     }
 
     #[test]
