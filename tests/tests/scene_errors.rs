@@ -327,3 +327,82 @@ fn a_workspace_beyond_the_tolerance_range_is_rejected() {
         &["workspace width", "rescale"],
     );
 }
+
+/// A valid file must load, however odd its comments and strings.
+fn assert_accepted(test: &str, text: &str) {
+    let dir = temp_dir(test);
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, text).unwrap();
+    let out = hgpp(&["check", file.to_str().unwrap()]);
+    assert_eq!(out.status, 0, "stderr: {}", out.stderr);
+}
+
+#[test]
+fn regression_deeply_nested_block_comments_do_not_crash() {
+    // Valid RON: block comments nest. The position scanner used to end the
+    // comment at the first `*/` and recurse into the brackets after it
+    // until the stack overflowed.
+    let comment = format!(
+        "{}{}{}",
+        "/* [ ( ".repeat(20_000),
+        "x",
+        " */".repeat(20_000)
+    );
+    let text = Case::default()
+        .text()
+        .replace("name: \"bad\",", &format!("{comment}\n    name: \"bad\","));
+    assert_accepted("nested_comments", &text);
+    // And a problem after such a comment still gets its line and column.
+    let bad = text.replace("links: [5.0, 5.0, 5.0]", "links: [5.0, -5.0, 5.0]");
+    assert_rejected(
+        "nested_comments_position",
+        &bad,
+        9,
+        44,
+        &["link 1", "positive"],
+    );
+}
+
+#[test]
+fn regression_raw_strings_holding_brackets_do_not_crash() {
+    let name = format!("r#\"{}\"#", "[(".repeat(50_000));
+    let text = Case::default().text().replace("\"bad\"", &name);
+    assert_accepted("raw_string", &text);
+}
+
+#[test]
+fn regression_an_endless_input_is_capped_not_read_until_memory_runs_out() {
+    let out = hgpp(&["check", "/dev/zero"]);
+    assert_eq!(out.status, 1, "stderr: {}", out.stderr);
+    assert!(out.stderr.contains("/dev/zero"), "{}", out.stderr);
+    assert!(out.stderr.contains("larger than 16 MiB"), "{}", out.stderr);
+}
+
+#[test]
+fn a_file_that_is_not_utf8_is_an_error_not_a_panic() {
+    let dir = temp_dir("not_utf8");
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, b"(name: \"\xff\xfe\")").unwrap();
+    let out = hgpp(&["check", file.to_str().unwrap()]);
+    assert_eq!(out.status, 1, "stderr: {}", out.stderr);
+    assert!(out.stderr.contains("not UTF-8"), "{}", out.stderr);
+}
+
+#[test]
+fn regression_a_zero_nan_or_huge_cutoff_is_a_usage_error_echoing_the_input() {
+    for c in ["0", "-1", "nan", "inf", "1e300", "far"] {
+        let out = hgpp(&[
+            "graph",
+            hgpp_tests::root()
+                .join("scenes/narrow-passage.ron")
+                .to_str()
+                .unwrap(),
+            "--json",
+            &format!("--cutoff={c}"),
+        ]);
+        assert_eq!(out.status, 2, "--cutoff {c}: {}", out.stderr);
+        assert!(out.stderr.contains("--cutoff"), "{}", out.stderr);
+        // The text as given, not 301 digits of 1e300.
+        assert!(out.stderr.len() < 400, "{}", out.stderr);
+    }
+}

@@ -5,6 +5,7 @@
 //! tasks rerun the paper's experiments (§III) and regenerate every figure in
 //! docs/.
 
+mod corridors;
 mod experiments;
 mod files;
 mod robustness;
@@ -25,6 +26,8 @@ struct Args {
 enum Task {
     /// The main job: 1000-trial robustness runs of every planner side by side on every scene (paper §III.A).
     Robustness(robustness::RobustnessArgs),
+    /// Long arms (10-30 links) threading OMPL's planar-manipulator corridor, the certified planners side by side.
+    Corridors(corridors::CorridorArgs),
     /// Mutation-rate sweep over base and distal rates (paper Fig. 10).
     MutationSweep(experiments::SweepArgs),
     /// Joint variation with population reuse vs random initial populations (paper Fig. 11).
@@ -43,6 +46,7 @@ fn main() -> std::process::ExitCode {
             Ok(())
         }
         Some(Task::Robustness(a)) => robustness::run(&a),
+        Some(Task::Corridors(a)) => corridors::run(&a),
         Some(Task::MutationSweep(a)) => experiments::mutation_sweep(&a),
         Some(Task::JointVariation(a)) => experiments::joint_variation(&a),
         Some(Task::Figures) => figures(),

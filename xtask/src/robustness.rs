@@ -231,6 +231,23 @@ fn progress_bar(n: usize) -> Option<indicatif::ProgressBar> {
 }
 
 fn print_table(scene: &Scene, summaries: &[Summary], wall: f64) {
+    print_rows(summaries);
+    if let Some((short, all, t)) = paper_figures(scene.name()) {
+        println!(
+            "  {:<12} {:>10} {:>10} {:>10} {:>8.1}ms {:>10}   (Java, 2.6 GHz Core i5; shortest {short}/1000)",
+            "the paper",
+            format!("{all}/1000"),
+            "-",
+            "-",
+            t * 1e3,
+            "-"
+        );
+    }
+    println!("  wall time {wall:.1} s");
+}
+
+/// The header and one row per planner: solved, certified, times, failures.
+pub fn print_rows(summaries: &[Summary]) {
     println!(
         "  {:<12} {:>10} {:>10} {:>10} {:>10} {:>10}   failures",
         "planner", "solved", "certified", "median", "mean", "p95"
@@ -256,18 +273,6 @@ fn print_table(scene: &Scene, summaries: &[Summary], wall: f64) {
             }
         );
     }
-    if let Some((short, all, t)) = paper_figures(scene.name()) {
-        println!(
-            "  {:<12} {:>10} {:>10} {:>10} {:>8.1}ms {:>10}   (Java, 2.6 GHz Core i5; shortest {short}/1000)",
-            "the paper",
-            format!("{all}/1000"),
-            "-",
-            "-",
-            t * 1e3,
-            "-"
-        );
-    }
-    println!("  wall time {wall:.1} s");
 }
 
 /// What one scene's run was: for the files that describe it.

@@ -47,11 +47,9 @@ pub(crate) fn graph(
     io: &mut Io<'_>,
 ) -> Result<()> {
     let scene = load(scene_path)?;
-    // Beyond a few arm lengths the number of classes explodes (195,000 at
-    // 10 on narrow-passage) while no arm could follow such paths.
-    if !(cutoff.is_finite() && cutoff > 0.0 && cutoff <= 6.0) {
-        bail!("--cutoff must lie in (0, 6] arm lengths, found {cutoff}");
-    }
+    // The command line checked the cutoff (0, 6]: beyond a few arm lengths
+    // the number of classes explodes (195,000 at 10 on narrow-passage)
+    // while no arm could follow such paths.
     let gpp = GlobalPlanner::new(&scene)?;
     let query = if start.is_some() || goal.is_some() || scene.query().is_some() {
         Some(query_of(&scene, scene_path, start, goal)?)

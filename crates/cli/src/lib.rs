@@ -65,8 +65,8 @@ enum Command {
         /// Print free links, nodes, edges and class paths as one JSON object.
         #[arg(long)]
         json: bool,
-        /// Path length cutoff in arm lengths.
-        #[arg(long, default_value_t = 2.5)]
+        /// Path length cutoff in arm lengths, in (0, 6].
+        #[arg(long, default_value_t = 2.5, value_parser = parse_cutoff, allow_hyphen_values = true)]
         cutoff: f64,
         /// Path enumeration: best-first (exact per class) or depth-first (the paper's).
         #[arg(long, value_enum, default_value_t = SearchArg::BestFirst)]
@@ -199,6 +199,21 @@ fn parse_seconds(s: &str) -> std::result::Result<std::time::Duration, String> {
         .ok()
         .filter(|d| d.as_secs() <= 1_000_000)
         .ok_or_else(|| format!("the time limit of `{s}` seconds is out of range (at most 1e6)"))
+}
+
+/// The GPP's path-length cutoff in arm lengths: a number in (0, 6]. Above
+/// 6 the class search explodes on cluttered scenes; the paper uses 2.5.
+fn parse_cutoff(s: &str) -> std::result::Result<f64, String> {
+    let c: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number of arm lengths"))?;
+    if !(c.is_finite() && c > 0.0 && c <= 6.0) {
+        return Err(format!(
+            "the cutoff must lie in (0, 6] arm lengths, found `{s}`"
+        ));
+    }
+    Ok(c)
 }
 
 /// Joint angles given on the command line, in radians.

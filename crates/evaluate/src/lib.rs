@@ -11,6 +11,8 @@
 //! - [`summary`]: solved counts, times and failure kinds per planner.
 //! - [`experiments`]: the paper's GA experiments (§III.B): the mutation-rate
 //!   sweep and population reuse against random initial populations.
+//! - [`corridors`]: the long-arm corridor benchmark (OMPL's planar
+//!   manipulator "corridor"), arms of 10 to 30 links from a straight start.
 //! - [`charts`]: SVG bar charts and heat maps of results.
 //! - the function [`benchmark_log`]: records as an OMPL benchmark log (through the
 //!   `ompl-log` crate), for Planner Arena.
@@ -35,6 +37,7 @@
 //! ```
 
 pub mod charts;
+pub mod corridors;
 pub mod experiments;
 mod ompl;
 pub mod run;

@@ -32,6 +32,9 @@ use crate::scene::{Query, Robot};
 
 /// Classes hgpp follows before its fallback.
 const HGPP_CLASSES: usize = 1;
+/// The spacing of hgpp's intermediate goals, in mean link lengths (0.3 of a
+/// link is 2.4 on narrow-passage, near the paper's 2.5).
+const TRACK_SPACING: f64 = 0.3;
 /// Random restarts of the CCD inverse kinematics per goal sample.
 const GOAL_SAMPLE_RESTARTS: usize = 100;
 /// Attempts of the sampled (analytic-tail) IK in a thorough search.
@@ -357,7 +360,10 @@ impl Planner<'_> {
         rng: &mut R,
     ) -> (Chain, ClassAttempt) {
         let cfg = &self.config;
-        let goals = lmp::intermediate_goals(&class.path, cfg.lmp.spacing);
+        // Goals a fraction of a link apart, whatever the scene's units (the
+        // paper's spacing, (w + h) / l, is not a length).
+        let spacing = TRACK_SPACING * robot.reach() / robot.dof() as f64;
+        let goals = lmp::intermediate_goals(&class.path, spacing);
         let mut chain = Chain::new(start.to_vec());
         let mut attempt = ClassAttempt {
             class_index: k,

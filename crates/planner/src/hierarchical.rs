@@ -307,7 +307,9 @@ impl<'a> Planner<'a> {
         for (p, what) in [(query.start, "start"), (query.goal, "goal")] {
             ck(p, what)?;
             let distance = (p - robot.base).norm();
-            if distance > robot.reach() {
+            // A relative slack of 1e-9 for rounding: the tip of a straight
+            // arm lies at the reach, computed two ways.
+            if distance > robot.reach() * (1.0 + 1e-9) {
                 return Err(QueryError::OutOfReach {
                     what,
                     distance,

@@ -72,7 +72,7 @@ mod scene;
 mod source_map;
 mod svg;
 
-pub use geometry::{Point, Polygon, Workspace};
+pub use geometry::{Point, Polygon, PolygonError, Workspace};
 
 pub use certify::{MotionCertificate, certify_motion};
 pub use collision::{CollisionChecker, CollisionOptions};
@@ -88,6 +88,6 @@ pub use lmp::{
     LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,
 };
 pub use plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
-pub use scene::{MAX_COORDINATE, Query, Robot, Scene, SceneError, SceneProblem};
+pub use scene::{MAX_COORDINATE, MAX_SCENE_BYTES, Query, Robot, Scene, SceneError, SceneProblem};
 pub use source_map::Position;
 pub use svg::{escape as escape_xml, render_scene};

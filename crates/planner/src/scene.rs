@@ -224,14 +224,36 @@ impl Scene {
     }
 
     /// Reads and validates the scene file at `path`.
+    ///
+    /// At most [`MAX_SCENE_BYTES`] are read: a longer file (or a device
+    /// such as `/dev/zero`) is an error, not a read until memory runs out.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        use std::io::Read;
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        let fail = |message: String| SceneError {
             file: Some(path.to_path_buf()),
             problems: vec![SceneProblem {
                 position: None,
-                message: format!("cannot read the file: {e}"),
+                message,
             }],
+        };
+        let file =
+            std::fs::File::open(path).map_err(|e| fail(format!("cannot read the file: {e}")))?;
+        let mut bytes = Vec::new();
+        file.take(MAX_SCENE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| fail(format!("cannot read the file: {e}")))?;
+        if bytes.len() as u64 > MAX_SCENE_BYTES {
+            return Err(fail(format!(
+                "the file is larger than {} MiB, the most a scene may be",
+                MAX_SCENE_BYTES >> 20
+            )));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            fail(format!(
+                "the file is not UTF-8 text (byte {} is invalid)",
+                e.utf8_error().valid_up_to()
+            ))
         })?;
         Scene::parse(&text, path)
     }
@@ -365,6 +387,10 @@ fn polygon_problem(e: &PolygonError) -> (Option<usize>, String) {
     };
     (vertex, e.to_string())
 }
+
+/// The largest scene file [`Scene::load`] reads, in bytes (16 MiB: a
+/// thousand-obstacle scene is well under 1 MiB).
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 /// The largest workspace side (and so coordinate) accepted: the range for which
 /// the tolerance policy of `geometry::tolerance` is sound.

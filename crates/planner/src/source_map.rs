@@ -32,6 +32,7 @@ impl SourceMap {
         let mut parser = Parser {
             tokens: &tokens,
             i: 0,
+            depth: 0,
             map: &mut map,
         };
         parser.value(String::new());
@@ -85,14 +86,47 @@ fn tokenize(text: &str) -> Vec<(Tok, Position)> {
                 step(&mut i, &mut line, &mut col);
             }
         } else if c == '/' && chars.get(i + 1) == Some(&'*') {
-            while i < chars.len() && !(chars[i] == '*' && chars.get(i + 1) == Some(&'/')) {
-                step(&mut i, &mut line, &mut col);
-            }
-            for _ in 0..2 {
-                if i < chars.len() {
+            // Block comments nest in RON (as in Rust): count the depth.
+            let mut depth = 0usize;
+            while i < chars.len() {
+                if chars[i] == '/' && chars.get(i + 1) == Some(&'*') {
+                    depth += 1;
+                    step(&mut i, &mut line, &mut col);
+                    step(&mut i, &mut line, &mut col);
+                } else if chars[i] == '*' && chars.get(i + 1) == Some(&'/') {
+                    depth -= 1;
+                    step(&mut i, &mut line, &mut col);
+                    step(&mut i, &mut line, &mut col);
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
                     step(&mut i, &mut line, &mut col);
                 }
             }
+        } else if let Some(hashes) = raw_string_hashes(&chars[i..]) {
+            // A raw string, r"…" or r#"…"#: no escapes, and it ends only at
+            // a quote followed by as many hashes.
+            for _ in 0..hashes + 2 {
+                step(&mut i, &mut line, &mut col);
+            }
+            while i < chars.len() {
+                let closes = chars[i] == '"'
+                    && chars[i + 1..]
+                        .iter()
+                        .take(hashes)
+                        .filter(|&&h| h == '#')
+                        .count()
+                        == hashes;
+                if closes {
+                    for _ in 0..=hashes {
+                        step(&mut i, &mut line, &mut col);
+                    }
+                    break;
+                }
+                step(&mut i, &mut line, &mut col);
+            }
+            out.push((Tok::Scalar, here));
         } else if c == '"' || c == '\'' {
             step(&mut i, &mut line, &mut col);
             while i < chars.len() && chars[i] != c {
@@ -140,9 +174,24 @@ fn tokenize(text: &str) -> Vec<(Tok, Position)> {
     out
 }
 
+/// If `rest` opens a raw string (`r"`, `r#"`, `r##"`, …), its hash count.
+fn raw_string_hashes(rest: &[char]) -> Option<usize> {
+    if rest.first() != Some(&'r') {
+        return None;
+    }
+    let hashes = rest[1..].iter().take_while(|&&c| c == '#').count();
+    (rest.get(1 + hashes) == Some(&'"')).then_some(hashes)
+}
+
+/// Containers nested deeper than this are skipped, not recorded: the parser
+/// recurses once per level, and ron itself refuses far shallower documents
+/// (its recursion limit is 128), so a scene never gets here.
+const MAX_DEPTH: usize = 256;
+
 struct Parser<'a> {
     tokens: &'a [(Tok, Position)],
     i: usize,
+    depth: usize,
     map: &'a mut SourceMap,
 }
 
@@ -162,8 +211,14 @@ impl Parser<'_> {
                 // `Some(x)` is transparent: x has the same path.
                 self.i += 1;
                 if matches!(self.peek(0), Some(Tok::Open('('))) {
+                    if self.depth >= MAX_DEPTH {
+                        self.skip_container();
+                        return;
+                    }
                     self.i += 1;
+                    self.depth += 1;
                     self.value(path);
+                    self.depth -= 1;
                     while !matches!(self.peek(0), None | Some(Tok::Close)) {
                         self.i += 1;
                     }
@@ -188,6 +243,35 @@ impl Parser<'_> {
             Some(Tok::Open(c)) => *c,
             _ => return,
         };
+        if self.depth >= MAX_DEPTH {
+            self.skip_container();
+            return;
+        }
+        self.depth += 1;
+        self.container_items(open, path);
+        self.depth -= 1;
+    }
+
+    /// Skips the container whose opening token is next, without recursion.
+    fn skip_container(&mut self) {
+        let mut depth = 0usize;
+        while let Some(t) = self.peek(0).cloned() {
+            self.i += 1;
+            match t {
+                Tok::Open(_) => depth += 1,
+                Tok::Close => {
+                    depth -= 1;
+                    if depth == 0 {
+                        return;
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// The items of a container whose opening token `open` is next.
+    fn container_items(&mut self, open: char, path: String) {
         self.i += 1;
         let is_struct = open == '('
             && matches!(self.peek(0), Some(Tok::Ident(_)))
@@ -265,6 +349,41 @@ mod tests {
             m.find("obstacles[0][7]"),
             Some(Position { line: 4, col: 5 })
         );
+    }
+
+    #[test]
+    fn regression_deeply_nested_brackets_do_not_overflow_the_stack() {
+        // 100,000 levels: the recursive scanner used to overflow the stack
+        // (and its paths took memory quadratic in the depth).
+        let text = format!("(a: {}1{})", "[".repeat(100_000), "]".repeat(100_000));
+        let m = SourceMap::build(&text);
+        assert_eq!(m.find("a"), Some(Position { line: 1, col: 5 }));
+        let some = format!("(a: {}1{})", "Some(".repeat(100_000), ")".repeat(100_000));
+        assert_eq!(
+            SourceMap::build(&some).find("a"),
+            Some(Position { line: 1, col: 5 })
+        );
+    }
+
+    #[test]
+    fn regression_nested_block_comments_keep_positions_right() {
+        let text = "( /* outer /* inner ( */ still comment [ */\n links: [1.0, 2.0] )";
+        let m = SourceMap::build(text);
+        assert_eq!(m.find("links[1]"), Some(Position { line: 2, col: 15 }));
+        // Deep nesting: no overflow, and the value after it is found.
+        let deep = format!("({}x{}\n a: 1)", "/*".repeat(50_000), "*/".repeat(50_000));
+        assert_eq!(
+            SourceMap::build(&deep).find("a"),
+            Some(Position { line: 2, col: 5 })
+        );
+    }
+
+    #[test]
+    fn regression_raw_strings_holding_brackets_are_strings() {
+        let text = "(name: r#\"a ( [ \" ]\"#, links: [1.0, 2.0])";
+        let m = SourceMap::build(text);
+        assert_eq!(m.find("links[1]"), Some(Position { line: 1, col: 37 }));
+        assert_eq!(m.find("name"), Some(Position { line: 1, col: 8 }));
     }
 
     #[test]
