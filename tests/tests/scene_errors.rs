@@ -364,10 +364,13 @@ fn regression_deeply_nested_block_comments_do_not_crash() {
 }
 
 #[test]
-fn regression_raw_strings_holding_brackets_do_not_crash() {
-    let name = format!("r#\"{}\"#", "[(".repeat(50_000));
+fn regression_raw_strings_holding_brackets_do_not_crash_or_shift_positions() {
+    // Unbalanced brackets inside a raw string used to be read as structure.
+    let name = format!("r#\"{}\"#", "[(".repeat(90));
     let text = Case::default().text().replace("\"bad\"", &name);
     assert_accepted("raw_string", &text);
+    let bad = text.replace("links: [5.0, 5.0, 5.0]", "links: [5.0, -5.0, 5.0]");
+    assert_rejected("raw_string_position", &bad, 8, 44, &["link 1", "positive"]);
 }
 
 #[test]
@@ -405,4 +408,61 @@ fn regression_a_zero_nan_or_huge_cutoff_is_a_usage_error_echoing_the_input() {
         // The text as given, not 301 digits of 1e300.
         assert!(out.stderr.len() < 400, "{}", out.stderr);
     }
+}
+
+#[test]
+fn regression_a_control_character_in_the_name_is_a_clear_error() {
+    let text = Case::default()
+        .text()
+        .replace("\"bad\"", "\"bad\\u{1b}[31mred\"");
+    assert_rejected(
+        "control_name",
+        &text,
+        2,
+        11,
+        &["control character", "U+001B"],
+    );
+}
+
+#[test]
+fn regression_render_refuses_to_overwrite_its_scene_and_plan_its_other_output() {
+    let dir = temp_dir("clash");
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, Case::default().text()).unwrap();
+    let f = file.to_str().unwrap();
+    let out = hgpp(&["render", f, "-o", f]);
+    assert_eq!(out.status, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("scene file itself"), "{}", out.stderr);
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        Case::default().text()
+    );
+    let both = dir.join("plan.out");
+    let b = both.to_str().unwrap();
+    let out = hgpp(&["plan", f, "--svg", b, "--html", b]);
+    assert_eq!(out.status, 2, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("--svg and --html name the same file"),
+        "{}",
+        out.stderr
+    );
+}
+
+#[test]
+fn regression_a_huge_configuration_angle_draws_a_finite_arm() {
+    let dir = temp_dir("huge_config");
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, Case::default().text()).unwrap();
+    let svg = dir.join("arm.svg");
+    let out = hgpp(&[
+        "render",
+        file.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+        "--config",
+        "1e300,0,0",
+    ]);
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(!text.contains("inf") && !text.contains("NaN"), "{text}");
 }

@@ -267,6 +267,10 @@ where
         }
     };
     let mut ctx = Io { out, err };
+    if let Some(clash) = output_clash(&cli.command) {
+        let _ = writeln!(ctx.err, "error: {clash}");
+        return 2;
+    }
     match dispatch(cli, &mut ctx) {
         Ok(status) => status,
         // The reader went away (`hgpp plan ... | head`): stop quietly, as
@@ -297,6 +301,46 @@ pub(crate) struct Io<'a> {
 
 /// Exit status of `hgpp plan` when planning ran but found no motion.
 pub const EXIT_NOT_SOLVED: u8 = 3;
+
+/// Whether an output would overwrite the scene or another output of the same
+/// command (`render x.ron -o x.ron`, `plan --svg f --html f`): a usage error.
+fn output_clash(command: &Command) -> Option<String> {
+    let (scene, outputs): (&Path, Vec<(&str, &Path)>) = match command {
+        Command::Render { scene, output, .. } => (scene, vec![("--output", output.as_path())]),
+        Command::Graph { scene, output, .. } => (
+            scene,
+            output.iter().map(|o| ("--output", o.as_path())).collect(),
+        ),
+        Command::Plan(args) => (
+            &args.scene,
+            [("--svg", &args.svg), ("--html", &args.html)]
+                .into_iter()
+                .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
+                .collect(),
+        ),
+        Command::Check { .. } => return None,
+    };
+    // The same file, however named: compared canonically where it exists.
+    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    };
+    for (k, (flag, out)) in outputs.iter().enumerate() {
+        if same(out, scene) {
+            return Some(format!(
+                "{flag} {} is the scene file itself: writing it would destroy the scene",
+                out.display()
+            ));
+        }
+        if let Some((other, _)) = outputs[..k].iter().find(|(_, o)| same(o, out)) {
+            return Some(format!(
+                "{other} and {flag} name the same file, {}: one would overwrite the other",
+                out.display()
+            ));
+        }
+    }
+    None
+}
 
 fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
     match cli.command {

@@ -26,6 +26,7 @@ use crate::cspace::ik::{CcdConfig, ccd, free_ik, near_ik, sampled_ik};
 use crate::cspace::rrt::{RrtConfig, RrtOutcome, Sampler, rrt_connect};
 use crate::gpp::PathClass;
 use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
+use crate::kinematics::wrap;
 use crate::lmp::{self, LmpFailure};
 use crate::plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
 use crate::scene::{Query, Robot};
@@ -101,6 +102,9 @@ impl Planner<'_> {
                 "angle {k} of the start configuration is not finite"
             )));
         }
+        // Wrapped, as the planner will use it (see `Planner::plan_from`).
+        let start: Vec<f64> = start.iter().map(|&a| wrap(a)).collect();
+        let start = start.as_slice();
         let query = Query {
             start: robot.end_effector(start),
             goal,

@@ -388,6 +388,9 @@ fn polygon_problem(e: &PolygonError) -> (Option<usize>, String) {
     (vertex, e.to_string())
 }
 
+/// The longest scene name, in characters.
+pub const MAX_NAME_CHARS: usize = 200;
+
 /// The largest scene file [`Scene::load`] reads, in bytes (16 MiB: a
 /// thousand-obstacle scene is well under 1 MiB).
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
@@ -401,6 +404,25 @@ pub const MAX_COORDINATE: f64 = 1e4;
 fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Scene> {
     let (w, h) = (raw.width, raw.height);
     let mut ok = true;
+    // The name goes into terminals, SVG and JSON: no control characters
+    // (they would reach the terminal raw and make the SVG ill-formed XML).
+    if let Some((k, c)) = raw.name.chars().enumerate().find(|(_, c)| c.is_control()) {
+        report(
+            "name",
+            format!(
+                "the scene name has a control character, U+{:04X}, at character {k}",
+                c as u32
+            ),
+        );
+        ok = false;
+    }
+    if raw.name.chars().count() > MAX_NAME_CHARS {
+        report(
+            "name",
+            format!("the scene name is longer than {MAX_NAME_CHARS} characters"),
+        );
+        ok = false;
+    }
     for (field, v) in [("width", w), ("height", h)] {
         if !(v.is_finite() && v > 0.0) {
             report(

@@ -150,9 +150,20 @@ impl Svg {
 
 /// Escapes text for SVG content.
 pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            // XML 1.0 allows no control characters but tab and newlines.
+            c if c.is_control() && !matches!(c, '\t' | '\n' | '\r') => out.push('\u{FFFD}'),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// Pixels per workspace unit that make a scene about `target_px` wide.
@@ -241,7 +252,10 @@ pub fn render_scene(scene: &Scene, config: Option<&[f64]>) -> String {
         draw_query(&mut svg, q.start, q.goal);
     }
     if let Some(theta) = config {
-        draw_arm(&mut svg, &scene.robot().joint_points(theta), 1.0);
+        // Wrapped first: the fast sine's range reduction holds for moderate
+        // angles only (1e300 rad gave `inf` coordinates).
+        let theta: Vec<f64> = theta.iter().map(|&a| crate::kinematics::wrap(a)).collect();
+        draw_arm(&mut svg, &scene.robot().joint_points(&theta), 1.0);
     }
     draw_base(&mut svg, scene.robot().base);
     let title = match config {
