@@ -566,3 +566,69 @@ fn a_scene_query_may_give_a_start_configuration() {
         out.stderr
     );
 }
+
+/// A scene file of a `k × k` grid of small squares (many homotopy classes:
+/// at k = 4 the full search stops at the memory cap after 27,000).
+fn grid_scene(test: &str, k: usize) -> std::path::PathBuf {
+    let cell = 10.0;
+    let size = k as f64 * cell + 10.0;
+    let mut obstacles = String::new();
+    for i in 0..k {
+        for j in 0..k {
+            let (x, y) = (10.0 + i as f64 * cell, 10.0 + j as f64 * cell);
+            obstacles.push_str(&format!(
+                "[({x}, {y}), ({}, {y}), ({}, {}), ({x}, {})],\n",
+                x + 2.0,
+                x + 2.0,
+                y + 2.0,
+                y + 2.0
+            ));
+        }
+    }
+    let text = format!(
+        "(name: \"grid\", workspace: (width: {size}, height: {size}), obstacles: [{obstacles}],
+          robot: (base: (5.0, 5.0), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0]),
+          query: Some((start: (6.0, 30.0), goal: (35.0, 35.0))))"
+    );
+    let dir = hgpp_tests::temp_dir(test);
+    let file = dir.join("grid.ron");
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+#[test]
+fn regression_max_classes_limits_the_class_search_itself() {
+    // The class search used to run to completion (gigabytes on a grid)
+    // before --max-classes or --time-limit was looked at.
+    let file = grid_scene("max_classes", 4);
+    let f = file.to_str().unwrap();
+    for planner in ["paper", "hgpp"] {
+        let (_, plan) = plan_json(&[
+            "plan",
+            f,
+            "--json",
+            "--planner",
+            planner,
+            "--max-classes",
+            "1",
+            "--time-limit",
+            "1",
+        ]);
+        assert!(
+            plan["classes_found"].as_u64().is_some_and(|n| n <= 1),
+            "{planner}: {}",
+            plan["classes_found"]
+        );
+    }
+    let out = hgpp(&["graph", f, "--json", "--classes", "3"]);
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    let graph: Value = serde_json::from_str(&out.stdout).unwrap();
+    let classes = graph["classes"].as_array().unwrap();
+    assert_eq!(classes.len(), 3);
+    assert_eq!(graph["stopped_by"], "enough");
+    let lengths: Vec<f64> = classes
+        .iter()
+        .map(|c| c["length"].as_f64().unwrap())
+        .collect();
+    assert!(lengths.windows(2).all(|w| w[0] <= w[1]), "{lengths:?}");
+}

@@ -9,8 +9,8 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use evaluate::summary::Summary;
 use evaluate::{
-    CertifiedContender, Contender, Contenders, HierarchicalContender, Record, TrialProtocol,
-    run_trials,
+    CertifiedContender, Contender, Contenders, HierarchicalContender, Record, Trial, TrialProtocol,
+    rerun_trials, run_trials,
 };
 use planner::{LmpConfig, Planner, PlannerConfig, PlannerKind, Policy, Scene};
 use serde_json::{Value, json};
@@ -58,6 +58,11 @@ pub struct RobustnessArgs {
     /// Also write the summary into docs/data/ and the chart into docs/figures/.
     #[arg(long)]
     docs: bool,
+    /// Afterwards, plan every trial hgpp left unsolved again with this many
+    /// seconds and an unbounded iteration budget: each is then solved, or
+    /// marked probably infeasible (and the first few drawn).
+    #[arg(long)]
+    rerun_unsolved: Option<f64>,
 }
 
 /// A planner of the side-by-side run.
@@ -96,6 +101,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         .context("cannot start the worker threads")?;
     let t_all = Instant::now();
     let mut docs_summary = Vec::new();
+    let mut docs_long = Vec::new();
     for file in &scenes {
         let scene = load(file)?;
         let mut config = PlannerConfig::paper(&scene, Policy::AllClasses);
@@ -185,6 +191,15 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
             wall,
         };
         write_outputs(&out, &run, &planners, &records, &summaries)?;
+        if let Some(limit) = args.rerun_unsolved {
+            let unsolved: Vec<Trial> = records
+                .iter()
+                .filter(|r| r.planner == PlannerKind::Hgpp.name() && !r.solved)
+                .map(|r| r.trial.clone())
+                .collect();
+            let long = rerun_unsolved(&planner, &scene, &unsolved, limit, &pool, &out, args.docs)?;
+            docs_long.push(json!({ "scene": scene.name(), "rerun": long }));
+        }
         docs_summary.push(json!({
             "scene": scene.name(),
             "trials": args.trials,
@@ -198,6 +213,12 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     println!("\nwhole run: {total:.1} s wall time on {threads} threads");
     if args.docs {
         let data = json!({ "runs": docs_summary, "total_wall_time_s": total });
+        if !docs_long.is_empty() {
+            write(
+                &root().join("docs/data/unsolved.json"),
+                &serde_json::to_string_pretty(&json!({ "scenes": docs_long }))?,
+            )?;
+        }
         write(
             &root().join("docs/data/robustness.json"),
             &serde_json::to_string_pretty(&data)?,
@@ -205,6 +226,73 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         redraw_docs_chart()?;
     }
     Ok(())
+}
+
+/// Plans `unsolved` again with hgpp, `limit` seconds each and no iteration
+/// cap; prints how many a long run solves, and draws the first three it
+/// does not (probably infeasible) into `out` (and docs/figures/ with `docs`).
+fn rerun_unsolved(
+    planner: &Planner<'_>,
+    scene: &Scene,
+    unsolved: &[Trial],
+    limit: f64,
+    pool: &rayon::ThreadPool,
+    out: &Path,
+    docs: bool,
+) -> Result<Value> {
+    anyhow::ensure!(
+        limit.is_finite() && limit > 0.0 && limit <= 3600.0,
+        "--rerun-unsolved must be a number of seconds in (0, 3600], not {limit}"
+    );
+    let mut long = planner.clone();
+    let mut config = planner.config().clone();
+    config.time_limit = Some(std::time::Duration::from_secs_f64(limit));
+    config.rrt.max_iterations = usize::MAX;
+    config.rrt.max_goals = 64;
+    long.set_config(config);
+    let contender = CertifiedContender::new(&long, PlannerKind::Hgpp);
+    println!(
+        "  rerunning the {} trials hgpp left unsolved, {limit} s each",
+        unsolved.len()
+    );
+    let t0 = Instant::now();
+    let outcomes = pool.install(|| rerun_trials(&contender, unsolved));
+    let solved: Vec<usize> = outcomes
+        .iter()
+        .filter(|o| o.records[0].solved)
+        .map(|o| o.trial.index)
+        .collect();
+    let infeasible: Vec<&evaluate::TrialOutcome> =
+        outcomes.iter().filter(|o| !o.records[0].solved).collect();
+    println!(
+        "  solved by a long run: {} {:?}; probably infeasible (no path in {limit} s): {} ({:.0} s)",
+        solved.len(),
+        solved,
+        infeasible.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    for o in infeasible.iter().take(3) {
+        let robot = o.trial.robot(scene.robot());
+        // The start configuration is the same for any budget (the seed fixes it).
+        let plan = planner.plan(&robot, &o.trial.query(), o.trial.plan_seed)?;
+        let svg = planner::plan_figure(scene, &robot, &plan, 1);
+        let name = format!("unsolved-{}-{}.svg", scene.name(), o.trial.index);
+        write(&out.join(&name), &svg)?;
+        if docs {
+            write(&root().join("docs/figures").join(&name), &svg)?;
+        }
+    }
+    let summary = json!({
+        "unsolved": unsolved.len(),
+        "time_limit_s": limit,
+        "solved_by_long_run": solved,
+        "probably_infeasible": infeasible.iter().map(|o| o.trial.index).collect::<Vec<_>>(),
+    });
+    write(
+        &out.join("unsolved.json"),
+        &serde_json::to_string_pretty(&summary)?,
+    )?;
+    Ok(summary)
 }
 
 /// The paper's planner as the paper runs it: no time limit.

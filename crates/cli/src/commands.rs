@@ -37,15 +37,27 @@ fn query_of(
     }
 }
 
+/// How `hgpp graph` searches classes: the cutoff in arm lengths, the
+/// search, and the most classes to find.
+pub(crate) struct ClassOptions {
+    pub(crate) cutoff: f64,
+    pub(crate) search: SearchArg,
+    pub(crate) max_classes: usize,
+}
+
 pub(crate) fn graph(
     scene_path: &Path,
     (start, goal): (Option<Point>, Option<Point>),
     output: Option<&Path>,
     json: bool,
-    cutoff: f64,
-    search: SearchArg,
+    options: ClassOptions,
     io: &mut Io<'_>,
 ) -> Result<()> {
+    let ClassOptions {
+        cutoff,
+        search,
+        max_classes,
+    } = options;
     let scene = load(scene_path)?;
     // The command line checked the cutoff (0, 6]: beyond a few arm lengths
     // the number of classes explodes (195,000 at 10 on narrow-passage)
@@ -66,8 +78,15 @@ pub(crate) fn graph(
     };
     let search = match query {
         Some(q) => Some(
-            gpp.classes(q.start, q.goal, &config)
-                .with_context(|| format!("cannot search paths in {}", scene_path.display()))?,
+            gpp.first_classes(
+                q.start,
+                q.goal,
+                scene.robot().reach(),
+                &config,
+                Some(max_classes),
+                None,
+            )
+            .with_context(|| format!("cannot search paths in {}", scene_path.display()))?,
         ),
         None => None,
     };
@@ -142,6 +161,7 @@ pub(crate) fn graph(
             "paths_explored": search.as_ref().map(|s| s.paths_explored),
             "expansions": search.as_ref().map(|s| s.expansions),
             "truncated": search.as_ref().map(|s| s.truncated),
+            "stopped_by": search.as_ref().and_then(|s| s.stopped_by).map(|s| format!("{s:?}").to_lowercase()),
         });
         writeln!(io.out, "{value}")?;
     }

@@ -71,6 +71,9 @@ enum Command {
         /// Path enumeration: best-first (exact per class) or depth-first (the paper's).
         #[arg(long, value_enum, default_value_t = SearchArg::BestFirst)]
         search: SearchArg,
+        /// Find and show at most this many classes, shortest first.
+        #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        classes: u32,
     },
     /// Plan the scene's query (or the one given) and report, draw or animate it.
     Plan(PlanArgs),
@@ -358,13 +361,17 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
             json,
             cutoff,
             search,
+            classes,
         } => graph(
             &scene,
             (start, goal),
             output.as_deref(),
             json,
-            cutoff,
-            search,
+            commands::ClassOptions {
+                cutoff,
+                search,
+                max_classes: classes as usize,
+            },
             io,
         )
         .map(|()| 0),

@@ -47,7 +47,7 @@ pub mod trials;
 pub use ompl::benchmark_log;
 pub use run::{
     CertifiedContender, Contender, Contenders, HierarchicalContender, Record, TrialOutcome,
-    run_trials,
+    rerun_trials, run_trials,
 };
 pub use trials::{Trial, TrialError, TrialProtocol};
 

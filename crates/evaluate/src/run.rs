@@ -159,6 +159,20 @@ pub fn run_trials(
         .collect()
 }
 
+/// Runs `contender` on trials already drawn (for example the unsolved
+/// trials of a run, again with a larger budget), in parallel on the current
+/// rayon pool; the outcomes are in the order given, the same for any number
+/// of threads.
+pub fn rerun_trials(contender: &dyn Contender, trials: &[Trial]) -> Vec<TrialOutcome> {
+    trials
+        .par_iter()
+        .map(|trial| TrialOutcome {
+            trial: trial.clone(),
+            records: contender.run(trial),
+        })
+        .collect()
+}
+
 /// What one planner did on one trial.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Record {

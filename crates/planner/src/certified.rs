@@ -241,19 +241,22 @@ impl Planner<'_> {
                 (certified_chain(out, Stage::RrtConnect), Stage::RrtConnect)
             }
             _ => {
-                let search = self
+                // Classes on demand: the next only when the previous failed.
+                let mut stream = self
                     .gpp
-                    .classes_for_arm(query.start, query.goal, robot.reach(), &cfg.gpp)
+                    .class_stream(query.start, query.goal, robot.reach(), &cfg.gpp, deadline)
                     .map_err(QueryError::Gpp)?;
-                plan.classes_found = search.classes.len();
-                plan.gpp_expansions = search.expansions;
                 let tries = HGPP_CLASSES.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
                 let mut best = Chain::new(start.clone());
                 let mut solved = None;
-                for (k, class) in search.classes.iter().enumerate().take(tries) {
+                let mut classes: Vec<PathClass> = Vec::new();
+                for k in 0..tries {
                     if deadline.is_some_and(|d| Instant::now() > d) {
                         break;
                     }
+                    let Some(class) = stream.next() else { break };
+                    classes.push(class);
+                    let class = &classes[k];
                     let (chain, attempt) =
                         self.follow_certified(robot, &checker, &start, k, class, &mut rng);
                     plan.attempts.push(ClassAttempt {
@@ -268,6 +271,8 @@ impl Planner<'_> {
                         best = chain;
                     }
                 }
+                plan.classes_found = classes.len();
+                plan.gpp_expansions = stream.expansions();
                 match solved {
                     Some(chain) => {
                         let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
@@ -277,13 +282,13 @@ impl Planner<'_> {
                         };
                         plan.class_index = plan.attempts.last().map(|a| a.class_index);
                         if let Some(k) = plan.class_index {
-                            class_path = search.classes[k].path.clone();
+                            class_path = classes[k].path.clone();
                         }
                         (Some(chain), stage)
                     }
                     None => {
                         // The fallback grows from every configuration reached.
-                        let guide = search.classes.first().map(|c| c.path.as_slice());
+                        let guide = classes.first().map(|c| c.path.as_slice());
                         let out = rrt_connect(
                             robot,
                             &checker,

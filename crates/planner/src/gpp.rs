@@ -27,6 +27,7 @@
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap, hash_map::Entry};
+use std::time::Instant;
 
 use geometry::Point;
 use homotopy::{HomotopyContext, HomotopySignature, PathWord};
@@ -54,6 +55,14 @@ pub struct GppConfig {
     /// Give up after expanding this many search nodes (a safety net; the
     /// outcome says when it was hit).
     pub max_expansions: u64,
+    /// The memory cap of the search: at most this many search states (the
+    /// best-first search's (node, word) states; the depth-first search's
+    /// classes). With its word, its best-length entry and its heap entry a
+    /// state takes about 500 bytes on a cluttered scene: the default of
+    /// 200,000 kept `hgpp graph` on a 16-obstacle grid (27,000 classes
+    /// within the cutoff) at 112 MB peak resident memory. The outcome says
+    /// when it was hit.
+    pub max_states: usize,
 }
 
 impl Default for GppConfig {
@@ -62,8 +71,22 @@ impl Default for GppConfig {
             cutoff_factor: 2.5,
             search: Search::BestFirst,
             max_expansions: 2_000_000,
+            max_states: 200_000,
         }
     }
+}
+
+/// Why a class search stopped before it had every class within the cutoff.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SearchStop {
+    /// [`GppConfig::max_expansions`] ran out.
+    Expansions,
+    /// [`GppConfig::max_states`] was reached.
+    Memory,
+    /// The caller's deadline passed.
+    Deadline,
+    /// The caller's number of classes was found.
+    Enough,
 }
 
 /// The shortest path found in one homotopy class.
@@ -86,8 +109,12 @@ pub struct ClassSearch {
     pub expansions: u64,
     /// Complete start-to-goal paths examined.
     pub paths_explored: u64,
-    /// Whether the expansion budget ran out (the result may be incomplete).
+    /// Whether the search stopped early, by a budget, the memory cap, the
+    /// deadline or the number of classes asked for (the result may then be
+    /// incomplete).
     pub truncated: bool,
+    /// What stopped it early, if anything.
+    pub stopped_by: Option<SearchStop>,
     /// The length cutoff used.
     pub cutoff: f64,
 }
@@ -172,14 +199,75 @@ impl GlobalPlanner {
         arm_length: f64,
         config: &GppConfig,
     ) -> Result<ClassSearch, GppError> {
-        let graph = self.query_graph(start, goal)?;
-        let cutoff = config.cutoff_factor * arm_length;
-        Ok(match config.search {
+        self.first_classes(start, goal, arm_length, config, None, None)
+    }
+
+    /// At most `max_classes` classes (`None`: all within the cutoff), found
+    /// before `deadline`: the best-first search stops as soon as it has them
+    /// (the depth-first search must enumerate every simple path before it
+    /// can sort, so it only stops at the deadline or its budgets).
+    pub fn first_classes(
+        &self,
+        start: Point,
+        goal: Point,
+        arm_length: f64,
+        config: &GppConfig,
+        max_classes: Option<usize>,
+        deadline: Option<Instant>,
+    ) -> Result<ClassSearch, GppError> {
+        match config.search {
             Search::DepthFirst => {
-                depth_first(&graph, &self.homotopy, cutoff, config.max_expansions)
+                let graph = self.query_graph(start, goal)?;
+                let cutoff = config.cutoff_factor * arm_length;
+                let mut found = depth_first(&graph, &self.homotopy, cutoff, config, deadline);
+                if let Some(k) = max_classes.filter(|&k| k < found.classes.len()) {
+                    found.classes.truncate(k);
+                }
+                Ok(found)
             }
-            Search::BestFirst => best_first(&graph, &self.homotopy, cutoff, config.max_expansions),
-        })
+            Search::BestFirst => {
+                let mut stream = self.class_stream(start, goal, arm_length, config, deadline)?;
+                let mut classes = Vec::new();
+                while max_classes.is_none_or(|k| classes.len() < k) {
+                    match stream.next() {
+                        Some(c) => classes.push(c),
+                        None => break,
+                    }
+                }
+                let mut search = stream.finish(classes);
+                if search.stopped_by.is_none()
+                    && max_classes.is_some_and(|k| search.classes.len() >= k)
+                {
+                    // Stopped because it had enough, unless nothing is left.
+                    search.stopped_by = Some(SearchStop::Enough);
+                    search.truncated = true;
+                }
+                Ok(search)
+            }
+        }
+    }
+
+    /// The classes from `start` to `goal` one at a time, shortest first, as
+    /// the best-first search finds them: the caller takes the next only
+    /// when it needs it, so a query that succeeds on the shortest class
+    /// never pays for the others. The search holds to `config`'s budgets
+    /// and to `deadline`.
+    pub fn class_stream(
+        &self,
+        start: Point,
+        goal: Point,
+        arm_length: f64,
+        config: &GppConfig,
+        deadline: Option<Instant>,
+    ) -> Result<ClassStream<'_>, GppError> {
+        let graph = self.query_graph(start, goal)?;
+        Ok(ClassStream::new(
+            graph,
+            &self.homotopy,
+            config.cutoff_factor * arm_length,
+            config,
+            deadline,
+        ))
     }
 }
 
@@ -203,7 +291,8 @@ fn depth_first(
     graph: &QueryGraph,
     homotopy: &HomotopyContext,
     cutoff: f64,
-    budget: u64,
+    config: &GppConfig,
+    deadline: Option<Instant>,
 ) -> ClassSearch {
     struct Dfs<'a> {
         graph: &'a QueryGraph,
@@ -212,9 +301,11 @@ fn depth_first(
         goal: usize,
         cutoff: f64,
         budget: u64,
+        max_states: usize,
+        deadline: Option<Instant>,
         expansions: u64,
         paths: u64,
-        truncated: bool,
+        stopped_by: Option<SearchStop>,
         visited: Vec<bool>,
         stack: Vec<usize>,
         word: PathWord,
@@ -225,17 +316,30 @@ fn depth_first(
             if node == self.goal {
                 self.paths += 1;
                 let sig = self.word.signature();
+                let full = self.best.len() >= self.max_states;
                 match self.best.get_mut(sig) {
                     Some(entry) if entry.0 <= length => {}
                     Some(entry) => *entry = (length, self.stack.clone()),
+                    None if full => {
+                        self.stopped_by = Some(SearchStop::Memory);
+                    }
                     None => {
                         self.best.insert(sig.clone(), (length, self.stack.clone()));
                     }
                 }
                 return;
             }
+            if self.stopped_by.is_some() {
+                return;
+            }
             if self.expansions >= self.budget {
-                self.truncated = true;
+                self.stopped_by = Some(SearchStop::Expansions);
+                return;
+            }
+            if self.expansions.is_multiple_of(1024)
+                && self.deadline.is_some_and(|d| Instant::now() > d)
+            {
+                self.stopped_by = Some(SearchStop::Deadline);
                 return;
             }
             self.expansions += 1;
@@ -267,10 +371,12 @@ fn depth_first(
         nodes: graph.nodes(),
         goal: graph.goal(),
         cutoff,
-        budget,
+        budget: config.max_expansions,
+        max_states: config.max_states,
+        deadline,
         expansions: 0,
         paths: 0,
-        truncated: false,
+        stopped_by: None,
         visited: vec![false; n],
         stack: vec![graph.start()],
         word: PathWord::new(),
@@ -296,7 +402,8 @@ fn depth_first(
         classes,
         expansions: dfs.expansions,
         paths_explored: dfs.paths,
-        truncated: dfs.truncated,
+        truncated: dfs.stopped_by.is_some(),
+        stopped_by: dfs.stopped_by,
         cutoff,
     }
 }
@@ -335,81 +442,133 @@ impl Ord for Queued {
     }
 }
 
-fn best_first(
-    graph: &QueryGraph,
-    homotopy: &HomotopyContext,
+/// The best-first class search, run lazily: [`GlobalPlanner::class_stream`].
+///
+/// Goal states come off the heap in order of length (the heuristic, the
+/// straight line to the goal, is consistent and 0 at the goal), so each
+/// class pulled is the next shortest. Equal lengths come off in the order
+/// their states were made, which is deterministic.
+pub struct ClassStream<'h> {
+    graph: QueryGraph,
+    homotopy: &'h HomotopyContext,
     cutoff: f64,
-    budget: u64,
-) -> ClassSearch {
-    let nodes = graph.nodes();
-    let (start, goal) = (graph.start(), graph.goal());
-    let goal_point = nodes[goal];
-    let h = |i: usize| (nodes[i] - goal_point).norm();
-    let mut states = vec![State {
-        node: start,
-        parent: None,
-        length: 0.0,
-        word: HomotopySignature::trivial(),
-    }];
-    // The best length with which each (node, word) has been queued.
-    let mut best: HashMap<(usize, HomotopySignature), f64> = HashMap::new();
-    best.insert((start, HomotopySignature::trivial()), 0.0);
-    let mut heap = BinaryHeap::new();
-    if h(start) <= cutoff {
-        heap.push(Queued {
-            priority: h(start),
-            state: 0,
-        });
+    max_expansions: u64,
+    max_states: usize,
+    deadline: Option<Instant>,
+    states: Vec<State>,
+    /// The best length with which each (node, word) has been queued.
+    best: HashMap<(usize, HomotopySignature), f64>,
+    heap: BinaryHeap<Queued>,
+    expansions: u64,
+    paths: u64,
+    stopped_by: Option<SearchStop>,
+}
+
+impl std::fmt::Debug for ClassStream<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ClassStream")
+            .field("cutoff", &self.cutoff)
+            .field("states", &self.states.len())
+            .field("expansions", &self.expansions)
+            .field("stopped_by", &self.stopped_by)
+            .finish()
     }
-    let mut classes = Vec::new();
-    let (mut expansions, mut paths, mut truncated) = (0u64, 0u64, false);
-    while let Some(Queued { state, .. }) = heap.pop() {
-        let (node, length) = (states[state].node, states[state].length);
-        // Skip stale entries: a shorter way to this state was queued later.
-        if best
-            .get(&(node, states[state].word.clone()))
-            .is_some_and(|&b| b < length)
-        {
-            continue;
-        }
-        if node == goal {
-            paths += 1;
-            let mut path = Vec::new();
-            let mut s = Some(state);
-            while let Some(k) = s {
-                path.push(nodes[states[k].node]);
-                s = states[k].parent;
-            }
-            path.reverse();
-            classes.push(PathClass {
-                path,
-                length,
-                signature: states[state].word.clone(),
+}
+
+impl<'h> ClassStream<'h> {
+    fn new(
+        graph: QueryGraph,
+        homotopy: &'h HomotopyContext,
+        cutoff: f64,
+        config: &GppConfig,
+        deadline: Option<Instant>,
+    ) -> Self {
+        let start = graph.start();
+        let mut stream = ClassStream {
+            graph,
+            homotopy,
+            cutoff,
+            max_expansions: config.max_expansions,
+            max_states: config.max_states.max(1),
+            deadline,
+            states: vec![State {
+                node: start,
+                parent: None,
+                length: 0.0,
+                word: HomotopySignature::trivial(),
+            }],
+            best: HashMap::new(),
+            heap: BinaryHeap::new(),
+            expansions: 0,
+            paths: 0,
+            stopped_by: None,
+        };
+        stream
+            .best
+            .insert((start, HomotopySignature::trivial()), 0.0);
+        let h = stream.h(start);
+        if h <= cutoff {
+            stream.heap.push(Queued {
+                priority: h,
+                state: 0,
             });
-            // A walk may pass the goal and come back around an obstacle: that
-            // is another class, so the goal state is expanded too.
         }
-        if expansions >= budget {
-            truncated = true;
-            break;
+        stream
+    }
+
+    /// The straight-line distance from node `i` to the goal.
+    fn h(&self, i: usize) -> f64 {
+        let nodes = self.graph.nodes();
+        (nodes[i] - nodes[self.graph.goal()]).norm()
+    }
+
+    /// What stopped the search early, if anything so far.
+    pub fn stopped_by(&self) -> Option<SearchStop> {
+        self.stopped_by
+    }
+
+    /// Search nodes expanded so far.
+    pub fn expansions(&self) -> u64 {
+        self.expansions
+    }
+
+    /// The outcome of the search, with the classes the caller pulled.
+    pub fn finish(self, classes: Vec<PathClass>) -> ClassSearch {
+        ClassSearch {
+            classes,
+            expansions: self.expansions,
+            paths_explored: self.paths,
+            truncated: self.stopped_by.is_some(),
+            stopped_by: self.stopped_by,
+            cutoff: self.cutoff,
         }
-        expansions += 1;
-        for nb in graph.neighbors(node) {
+    }
+
+    /// Expands `state`'s neighbours onto the heap.
+    fn expand(&mut self, state: usize) {
+        let (node, length) = (self.states[state].node, self.states[state].length);
+        let nodes = self.graph.nodes();
+        for nb in self.graph.neighbors(node) {
             let len = length + nb.length;
-            if len + h(nb.node) > cutoff {
+            let h = (nodes[nb.node] - nodes[self.graph.goal()]).norm();
+            if len + h > self.cutoff {
                 continue;
             }
             // Never step straight back along the same edge: that only
             // cancels the last step and gives a longer walk of a known class.
-            if states[state]
+            if self.states[state]
                 .parent
-                .is_some_and(|p| states[p].node == nb.node)
+                .is_some_and(|p| self.states[p].node == nb.node)
             {
                 continue;
             }
-            let mut word = states[state].word.clone();
-            homotopy.extend(&mut word, nodes[node], nodes[nb.node]);
-            match best.entry((nb.node, word.clone())) {
+            if self.states.len() >= self.max_states {
+                self.stopped_by = Some(SearchStop::Memory);
+                return;
+            }
+            let mut word = self.states[state].word.clone();
+            self.homotopy.extend(&mut word, nodes[node], nodes[nb.node]);
+            match self.best.entry((nb.node, word.clone())) {
                 Entry::Occupied(mut e) => {
                     if *e.get() <= len {
                         continue;
@@ -420,26 +579,69 @@ fn best_first(
                     e.insert(len);
                 }
             }
-            states.push(State {
+            self.states.push(State {
                 node: nb.node,
                 parent: Some(state),
                 length: len,
                 word,
             });
-            heap.push(Queued {
-                priority: len + h(nb.node),
-                state: states.len() - 1,
+            self.heap.push(Queued {
+                priority: len + h,
+                state: self.states.len() - 1,
             });
         }
     }
-    // Popped in order of length + 0 at the goal, i.e. by length already;
-    // sorting again makes ties deterministic.
-    sort_classes(&mut classes);
-    ClassSearch {
-        classes,
-        expansions,
-        paths_explored: paths,
-        truncated,
-        cutoff,
+}
+
+impl Iterator for ClassStream<'_> {
+    type Item = PathClass;
+
+    /// The next shortest class, or `None` when the search is exhausted or
+    /// stopped (see [`ClassStream::stopped_by`]).
+    fn next(&mut self) -> Option<PathClass> {
+        let goal = self.graph.goal();
+        while self.stopped_by.is_none() {
+            let Queued { state, .. } = self.heap.pop()?;
+            let (node, length) = (self.states[state].node, self.states[state].length);
+            // Skip stale entries: a shorter way to this state was queued later.
+            if self
+                .best
+                .get(&(node, self.states[state].word.clone()))
+                .is_some_and(|&b| b < length)
+            {
+                continue;
+            }
+            if self.expansions >= self.max_expansions {
+                self.stopped_by = Some(SearchStop::Expansions);
+                break;
+            }
+            if self.expansions.is_multiple_of(256)
+                && self.deadline.is_some_and(|d| Instant::now() > d)
+            {
+                self.stopped_by = Some(SearchStop::Deadline);
+                break;
+            }
+            self.expansions += 1;
+            // A walk may pass the goal and come back around an obstacle: that
+            // is another class, so the goal state is expanded too.
+            self.expand(state);
+            if node == goal {
+                self.paths += 1;
+                let nodes = self.graph.nodes();
+                let mut path = Vec::new();
+                let mut s = Some(state);
+                while let Some(k) = s {
+                    path.push(nodes[self.states[k].node]);
+                    s = self.states[k].parent;
+                }
+                path.reverse();
+                return Some(PathClass {
+                    path,
+                    length,
+                    signature: self.states[state].word.clone(),
+                });
+            }
+        }
+        None
     }
 }

@@ -25,7 +25,7 @@ use crate::certify::certify_motion;
 use crate::collision::CollisionChecker;
 use crate::cspace::ik::CcdConfig;
 use crate::cspace::rrt::RrtConfig;
-use crate::gpp::{ClassSearch, GlobalPlanner, GppConfig, GppError, PathClass};
+use crate::gpp::{ClassSearch, GlobalPlanner, GppConfig, GppError, PathClass, SearchStop};
 use crate::lmp::{self, IkProblem, LmpConfig, LmpFailure, LmpRun};
 use crate::plan::{ClassAttempt, ClassRun, Motion, Plan, PlanFailure, Stage};
 use crate::scene::{Query, Robot, Scene};
@@ -369,6 +369,18 @@ impl<'a> Planner<'a> {
         query: &Query,
         seed: u64,
     ) -> Result<PreparedQuery, QueryError> {
+        self.prepare_within(robot, query, seed, None)
+    }
+
+    /// [`prepare`](Self::prepare), the class search held to `deadline` and
+    /// to [`PlannerConfig::max_classes`] from its first step.
+    fn prepare_within(
+        &self,
+        robot: &Robot,
+        query: &Query,
+        seed: u64,
+        deadline: Option<Instant>,
+    ) -> Result<PreparedQuery, QueryError> {
         self.check_query(robot, query)?;
         let start = self.solve_start(
             robot,
@@ -379,7 +391,14 @@ impl<'a> Planner<'a> {
         let classes = if start.reached {
             Some(
                 self.gpp
-                    .classes_for_arm(query.start, query.goal, robot.reach(), &self.config.gpp)
+                    .first_classes(
+                        query.start,
+                        query.goal,
+                        robot.reach(),
+                        &self.config.gpp,
+                        self.config.max_classes,
+                        deadline,
+                    )
                     .map_err(QueryError::Gpp)?,
             )
         } else {
@@ -454,7 +473,8 @@ impl<'a> Planner<'a> {
     /// The paper's pipeline.
     fn plan_paper(&self, robot: &Robot, query: &Query, seed: u64) -> Result<Plan, QueryError> {
         let t0 = Instant::now();
-        let prepared = self.prepare(robot, query, seed)?;
+        let deadline = self.config.time_limit.map(|limit| t0 + limit);
+        let prepared = self.prepare_within(robot, query, seed, deadline)?;
         let mut plan = Plan::new(robot.base, *query);
         let start = &prepared.start;
         plan.start_generations = start.generations;
@@ -470,7 +490,10 @@ impl<'a> Planner<'a> {
         plan.gpp_expansions = search.expansions;
         plan.classes_found = search.classes.len();
         if search.classes.is_empty() {
-            plan.failure = Some(PlanFailure::NoPath);
+            plan.failure = Some(match search.stopped_by {
+                Some(SearchStop::Deadline) => PlanFailure::TimeLimit,
+                _ => PlanFailure::NoPath,
+            });
             plan.configurations = vec![start.angles.clone()];
             plan.end_effector = vec![robot.end_effector(&start.angles)];
             plan.time = t0.elapsed();

@@ -79,7 +79,9 @@ pub use collision::{CollisionChecker, CollisionOptions};
 pub use cspace::ik::CcdConfig;
 pub use cspace::rrt::RrtConfig;
 pub use figures::{graph_figure, plan_figure, plan_html};
-pub use gpp::{ClassSearch, GlobalPlanner, GppConfig, GppError, PathClass, Search};
+pub use gpp::{
+    ClassSearch, ClassStream, GlobalPlanner, GppConfig, GppError, PathClass, Search, SearchStop,
+};
 pub use hierarchical::{
     Planner, PlannerConfig, PlannerKind, Policy, PreparedQuery, QueryError, StartIk,
 };

@@ -186,3 +186,105 @@ fn a_query_point_inside_an_obstacle_is_an_error_not_a_panic() {
             .is_err()
     );
 }
+
+// Classes on demand, and the limits that hold from the first step.
+
+#[test]
+fn the_class_stream_yields_the_full_search_classes_in_order() {
+    let s = random_scene(25, 3);
+    let gpp = GlobalPlanner::new(&s).unwrap();
+    let (start, goal) = (
+        pt(2.0, 2.0),
+        pt(s.workspace().width - 2.0, s.workspace().height - 2.0),
+    );
+    let all = gpp.classes(start, goal, &GppConfig::default()).unwrap();
+    let reach = s.robot().reach();
+    let first: Vec<_> = gpp
+        .class_stream(start, goal, reach, &GppConfig::default(), None)
+        .unwrap()
+        .take(5)
+        .collect();
+    assert_eq!(first.len(), 5);
+    for (a, b) in first.iter().zip(&all.classes) {
+        assert_eq!(a.signature, b.signature);
+        assert!((a.length - b.length).abs() < 1e-9);
+        // Each path re-measured: its length is what the stream says.
+        assert!((path_length(&a.path) - a.length).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn asking_for_one_class_stops_the_search_early() {
+    let s = random_scene(25, 3);
+    let gpp = GlobalPlanner::new(&s).unwrap();
+    let (start, goal) = (
+        pt(2.0, 2.0),
+        pt(s.workspace().width - 2.0, s.workspace().height - 2.0),
+    );
+    let reach = s.robot().reach();
+    let all = gpp.classes(start, goal, &GppConfig::default()).unwrap();
+    let one = gpp
+        .first_classes(start, goal, reach, &GppConfig::default(), Some(1), None)
+        .unwrap();
+    assert_eq!(one.classes.len(), 1);
+    assert_eq!(one.classes[0].signature, all.classes[0].signature);
+    assert_eq!(one.stopped_by, Some(planner::SearchStop::Enough));
+    assert!(
+        one.expansions * 10 < all.expansions,
+        "{} of {} expansions",
+        one.expansions,
+        all.expansions
+    );
+}
+
+#[test]
+fn the_memory_cap_stops_the_search_and_says_so() {
+    let s = random_scene(25, 3);
+    let gpp = GlobalPlanner::new(&s).unwrap();
+    let (start, goal) = (
+        pt(2.0, 2.0),
+        pt(s.workspace().width - 2.0, s.workspace().height - 2.0),
+    );
+    for search in [Search::BestFirst, Search::DepthFirst] {
+        let config = GppConfig {
+            max_states: 50,
+            search,
+            ..GppConfig::default()
+        };
+        let found = gpp.classes(start, goal, &config).unwrap();
+        assert_eq!(
+            found.stopped_by,
+            Some(planner::SearchStop::Memory),
+            "{search:?}"
+        );
+        assert!(found.truncated);
+        assert!(found.classes.len() <= 50);
+    }
+}
+
+#[test]
+fn a_passed_deadline_stops_the_search_at_once() {
+    let s = random_scene(25, 3);
+    let gpp = GlobalPlanner::new(&s).unwrap();
+    let (start, goal) = (
+        pt(2.0, 2.0),
+        pt(s.workspace().width - 2.0, s.workspace().height - 2.0),
+    );
+    let past = std::time::Instant::now();
+    for search in [Search::BestFirst, Search::DepthFirst] {
+        let config = GppConfig {
+            search,
+            ..GppConfig::default()
+        };
+        let found = gpp
+            .first_classes(start, goal, s.robot().reach(), &config, None, Some(past))
+            .unwrap();
+        assert_eq!(
+            found.stopped_by,
+            Some(planner::SearchStop::Deadline),
+            "{search:?}"
+        );
+        assert!(found.classes.is_empty());
+        assert!(found.expansions <= 1024);
+    }
+}
