@@ -132,7 +132,7 @@ impl PlannerConfig {
             max_classes: None,
             time_limit: None,
             rrt: RrtConfig::default(),
-            ccd: CcdConfig::default(),
+            ccd: CcdConfig::for_arm(scene.robot().reach()),
             repair_depth: 3,
         }
     }

@@ -18,12 +18,24 @@ use crate::scene::Robot;
 /// Parameters of the CCD solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CcdConfig {
-    /// Stop when the end effector is this close to the target.
+    /// Stop when the end effector is this close to the target (a length:
+    /// [`CcdConfig::for_arm`] sets it to 2·10⁻⁶ of the arm's reach).
     pub tolerance: f64,
     /// Sweeps (tip to base) per solve.
     pub max_sweeps: usize,
     /// Random restarts before giving up on a collision-free solution.
     pub restarts: usize,
+}
+
+impl CcdConfig {
+    /// The defaults for an arm reaching `reach`: the tolerance 2·10⁻⁶ of
+    /// the reach (about 10⁻⁴ on the paper's 48-unit arm).
+    pub fn for_arm(reach: f64) -> Self {
+        CcdConfig {
+            tolerance: 2e-6 * reach,
+            ..CcdConfig::default()
+        }
+    }
 }
 
 impl Default for CcdConfig {

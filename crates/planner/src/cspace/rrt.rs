@@ -338,7 +338,7 @@ pub fn rrt_connect<R: Rng + ?Sized>(
                 let from = rng.random_range(0..a.len());
                 sample.copy_from_slice(a.node(from));
                 let pull = CcdConfig {
-                    tolerance: 1e-3,
+                    tolerance: 2e-5 * robot.reach(),
                     max_sweeps: 2,
                     restarts: 0,
                 };

@@ -97,10 +97,13 @@ pub struct LmpConfig {
     pub population: usize,
     /// The genetic algorithm's operators, budget and target.
     pub ga: GaConfig,
-    /// Distance below which the end effector has reached a goal (paper: 0.1).
+    /// Distance below which the end effector has reached a goal (paper: 0.1
+    /// for its 48-unit arm; the default scales with the arm).
     pub goal_tolerance: f64,
-    /// Largest distance between consecutive intermediate goals
-    /// (paper: (w + h) / l, 2.5 on the narrow-passage scene).
+    /// Largest distance between consecutive intermediate goals (paper:
+    /// (w + h) / l, 2.5 on the narrow-passage scene; the default is that
+    /// times l / 48, the same on the paper's 48-unit arm and a length in any
+    /// units).
     pub spacing: f64,
     /// Collision penalty factor `V_max` of the fitness (paper: 1000).
     pub v_max: f64,
@@ -127,6 +130,10 @@ pub struct LmpConfig {
     pub continuous_motion: bool,
 }
 
+/// The length of the paper's arm (six links of 8), the unit of its length
+/// parameters.
+pub const PAPER_ARM_LENGTH: f64 = 48.0;
+
 impl LmpConfig {
     /// The paper's parameters for `scene`, with mutation rates in arithmetic
     /// progression from `base` to `distal` mutation, and mutation operator `kind`.
@@ -139,11 +146,16 @@ impl LmpConfig {
         let dof = scene.robot().dof();
         let mut ga = GaConfig::paper(ga::linear_rates(base_mutation, distal_mutation, dof));
         ga.mutation = kind.mutation(ga.mutation.rates);
+        // The paper's lengths are for its 48-unit arm; they scale with the
+        // arm, so a scene drawn in other units plans the same (on the paper
+        // scenes the unit is 1 and these are the paper's numbers).
+        let unit = scene.robot().reach() / PAPER_ARM_LENGTH;
         LmpConfig {
             population: GaConfig::PAPER_POPULATION,
             ga,
-            goal_tolerance: PAPER_GOAL_TOLERANCE,
-            spacing: (scene.workspace().width + scene.workspace().height) / scene.robot().reach(),
+            goal_tolerance: PAPER_GOAL_TOLERANCE * unit,
+            spacing: (scene.workspace().width + scene.workspace().height) / scene.robot().reach()
+                * unit,
             v_max: PAPER_V_MAX,
             fail_factor: 2.0,
             reuse_population: true,
