@@ -466,3 +466,105 @@ fn regression_a_huge_configuration_angle_draws_a_finite_arm() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(!text.contains("inf") && !text.contains("NaN"), "{text}");
 }
+
+/// Checks `text` and returns the error output, asserting status 1.
+fn rejected(test: &str, text: &str) -> String {
+    let dir = temp_dir(test);
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, text).unwrap();
+    let out = hgpp(&["check", file.to_str().unwrap()]);
+    assert_eq!(out.status, 1, "stderr: {}", out.stderr);
+    assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
+    out.stderr
+}
+
+#[test]
+fn regression_a_base_error_names_the_right_obstacle_after_an_invalid_one() {
+    // Obstacle 1 is invalid (two vertices); the base is inside obstacle 2.
+    let case = Case {
+        obstacles: "        [(25.0, 25.0), (26.0, 26.0)],\n        [(30.0, 2.0), (35.0, 2.0), (35.0, 8.0), (30.0, 8.0)],",
+        base: "(32.0, 5.0)",
+        ..Case::default()
+    };
+    let err = rejected("wrong_obstacle", &case.text());
+    assert!(err.contains("inside obstacle 2"), "{err}");
+    assert!(!err.contains("inside obstacle 1"), "{err}");
+}
+
+#[test]
+fn regression_huge_coordinates_are_outside_the_workspace_not_zero_area() {
+    let case = Case {
+        obstacles: "        [(1e300, 1.0), (2e300, 1.0), (2e300, 3.0)],",
+        ..Case::default()
+    };
+    let err = rejected("huge_vertex", &case.text());
+    assert!(err.contains("obstacle 1, vertex 0"), "{err}");
+    assert!(err.contains("outside the workspace"), "{err}");
+    assert!(!err.contains("zero area"), "{err}");
+    // Printed short, not as 301 digits.
+    assert!(err.contains("1e300"), "{err}");
+    assert!(err.len() < 600, "{err}");
+}
+
+#[test]
+fn regression_an_invalid_workspace_does_not_hide_other_problems() {
+    let text = Case {
+        links: "[5.0, -1.0, 5.0]",
+        obstacles: "        [(25.0, 25.0), (26.0, 26.0)],",
+        ..Case::default()
+    }
+    .text()
+    .replace(
+        "(width: 40.0, height: 30.0)",
+        "(width: -40.0, height: 30.0)",
+    );
+    let err = rejected("bad_workspace", &text);
+    assert!(err.contains("workspace width"), "{err}");
+    assert!(err.contains("link 1"), "{err}");
+    assert!(err.contains("obstacle 1"), "{err}");
+}
+
+#[test]
+fn regression_a_point_on_an_obstacle_edge_is_on_its_boundary_not_inside() {
+    let case = Case {
+        base: "(10.0, 15.0)",
+        ..Case::default()
+    };
+    let err = rejected("on_edge", &case.text());
+    assert!(err.contains("on the boundary of obstacle 0"), "{err}");
+    assert!(!err.contains("inside"), "{err}");
+}
+
+#[test]
+fn regression_link_count_and_length_are_bounded() {
+    let many = format!("[{}]", vec!["0.001"; 100_000].join(", "));
+    let err = rejected(
+        "many_links",
+        &Case {
+            links: &many,
+            ..Case::default()
+        }
+        .text(),
+    );
+    assert!(err.contains("at most 1000"), "{err}");
+    let err = rejected(
+        "huge_link",
+        &Case {
+            links: "[1e300, 1e300]",
+            ..Case::default()
+        }
+        .text(),
+    );
+    assert!(err.contains("link 0") && err.contains("1e300"), "{err}");
+}
+
+#[test]
+fn regression_subnormal_numbers_are_printed_short() {
+    let case = Case {
+        links: "[-5e-320, 5.0]",
+        ..Case::default()
+    };
+    let err = rejected("subnormal", &case.text());
+    assert!(err.contains("-5e-320"), "{err}");
+    assert!(err.len() < 400, "{err}");
+}

@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use geometry::{ObstacleSet, Point, Polygon, PolygonError, Workspace, polygons_overlap};
+use geometry::{Location, ObstacleSet, Point, Polygon, PolygonError, Workspace, polygons_overlap};
 use serde::Deserialize;
 
 use crate::source_map::{Position, SourceMap};
@@ -292,8 +292,12 @@ impl Scene {
     /// Checks that `p` is a valid end-effector point for this scene: inside
     /// the workspace and outside every obstacle. `what` names it in the error.
     pub fn check_free_point(&self, p: Point, what: &str) -> Result<(), String> {
-        free_point_problem(&self.workspace, self.obstacles.polygons(), p)
-            .map_or(Ok(()), |m| Err(format!("{what} {m}")))
+        free_point_problem(
+            &self.workspace,
+            self.obstacles.polygons().iter().enumerate(),
+            p,
+        )
+        .map_or(Ok(()), |m| Err(format!("{what} {m}")))
     }
 }
 
@@ -352,11 +356,28 @@ impl SceneFile {
 }
 
 fn fmt_point(p: Point) -> String {
-    format!("({}, {})", p.x, p.y)
+    format!("({}, {})", fmt_num(p.x), fmt_num(p.y))
 }
 
-/// Why `p` cannot host the base or a query point, if it cannot.
-fn free_point_problem(ws: &Workspace, obstacles: &[Polygon], p: Point) -> Option<String> {
+/// A number as a person would write it: plain in the usual range, in
+/// scientific notation when huge or tiny (1e300 is not 301 digits, and a
+/// subnormal not 300 zeros).
+fn fmt_num(x: f64) -> String {
+    let a = x.abs();
+    if x.is_finite() && a != 0.0 && !(1e-4..1e7).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// Why `p` cannot host the base or a query point, if it cannot. Obstacles
+/// come with their index in the file (invalid ones are left out).
+fn free_point_problem<'p>(
+    ws: &Workspace,
+    obstacles: impl IntoIterator<Item = (usize, &'p Polygon)>,
+    p: Point,
+) -> Option<String> {
     if !p.x.is_finite() || !p.y.is_finite() {
         return Some(format!("{} is not a finite point", fmt_point(p)));
     }
@@ -364,17 +385,21 @@ fn free_point_problem(ws: &Workspace, obstacles: &[Polygon], p: Point) -> Option
         return Some(format!(
             "{} is outside the workspace [0, {}] × [0, {}]",
             fmt_point(p),
-            ws.width,
-            ws.height
+            fmt_num(ws.width),
+            fmt_num(ws.height)
         ));
     }
     if ws.on_boundary(p) {
         return Some(format!("{} lies on the workspace wall", fmt_point(p)));
     }
-    obstacles
-        .iter()
-        .position(|o| o.contains(p))
-        .map(|k| format!("{} is inside obstacle {k}", fmt_point(p)))
+    obstacles.into_iter().find_map(|(k, o)| match o.locate(p) {
+        Location::Inside => Some(format!("{} is inside obstacle {k}", fmt_point(p))),
+        Location::Boundary => Some(format!(
+            "{} lies on the boundary of obstacle {k}",
+            fmt_point(p)
+        )),
+        Location::Outside => None,
+    })
 }
 
 fn polygon_problem(e: &PolygonError) -> (Option<usize>, String) {
@@ -387,6 +412,10 @@ fn polygon_problem(e: &PolygonError) -> (Option<usize>, String) {
     };
     (vertex, e.to_string())
 }
+
+/// The most links a robot may have: enough for any modular arm, few enough
+/// that one forward kinematics stays microseconds.
+pub const MAX_LINKS: usize = 1000;
 
 /// The longest scene name, in characters.
 pub const MAX_NAME_CHARS: usize = 200;
@@ -423,28 +452,33 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
         );
         ok = false;
     }
+    let mut ws_ok = true;
     for (field, v) in [("width", w), ("height", h)] {
         if !(v.is_finite() && v > 0.0) {
             report(
                 &format!("workspace.{field}"),
-                format!("the workspace {field} must be positive and finite, found {v}"),
+                format!(
+                    "the workspace {field} must be positive and finite, found {}",
+                    fmt_num(v)
+                ),
             );
-            ok = false;
+            ws_ok = false;
         } else if v > MAX_COORDINATE {
             // The geometry's tolerances are sound up to 1e4 (geometry::tolerance).
             report(
                 &format!("workspace.{field}"),
                 format!(
-                    "the workspace {field} is {v}; hgpp's geometric tolerances hold for sizes up to {MAX_COORDINATE}: rescale the scene"
+                    "the workspace {field} is {}; hgpp's geometric tolerances hold for sizes up to {MAX_COORDINATE}: rescale the scene",
+                    fmt_num(v)
                 ),
             );
-            ok = false;
+            ws_ok = false;
         }
     }
-    if !ok {
-        return None;
-    }
-    let ws = Workspace::new(w, h);
+    // An invalid workspace does not hide the file's other problems: the
+    // checks that need it are skipped, the others still run.
+    ok &= ws_ok;
+    let ws = ws_ok.then(|| Workspace::new(w, h));
 
     let mut polygons = Vec::with_capacity(raw.obstacles.len());
     for (
@@ -455,6 +489,25 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
         },
     ) in raw.obstacles.into_iter().enumerate()
     {
+        // A vertex outside the workspace is the problem to name, whatever
+        // else is wrong (huge coordinates also break the polygon's area).
+        let outside = ws.and_then(|ws| {
+            pts.iter()
+                .position(|p| p.x.is_finite() && p.y.is_finite() && !ws.contains(*p))
+        });
+        if let (Some(v), Some(ws)) = (outside, ws) {
+            report(
+                &format!("obstacles[{k}][{v}]"),
+                format!(
+                    "obstacle {k}, vertex {v}: {} is outside the workspace [0, {}] × [0, {}]",
+                    fmt_point(pts[v]),
+                    fmt_num(ws.width),
+                    fmt_num(ws.height)
+                ),
+            );
+            ok = false;
+            continue;
+        }
         match polygon {
             Err(e) => {
                 let (vertex, msg) = polygon_problem(&e);
@@ -469,19 +522,7 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
                 report(&path, format!("{place}: invalid polygon: {msg}"));
                 ok = false;
             }
-            Ok(poly) => {
-                if let Some(v) = pts.iter().position(|p| !ws.contains(*p)) {
-                    report(
-                        &format!("obstacles[{k}][{v}]"),
-                        format!(
-                            "obstacle {k}, vertex {v}: {} is outside the workspace [0, {w}] × [0, {h}]",
-                            fmt_point(pts[v])
-                        ),
-                    );
-                    ok = false;
-                }
-                polygons.push((k, poly));
-            }
+            Ok(poly) => polygons.push((k, poly)),
         }
     }
     for (a, (i, p)) in polygons.iter().enumerate() {
@@ -495,7 +536,6 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
             }
         }
     }
-    let polygons: Vec<Polygon> = polygons.into_iter().map(|(_, p)| p).collect();
 
     if raw.links.is_empty() {
         report(
@@ -504,18 +544,41 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
         );
         ok = false;
     }
-    for (k, &l) in raw.links.iter().enumerate() {
+    if raw.links.len() > MAX_LINKS {
+        report(
+            "robot.links",
+            format!(
+                "the robot has {} links; hgpp plans arms of at most {MAX_LINKS}",
+                raw.links.len()
+            ),
+        );
+        ok = false;
+    }
+    for (k, &l) in raw.links.iter().enumerate().take(MAX_LINKS) {
         if !(l.is_finite() && l > 0.0) {
             report(
                 &format!("robot.links[{k}]"),
-                format!("link {k}: the length must be positive and finite, found {l}"),
+                format!(
+                    "link {k}: the length must be positive and finite, found {}",
+                    fmt_num(l)
+                ),
+            );
+            ok = false;
+        } else if l > 2.0 * MAX_COORDINATE {
+            report(
+                &format!("robot.links[{k}]"),
+                format!(
+                    "link {k}: the length {} is over twice the largest workspace ({MAX_COORDINATE})",
+                    fmt_num(l)
+                ),
             );
             ok = false;
         }
     }
     let base = raw.base;
     // Obstacle checks for points are meaningful only on valid obstacles.
-    if let Some(m) = free_point_problem(&ws, &polygons, base) {
+    let indexed = || polygons.iter().map(|(k, p)| (*k, p));
+    if let Some(m) = ws.and_then(|ws| free_point_problem(&ws, indexed(), base)) {
         report("robot.base", format!("the robot base {m}"));
         ok = false;
     }
@@ -563,17 +626,18 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
     }
     if let Some(q) = query.as_ref().filter(|q| !q.start.x.is_nan()) {
         for (field, p) in [("start", q.start), ("goal", q.goal)] {
-            if let Some(m) = free_point_problem(&ws, &polygons, p) {
+            if let Some(m) = ws.and_then(|ws| free_point_problem(&ws, indexed(), p)) {
                 report(&format!("query.{field}"), format!("the query {field} {m}"));
                 ok = false;
             }
         }
     }
-    ok.then(|| Scene {
+    let ws = ws.filter(|_| ok)?;
+    Some(Scene {
         start_config,
         name: raw.name,
         workspace: ws,
-        obstacles: ObstacleSet::new(polygons),
+        obstacles: ObstacleSet::new(polygons.into_iter().map(|(_, p)| p).collect()),
         robot: Robot {
             base,
             links: raw.links,
