@@ -9,6 +9,7 @@ mod corridors;
 mod experiments;
 mod files;
 mod robustness;
+mod scaling;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -32,6 +33,8 @@ enum Task {
     MutationSweep(experiments::SweepArgs),
     /// Joint variation with population reuse vs random initial populations (paper Fig. 11).
     JointVariation(experiments::JointVariationArgs),
+    /// Scaling benchmark: 10 to 1000 random obstacles (build, first class, plan, peak memory).
+    Scaling(scaling::ScalingArgs),
     /// Regenerate every picture in docs/ (scenes, graphs, plans, charts from docs/data).
     Figures,
     /// Write every scene in scenes/ as SVG into docs/scenes/.
@@ -49,6 +52,7 @@ fn main() -> std::process::ExitCode {
         Some(Task::Corridors(a)) => corridors::run(&a),
         Some(Task::MutationSweep(a)) => experiments::mutation_sweep(&a),
         Some(Task::JointVariation(a)) => experiments::joint_variation(&a),
+        Some(Task::Scaling(a)) => scaling::run(&a),
         Some(Task::Figures) => figures(),
         Some(Task::RenderScenes) => render_scenes(),
     };

@@ -13,6 +13,8 @@
 //!   sweep and population reuse against random initial populations.
 //! - [`corridors`]: the long-arm corridor benchmark (OMPL's planar
 //!   manipulator "corridor"), arms of 10 to 30 links from a straight start.
+//! - [`scaling`]: the scaling benchmark, random scenes of 10 to 1,000
+//!   obstacles: building the global planner, the first class, a plan.
 //! - [`charts`]: SVG bar charts and heat maps of results.
 //! - the function [`benchmark_log`]: records as an OMPL benchmark log (through the
 //!   `ompl-log` crate), for Planner Arena.
@@ -41,6 +43,7 @@ pub mod corridors;
 pub mod experiments;
 mod ompl;
 pub mod run;
+pub mod scaling;
 pub mod summary;
 pub mod trials;
 
