@@ -271,10 +271,15 @@ fn rerun_unsolved(
         infeasible.len(),
         t0.elapsed().as_secs_f64()
     );
+    let mut figure_planner = planner.clone();
+    let mut config = planner.config().clone();
+    config.kind = PlannerKind::Hgpp;
+    figure_planner.set_config(config);
     for o in infeasible.iter().take(3) {
         let robot = o.trial.robot(scene.robot());
-        // The start configuration is the same for any budget (the seed fixes it).
-        let plan = planner.plan(&robot, &o.trial.query(), o.trial.plan_seed)?;
+        // hgpp with the run's own budget: the start configuration drawn is
+        // the same for any budget (the seed fixes it).
+        let plan = figure_planner.plan(&robot, &o.trial.query(), o.trial.plan_seed)?;
         let svg = planner::plan_figure(scene, &robot, &plan, 1);
         let name = format!("unsolved-{}-{}.svg", scene.name(), o.trial.index);
         write(&out.join(&name), &svg)?;

@@ -46,6 +46,35 @@ impl Aabb {
             && other.min.y <= self.max.y
     }
 
+    /// Whether the segment from `a` to `b` meets the closed box (slab
+    /// clipping, Liang and Barsky): exact up to rounding, so callers test
+    /// against a box grown by their tolerance.
+    #[inline]
+    pub fn meets_segment(&self, a: Point, b: Point) -> bool {
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        for (p, d, lo, hi) in [
+            (a.x, b.x - a.x, self.min.x, self.max.x),
+            (a.y, b.y - a.y, self.min.y, self.max.y),
+        ] {
+            if d == 0.0 {
+                if p < lo || p > hi {
+                    return false;
+                }
+            } else {
+                let (mut u, mut v) = ((lo - p) / d, (hi - p) / d);
+                if u > v {
+                    std::mem::swap(&mut u, &mut v);
+                }
+                t0 = t0.max(u);
+                t1 = t1.min(v);
+                if t0 > t1 {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
     /// Whether `p` is in the closed box.
     #[inline]
     pub fn contains(&self, p: Point) -> bool {
@@ -62,5 +91,28 @@ impl Aabb {
             .max(self.min.y - other.max.y)
             .max(0.0);
         dx.hypot(dy)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pt;
+
+    #[test]
+    fn a_segment_meets_a_box_when_it_crosses_touches_or_lies_in_it() {
+        let b = Aabb {
+            min: pt(0.0, 0.0),
+            max: pt(2.0, 1.0),
+        };
+        // Crossing, inside, touching a corner, along a side.
+        assert!(b.meets_segment(pt(-1.0, 0.5), pt(3.0, 0.5)));
+        assert!(b.meets_segment(pt(0.5, 0.5), pt(1.0, 0.6)));
+        assert!(b.meets_segment(pt(-1.0, -1.0), pt(0.0, 0.0)));
+        assert!(b.meets_segment(pt(-1.0, 1.0), pt(3.0, 1.0)));
+        // Passing by a corner, short of the box, parallel outside.
+        assert!(!b.meets_segment(pt(-1.0, 0.5), pt(0.5, 2.0)));
+        assert!(!b.meets_segment(pt(-3.0, 0.5), pt(-0.1, 0.5)));
+        assert!(!b.meets_segment(pt(-1.0, 1.1), pt(3.0, 1.1)));
     }
 }

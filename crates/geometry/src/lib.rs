@@ -14,6 +14,7 @@
 //! This crate depends on no other crate of hgpp.
 
 pub mod aabb;
+pub mod grid;
 pub mod obstacles;
 pub mod polygon;
 pub mod predicates;
@@ -23,6 +24,7 @@ pub mod tolerance;
 pub mod workspace;
 
 pub use aabb::Aabb;
+pub use grid::AabbGrid;
 pub use nalgebra::{Point2, Vector2};
 pub use obstacles::ObstacleSet;
 pub use polygon::{Location, Polygon, PolygonError, VertexKind, polygons_overlap};

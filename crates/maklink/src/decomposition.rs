@@ -75,10 +75,13 @@
 
 use std::collections::HashSet;
 use std::f64::consts::PI;
+use std::ops::ControlFlow;
 
 use geometry::tolerance::{ANGLE_EPS, EPS};
 use geometry::workspace::Wall;
-use geometry::{Aabb, Point, Polygon, Segment, SegmentIntersection, Workspace, polygons_overlap};
+use geometry::{
+    Aabb, AabbGrid, Point, Polygon, Segment, SegmentIntersection, Workspace, polygons_overlap,
+};
 
 use crate::angles::{Sector, angle_of, blocked_sectors_at, free_sectors, normalize};
 use crate::cells::{Cell, trace_cells};
@@ -430,6 +433,8 @@ struct Builder<'a> {
     obstacles: &'a [Polygon],
     /// Obstacle bounding boxes grown by `EPS`.
     aabbs: Vec<Aabb>,
+    /// The boxes on a grid, for segment queries.
+    grid: AabbGrid,
     /// Vertex nodes first (`0..vertex_nodes`), then corners, then feet.
     nodes: Vec<Node>,
     vertex_nodes: usize,
@@ -464,10 +469,13 @@ impl<'a> Builder<'a> {
             .iter()
             .filter(|n| !n.is_convex())
             .count();
+        let aabbs: Vec<Aabb> = obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect();
+        let grid = AabbGrid::new(crate::free_space::workspace_box(workspace), &aabbs, 2.0);
         Builder {
             workspace,
             obstacles,
-            aabbs: obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect(),
+            aabbs,
+            grid,
             nodes,
             vertex_nodes,
             links: Vec::new(),
@@ -688,19 +696,20 @@ impl<'a> Builder<'a> {
     fn touches_obstacles_only_at_ends(&self, s: &Segment) -> bool {
         let bb = s.aabb();
         let at_end = |x: Point| (x - s.a).norm() <= 2.0 * EPS || (x - s.b).norm() <= 2.0 * EPS;
-        for (poly, pbb) in self.obstacles.iter().zip(&self.aabbs) {
-            if !pbb.intersects(&bb) {
-                continue;
+        let hit = self.grid.walk_segment(s, |k| {
+            if !self.aabbs[k].intersects(&bb) {
+                return ControlFlow::Continue(());
             }
-            for e in poly.edges() {
+            for e in self.obstacles[k].edges() {
                 match s.intersect(&e) {
                     SegmentIntersection::None => {}
                     SegmentIntersection::Touch(x) if at_end(x) => {}
-                    _ => return false,
+                    _ => return ControlFlow::Break(()),
                 }
             }
-        }
-        true
+            ControlFlow::Continue(())
+        });
+        hit.is_continue()
     }
 
     /// Whether `s` passes through an obstacle's interior. Implied false by
@@ -709,10 +718,15 @@ impl<'a> Builder<'a> {
     /// selected).
     fn enters_an_obstacle(&self, s: &Segment) -> bool {
         let bb = s.aabb();
-        self.obstacles
-            .iter()
-            .zip(&self.aabbs)
-            .any(|(poly, pbb)| pbb.intersects(&bb) && poly.segment_enters_interior(s))
+        self.grid
+            .walk_segment(s, |k| {
+                if self.aabbs[k].intersects(&bb) && self.obstacles[k].segment_enters_interior(s) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_break()
     }
 
     /// Step 3: visit links longest first (ties: selection order) and drop

@@ -1,7 +1,9 @@
 //! The free space of a scene: which points and straight moves are free.
 
+use std::ops::ControlFlow;
+
 use geometry::tolerance::{ANGLE_EPS, EPS};
-use geometry::{Aabb, Point, Polygon, Segment, SegmentIntersection, Workspace};
+use geometry::{Aabb, AabbGrid, Point, Polygon, Segment, SegmentIntersection, Workspace};
 
 use crate::angles::{Sector, angle_of};
 
@@ -13,6 +15,9 @@ pub(crate) struct FreeSpace {
     pub obstacles: Vec<Polygon>,
     /// Bounding boxes grown by `EPS`.
     aabbs: Vec<Aabb>,
+    /// The boxes on a uniform grid: a segment query visits only the
+    /// obstacles along it.
+    grid: AabbGrid,
     /// Points where free space is pinched to nothing: obstacle vertices whose
     /// free directions do not form a single sector (two obstacles touching at
     /// a point, an obstacle touching a wall at a vertex), with their free
@@ -20,13 +25,23 @@ pub(crate) struct FreeSpace {
     pinches: Vec<(Point, Vec<Sector>)>,
 }
 
+/// The workspace as a box.
+pub(crate) fn workspace_box(ws: &Workspace) -> Aabb {
+    Aabb {
+        min: Point::new(0.0, 0.0),
+        max: Point::new(ws.width, ws.height),
+    }
+}
+
 impl FreeSpace {
     pub fn new(workspace: Workspace, obstacles: Vec<Polygon>) -> Self {
-        let aabbs = obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect();
+        let aabbs: Vec<Aabb> = obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect();
+        let grid = AabbGrid::new(workspace_box(&workspace), &aabbs, 2.0);
         FreeSpace {
             workspace,
             obstacles,
             aabbs,
+            grid,
             pinches: Vec::new(),
         }
     }
@@ -62,9 +77,12 @@ impl FreeSpace {
             return false;
         }
         let bb = s.aabb();
-        for (poly, pbb) in self.obstacles.iter().zip(&self.aabbs) {
-            if !pbb.intersects(&bb) {
-                continue;
+        // Obstacles along the segment only, nearest cells first: a blocked
+        // segment usually stops at its first cells.
+        let blocked = self.grid.walk_segment(s, |k| {
+            let (poly, pbb) = (&self.obstacles[k], &self.aabbs[k]);
+            if !pbb.intersects(&bb) || !pbb.meets_segment(s.a, s.b) {
+                return ControlFlow::Continue(());
             }
             let mut touches = false;
             for e in poly.edges() {
@@ -72,7 +90,7 @@ impl FreeSpace {
                     SegmentIntersection::None => {}
                     // Crossing the inside of an edge means entering the
                     // obstacle on one side of it.
-                    SegmentIntersection::Proper(_) => return false,
+                    SegmentIntersection::Proper(_) => return ControlFlow::Break(()),
                     _ => touches = true,
                 }
             }
@@ -84,8 +102,13 @@ impl FreeSpace {
                 poly.contains_strictly(s.a)
             };
             if enters {
-                return false;
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
             }
+        });
+        if blocked.is_break() {
+            return false;
         }
         !self.squeezes_through_pinch(s)
     }

@@ -1,6 +1,8 @@
 //! The visibility graph on the free links' midpoints (the paper's Fig. 1b),
 //! and its extension by a start and a goal point.
 
+use rayon::prelude::*;
+
 use geometry::{Point, Segment};
 
 use crate::decomposition::Decomposition;
@@ -79,12 +81,22 @@ impl VisibilityGraph {
         for link in decomposition.free_links() {
             graph.add_node(link.midpoint());
         }
+        // Every pair is tested (the paper's graph joins all midpoints that
+        // see each other), each node's row on its own rayon task; the rows
+        // are joined in order, so the graph is the same on any thread count.
         let n = graph.nodes.len();
-        for a in 0..n {
-            for b in (a + 1)..n {
-                if free_space.segment_is_free(&Segment::new(graph.nodes[a], graph.nodes[b])) {
-                    graph.add_edge(a, b);
-                }
+        let nodes = &graph.nodes;
+        let rows: Vec<Vec<usize>> = (0..n)
+            .into_par_iter()
+            .map(|a| {
+                ((a + 1)..n)
+                    .filter(|&b| free_space.segment_is_free(&Segment::new(nodes[a], nodes[b])))
+                    .collect()
+            })
+            .collect();
+        for (a, row) in rows.into_iter().enumerate() {
+            for b in row {
+                graph.add_edge(a, b);
             }
         }
         VisibilityGraph { free_space, graph }
