@@ -296,6 +296,54 @@ impl Candidate {
     }
 }
 
+/// Whether a link from `nodes[from]` to `nodes[to]` could ever be
+/// selected: it leaves both ends into free space and splits a reflex angle
+/// at one of them.
+fn worth_trying_on(nodes: &[Node], from: usize, to: usize) -> bool {
+    let (a, b) = (&nodes[from], &nodes[to]);
+    let forward = angle_of(b.point - a.point);
+    let backward = angle_of(a.point - b.point);
+    a.leaves_freely(forward)
+        && b.leaves_freely(backward)
+        && (a.splits_reflex(forward) || b.splits_reflex(backward))
+}
+
+/// Points bucketed in square cells of side `cell`: the points within `cell`
+/// of a point are in its cell and the eight around it.
+struct PointGrid {
+    cell: f64,
+    buckets: std::collections::HashMap<(i64, i64), Vec<usize>>,
+}
+
+impl PointGrid {
+    fn new(points: &[Point], cell: f64) -> Self {
+        let mut buckets: std::collections::HashMap<(i64, i64), Vec<usize>> =
+            std::collections::HashMap::new();
+        for (k, &p) in points.iter().enumerate() {
+            buckets.entry(Self::key(p, cell)).or_default().push(k);
+        }
+        PointGrid { cell, buckets }
+    }
+
+    fn key(p: Point, cell: f64) -> (i64, i64) {
+        ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
+    }
+
+    /// The points in `p`'s cell and the eight around it (a superset of
+    /// those within `cell` of `p`), by increasing index.
+    fn near(&self, p: Point) -> impl Iterator<Item = usize> + use<> {
+        let (i, j) = Self::key(p, self.cell);
+        let mut out: Vec<usize> = (-1..=1)
+            .flat_map(|di| (-1..=1).map(move |dj| (i + di, j + dj)))
+            .filter_map(|k| self.buckets.get(&k))
+            .flatten()
+            .copied()
+            .collect();
+        out.sort_unstable();
+        out.into_iter()
+    }
+}
+
 fn wall_index(wall: Wall) -> usize {
     match wall {
         Wall::Bottom => 0,
@@ -331,8 +379,7 @@ impl Decomposition {
     pub fn build(workspace: &Workspace, obstacles: &[Polygon]) -> Result<Self, MaklinkError> {
         validate(workspace, obstacles)?;
         let mut builder = Builder::new(workspace, obstacles);
-        let first_pass = builder.paper_candidates();
-        builder.select(first_pass);
+        builder.paper_pass();
         if builder.non_convex > 0 {
             let second_pass = builder.fallback_candidates();
             builder.select(second_pass);
@@ -499,16 +546,126 @@ impl<'a> Builder<'a> {
     /// of them. Free angles only shrink as links are added, so a candidate
     /// failing this now fails it forever.
     fn worth_trying(&self, from: usize, to: usize) -> bool {
-        let (a, b) = (&self.nodes[from], &self.nodes[to]);
-        let forward = angle_of(b.point - a.point);
-        let backward = angle_of(a.point - b.point);
-        a.leaves_freely(forward)
-            && b.leaves_freely(backward)
-            && (a.splits_reflex(forward) || b.splits_reflex(backward))
+        worth_trying_on(&self.nodes, from, to)
+    }
+
+    /// The paper's first pass, ring by ring of candidate length: the
+    /// candidates of length in (r/2, r] are listed, sorted and selected, then
+    /// r doubles, until every vertex is convex or no candidate is left.
+    /// Candidates are judged on the nodes as they were before any selection,
+    /// exactly as if all were listed at once, so the links are the same as
+    /// one sorted pass over all O(V²) pairs would give; but a cluttered
+    /// scene, whose links are short, stops after the first rings, in time
+    /// and memory about linear in the vertices.
+    fn paper_pass(&mut self) {
+        let initial = self.nodes.clone();
+        let points: Vec<Point> = initial[..self.vertex_nodes]
+            .iter()
+            .map(|n| n.point)
+            .collect();
+        let (w, h) = (self.workspace.width, self.workspace.height);
+        let longest = (w * w + h * h).sqrt() + 1.0;
+        // About a few vertices per cell of the first ring's radius.
+        let mut hi = (w * h / points.len().max(1) as f64).sqrt() * 2.0;
+        if !(hi.is_finite() && hi > 0.0) {
+            hi = longest;
+        }
+        let mut lo = -1.0;
+        let mut foot_keys: HashSet<(usize, usize)> = HashSet::new();
+        loop {
+            let grid = PointGrid::new(&points, hi);
+            let mut ring = Vec::new();
+            for (p, &point) in points.iter().enumerate() {
+                let near = grid.near(point).filter(|&q| q > p);
+                self.candidates_from(&initial, p, near, (lo, hi), &mut foot_keys, &mut ring);
+            }
+            self.select(ring);
+            if self.non_convex == 0 || hi >= longest {
+                break;
+            }
+            (lo, hi) = (hi, (2.0 * hi).min(longest));
+        }
+    }
+
+    /// The paper's candidates from vertex node `p` with lengths in
+    /// `(range.0, range.1]`: to the vertex nodes `qs` (each after `p`) of
+    /// another obstacle, and to its perpendicular feet on the walls. Judged
+    /// on `initial`, the nodes before any selection.
+    fn candidates_from(
+        &self,
+        initial: &[Node],
+        p: usize,
+        qs: impl Iterator<Item = usize>,
+        (lo, hi): (f64, f64),
+        foot_keys: &mut HashSet<(usize, usize)>,
+        out: &mut Vec<Candidate>,
+    ) {
+        let in_range = |len: f64| len > lo && len <= hi;
+        let p_point = initial[p].point;
+        // Whether the vertex pair (a, b), a < b, is a listed candidate.
+        let listed = |a: usize, b: usize| {
+            b < self.vertex_nodes && {
+                let (ps, qs) = (self.obstacles_at(a), self.obstacles_at(b));
+                ps.iter().any(|&(x, _)| qs.iter().any(|&(y, _)| x != y))
+                    && worth_trying_on(initial, a, b)
+            }
+        };
+        for q in qs {
+            let length = (initial[q].point - p_point).norm();
+            if in_range(length) && listed(p, q) {
+                out.push(Candidate {
+                    length,
+                    from: p,
+                    to: Target::Node(q),
+                });
+            }
+        }
+        if initial[p].is_convex() {
+            return;
+        }
+        for (wall, _) in self.workspace.walls() {
+            let foot = self.workspace.perpendicular_foot(p_point, wall);
+            let length = (foot - p_point).norm();
+            if length <= EPS || !in_range(length) {
+                continue;
+            }
+            match initial.iter().position(|n| (n.point - foot).norm() <= EPS) {
+                // The foot is an existing node: the candidate is a
+                // node-to-node one (possibly already listed as a pair).
+                Some(q) if q != p => {
+                    let key = (p.min(q), p.max(q));
+                    if !listed(key.0, key.1)
+                        && !foot_keys.contains(&key)
+                        && worth_trying_on(initial, p, q)
+                    {
+                        foot_keys.insert(key);
+                        out.push(Candidate {
+                            length,
+                            from: p,
+                            to: Target::Node(q),
+                        });
+                    }
+                }
+                Some(_) => {}
+                None => {
+                    let angle = angle_of(foot - p_point);
+                    let node = &initial[p];
+                    if node.leaves_freely(angle) && node.splits_reflex(angle) {
+                        out.push(Candidate {
+                            length,
+                            from: p,
+                            to: Target::Foot(foot, wall),
+                        });
+                    }
+                }
+            }
+        }
     }
 
     /// The paper's candidates: vertex to vertex of another obstacle, and
-    /// vertex to its perpendicular foot on each wall.
+    /// vertex to its perpendicular foot on each wall, all O(V²) at once: the
+    /// reference that tests hold the ring-wise [`Self::paper_pass`] to.
+    #[cfg(test)]
     fn paper_candidates(&self) -> Vec<Candidate> {
         let mut out = Vec::new();
         let mut seen: HashSet<(usize, usize)> = HashSet::new();
@@ -789,6 +946,55 @@ impl<'a> Builder<'a> {
             links,
             link_nodes,
             unresolved,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The links a first pass selects, as sorted node pairs with their ends.
+    fn first_pass_links(
+        workspace: &Workspace,
+        obstacles: &[Polygon],
+        ring_wise: bool,
+    ) -> Vec<([usize; 2], Segment)> {
+        let mut b = Builder::new(workspace, obstacles);
+        if ring_wise {
+            b.paper_pass();
+        } else {
+            let all = b.paper_candidates();
+            b.select(all);
+        }
+        b.links.iter().map(|l| (l.nodes, l.segment)).collect()
+    }
+
+    #[test]
+    fn the_ring_wise_first_pass_selects_exactly_the_links_of_one_sorted_pass() {
+        let mut scenes = vec![
+            {
+                let s = fixtures::narrow_passage();
+                (s.workspace, s.obstacles)
+            },
+            {
+                let s = fixtures::large_obstacle();
+                (s.workspace, s.obstacles)
+            },
+        ];
+        for (n, seed) in [(5, 1), (25, 2), (60, 3), (120, 4)] {
+            scenes.push(fixtures::jittered_grid(n, seed));
+        }
+        for (k, (ws, obstacles)) in scenes.iter().enumerate() {
+            let rings = first_pass_links(ws, obstacles, true);
+            let once = first_pass_links(ws, obstacles, false);
+            assert!(!rings.is_empty(), "scene {k}");
+            assert_eq!(rings.len(), once.len(), "scene {k}");
+            for (a, b) in rings.iter().zip(&once) {
+                assert_eq!(a.0, b.0, "scene {k}");
+                assert_eq!(a.1.a, b.1.a, "scene {k}");
+                assert_eq!(a.1.b, b.1.b, "scene {k}");
+            }
         }
     }
 }

@@ -36,7 +36,7 @@ pub(crate) fn workspace_box(ws: &Workspace) -> Aabb {
 impl FreeSpace {
     pub fn new(workspace: Workspace, obstacles: Vec<Polygon>) -> Self {
         let aabbs: Vec<Aabb> = obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect();
-        let grid = AabbGrid::new(workspace_box(&workspace), &aabbs, 2.0);
+        let grid = AabbGrid::new(workspace_box(&workspace), &aabbs, 0.5);
         FreeSpace {
             workspace,
             obstacles,
