@@ -47,14 +47,7 @@ pub fn run(args: &CorridorArgs) -> Result<()> {
         "--time-limit must be a positive number of seconds, not {}",
         args.time_limit
     );
-    let threads = args.threads.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |t| t as usize,
-    );
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("cannot start the worker threads")?;
+    let (threads, pool) = crate::worker_pool(args.threads)?;
     let links: Vec<usize> = args.links.iter().map(|&n| n as usize).collect();
     let kinds = [PlannerKind::Hgpp, PlannerKind::RrtConnect];
     let config = |scene: &planner::Scene| {

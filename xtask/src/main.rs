@@ -65,6 +65,20 @@ fn main() -> std::process::ExitCode {
     }
 }
 
+/// The rayon pool of a task: `threads` workers, or one per core.
+pub(crate) fn worker_pool(threads: Option<u32>) -> Result<(usize, rayon::ThreadPool)> {
+    use anyhow::Context;
+    let threads = threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |t| t as usize,
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("cannot start the worker threads")?;
+    Ok((threads, pool))
+}
+
 fn list_tasks() {
     use clap::CommandFactory;
     println!("Tasks (run as `cargo xtask <task> [--help]`):");
@@ -124,5 +138,6 @@ fn figures() -> Result<()> {
     }
     robustness::redraw_docs_chart()?;
     experiments::redraw_docs_charts()?;
+    scaling::redraw_docs_chart()?;
     Ok(())
 }

@@ -91,14 +91,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     } else {
         args.scenes.clone()
     };
-    let threads = args.threads.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |t| t as usize,
-    );
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("cannot start the worker threads")?;
+    let (threads, pool) = crate::worker_pool(args.threads)?;
     let t_all = Instant::now();
     let mut docs_summary = Vec::new();
     let mut docs_long = Vec::new();

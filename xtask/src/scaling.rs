@@ -6,7 +6,7 @@ use std::process::Command;
 use std::time::Duration;
 
 use anyhow::{Context, Result, bail};
-use evaluate::charts::{BarGroup, bar_chart};
+use evaluate::charts::{BarGroup, bar_chart_log};
 use evaluate::scaling::{Step, measure};
 use serde_json::{Value, json};
 
@@ -140,31 +140,41 @@ fn peak_resident_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
+/// Redraws docs/figures/scaling.svg from docs/data/scaling.json, if there.
+pub fn redraw_docs_chart() -> Result<()> {
+    let path = root().join("docs/data/scaling.json");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(());
+    };
+    let data: Value =
+        serde_json::from_str(&text).with_context(|| format!("cannot read {}", path.display()))?;
+    write(&root().join("docs/figures/scaling.svg"), &chart(&data))
+}
+
 /// Time per step against the obstacle count, one group per count, on a
-/// log scale (bars of log10 of the milliseconds, from 0.01 ms).
+/// log axis (the steps span microseconds to seconds).
 fn chart(data: &Value) -> String {
     let rows = data["rows"].as_array().cloned().unwrap_or_default();
-    let log = |v: Option<f64>| v.map(|s| (s * 1e3).max(0.01).log10() + 2.0);
+    let ms = |v: Option<f64>| v.map(|s| s * 1e3);
     let groups: Vec<BarGroup> = rows
         .iter()
         .map(|r| BarGroup {
             label: format!("{} obstacles", r["obstacles"]),
             values: vec![
-                log(r["build"]["time_s"].as_f64()),
-                log(r["first-class"]["inner_s"].as_f64()),
-                log(r["plan"]["inner_s"].as_f64()),
+                ms(r["build"]["time_s"].as_f64()),
+                ms(r["first-class"]["inner_s"].as_f64()),
+                ms(r["plan"]["inner_s"].as_f64()),
             ],
         })
         .collect();
-    bar_chart(
-        "hgpp on random scenes: time per step, log scale (0 = 0.01 ms, 2 = 1 ms, 4 = 100 ms, 5 = 1 s)",
-        "log10(ms) + 2",
+    bar_chart_log(
+        "hgpp on random scenes: time per step (ms, log scale)",
+        "ms",
         &[
             ("build the global planner", "#264653", false),
             ("first class", "#2a9d8f", false),
-            ("whole plan (hgpp)", "#e9c46a", false),
+            ("whole plan (hgpp, 2 s limit)", "#e9c46a", false),
         ],
         &groups,
-        None,
     )
 }

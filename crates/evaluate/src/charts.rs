@@ -26,6 +26,87 @@ pub fn bar_chart(
     groups: &[BarGroup],
     y_max: Option<f64>,
 ) -> String {
+    let max = y_max.unwrap_or_else(|| {
+        groups
+            .iter()
+            .flat_map(|g| g.values.iter().flatten().copied())
+            .fold(0.0, f64::max)
+            * 1.1
+    });
+    let max = if max > 0.0 { max } else { 1.0 };
+    draw_bars(title, y_label, series, groups, Scale::Linear { max })
+}
+
+/// [`bar_chart`] on a logarithmic axis, one grid line per power of ten:
+/// for values spanning decades, such as times from microseconds to
+/// seconds. Bars are labelled with their values; values at or below the
+/// lowest power shown get no bar.
+pub fn bar_chart_log(
+    title: &str,
+    y_label: &str,
+    series: &[(&str, &str, bool)],
+    groups: &[BarGroup],
+) -> String {
+    let values: Vec<f64> = groups
+        .iter()
+        .flat_map(|g| g.values.iter().flatten().copied())
+        .filter(|v| *v > 0.0 && v.is_finite())
+        .collect();
+    let lo = values.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+    let hi = values.iter().fold(0.0_f64, |m, v| m.max(*v));
+    let (lo, hi) = if values.is_empty() {
+        (0, 1)
+    } else {
+        let lo = lo.log10().floor() as i32;
+        (lo, (hi.log10().ceil() as i32).max(lo + 1))
+    };
+    draw_bars(title, y_label, series, groups, Scale::Log { lo, hi })
+}
+
+/// The value axis of a bar chart.
+#[derive(Clone, Copy)]
+enum Scale {
+    /// From 0 to `max`.
+    Linear { max: f64 },
+    /// From 10^lo to 10^hi.
+    Log { lo: i32, hi: i32 },
+}
+
+impl Scale {
+    /// Where `v` falls on the axis, from 0 (bottom) to 1 (top).
+    fn position(self, v: f64) -> f64 {
+        match self {
+            Scale::Linear { max } => (v / max).clamp(0.0, 1.0),
+            Scale::Log { lo, hi } => {
+                if v > 0.0 {
+                    ((v.log10() - lo as f64) / (hi - lo) as f64).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+
+    /// The grid lines: (value, position).
+    fn ticks(self) -> Vec<(f64, f64)> {
+        match self {
+            Scale::Linear { max } => (0..=5)
+                .map(|k| (max * k as f64 / 5.0, k as f64 / 5.0))
+                .collect(),
+            Scale::Log { lo, hi } => (lo..=hi)
+                .map(|k| (10f64.powi(k), (k - lo) as f64 / (hi - lo) as f64))
+                .collect(),
+        }
+    }
+}
+
+fn draw_bars(
+    title: &str,
+    y_label: &str,
+    series: &[(&str, &str, bool)],
+    groups: &[BarGroup],
+    scale: Scale,
+) -> String {
     let (w, left, right) = (720.0, 70.0, 20.0);
     // Legend rows (see the legend below), each 16 px; the drawing grows
     // downwards for every row beyond two.
@@ -44,14 +125,6 @@ pub fn bar_chart(
     let (top, bottom) = (50.0, 80.0 + extra);
     let plot_w = w - left - right;
     let plot_h = h - top - bottom;
-    let max = y_max.unwrap_or_else(|| {
-        groups
-            .iter()
-            .flat_map(|g| g.values.iter().flatten().copied())
-            .fold(0.0, f64::max)
-            * 1.1
-    });
-    let max = if max > 0.0 { max } else { 1.0 };
     let mut s = format!(
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">
 <rect width="{w}" height="{h}" fill="white"/>
@@ -61,9 +134,8 @@ pub fn bar_chart(
         escape(title)
     );
     // Axis and ticks.
-    for k in 0..=5 {
-        let v = max * k as f64 / 5.0;
-        let y = top + plot_h - plot_h * k as f64 / 5.0;
+    for (v, at) in scale.ticks() {
+        let y = top + plot_h - plot_h * at;
         let _ = writeln!(
             s,
             r##"<line x1="{left}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" {FONT} font-size="11" text-anchor="end">{}</text>"##,
@@ -86,7 +158,7 @@ pub fn bar_chart(
         for (si, v) in g.values.iter().enumerate() {
             let Some(v) = v else { continue };
             let (_, colour, hollow) = series[si];
-            let bh = plot_h * (v / max).clamp(0.0, 1.0);
+            let bh = plot_h * scale.position(*v);
             let x = gx + bw * si as f64;
             let y = top + plot_h - bh;
             let style = if hollow {
@@ -150,6 +222,8 @@ pub fn bar_chart(
 fn fmt_tick(v: f64) -> String {
     if v == 0.0 {
         "0".into()
+    } else if v.abs() < 1e-3 {
+        format!("{v:.0e}")
     } else if v.abs() >= 100.0 {
         format!("{v:.0}")
     } else if v.abs() >= 1.0 {

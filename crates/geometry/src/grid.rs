@@ -258,6 +258,20 @@ mod tests {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// Every box within EPS of `s` is visited by the walk along it.
+    fn assert_walk_visits_near_boxes(grid: &AabbGrid, boxes: &[Aabb], s: &Segment) {
+        let mut seen = vec![false; boxes.len()];
+        let _ = grid.walk_segment::<()>(s, |k| {
+            seen[k] = true;
+            ControlFlow::Continue(())
+        });
+        for (k, b) in boxes.iter().enumerate() {
+            if segment_box_distance(s, b) <= 1e-9 {
+                assert!(seen[k], "box {k} {b:?} near {s:?} not visited");
+            }
+        }
+    }
+
     /// Boxes on a jittered lattice, and random segments: the grid's
     /// candidates must include every box the segment's own box meets and
     /// that lies within EPS of the segment (checked by brute force).
@@ -289,16 +303,7 @@ mod tests {
                 pt(rnd() * 105.0, rnd() * 105.0),
                 pt(rnd() * 105.0, rnd() * 105.0),
             );
-            let mut seen = vec![false; boxes.len()];
-            let _ = grid.walk_segment::<()>(&s, |k| {
-                seen[k] = true;
-                ControlFlow::Continue(())
-            });
-            for (k, b) in boxes.iter().enumerate() {
-                if segment_box_distance(&s, b) <= 1e-9 {
-                    assert!(seen[k], "box {k} {b:?} near {s:?} not visited");
-                }
-            }
+            assert_walk_visits_near_boxes(&grid, &boxes, &s);
         }
         // Axis-aligned segments along cell sides and through cell corners.
         let cell = grid.cell;
@@ -309,16 +314,7 @@ mod tests {
                 Segment::new(pt(0.0, c), pt(100.0, c)),
                 Segment::new(pt(0.0, 0.0), pt(c, c)),
             ] {
-                let mut seen = vec![false; boxes.len()];
-                let _ = grid.walk_segment::<()>(&s, |k| {
-                    seen[k] = true;
-                    ControlFlow::Continue(())
-                });
-                for (k, b) in boxes.iter().enumerate() {
-                    if segment_box_distance(&s, b) <= 1e-9 {
-                        assert!(seen[k], "box {k} near {s:?} not visited");
-                    }
-                }
+                assert_walk_visits_near_boxes(&grid, &boxes, &s);
             }
         }
     }
