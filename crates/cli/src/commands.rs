@@ -169,6 +169,9 @@ pub(crate) fn graph(
 }
 
 pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
+    // --time-limit bounds the whole command: what loading and building the
+    // global planner took comes off the planner's own limit.
+    let t0 = std::time::Instant::now();
     let scene = load(&args.scene)?;
     let query = query_of(&scene, &args.scene, args.start, args.goal)?;
     let robot = scene
@@ -202,7 +205,15 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     if let Some(n) = args.iterations {
         config.rrt.max_iterations = n as usize;
     }
-    let planner = Planner::new(&scene, config)?;
+    let mut planner = Planner::new(&scene, config)?;
+    if let Some(limit) = args.time_limit {
+        let left = limit
+            .saturating_sub(t0.elapsed())
+            .max(std::time::Duration::from_nanos(1));
+        let mut config = planner.config().clone();
+        config.time_limit = Some(left);
+        planner.set_config(config);
+    }
     // A start configuration: the command line's, else the scene's when the
     // start is the scene's too (the paper's planner takes its point).
     let start_config = match (&args.start_config, args.start, kind) {

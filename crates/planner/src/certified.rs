@@ -155,12 +155,17 @@ impl Planner<'_> {
         let mut best = f64::INFINITY;
         for _ in 0..ga_runs.max(1) {
             let s = self.solve_start(robot, point, 1, rng);
+            // The GA's best arm, reached or only near: CCD finishes the
+            // reach from there when that stays free (the GA searches around
+            // obstacles, CCD converges; near means within a link or so).
+            let mut q = s.angles.clone();
+            let refined = ccd(robot, point, &mut q, &self.config.ccd) < self.config.ccd.tolerance
+                && !checker.collides(&robot.joint_points(&q));
+            if refined {
+                return Ok(q);
+            }
             if s.reached {
-                let mut q = s.angles.clone();
-                let refined = ccd(robot, point, &mut q, &self.config.ccd)
-                    < self.config.ccd.tolerance
-                    && !checker.collides(&robot.joint_points(&q));
-                return Ok(if refined { q } else { s.angles });
+                return Ok(s.angles);
             }
             best = best.min(s.distance);
         }
