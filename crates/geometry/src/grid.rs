@@ -142,75 +142,31 @@ impl AabbGrid {
         for &k in &self.everywhere {
             visit(k as usize)?;
         }
-        let to_cell = |p: Point| {
-            (
-                (p.x - self.origin.x) / self.cell,
-                (p.y - self.origin.y) / self.cell,
-            )
-        };
-        let (ax, ay) = to_cell(s.a);
-        let (bx, by) = to_cell(s.b);
-        if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
-            // Not a segment to walk: visit every cell.
-            for j in 0..self.ny {
-                for i in 0..self.nx {
-                    for &k in self.cell_items(i, j) {
-                        visit(k as usize)?;
-                    }
+        let walked = walk_cells(
+            (self.origin, self.cell, self.nx, self.ny),
+            s.a,
+            s.b,
+            |i, j| {
+                for &k in self.cell_items(i, j) {
+                    visit(k as usize)?;
                 }
-            }
-            return ControlFlow::Continue(());
-        }
-        let clampi = |v: f64, n: usize| (v.floor().max(0.0) as i64).min(n as i64 - 1);
-        let (mut i, mut j) = (clampi(ax, self.nx), clampi(ay, self.ny));
-        let (ie, je) = (clampi(bx, self.nx), clampi(by, self.ny));
-        let (dx, dy) = (bx - ax, by - ay);
-        let (si, sj) = (dx.signum() as i64, dy.signum() as i64);
-        // Parameter t (0 at a, 1 at b) of the next vertical and horizontal
-        // cell boundary, and the step of t between boundaries.
-        let next = |p: f64, c: i64, d: f64| {
-            if d > 0.0 {
-                ((c + 1) as f64 - p) / d
-            } else if d < 0.0 {
-                (c as f64 - p) / d
-            } else {
-                f64::INFINITY
-            }
-        };
-        let (mut tx, mut ty) = (next(ax, i, dx), next(ay, j, dy));
-        let (step_x, step_y) = (
-            if dx != 0.0 {
-                1.0 / dx.abs()
-            } else {
-                f64::INFINITY
-            },
-            if dy != 0.0 {
-                1.0 / dy.abs()
-            } else {
-                f64::INFINITY
+                ControlFlow::Continue(())
             },
         );
-        // At most the cells between the two ends, in taxicab distance.
-        let max_steps = (ie - i).abs() + (je - j).abs() + 2;
-        for _ in 0..=max_steps {
-            for &k in self.cell_items(i as usize, j as usize) {
-                visit(k as usize)?;
-            }
-            if i == ie && j == je {
-                break;
-            }
-            if tx < ty {
-                i += si;
-                tx += step_x;
-            } else {
-                j += sj;
-                ty += step_y;
-            }
-            if i < 0 || j < 0 || i >= self.nx as i64 || j >= self.ny as i64 {
-                break;
+        match walked {
+            Some(flow) => flow,
+            None => {
+                // Not a segment to walk: visit every cell.
+                for j in 0..self.ny {
+                    for i in 0..self.nx {
+                        for &k in self.cell_items(i, j) {
+                            visit(k as usize)?;
+                        }
+                    }
+                }
+                ControlFlow::Continue(())
             }
         }
-        ControlFlow::Continue(())
     }
 
     /// Calls `visit` with every item whose box may overlap `b` (an item may
@@ -238,6 +194,71 @@ impl AabbGrid {
         }
         ControlFlow::Continue(())
     }
+}
+
+/// Calls `visit(i, j)` for every cell (i, j) of the grid `(origin, cell,
+/// nx, ny)` that the segment from `a` to `b` passes through, in order from
+/// `a` (Amanatides and Woo's traversal; ends outside the grid are clamped
+/// to its border cells); stops when `visit` breaks. `None` if an end is not
+/// finite.
+pub(crate) fn walk_cells<B>(
+    (origin, cell, nx, ny): (Point, f64, usize, usize),
+    a: Point,
+    b: Point,
+    mut visit: impl FnMut(usize, usize) -> ControlFlow<B>,
+) -> Option<ControlFlow<B>> {
+    let to_cell = |p: Point| ((p.x - origin.x) / cell, (p.y - origin.y) / cell);
+    let (ax, ay) = to_cell(a);
+    let (bx, by) = to_cell(b);
+    if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
+        return None;
+    }
+    let clampi = |v: f64, n: usize| (v.floor().max(0.0) as i64).min(n as i64 - 1);
+    let (mut i, mut j) = (clampi(ax, nx), clampi(ay, ny));
+    let (ie, je) = (clampi(bx, nx), clampi(by, ny));
+    let (dx, dy) = (bx - ax, by - ay);
+    let (si, sj) = (dx.signum() as i64, dy.signum() as i64);
+    // Parameter t (0 at a, 1 at b) of the next vertical and horizontal
+    // cell boundary, and the step of t between boundaries.
+    let next = |p: f64, c: i64, d: f64| {
+        if d > 0.0 {
+            ((c + 1) as f64 - p) / d
+        } else if d < 0.0 {
+            (c as f64 - p) / d
+        } else {
+            f64::INFINITY
+        }
+    };
+    let (mut tx, mut ty) = (next(ax, i, dx), next(ay, j, dy));
+    let step = |d: f64| {
+        if d != 0.0 {
+            1.0 / d.abs()
+        } else {
+            f64::INFINITY
+        }
+    };
+    let (step_x, step_y) = (step(dx), step(dy));
+    // At most the cells between the two ends, in taxicab distance.
+    let max_steps = (ie - i).abs() + (je - j).abs() + 2;
+    for _ in 0..=max_steps {
+        if let ControlFlow::Break(b) = visit(i as usize, j as usize) {
+            return Some(ControlFlow::Break(b));
+        }
+        if i == ie && j == je {
+            break;
+        }
+        if tx < ty {
+            i += si;
+            tx += step_x;
+        } else {
+            j += sj;
+            ty += step_y;
+        }
+        if i < 0 || j < 0 || i >= nx as i64 || j >= ny as i64 {
+            break;
+        }
+    }
+    Some(ControlFlow::Continue(()))
 }
 
 #[cfg(test)]
