@@ -632,3 +632,38 @@ fn regression_max_classes_limits_the_class_search_itself() {
         .collect();
     assert!(lengths.windows(2).all(|w| w[0] <= w[1]), "{lengths:?}");
 }
+
+#[test]
+fn regression_the_time_limit_covers_building_the_global_planner() {
+    // A thousand obstacles take far longer than a millisecond to decompose:
+    // the plan stops there, not solved, instead of running past its limit.
+    let (ws, obstacles) = fixtures::jittered_grid(1000, 1);
+    let mut text = format!(
+        "(name: \"clutter\", workspace: (width: {}, height: {}), obstacles: [",
+        ws.width, ws.height
+    );
+    for o in &obstacles {
+        text.push('[');
+        for v in o.vertices() {
+            text.push_str(&format!("({}, {}),", v.x, v.y));
+        }
+        text.push_str("],");
+    }
+    text.push_str(
+        "], robot: (base: (14.5, 14.5), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0]),
+         query: Some((start: (14.5, 38.5), goal: (38.5, 14.5))))",
+    );
+    let dir = hgpp_tests::temp_dir("build_time_limit");
+    let file = dir.join("clutter.ron");
+    std::fs::write(&file, text).unwrap();
+    let (status, plan) = plan_json(&[
+        "plan",
+        file.to_str().unwrap(),
+        "--json",
+        "--time-limit",
+        "0.001",
+    ]);
+    assert_eq!(status, 3, "{plan}");
+    assert_eq!(plan["solved"], false);
+    assert_eq!(plan["failure_kind"], "time-limit");
+}

@@ -205,7 +205,27 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     if let Some(n) = args.iterations {
         config.rrt.max_iterations = n as usize;
     }
-    let mut planner = Planner::new(&scene, config)?;
+    let deadline = args.time_limit.map(|limit| t0 + limit);
+    let mut planner = match Planner::new_within(&scene, config, deadline) {
+        Ok(planner) => planner,
+        Err(planner::GppError::TimeLimit) => {
+            // Planning ran out of time before it could start: not solved.
+            let failure = planner::GppError::TimeLimit.to_string();
+            if args.json {
+                let value = serde_json::json!({
+                    "solved": false,
+                    "failure_kind": "time-limit",
+                    "failure": failure,
+                    "time_ms": t0.elapsed().as_secs_f64() * 1e3,
+                });
+                writeln!(io.out, "{value}")?;
+            } else {
+                writeln!(io.out, "not solved: {failure}")?;
+            }
+            return Ok(EXIT_NOT_SOLVED);
+        }
+        Err(e) => return Err(e.into()),
+    };
     if let Some(limit) = args.time_limit {
         let left = limit
             .saturating_sub(t0.elapsed())

@@ -377,12 +377,27 @@ impl Decomposition {
     /// Obstacles must lie in the workspace and their interiors must be
     /// pairwise disjoint; they may touch each other and the walls.
     pub fn build(workspace: &Workspace, obstacles: &[Polygon]) -> Result<Self, MaklinkError> {
+        Self::build_within(workspace, obstacles, None)
+    }
+
+    /// [`build`](Self::build), giving up with [`MaklinkError::TimeLimit`]
+    /// once `deadline` has passed (checked between rings and every few
+    /// hundred candidates).
+    pub fn build_within(
+        workspace: &Workspace,
+        obstacles: &[Polygon],
+        deadline: Option<std::time::Instant>,
+    ) -> Result<Self, MaklinkError> {
         validate(workspace, obstacles)?;
         let mut builder = Builder::new(workspace, obstacles);
+        builder.deadline = deadline;
         builder.paper_pass();
-        if builder.non_convex > 0 {
+        if builder.non_convex > 0 && !builder.timed_out {
             let second_pass = builder.fallback_candidates();
             builder.select(second_pass);
+        }
+        if builder.timed_out {
+            return Err(MaklinkError::TimeLimit);
         }
         builder.remove_redundant();
         Ok(builder.finish())
@@ -488,6 +503,10 @@ struct Builder<'a> {
     links: Vec<LinkRecord>,
     /// Number of vertex nodes that are not convex.
     non_convex: usize,
+    /// Give up after this.
+    deadline: Option<std::time::Instant>,
+    /// Whether the deadline stopped the selection.
+    timed_out: bool,
 }
 
 impl<'a> Builder<'a> {
@@ -527,7 +546,17 @@ impl<'a> Builder<'a> {
             vertex_nodes,
             links: Vec::new(),
             non_convex,
+            deadline: None,
+            timed_out: false,
         }
+    }
+
+    /// Whether the deadline has passed (and so the build stops).
+    fn out_of_time(&mut self) -> bool {
+        if !self.timed_out && self.deadline.is_some_and(|d| std::time::Instant::now() > d) {
+            self.timed_out = true;
+        }
+        self.timed_out
     }
 
     fn obstacles_at(&self, node: usize) -> &[(usize, usize)] {
@@ -580,7 +609,7 @@ impl<'a> Builder<'a> {
                 self.candidates_from(&initial, p, near, (lo, hi), &mut foot_keys, &mut ring);
             }
             self.select(ring);
-            if self.non_convex == 0 || hi >= longest {
+            if self.non_convex == 0 || hi >= longest || self.out_of_time() {
                 break;
             }
             (lo, hi) = (hi, (2.0 * hi).min(longest));
@@ -760,8 +789,8 @@ impl<'a> Builder<'a> {
             a.0.total_cmp(&b.0)
                 .then((a.1, a.2, a.3).cmp(&(b.1, b.2, b.3)))
         });
-        for c in candidates {
-            if self.non_convex == 0 {
+        for (k, c) in candidates.into_iter().enumerate() {
+            if self.non_convex == 0 || (k % 256 == 255 && self.out_of_time()) {
                 break;
             }
             let from = self.nodes[c.from].point;

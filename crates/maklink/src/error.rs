@@ -19,6 +19,10 @@ pub enum MaklinkError {
         /// Index of the obstacle in the input slice.
         obstacle: usize,
     },
+    /// The caller's deadline passed before the decomposition or the graph
+    /// was built.
+    #[error("the time limit ran out while building the decomposition and its graph")]
+    TimeLimit,
     /// The interiors of two obstacles intersect (touching is allowed).
     #[error("the interiors of obstacles {first} and {second} overlap")]
     ObstaclesOverlap {

@@ -76,6 +76,16 @@ pub struct VisibilityGraph {
 impl VisibilityGraph {
     /// Builds the graph of `decomposition`'s links.
     pub fn new(decomposition: &Decomposition) -> Self {
+        Self::new_within(decomposition, None).expect("no deadline, no time limit")
+    }
+
+    /// [`new`](Self::new), giving up with [`MaklinkError::TimeLimit`] once
+    /// `deadline` has passed (checked before each node's row).
+    pub fn new_within(
+        decomposition: &Decomposition,
+        deadline: Option<std::time::Instant>,
+    ) -> Result<Self, crate::MaklinkError> {
+        let late = std::sync::atomic::AtomicBool::new(false);
         let free_space = decomposition.free_space().clone();
         let mut graph = Adjacency::default();
         for link in decomposition.free_links() {
@@ -89,17 +99,25 @@ impl VisibilityGraph {
         let rows: Vec<Vec<usize>> = (0..n)
             .into_par_iter()
             .map(|a| {
+                use std::sync::atomic::Ordering::Relaxed;
+                if late.load(Relaxed) || deadline.is_some_and(|d| std::time::Instant::now() > d) {
+                    late.store(true, Relaxed);
+                    return Vec::new();
+                }
                 ((a + 1)..n)
                     .filter(|&b| free_space.segment_is_free(&Segment::new(nodes[a], nodes[b])))
                     .collect()
             })
             .collect();
+        if late.into_inner() {
+            return Err(crate::MaklinkError::TimeLimit);
+        }
         for (a, row) in rows.into_iter().enumerate() {
             for b in row {
                 graph.add_edge(a, b);
             }
         }
-        VisibilityGraph { free_space, graph }
+        Ok(VisibilityGraph { free_space, graph })
     }
 
     /// The midpoints, indexed like the free links.

@@ -131,6 +131,9 @@ pub enum GppError {
     /// A query point cannot be joined to the visibility graph.
     #[error("invalid query")]
     Query(#[source] maklink::QueryPointError),
+    /// The time limit ran out while the global planner was being built.
+    #[error("the time limit ran out while building the global planner (decomposition and graph)")]
+    TimeLimit,
 }
 
 /// The global planner of one scene: its decomposition, visibility graph and
@@ -146,10 +149,20 @@ pub struct GlobalPlanner {
 impl GlobalPlanner {
     /// Builds the decomposition, the graph and the cuts for `scene`.
     pub fn new(scene: &Scene) -> Result<Self, GppError> {
+        Self::new_within(scene, None)
+    }
+
+    /// [`new`](Self::new), giving up with [`GppError::TimeLimit`] once
+    /// `deadline` has passed.
+    pub fn new_within(scene: &Scene, deadline: Option<Instant>) -> Result<Self, GppError> {
         let obstacles = scene.obstacles().polygons();
+        let late = |e: maklink::MaklinkError| match e {
+            maklink::MaklinkError::TimeLimit => GppError::TimeLimit,
+            e => GppError::Decomposition(e),
+        };
         let decomposition =
-            Decomposition::build(&scene.workspace(), obstacles).map_err(GppError::Decomposition)?;
-        let graph = VisibilityGraph::new(&decomposition);
+            Decomposition::build_within(&scene.workspace(), obstacles, deadline).map_err(late)?;
+        let graph = VisibilityGraph::new_within(&decomposition, deadline).map_err(late)?;
         let homotopy =
             HomotopyContext::new(&scene.workspace(), obstacles).map_err(GppError::Homotopy)?;
         Ok(GlobalPlanner {

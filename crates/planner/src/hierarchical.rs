@@ -249,9 +249,20 @@ pub struct Planner<'a> {
 impl<'a> Planner<'a> {
     /// Builds the global planner for `scene`.
     pub fn new(scene: &'a Scene, config: PlannerConfig) -> Result<Self, GppError> {
+        Self::new_within(scene, config, None)
+    }
+
+    /// [`new`](Self::new), giving up with [`GppError::TimeLimit`] once
+    /// `deadline` has passed: for a command whose time limit covers building
+    /// the global planner too.
+    pub fn new_within(
+        scene: &'a Scene,
+        config: PlannerConfig,
+        deadline: Option<Instant>,
+    ) -> Result<Self, GppError> {
         Ok(Planner {
             scene,
-            gpp: GlobalPlanner::new(scene)?,
+            gpp: GlobalPlanner::new_within(scene, deadline)?,
             config,
         })
     }
