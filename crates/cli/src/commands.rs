@@ -212,11 +212,25 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
             // Planning ran out of time before it could start: not solved.
             let failure = planner::GppError::TimeLimit.to_string();
             if args.json {
+                // The plan's fields, as far as there is anything to say.
                 let value = serde_json::json!({
+                    "planner": kind.name(),
                     "solved": false,
+                    "certified": false,
+                    "stage": null,
                     "failure_kind": "time-limit",
                     "failure": failure,
                     "time_ms": t0.elapsed().as_secs_f64() * 1e3,
+                    "base": [robot.base.x, robot.base.y],
+                    "start": [query.start.x, query.start.y],
+                    "goal": [query.goal.x, query.goal.y],
+                    "seed": args.seed,
+                    "classes_found": 0,
+                    "classes_tried": 0,
+                    "attempts": [],
+                    "configurations": [],
+                    "end_effector": [],
+                    "motions": [],
                 });
                 writeln!(io.out, "{value}")?;
             } else {
