@@ -22,7 +22,7 @@ use rand::Rng;
 
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
-use crate::cspace::ik::{CcdConfig, ccd, free_ik, near_ik, sampled_ik};
+use crate::cspace::ik::{CcdConfig, ccd, free_ik, near_ik, path_ik, sampled_ik};
 use crate::cspace::rrt::{RrtConfig, RrtOutcome, Sampler, rrt_connect};
 use crate::gpp::PathClass;
 use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
@@ -38,6 +38,8 @@ const HGPP_CLASSES: usize = 1;
 const TRACK_SPACING: f64 = 0.3;
 /// Random restarts of the CCD inverse kinematics per goal sample.
 const GOAL_SAMPLE_RESTARTS: usize = 100;
+/// GPP classes from the base along which a thorough IK lays the arm.
+const PATH_IK_CLASSES: usize = 3;
 /// Attempts of the sampled (analytic-tail) IK in a thorough search.
 const SAMPLED_IK_ATTEMPTS: usize = 3000;
 /// Attempts of the sampled IK for a further goal or start root, once the
@@ -149,6 +151,9 @@ impl Planner<'_> {
         if let Some(q) = sampled_ik(robot, checker, point, SAMPLED_IK_ATTEMPTS, tolerance, rng) {
             return Ok(q);
         }
+        if let Some(q) = self.laid_along_path(robot, checker, point) {
+            return Ok(q);
+        }
         if let Some(q) = free_ik(robot, checker, point, None, &quick, rng) {
             return Ok(q);
         }
@@ -170,6 +175,25 @@ impl Planner<'_> {
             best = best.min(s.distance);
         }
         Err(best)
+    }
+
+    /// The arm laid along one of the GPP's shortest paths from its base to
+    /// `point` ([`path_ik`]), the first of [`PATH_IK_CLASSES`] that is free:
+    /// where the solutions are a thin set along a passage (a long arm's goal
+    /// in a corridor), which random sampling does not find.
+    fn laid_along_path(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        point: Point,
+    ) -> Option<Vec<f64>> {
+        let stream = self
+            .gpp
+            .class_stream(robot.base, point, robot.reach(), &self.config.gpp, None)
+            .ok()?;
+        stream
+            .take(PATH_IK_CLASSES)
+            .find_map(|class| path_ik(robot, checker, &class.path, point, &self.config.ccd))
     }
 
     /// hgpp's planner or the RRT-Connect baseline, by the configured kind, on

@@ -193,6 +193,81 @@ pub fn sampled_ik<R: Rng + ?Sized>(
     None
 }
 
+/// A configuration laid along a free workspace `path` from the base to
+/// `target`: joint k sits on the path where the links so far have carried
+/// the arm, offset to alternate sides so that the arm's extra length
+/// (its reach minus the path's length) is taken up by a gentle zigzag; CCD
+/// then closes the last gap to the target. For long arms whose goal
+/// configurations are a thin set along a passage (a 30-link arm bent round
+/// a corridor's corner), which random sampling does not find. `None` if the
+/// path is longer than the arm or the result collides.
+pub fn path_ik(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    path: &[Point],
+    target: Point,
+    ccd_config: &CcdConfig,
+) -> Option<Vec<f64>> {
+    let n = robot.dof();
+    let cum = super::rrt::cumulative_lengths(path);
+    let total = *cum.last()?;
+    let reach = robot.reach();
+    if path.len() < 2 || total.is_nan() || total <= 0.0 || total > reach {
+        return None;
+    }
+    // Progress along the path per unit of link: cos α of the zigzag.
+    let cos_a = total / reach;
+    let half_width = |l: f64| 0.5 * l * (1.0 - cos_a * cos_a).max(0.0).sqrt();
+    let tangent = |s: f64| {
+        let (a, b) = (
+            super::rrt::point_at(path, &cum, (s - 1e-6 * reach).max(0.0)),
+            super::rrt::point_at(path, &cum, (s + 1e-6 * reach).min(total)),
+        );
+        let d = b - a;
+        let len = d.norm();
+        if len > 0.0 {
+            d / len
+        } else {
+            geometry::Vector2::new(1.0, 0.0)
+        }
+    };
+    let mut points = Vec::with_capacity(n + 1);
+    points.push(robot.base);
+    let mut s = 0.0;
+    for (k, &l) in robot.links.iter().enumerate() {
+        s = (s + l * cos_a).min(total);
+        let t = tangent(s);
+        let normal = geometry::Vector2::new(-t.y, t.x);
+        let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+        // The last joint (the tip) lies on the path itself.
+        let offset = if k + 1 == n {
+            0.0
+        } else {
+            side * half_width(l)
+        };
+        points.push(super::rrt::point_at(path, &cum, s) + normal * offset);
+    }
+    // Angles from the joint points (relative, as the arm measures them).
+    let mut q = Vec::with_capacity(n);
+    let mut heading = 0.0;
+    for w in points.windows(2) {
+        let d = w[1] - w[0];
+        let absolute = d.y.atan2(d.x);
+        q.push(wrap(absolute - heading));
+        heading = absolute;
+    }
+    let refine = CcdConfig {
+        restarts: 0,
+        ..*ccd_config
+    };
+    if ccd(robot, target, &mut q, &refine) >= ccd_config.tolerance {
+        return None;
+    }
+    let mut pts = Vec::with_capacity(n + 1);
+    robot.joint_points_into(&q, &mut pts);
+    (!checker.collides(&pts)).then_some(q)
+}
+
 /// Draws of one joint of [`sampled_ik`] before the attempt is given up.
 const LINK_REDRAWS: usize = 8;
 
@@ -378,6 +453,64 @@ mod tests {
             moved < 1.0,
             "joints moved {moved} rad in all for a 0.5 step"
         );
+    }
+
+    #[test]
+    fn path_ik_lays_a_long_arm_round_a_corridor_corner() {
+        // OMPL's planar-manipulator corridor for 30 links: a channel along
+        // the floor, a slot up between two blocks, the goal up in the slot.
+        let n = 30;
+        let gap = (1.0 / n as f64) * (1.1 * std::f64::consts::PI + (n as f64).ln() / n as f64);
+        let w = 0.625 - gap;
+        let s = Scene::new(
+            "corridor-30",
+            geometry::Workspace::new(1.25, 1.25),
+            vec![
+                geometry::Polygon::rectangle(0.0, gap, w, 1.25 - gap).unwrap(),
+                geometry::Polygon::rectangle(w + gap, gap, 1.25, 1.25 - gap).unwrap(),
+            ],
+            Robot {
+                base: Point::new(1e-3, gap / 2.0),
+                links: vec![1.0 / n as f64; n],
+            },
+            None,
+        )
+        .unwrap();
+        let options = CollisionOptions {
+            link_radius: 0.0,
+            self_collision: true,
+        };
+        let c = CollisionChecker::new(&s, options);
+        let goal = Point::new((w + gap) * 0.95, (4.0 * gap).min(0.5));
+        // Along the channel's middle, round the corner into the slot's.
+        let path = [
+            s.robot().base,
+            Point::new(w + gap / 2.0, gap / 2.0),
+            Point::new(w + gap / 2.0, gap),
+            goal,
+        ];
+        let ccd_config = CcdConfig::for_arm(s.robot().reach());
+        let q = path_ik(s.robot(), &c, &path, goal, &ccd_config).expect("a laid-out arm");
+        let points = s.robot().joint_points(&q);
+        assert!((points[n] - goal).norm() < ccd_config.tolerance);
+        // Re-checked: inside the workspace, clear of both blocks, and no two
+        // non-adjacent links meet.
+        let links: Vec<geometry::Segment> = points
+            .windows(2)
+            .map(|w| geometry::Segment::new(w[0], w[1]))
+            .collect();
+        for (k, l) in links.iter().enumerate() {
+            assert!(points[k + 1].x > 0.0 && points[k + 1].y > 0.0 && points[k + 1].y < 1.25);
+            for o in s.obstacles().polygons() {
+                assert!(!o.intersects_segment(l), "link {k} meets a block");
+            }
+            for m in links.iter().skip(k + 2) {
+                assert!(!l.intersects(m), "link {k} meets a later link");
+            }
+        }
+        // Random sampling finds nothing there.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        assert!(sampled_ik(s.robot(), &c, goal, 3000, ccd_config.tolerance, &mut rng).is_none());
     }
 
     #[test]

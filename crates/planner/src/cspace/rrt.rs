@@ -403,7 +403,7 @@ fn shortcut<R: Rng + ?Sized>(
     }
 }
 
-fn cumulative_lengths(path: &[Point]) -> Vec<f64> {
+pub(crate) fn cumulative_lengths(path: &[Point]) -> Vec<f64> {
     let mut cum = vec![0.0];
     for w in path.windows(2) {
         cum.push(cum[cum.len() - 1] + (w[1] - w[0]).norm());
@@ -411,7 +411,7 @@ fn cumulative_lengths(path: &[Point]) -> Vec<f64> {
     cum
 }
 
-fn point_at(path: &[Point], cum: &[f64], s: f64) -> Point {
+pub(crate) fn point_at(path: &[Point], cum: &[f64], s: f64) -> Point {
     let k = cum
         .partition_point(|&c| c < s)
         .clamp(1, path.len().max(2) - 1);
