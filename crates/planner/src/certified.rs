@@ -38,6 +38,9 @@ const HGPP_CLASSES: usize = 1;
 const TRACK_SPACING: f64 = 0.3;
 /// Random restarts of the CCD inverse kinematics per goal sample.
 const GOAL_SAMPLE_RESTARTS: usize = 100;
+/// Arms of this many links or more track a class by laying the arm along
+/// the free space from the base (`path_ik`) first.
+const LONG_ARM_LINKS: usize = 10;
 /// GPP classes from the base along which a thorough IK lays the arm.
 const PATH_IK_CLASSES: usize = 3;
 /// Attempts of the sampled (analytic-tail) IK in a thorough search.
@@ -151,7 +154,7 @@ impl Planner<'_> {
         if let Some(q) = sampled_ik(robot, checker, point, SAMPLED_IK_ATTEMPTS, tolerance, rng) {
             return Ok(q);
         }
-        if let Some(q) = self.laid_along_path(robot, checker, point) {
+        if let Some(q) = self.laid_along_path(robot, checker, point, None) {
             return Ok(q);
         }
         if let Some(q) = free_ik(robot, checker, point, None, &quick, rng) {
@@ -181,19 +184,35 @@ impl Planner<'_> {
     /// `point` ([`path_ik`]), the first of [`PATH_IK_CLASSES`] that is free:
     /// where the solutions are a thin set along a passage (a long arm's goal
     /// in a corridor), which random sampling does not find.
+    ///
+    /// With `near`, of all the free ones (each path, both zigzag phases),
+    /// the one nearest `near` in joint space: tracking then moves little.
     fn laid_along_path(
         &self,
         robot: &Robot,
         checker: &CollisionChecker<'_>,
         point: Point,
+        near: Option<&[f64]>,
     ) -> Option<Vec<f64>> {
         let stream = self
             .gpp
             .class_stream(robot.base, point, robot.reach(), &self.config.gpp, None)
             .ok()?;
-        stream
-            .take(PATH_IK_CLASSES)
-            .find_map(|class| path_ik(robot, checker, &class.path, point, &self.config.ccd))
+        let mut candidates = stream.take(PATH_IK_CLASSES).flat_map(|class| {
+            [true, false]
+                .into_iter()
+                .filter_map(|left| {
+                    path_ik(robot, checker, &class.path, point, &self.config.ccd, left)
+                })
+                .collect::<Vec<_>>()
+        });
+        match near {
+            None => candidates.next(),
+            Some(near) => candidates.min_by(|a, b| {
+                crate::cspace::rrt::distance(near, a)
+                    .total_cmp(&crate::cspace::rrt::distance(near, b))
+            }),
+        }
     }
 
     /// hgpp's planner or the RRT-Connect baseline, by the configured kind, on
@@ -422,10 +441,19 @@ impl Planner<'_> {
         };
         for (g, &goal) in goals.iter().enumerate() {
             let previous = chain.last().to_vec();
+            // Long arms track the arm laid along the free space from the
+            // base (a family of shapes that changes little from goal to
+            // goal); short ones by CCD from the previous configuration.
+            let laid = (robot.dof() >= LONG_ARM_LINKS)
+                .then(|| self.laid_along_path(robot, checker, goal, Some(&previous)))
+                .flatten();
             let mut q = previous.clone();
-            let reached = ccd(robot, goal, &mut q, &cfg.ccd) < cfg.ccd.tolerance
+            let reached = laid.is_none()
+                && ccd(robot, goal, &mut q, &cfg.ccd) < cfg.ccd.tolerance
                 && !checker.collides(&robot.joint_points(&q));
-            let q = if reached {
+            let q = if let Some(laid) = laid {
+                laid
+            } else if reached {
                 q
             } else {
                 // Near the previous configuration first (small motions),
@@ -481,8 +509,19 @@ impl Planner<'_> {
             let mid = robot.end_effector(&from)
                 + (robot.end_effector(&q) - robot.end_effector(&from)) * 0.5;
             let mut m = from.clone();
-            let ok = ccd(robot, mid, &mut m, &self.config.ccd) < self.config.ccd.tolerance
-                && !checker.collides(&robot.joint_points(&m));
+            let ok = match (robot.dof() >= LONG_ARM_LINKS)
+                .then(|| self.laid_along_path(robot, checker, mid, Some(&from)))
+                .flatten()
+            {
+                Some(laid) => {
+                    m = laid;
+                    true
+                }
+                None => {
+                    ccd(robot, mid, &mut m, &self.config.ccd) < self.config.ccd.tolerance
+                        && !checker.collides(&robot.joint_points(&m))
+                }
+            };
             if ok {
                 let saved = chain.configurations.len();
                 if self.connect(robot, checker, chain, m, depth - 1, rng)

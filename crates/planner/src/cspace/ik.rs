@@ -197,7 +197,8 @@ pub fn sampled_ik<R: Rng + ?Sized>(
 /// `target`: joint k sits on the path where the links so far have carried
 /// the arm, offset to alternate sides so that the arm's extra length
 /// (its reach minus the path's length) is taken up by a gentle zigzag; CCD
-/// then closes the last gap to the target. For long arms whose goal
+/// then closes the last gap to the target; `left_first` picks the side of
+/// the first offset. For long arms whose goal
 /// configurations are a thin set along a passage (a 30-link arm bent round
 /// a corridor's corner), which random sampling does not find. `None` if the
 /// path is longer than the arm or the result collides.
@@ -207,6 +208,7 @@ pub fn path_ik(
     path: &[Point],
     target: Point,
     ccd_config: &CcdConfig,
+    left_first: bool,
 ) -> Option<Vec<f64>> {
     let n = robot.dof();
     let cum = super::rrt::cumulative_lengths(path);
@@ -238,7 +240,11 @@ pub fn path_ik(
         s = (s + l * cos_a).min(total);
         let t = tangent(s);
         let normal = geometry::Vector2::new(-t.y, t.x);
-        let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+        let side = if (k % 2 == 0) == left_first {
+            1.0
+        } else {
+            -1.0
+        };
         // The last joint (the tip) lies on the path itself.
         let offset = if k + 1 == n {
             0.0
@@ -490,7 +496,7 @@ mod tests {
             goal,
         ];
         let ccd_config = CcdConfig::for_arm(s.robot().reach());
-        let q = path_ik(s.robot(), &c, &path, goal, &ccd_config).expect("a laid-out arm");
+        let q = path_ik(s.robot(), &c, &path, goal, &ccd_config, true).expect("a laid-out arm");
         let points = s.robot().joint_points(&q);
         assert!((points[n] - goal).norm() < ccd_config.tolerance);
         // Re-checked: inside the workspace, clear of both blocks, and no two
