@@ -30,8 +30,15 @@ use crate::scene::Robot;
 
 /// Steps of t below this mean the motion grazes an obstacle: not certified.
 pub const MIN_STEP: f64 = 1e-5;
-/// At most this many advancement steps per motion.
+/// At most this many advancement steps per motion, per six joints (a long
+/// chain's speed bound grows with its length, so its steps shrink: a
+/// 30-link arm gets five times the budget of the paper's six-link one).
 pub const MAX_STEPS: usize = 5_000;
+
+/// The step budget of a motion of an arm of `dof` joints.
+fn max_steps(dof: usize) -> usize {
+    MAX_STEPS * dof.div_ceil(6).max(1)
+}
 
 /// The certificate of one joint-space motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -126,7 +133,8 @@ pub fn certify_motion(
     let mut until = vec![0.0_f64; n + pairs.len()];
     let mut min_clearance = f64::INFINITY;
     let mut t = 0.0_f64;
-    for steps in 1..=MAX_STEPS {
+    let budget = max_steps(n);
+    for steps in 1..=budget {
         if steps > 1 {
             for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
                 *x = start + t * d;
@@ -194,7 +202,7 @@ pub fn certify_motion(
     MotionCertificate {
         certified: false,
         min_clearance,
-        steps: MAX_STEPS,
+        steps: budget,
     }
 }
 
