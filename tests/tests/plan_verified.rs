@@ -572,26 +572,40 @@ fn a_scene_query_may_give_a_start_configuration() {
 fn grid_scene(test: &str, k: usize) -> std::path::PathBuf {
     let cell = 10.0;
     let size = k as f64 * cell + 10.0;
-    let mut obstacles = String::new();
+    let mut obstacles = Vec::new();
     for i in 0..k {
         for j in 0..k {
             let (x, y) = (10.0 + i as f64 * cell, 10.0 + j as f64 * cell);
-            obstacles.push_str(&format!(
-                "[({x}, {y}), ({}, {y}), ({}, {}), ({x}, {})],\n",
-                x + 2.0,
-                x + 2.0,
-                y + 2.0,
-                y + 2.0
-            ));
+            obstacles.push(fixtures::rect(x, y, x + 2.0, y + 2.0));
         }
     }
-    let text = format!(
-        "(name: \"grid\", workspace: (width: {size}, height: {size}), obstacles: [{obstacles}],
-          robot: (base: (5.0, 5.0), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0]),
-          query: Some((start: (6.0, 30.0), goal: (35.0, 35.0))))"
+    let robot = "(base: (5.0, 5.0), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0])";
+    let query = "Some((start: (6.0, 30.0), goal: (35.0, 35.0)))";
+    write_scene(test, &Workspace::new(size, size), &obstacles, robot, query)
+}
+
+/// Writes a scene file of `obstacles` in `workspace` with the RON texts of
+/// `robot` and `query`, in the test's folder; its path.
+fn write_scene(
+    test: &str,
+    workspace: &Workspace,
+    obstacles: &[Polygon],
+    robot: &str,
+    query: &str,
+) -> std::path::PathBuf {
+    let mut text = format!(
+        "(name: \"{test}\", workspace: (width: {}, height: {}), obstacles: [",
+        workspace.width, workspace.height
     );
-    let dir = hgpp_tests::temp_dir(test);
-    let file = dir.join("grid.ron");
+    for o in obstacles {
+        text.push('[');
+        for v in o.vertices() {
+            text.push_str(&format!("({}, {}),", v.x, v.y));
+        }
+        text.push_str("],");
+    }
+    text.push_str(&format!("], robot: {robot}, query: {query})"));
+    let file = hgpp_tests::temp_dir(test).join("scene.ron");
     std::fs::write(&file, text).unwrap();
     file
 }
@@ -638,24 +652,13 @@ fn regression_the_time_limit_covers_building_the_global_planner() {
     // A thousand obstacles take far longer than a millisecond to decompose:
     // the plan stops there, not solved, instead of running past its limit.
     let (ws, obstacles) = fixtures::jittered_grid(1000, 1);
-    let mut text = format!(
-        "(name: \"clutter\", workspace: (width: {}, height: {}), obstacles: [",
-        ws.width, ws.height
+    let file = write_scene(
+        "build_time_limit",
+        &ws,
+        &obstacles,
+        "(base: (14.5, 14.5), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0])",
+        "Some((start: (14.5, 38.5), goal: (38.5, 14.5)))",
     );
-    for o in &obstacles {
-        text.push('[');
-        for v in o.vertices() {
-            text.push_str(&format!("({}, {}),", v.x, v.y));
-        }
-        text.push_str("],");
-    }
-    text.push_str(
-        "], robot: (base: (14.5, 14.5), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0]),
-         query: Some((start: (14.5, 38.5), goal: (38.5, 14.5))))",
-    );
-    let dir = hgpp_tests::temp_dir("build_time_limit");
-    let file = dir.join("clutter.ron");
-    std::fs::write(&file, text).unwrap();
     let (status, plan) = plan_json(&[
         "plan",
         file.to_str().unwrap(),

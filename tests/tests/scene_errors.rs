@@ -45,13 +45,19 @@ impl Case<'_> {
     }
 }
 
+/// Writes `text` to `scene.ron` in the test's folder and runs `hgpp check`
+/// on it.
+fn check(test: &str, text: &str) -> (std::path::PathBuf, hgpp_tests::Outcome) {
+    let file = temp_dir(test).join("scene.ron");
+    std::fs::write(&file, text).unwrap();
+    let out = hgpp(&["check", file.to_str().unwrap()]);
+    (file, out)
+}
+
 /// Writes `text` to a file, checks it, and asserts failure with a message
 /// containing `file:line:col:` and every one of `needles`.
 fn assert_rejected(test: &str, text: &str, line: usize, col: usize, needles: &[&str]) {
-    let dir = temp_dir(test);
-    let file = dir.join("scene.ron");
-    std::fs::write(&file, text).unwrap();
-    let out = hgpp(&["check", file.to_str().unwrap()]);
+    let (file, out) = check(test, text);
     assert_eq!(out.status, 1, "stderr: {}", out.stderr);
     let place = format!("{}:{line}:{col}:", file.display());
     assert!(
@@ -330,10 +336,7 @@ fn a_workspace_beyond_the_tolerance_range_is_rejected() {
 
 /// A valid file must load, however odd its comments and strings.
 fn assert_accepted(test: &str, text: &str) {
-    let dir = temp_dir(test);
-    let file = dir.join("scene.ron");
-    std::fs::write(&file, text).unwrap();
-    let out = hgpp(&["check", file.to_str().unwrap()]);
+    let (_, out) = check(test, text);
     assert_eq!(out.status, 0, "stderr: {}", out.stderr);
 }
 
@@ -469,10 +472,7 @@ fn regression_a_huge_configuration_angle_draws_a_finite_arm() {
 
 /// Checks `text` and returns the error output, asserting status 1.
 fn rejected(test: &str, text: &str) -> String {
-    let dir = temp_dir(test);
-    let file = dir.join("scene.ron");
-    std::fs::write(&file, text).unwrap();
-    let out = hgpp(&["check", file.to_str().unwrap()]);
+    let (_, out) = check(test, text);
     assert_eq!(out.status, 1, "stderr: {}", out.stderr);
     assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
     out.stderr

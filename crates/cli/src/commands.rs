@@ -206,58 +206,32 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         config.rrt.max_iterations = n as usize;
     }
     let deadline = args.time_limit.map(|limit| t0 + limit);
-    let mut planner = match Planner::new_within(&scene, config, deadline) {
-        Ok(planner) => planner,
-        Err(planner::GppError::TimeLimit) => {
-            // Planning ran out of time before it could start: not solved.
-            let failure = planner::GppError::TimeLimit.to_string();
-            if args.json {
-                // The plan's fields, as far as there is anything to say.
-                let value = serde_json::json!({
-                    "planner": kind.name(),
-                    "solved": false,
-                    "certified": false,
-                    "stage": null,
-                    "failure_kind": "time-limit",
-                    "failure": failure,
-                    "time_ms": t0.elapsed().as_secs_f64() * 1e3,
-                    "base": [robot.base.x, robot.base.y],
-                    "start": [query.start.x, query.start.y],
-                    "goal": [query.goal.x, query.goal.y],
-                    "seed": args.seed,
-                    "classes_found": 0,
-                    "classes_tried": 0,
-                    "attempts": [],
-                    "configurations": [],
-                    "end_effector": [],
-                    "motions": [],
-                });
-                writeln!(io.out, "{value}")?;
-            } else {
-                writeln!(io.out, "not solved: {failure}")?;
-            }
-            return Ok(EXIT_NOT_SOLVED);
-        }
+    let plan = match Planner::new_within(&scene, config, deadline) {
+        // Out of time before planning could start: an unsolved plan.
+        Err(planner::GppError::TimeLimit) => Ok(Plan::out_of_time(robot.base, query, t0.elapsed())),
         Err(e) => return Err(e.into()),
-    };
-    if let Some(limit) = args.time_limit {
-        let left = limit
-            .saturating_sub(t0.elapsed())
-            .max(std::time::Duration::from_nanos(1));
-        let mut config = planner.config().clone();
-        config.time_limit = Some(left);
-        planner.set_config(config);
-    }
-    // A start configuration: the command line's, else the scene's when the
-    // start is the scene's too (the paper's planner takes its point).
-    let start_config = match (&args.start_config, args.start, kind) {
-        (Some(q), _, _) => Some(q.0.as_slice()),
-        (None, None, PlannerKind::Hgpp | PlannerKind::RrtConnect) => scene.start_config(),
-        _ => None,
-    };
-    let plan = match start_config {
-        Some(q) => planner.plan_from(&robot, q, query.goal, args.seed),
-        None => planner.plan(&robot, &query, args.seed),
+        Ok(mut planner) => {
+            if let Some(limit) = args.time_limit {
+                let left = limit
+                    .saturating_sub(t0.elapsed())
+                    .max(std::time::Duration::from_nanos(1));
+                let mut config = planner.config().clone();
+                config.time_limit = Some(left);
+                planner.set_config(config);
+            }
+            // A start configuration: the command line's, else the scene's
+            // when the start is the scene's too (the paper's planner takes
+            // its point).
+            let start_config = match (&args.start_config, args.start, kind) {
+                (Some(q), _, _) => Some(q.0.as_slice()),
+                (None, None, PlannerKind::Hgpp | PlannerKind::RrtConnect) => scene.start_config(),
+                _ => None,
+            };
+            match start_config {
+                Some(q) => planner.plan_from(&robot, q, query.goal, args.seed),
+                None => planner.plan(&robot, &query, args.seed),
+            }
+        }
     };
     let plan = plan.with_context(|| format!("cannot plan in {}", args.scene.display()))?;
     if let Some(path) = &args.svg {

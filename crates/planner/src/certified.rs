@@ -88,13 +88,14 @@ impl Chain {
 
 impl Planner<'_> {
     /// Checks a start configuration: the joint count, finite angles, no
-    /// collision; gives the query from its end effector to `goal`.
+    /// collision; gives the query from its end effector to `goal`, and the
+    /// configuration wrapped into one turn per joint, as the planner uses it.
     pub(crate) fn check_start_configuration(
         &self,
         robot: &Robot,
         start: &[f64],
         goal: Point,
-    ) -> Result<Query, QueryError> {
+    ) -> Result<(Query, Vec<f64>), QueryError> {
         if start.len() != robot.dof() {
             return Err(QueryError::Robot(format!(
                 "the start configuration has {} angles but the robot has {} joints",
@@ -107,21 +108,21 @@ impl Planner<'_> {
                 "angle {k} of the start configuration is not finite"
             )));
         }
-        // Wrapped, as the planner will use it (see `Planner::plan_from`).
+        // One turn per joint: the same configuration, and the forward
+        // kinematics' range reduction holds for moderate angles only.
         let start: Vec<f64> = start.iter().map(|&a| wrap(a)).collect();
-        let start = start.as_slice();
         let query = Query {
-            start: robot.end_effector(start),
+            start: robot.end_effector(&start),
             goal,
         };
         self.check_query(robot, &query)?;
         let checker = CollisionChecker::new(self.scene, self.config.lmp.collision);
-        if checker.collides(&robot.joint_points(start)) {
+        if checker.collides(&robot.joint_points(&start)) {
             return Err(QueryError::Robot(
                 "the start configuration collides with an obstacle, a wall or itself".into(),
             ));
         }
-        Ok(query)
+        Ok((query, start))
     }
 
     /// A collision-free configuration reaching `point`. The sampled

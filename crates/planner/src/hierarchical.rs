@@ -466,10 +466,7 @@ impl<'a> Planner<'a> {
         goal: Point,
         seed: u64,
     ) -> Result<Plan, QueryError> {
-        let query = self.check_start_configuration(robot, start, goal)?;
-        // One turn per joint: the same configuration, and the forward
-        // kinematics' range reduction holds for moderate angles only.
-        let start: Vec<f64> = start.iter().map(|&a| crate::kinematics::wrap(a)).collect();
+        let (query, start) = self.check_start_configuration(robot, start, goal)?;
         let start = start.as_slice();
         match self.config.kind {
             PlannerKind::Paper => Err(QueryError::Robot(

@@ -190,6 +190,17 @@ pub(crate) struct ClassRun {
 }
 
 impl Plan {
+    /// The plan of a query whose time limit ran out before planning could
+    /// start (while the global planner was built): unsolved, failure
+    /// [`PlanFailure::TimeLimit`], nothing tried.
+    pub fn out_of_time(base: Point, query: Query, time: Duration) -> Plan {
+        Plan {
+            failure: Some(PlanFailure::TimeLimit),
+            time,
+            ..Plan::new(base, query)
+        }
+    }
+
     /// An empty, unsolved plan of `query` from `base`.
     pub(crate) fn new(base: Point, query: Query) -> Plan {
         Plan {
