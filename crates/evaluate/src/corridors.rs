@@ -49,10 +49,7 @@ pub fn corridor_scene(links: usize) -> Result<Scene, CorridorError> {
     let w = 0.5 * WORLD - g;
     let (h1, h2) = (g, WORLD - g);
     let block = |x0: f64, x1: f64| Polygon::rectangle(x0, h1, x1, h2).map_err(CorridorError::Block);
-    let robot = Robot {
-        base: Point::new(BASE_X, 0.5 * g),
-        links: vec![1.0 / links as f64; links],
-    };
+    let robot = Robot::new(Point::new(BASE_X, 0.5 * g), vec![1.0 / links as f64; links]);
     let start = robot.end_effector(&straight(links));
     let goal = Point::new((w + g) * 0.95, (4.0 * g).min(0.5));
     Scene::new(

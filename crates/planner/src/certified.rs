@@ -111,12 +111,19 @@ impl Planner<'_> {
         // One turn per joint: the same configuration, and the forward
         // kinematics' range reduction holds for moderate angles only.
         let start: Vec<f64> = start.iter().map(|&a| wrap(a)).collect();
+        if let Some(k) = (0..start.len()).find(|&k| start[k].abs() > robot.joint_limit(k)) {
+            return Err(QueryError::Robot(format!(
+                "the start configuration turns joint {k} to {}, beyond its limit ±{}",
+                start[k],
+                robot.joint_limit(k)
+            )));
+        }
         let query = Query {
             start: robot.end_effector(&start),
             goal,
         };
         self.check_query(robot, &query)?;
-        let checker = CollisionChecker::new(self.scene, self.config.lmp.collision);
+        let checker = CollisionChecker::for_robot(self.scene, robot, self.config.lmp.collision);
         if checker.collides(&robot.joint_points(&start)) {
             return Err(QueryError::Robot(
                 "the start configuration collides with an obstacle, a wall or itself".into(),
@@ -210,8 +217,8 @@ impl Planner<'_> {
         match near {
             None => candidates.next(),
             Some(near) => candidates.min_by(|a, b| {
-                crate::cspace::rrt::distance(near, a)
-                    .total_cmp(&crate::cspace::rrt::distance(near, b))
+                crate::cspace::rrt::distance(robot, near, a)
+                    .total_cmp(&crate::cspace::rrt::distance(robot, near, b))
             }),
         }
     }
@@ -229,7 +236,7 @@ impl Planner<'_> {
         let t0 = Instant::now();
         let cfg = &self.config;
         let deadline = cfg.time_limit.map(|limit| t0 + limit);
-        let checker = CollisionChecker::new(self.scene, cfg.lmp.collision);
+        let checker = CollisionChecker::for_robot(self.scene, robot, cfg.lmp.collision);
         let mut rng = streams::certified(seed);
         let mut plan = Plan::new(robot.base, *query);
         let start_is_a_point = start.is_none();

@@ -25,7 +25,7 @@ use geometry::tolerance::EPS;
 use geometry::{Point, Segment};
 
 use crate::collision::CollisionChecker;
-use crate::kinematics::{angle_difference, wrap};
+use crate::kinematics::wrap;
 use crate::scene::Robot;
 
 /// Steps of t below this mean the motion grazes an obstacle: not certified.
@@ -54,7 +54,8 @@ pub struct MotionCertificate {
 }
 
 /// Certifies the straight joint-space motion from `a` to `b`, each joint
-/// the shorter way round ([`angle_difference`]).
+/// as [`Robot::joint_step`] moves it: the shorter way round for a free joint,
+/// the direct way for a limited one. A configuration beyond a limit is refused.
 pub fn certify_motion(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
@@ -70,14 +71,16 @@ pub fn certify_motion(
     if a.len() != n || b.len() != n || a.iter().chain(b).any(|x| !x.is_finite()) {
         return refused;
     }
-    // One turn: huge angles would make the interpolated arm inexact.
+    // Outside the joint space is no motion of the arm; within it, the
+    // direct interpolation of limited joints stays within their limits.
+    if !(robot.within_limits(a) && robot.within_limits(b)) {
+        return refused;
+    }
+    // One turn: huge angles would make the interpolated arm inexact
+    // (limited joints are within one turn already).
     let a: Vec<f64> = a.iter().map(|&x| wrap(x)).collect();
     let a = a.as_slice();
-    let deltas: Vec<f64> = a
-        .iter()
-        .zip(b)
-        .map(|(&x, &y)| angle_difference(x, y))
-        .collect();
+    let deltas = robot.joint_steps(a, b);
     // Speed bound of each link: Σ_{i ≤ k} |Δθ_i| · (l_i + … + l_k).
     let speed: Vec<f64> = (0..n)
         .map(|k| {
@@ -113,8 +116,8 @@ pub fn certify_motion(
     }
     let options = checker.options();
     // The checker's thin-link tests are fuzzy by a few EPS (inflated boxes,
-    // near-collinear touching), so the margin covers 4 EPS.
-    let margin = options.link_radius + 4.0 * EPS;
+    // near-collinear touching), so each link's margin is its radius and 4 EPS.
+    let margins: Vec<f64> = (0..n).map(|k| checker.link_radius(k) + 4.0 * EPS).collect();
     let ws = checker.workspace();
     // One bound per link (against walls and obstacles) and, with
     // self-collision, one per pair of non-adjacent links; each is proven
@@ -149,15 +152,19 @@ pub fn certify_motion(
             let (c, speed) = if b < n {
                 let k = b;
                 let link = Segment::new(points[k], points[k + 1]);
-                // Walls: the checker tests the joints (the workspace is
-                // convex, so joints inside keep links inside). Joint k + 1
-                // ends link k and moves no faster than it.
+                let margin = margins[k];
+                // Walls: the workspace is convex, so a link whose end
+                // points are inside (by its radius) is inside; both move no
+                // faster than the link. (The base of link 0 is fixed, and
+                // a thin link's checker tests only its far joint, so the
+                // near one counts only for capsules.)
+                let wall_of = |p: Point| p.x.min(p.y).min(ws.width - p.x).min(ws.height - p.y);
                 let tip = points[k + 1];
-                let wall = tip
-                    .x
-                    .min(tip.y)
-                    .min(ws.width - tip.x)
-                    .min(ws.height - tip.y);
+                let wall = if margin > 4.0 * EPS {
+                    wall_of(tip).min(wall_of(points[k]))
+                } else {
+                    wall_of(tip)
+                };
                 // Obstacles farther than this link can travel in the rest
                 // of the motion need no exact distance.
                 let reach = speed[k] * remaining + margin;
@@ -168,7 +175,8 @@ pub fn certify_motion(
                 let d = geometry::segment_distance(
                     &Segment::new(points[j], points[j + 1]),
                     &Segment::new(points[k], points[k + 1]),
-                ) - 2.0 * options.link_radius
+                ) - checker.link_radius(j)
+                    - checker.link_radius(k)
                     - EPS;
                 (d, speed[j] + speed[k])
             };
@@ -218,10 +226,7 @@ mod tests {
             "certify",
             Workspace::new(40.0, 40.0),
             obstacles,
-            Robot {
-                base: pt(20.0, 20.0),
-                links,
-            },
+            Robot::new(pt(20.0, 20.0), links),
             None,
         )
         .unwrap()
@@ -313,10 +318,7 @@ mod tests {
             "corner",
             Workspace::new(40.0, 40.0),
             vec![square],
-            Robot {
-                base,
-                links: vec![10.0],
-            },
+            Robot::new(base, vec![10.0]),
             None,
         )
         .unwrap();

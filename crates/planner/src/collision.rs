@@ -13,7 +13,7 @@
 
 use geometry::{ObstacleSet, Point, Segment, Workspace};
 
-use crate::scene::Scene;
+use crate::scene::{Robot, Scene};
 
 /// Options of the collision model. `Default` is the paper's.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,27 +33,56 @@ impl Default for CollisionOptions {
     }
 }
 
-/// The collision model of one scene.
+/// The collision model of one scene, for one arm.
 #[derive(Clone, Copy, Debug)]
 pub struct CollisionChecker<'a> {
     workspace: Workspace,
     obstacles: &'a ObstacleSet,
     options: CollisionOptions,
+    /// The arm's link widths (empty: thin links), on top of `options.link_radius`.
+    widths: &'a [f64],
+    /// Whether every link is thin: the allocation-free chain test applies.
+    thin: bool,
 }
 
 impl<'a> CollisionChecker<'a> {
-    /// The checker for `scene` with `options`.
+    /// The checker for `scene` with `options`, for arms of thin links (or of
+    /// the one radius `options.link_radius`).
     pub fn new(scene: &'a Scene, options: CollisionOptions) -> Self {
         CollisionChecker {
             workspace: scene.workspace(),
             obstacles: scene.obstacles(),
             options,
+            widths: &[],
+            thin: options.link_radius == 0.0,
+        }
+    }
+
+    /// The checker for `robot` in `scene`: each link's radius is half its
+    /// width ([`Robot::thickness`]) plus `options.link_radius`, and
+    /// self-collision is checked when either the robot or `options` asks.
+    pub fn for_robot(scene: &'a Scene, robot: &'a Robot, options: CollisionOptions) -> Self {
+        CollisionChecker {
+            workspace: scene.workspace(),
+            obstacles: scene.obstacles(),
+            options: CollisionOptions {
+                self_collision: options.self_collision || robot.self_collision,
+                ..options
+            },
+            widths: &robot.thickness,
+            thin: options.link_radius == 0.0 && !robot.has_thickness(),
         }
     }
 
     /// The options in force.
     pub fn options(&self) -> CollisionOptions {
         self.options
+    }
+
+    /// The radius of link `k`: half its width plus the options' radius.
+    #[inline]
+    pub fn link_radius(&self, k: usize) -> f64 {
+        self.options.link_radius + self.widths.get(k).map_or(0.0, |w| 0.5 * w)
     }
 
     /// The workspace whose walls the arm must not reach.
@@ -70,62 +99,68 @@ impl<'a> CollisionChecker<'a> {
     /// kinematics) collides with an obstacle, a wall, or (optionally) itself.
     #[inline]
     pub fn collides(&self, points: &[Point]) -> bool {
-        let r = self.options.link_radius;
-        // Walls: the workspace is convex, so joints inside keep links inside.
         let ws = &self.workspace;
-        let m = r + geometry::tolerance::EPS;
-        if points[1..]
-            .iter()
-            .any(|p| p.x <= m || p.y <= m || p.x >= ws.width - m || p.y >= ws.height - m)
-        {
-            return true;
-        }
-        let hits_obstacle = if r > 0.0 {
-            points
-                .windows(2)
-                .any(|w| self.obstacles.capsule_hits(&Segment::new(w[0], w[1]), r))
-        } else {
-            self.obstacles.chain_hits_from_free_base(points)
+        let near_wall = |p: &Point, r: f64| {
+            let m = r + geometry::tolerance::EPS;
+            p.x <= m || p.y <= m || p.x >= ws.width - m || p.y >= ws.height - m
         };
-        hits_obstacle || (self.options.self_collision && self_intersects(points, r))
+        if self.thin {
+            // Walls: the workspace is convex, so joints inside keep links
+            // inside (the base is free).
+            if points[1..].iter().any(|p| near_wall(p, 0.0)) {
+                return true;
+            }
+            return self.obstacles.chain_hits_from_free_base(points)
+                || (self.options.self_collision && self.self_intersects(points));
+        }
+        // Capsules: a link is inside the convex workspace iff both its end
+        // points are at least its radius from every wall.
+        let hits = points.windows(2).enumerate().any(|(k, w)| {
+            let r = self.link_radius(k);
+            near_wall(&w[0], r)
+                || near_wall(&w[1], r)
+                || self.obstacles.capsule_hits(&Segment::new(w[0], w[1]), r)
+        });
+        hits || (self.options.self_collision && self.self_intersects(points))
     }
-}
 
-impl CollisionChecker<'_> {
-    /// Whether the one link from `a` to `b` collides with an obstacle, or
-    /// its far joint `b` with a wall: the test [`Self::collides`] makes of
-    /// each link, for building an arm link by link (self-collision aside).
+    /// Whether the one link `k`, from `a` to `b`, collides with an obstacle
+    /// or a wall: the test [`Self::collides`] makes of each link, for
+    /// building an arm link by link (self-collision aside).
     #[inline]
-    pub(crate) fn link_collides(&self, a: Point, b: Point) -> bool {
-        let r = self.options.link_radius;
+    pub(crate) fn link_collides(&self, k: usize, a: Point, b: Point) -> bool {
+        let r = self.link_radius(k);
         let ws = &self.workspace;
         let m = r + geometry::tolerance::EPS;
-        if b.x <= m || b.y <= m || b.x >= ws.width - m || b.y >= ws.height - m {
+        let near_wall =
+            |p: Point| p.x <= m || p.y <= m || p.x >= ws.width - m || p.y >= ws.height - m;
+        if near_wall(b) || (!self.thin && near_wall(a)) {
             return true;
         }
         let link = Segment::new(a, b);
-        if r > 0.0 {
-            self.obstacles.capsule_hits(&link, r)
-        } else {
+        if self.thin {
             self.obstacles.segment_hits(&link)
+        } else {
+            self.obstacles.capsule_hits(&link, r)
         }
     }
-}
 
-/// Whether two non-adjacent links of the chain come within `2 r` of each other.
-fn self_intersects(points: &[Point], r: f64) -> bool {
-    let n = points.len().saturating_sub(1);
-    (0..n).any(|i| {
-        let a = Segment::new(points[i], points[i + 1]);
-        (i + 2..n).any(|j| {
-            let b = Segment::new(points[j], points[j + 1]);
-            if r > 0.0 {
-                geometry::segment_distance(&a, &b) <= 2.0 * r
-            } else {
-                a.intersects(&b)
-            }
+    /// Whether two non-adjacent links of the chain come within the sum of
+    /// their radii of each other (thin links: whether they intersect).
+    fn self_intersects(&self, points: &[Point]) -> bool {
+        let n = points.len().saturating_sub(1);
+        (0..n).any(|i| {
+            let a = Segment::new(points[i], points[i + 1]);
+            (i + 2..n).any(|j| {
+                let b = Segment::new(points[j], points[j + 1]);
+                if self.thin {
+                    a.intersects(&b)
+                } else {
+                    geometry::segment_distance(&a, &b) <= self.link_radius(i) + self.link_radius(j)
+                }
+            })
         })
-    })
+    }
 }
 
 #[cfg(test)]
@@ -139,10 +174,7 @@ mod tests {
             "box",
             Workspace::new(30.0, 30.0),
             vec![Polygon::rectangle(10.0, 10.0, 12.0, 12.0).unwrap()],
-            Robot {
-                base: pt(5.0, 11.0),
-                links: vec![4.0, 4.0, 4.0],
-            },
+            Robot::new(pt(5.0, 11.0), vec![4.0, 4.0, 4.0]),
             None,
         )
         .unwrap()
@@ -185,6 +217,26 @@ mod tests {
             },
         );
         assert!(!slim.collides(&arm));
+    }
+
+    #[test]
+    fn each_link_collides_by_its_own_width() {
+        let s = scene();
+        // Link 0 from (5, 9.5) to (9, 9.5), 1.12 from the box's corner;
+        // link 1 on to (15, 9.5), passing 0.5 below the box.
+        let robot = Robot::new(pt(5.0, 9.5), vec![4.0, 6.0]);
+        let arm = robot.joint_points(&[0.0, 0.0]);
+        let options = CollisionOptions::default();
+        let wide_first = robot.clone().with_thickness(vec![2.0, 0.0]);
+        assert!(!CollisionChecker::for_robot(&s, &wide_first, options).collides(&arm));
+        let wide_second = robot.clone().with_thickness(vec![0.0, 1.2]);
+        assert!(CollisionChecker::for_robot(&s, &wide_second, options).collides(&arm));
+        let slim_second = robot.clone().with_thickness(vec![0.0, 0.8]);
+        assert!(!CollisionChecker::for_robot(&s, &slim_second, options).collides(&arm));
+        // The robot's own self-collision flag is honoured.
+        let folded = [pt(5.0, 2.0), pt(9.0, 2.0), pt(7.0, 5.0), pt(7.0, 1.0)];
+        let arm3 = Robot::new(pt(5.0, 2.0), vec![4.0, 3.6, 4.0]).with_self_collision(true);
+        assert!(CollisionChecker::for_robot(&s, &arm3, options).collides(&folded));
     }
 
     #[test]

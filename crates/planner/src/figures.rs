@@ -6,7 +6,6 @@ use std::fmt::Write as _;
 use geometry::Point;
 
 use crate::gpp::{ClassSearch, GlobalPlanner};
-use crate::kinematics::angle_difference;
 use crate::plan::{Plan, Stage};
 use crate::scene::{Robot, Scene};
 use crate::svg::{self, Svg, draw_arm, draw_base, draw_query, palette, scene_canvas};
@@ -224,11 +223,7 @@ fn draw_trace(s: &mut Svg, robot: &Robot, plan: &Plan, width: f64, opacity: f64)
     const SAMPLES: usize = 24;
     for (k, w) in plan.configurations.windows(2).enumerate() {
         let stage = plan.motions.get(k).map_or(Stage::Lmp, |m| m.stage);
-        let d: Vec<f64> = w[0]
-            .iter()
-            .zip(&w[1])
-            .map(|(&a, &b)| angle_difference(a, b))
-            .collect();
+        let d = robot.joint_steps(&w[0], &w[1]);
         let tip: Vec<Point> = (0..=SAMPLES)
             .map(|i| {
                 let t = i as f64 / SAMPLES as f64;

@@ -304,15 +304,8 @@ impl<'a> Planner<'a> {
                 self.config.lmp.ga.mutation.rates.len()
             )));
         }
-        if let Some(k) = robot
-            .links
-            .iter()
-            .position(|l| !(l.is_finite() && *l > 0.0))
-        {
-            return Err(QueryError::Robot(format!(
-                "link {k} has length {}, not positive and finite",
-                robot.links[k]
-            )));
+        if let Some((_, problem)) = robot.problems().into_iter().next() {
+            return Err(QueryError::Robot(problem));
         }
         ck(robot.base, "base")?;
         for (p, what) in [(query.start, "start"), (query.goal, "goal")] {
@@ -346,7 +339,7 @@ impl<'a> Planner<'a> {
         rng: &mut R,
     ) -> StartIk {
         let config = self.config.start_ik_config();
-        let checker = CollisionChecker::new(self.scene, config.collision);
+        let checker = CollisionChecker::for_robot(self.scene, robot, config.collision);
         let problem = IkProblem::new(robot, checker, point, config.v_max)
             .with_collision_floor(config.goal_tolerance);
         let (mut generations, mut evaluations) = (0, 0);
@@ -618,7 +611,7 @@ impl<'a> Planner<'a> {
     /// The figures of the finished plan: joint variation, the joint-space
     /// continuity check, the wall time.
     fn finish(&self, robot: &Robot, plan: &mut Plan, t0: Instant) {
-        let checker = CollisionChecker::new(self.scene, self.config.lmp.collision);
+        let checker = CollisionChecker::for_robot(self.scene, robot, self.config.lmp.collision);
         if plan.solved {
             plan.stage = Some(Stage::Lmp);
             plan.motions = certify_all(robot, &checker, &plan.configurations, Stage::Lmp);

@@ -46,6 +46,63 @@ impl Robot {
         out
     }
 
+    /// The signed motion of joint `k` from angle `a` to angle `b`: the
+    /// shorter way round for a free joint ([`angle_difference`]), the direct
+    /// way `b − a` for a limited one (which never passes its far side).
+    #[inline]
+    pub fn joint_step(&self, k: usize, a: f64, b: f64) -> f64 {
+        if self.joint_limit(k).is_finite() {
+            b - a
+        } else {
+            angle_difference(a, b)
+        }
+    }
+
+    /// Every joint's motion from `a` to `b` ([`Self::joint_step`]).
+    pub fn joint_steps(&self, a: &[f64], b: &[f64]) -> Vec<f64> {
+        a.iter()
+            .zip(b)
+            .enumerate()
+            .map(|(k, (&x, &y))| self.joint_step(k, x, y))
+            .collect()
+    }
+
+    /// Whether every limited joint of `angles` is within its limit (free
+    /// joints may take any angle). A configuration is in the arm's joint
+    /// space iff this holds; limited joints are compared unwrapped.
+    pub fn within_limits(&self, angles: &[f64]) -> bool {
+        angles
+            .iter()
+            .enumerate()
+            .all(|(k, &x)| x.abs() <= self.joint_limit(k))
+    }
+
+    /// `angles` moved into the joint space: limited joints clamped to their
+    /// limits (free joints are left as they are).
+    pub fn clamp_to_limits(&self, angles: &mut [f64]) {
+        if self.joint_limits.is_empty() {
+            return;
+        }
+        for (k, x) in angles.iter_mut().enumerate() {
+            let l = self.joint_limit(k);
+            if l.is_finite() {
+                *x = x.clamp(-l, l);
+            }
+        }
+    }
+
+    /// A uniformly random angle for joint `k`: in `[-limit, limit]`, or
+    /// `[-π, π)` for a free joint.
+    pub(crate) fn random_joint_angle<R: rand::Rng + ?Sized>(&self, k: usize, rng: &mut R) -> f64 {
+        use rand::RngExt;
+        let l = self.joint_limit(k);
+        if l.is_finite() {
+            rng.random_range(-l..=l)
+        } else {
+            rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
+        }
+    }
+
     /// The end-effector position for `angles`.
     pub fn end_effector(&self, angles: &[f64]) -> Point {
         let mut tip = self.base;
@@ -89,10 +146,7 @@ mod tests {
 
     #[test]
     fn relative_angles_accumulate_along_the_chain() {
-        let r = Robot {
-            base: Point::new(1.0, 2.0),
-            links: vec![2.0, 3.0],
-        };
+        let r = Robot::new(Point::new(1.0, 2.0), vec![2.0, 3.0]);
         // θ1 = 90° points up; θ2 = -90° turns back to +x.
         let pts = r.joint_points(&[FRAC_PI_2, -FRAC_PI_2]);
         assert!((pts[1] - Point::new(1.0, 4.0)).norm() < 1e-12);

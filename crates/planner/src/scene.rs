@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use geometry::{Location, ObstacleSet, Point, Polygon, PolygonError, Workspace, polygons_overlap};
 use serde::Deserialize;
 
+use crate::kinematics::wrap;
 use crate::source_map::{Position, SourceMap};
 
 /// A validated scene: valid by construction. The only ways to make one are
@@ -65,6 +66,11 @@ impl Scene {
 }
 
 /// A planar serial manipulator with revolute joints.
+///
+/// Build one with [`Robot::new`] (thin links, joints that turn freely, no
+/// self-collision) and the `with_` methods; the fields are public for
+/// reading and for the scene loader, and every planner checks them
+/// ([`Robot::problems`]) before it plans.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
     /// The fixed base (the scene's is in free space; the planner checks any other).
@@ -72,9 +78,63 @@ pub struct Robot {
     /// Link lengths from the base outwards; positive and finite (checked by
     /// the scene's validation and by the planner before each query).
     pub links: Vec<f64>,
+    /// Each link's width: link k is a capsule of radius `thickness[k] / 2`
+    /// around its segment. Empty means every link is thin (width 0); else
+    /// one finite, non-negative width per link.
+    pub thickness: Vec<f64>,
+    /// Each joint's limit, in radians: joint k turns within
+    /// `[-joint_limits[k], joint_limits[k]]` of its zero (the previous
+    /// link's direction; for the first joint, +x), and moves between two
+    /// angles the direct way, never through the far side. `f64::INFINITY`
+    /// (and any limit of π or more, which [`Robot::with_joint_limits`]
+    /// turns into it) is a joint that turns freely, on the circle. Empty
+    /// means every joint turns freely.
+    pub joint_limits: Vec<f64>,
+    /// Whether non-adjacent links must not touch each other.
+    pub self_collision: bool,
 }
 
 impl Robot {
+    /// An arm of thin links and free joints on `base`, without
+    /// self-collision: the paper's model.
+    pub fn new(base: Point, links: Vec<f64>) -> Robot {
+        Robot {
+            base,
+            links,
+            thickness: Vec::new(),
+            joint_limits: Vec::new(),
+            self_collision: false,
+        }
+    }
+
+    /// The same arm with link widths `thickness` (one per link).
+    pub fn with_thickness(mut self, thickness: Vec<f64>) -> Robot {
+        self.thickness = thickness;
+        self
+    }
+
+    /// The same arm with joint limits `limits` (one per joint; a limit of π
+    /// or more, or `f64::INFINITY`, is a free joint).
+    pub fn with_joint_limits(mut self, limits: Vec<f64>) -> Robot {
+        self.joint_limits = limits
+            .into_iter()
+            .map(|l| {
+                if l >= std::f64::consts::PI {
+                    f64::INFINITY
+                } else {
+                    l
+                }
+            })
+            .collect();
+        self
+    }
+
+    /// The same arm with self-collision checked (`true`) or not.
+    pub fn with_self_collision(mut self, on: bool) -> Robot {
+        self.self_collision = on;
+        self
+    }
+
     /// The total arm length: the radius of the reachable disc.
     pub fn reach(&self) -> f64 {
         self.links.iter().sum()
@@ -84,8 +144,113 @@ impl Robot {
     pub fn on_base(&self, base: Point) -> Robot {
         Robot {
             base,
-            links: self.links.clone(),
+            ..self.clone()
         }
+    }
+
+    /// Half the width of link `k` (0 for a thin link).
+    #[inline]
+    pub fn link_radius(&self, k: usize) -> f64 {
+        self.thickness.get(k).map_or(0.0, |w| 0.5 * w)
+    }
+
+    /// The limit of joint `k` (`f64::INFINITY` for a free joint).
+    #[inline]
+    pub fn joint_limit(&self, k: usize) -> f64 {
+        self.joint_limits.get(k).copied().unwrap_or(f64::INFINITY)
+    }
+
+    /// Whether any joint has a limit.
+    pub fn has_joint_limits(&self) -> bool {
+        self.joint_limits.iter().any(|l| l.is_finite())
+    }
+
+    /// Whether any link has a width.
+    pub fn has_thickness(&self) -> bool {
+        self.thickness.iter().any(|&w| w > 0.0)
+    }
+
+    /// What is wrong with the arm's own parameters (not its base), as
+    /// `(field, message)` pairs: link lengths, widths and limits, and their
+    /// counts. Empty for a valid arm.
+    pub fn problems(&self) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        let n = self.links.len();
+        if n == 0 {
+            out.push((
+                "robot.links".into(),
+                "the robot needs at least one link, the list is empty".into(),
+            ));
+        }
+        if n > MAX_LINKS {
+            out.push((
+                "robot.links".into(),
+                format!("the robot has {n} links; hgpp plans arms of at most {MAX_LINKS}"),
+            ));
+        }
+        for (k, &l) in self.links.iter().enumerate().take(MAX_LINKS) {
+            if !(l.is_finite() && l > 0.0) {
+                out.push((
+                    format!("robot.links[{k}]"),
+                    format!(
+                        "link {k}: the length must be positive and finite, found {}",
+                        fmt_num(l)
+                    ),
+                ));
+            } else if l > 2.0 * MAX_COORDINATE {
+                out.push((
+                    format!("robot.links[{k}]"),
+                    format!(
+                        "link {k}: the length {} is over twice the largest workspace ({MAX_COORDINATE})",
+                        fmt_num(l)
+                    ),
+                ));
+            }
+        }
+        for (field, len) in [
+            ("thickness", self.thickness.len()),
+            ("joint_limits", self.joint_limits.len()),
+        ] {
+            if len != 0 && len != n {
+                out.push((
+                    format!("robot.{field}"),
+                    format!(
+                        "the robot has {n} links but {len} values in {field}: give one per link"
+                    ),
+                ));
+            }
+        }
+        for (k, &w) in self.thickness.iter().enumerate().take(MAX_LINKS) {
+            if !(w.is_finite() && w >= 0.0) {
+                out.push((
+                    format!("robot.thickness[{k}]"),
+                    format!(
+                        "link {k}: the width must be finite and not negative, found {}",
+                        fmt_num(w)
+                    ),
+                ));
+            } else if w > 2.0 * MAX_COORDINATE {
+                out.push((
+                    format!("robot.thickness[{k}]"),
+                    format!(
+                        "link {k}: the width {} is over twice the largest workspace ({MAX_COORDINATE})",
+                        fmt_num(w)
+                    ),
+                ));
+            }
+        }
+        for (k, &l) in self.joint_limits.iter().enumerate().take(MAX_LINKS) {
+            if l.is_nan() || l <= 0.0 {
+                out.push((
+                    format!("robot.joint_limits[{k}]"),
+                    format!(
+                        "joint {k}: the limit must be a positive angle in radians, found {}",
+                        fmt_num(l)
+                    ),
+                ));
+            }
+        }
+        out
     }
 }
 
@@ -162,6 +327,12 @@ struct WorkspaceFile {
 struct RobotFile {
     base: (f64, f64),
     links: Vec<f64>,
+    #[serde(default)]
+    thickness: Option<Vec<f64>>,
+    #[serde(default)]
+    joint_limits: Option<Vec<f64>>,
+    #[serde(default)]
+    self_collision: bool,
 }
 
 #[derive(Deserialize)]
@@ -202,8 +373,7 @@ impl Scene {
                     polygon: Ok(p),
                 })
                 .collect(),
-            base: robot.base,
-            links: robot.links,
+            robot,
             query,
             start_config: None,
         };
@@ -307,8 +477,7 @@ struct SceneParts {
     width: f64,
     height: f64,
     obstacles: Vec<ObstacleInput>,
-    base: Point,
-    links: Vec<f64>,
+    robot: Robot,
     query: Option<Query>,
     /// A start configuration, and the start point the file gave beside it.
     start_config: Option<(Vec<f64>, Option<Point>)>,
@@ -339,8 +508,10 @@ impl SceneFile {
                     }
                 })
                 .collect(),
-            base: pt(self.robot.base),
-            links: self.robot.links,
+            robot: Robot::new(pt(self.robot.base), self.robot.links)
+                .with_thickness(self.robot.thickness.unwrap_or_default())
+                .with_joint_limits(self.robot.joint_limits.unwrap_or_default())
+                .with_self_collision(self.robot.self_collision),
             start_config: self.query.as_ref().and_then(|q| {
                 let given = (!q.start.0.is_nan()).then(|| pt(q.start));
                 q.start_config.clone().map(|c| (c, given))
@@ -537,45 +708,11 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
         }
     }
 
-    if raw.links.is_empty() {
-        report(
-            "robot.links",
-            "the robot needs at least one link, the list is empty".into(),
-        );
+    for (field, message) in raw.robot.problems() {
+        report(&field, message);
         ok = false;
     }
-    if raw.links.len() > MAX_LINKS {
-        report(
-            "robot.links",
-            format!(
-                "the robot has {} links; hgpp plans arms of at most {MAX_LINKS}",
-                raw.links.len()
-            ),
-        );
-        ok = false;
-    }
-    for (k, &l) in raw.links.iter().enumerate().take(MAX_LINKS) {
-        if !(l.is_finite() && l > 0.0) {
-            report(
-                &format!("robot.links[{k}]"),
-                format!(
-                    "link {k}: the length must be positive and finite, found {}",
-                    fmt_num(l)
-                ),
-            );
-            ok = false;
-        } else if l > 2.0 * MAX_COORDINATE {
-            report(
-                &format!("robot.links[{k}]"),
-                format!(
-                    "link {k}: the length {} is over twice the largest workspace ({MAX_COORDINATE})",
-                    fmt_num(l)
-                ),
-            );
-            ok = false;
-        }
-    }
-    let base = raw.base;
+    let base = raw.robot.base;
     // Obstacle checks for points are meaningful only on valid obstacles.
     let indexed = || polygons.iter().map(|(k, p)| (*k, p));
     if let Some(m) = ws.and_then(|ws| free_point_problem(&ws, indexed(), base)) {
@@ -585,10 +722,7 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
     let mut query = raw.query;
     let mut start_config = None;
     if let (Some((angles, given)), Some(q)) = (raw.start_config, query.as_mut()) {
-        let robot = Robot {
-            base,
-            links: raw.links.clone(),
-        };
+        let robot = &raw.robot;
         if angles.len() != robot.links.len() || angles.iter().any(|a| !a.is_finite()) {
             report(
                 "query.start_config",
@@ -596,6 +730,18 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
                     "the start configuration needs {} finite angles (one per link), found {}",
                     robot.links.len(),
                     angles.len()
+                ),
+            );
+            ok = false;
+        } else if let Some(k) =
+            (0..angles.len()).find(|&k| wrap(angles[k]).abs() > robot.joint_limit(k))
+        {
+            report(
+                "query.start_config",
+                format!(
+                    "the start configuration turns joint {k} to {}, beyond its limit ±{}",
+                    fmt_num(angles[k]),
+                    fmt_num(robot.joint_limit(k))
                 ),
             );
             ok = false;
@@ -638,10 +784,7 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
         name: raw.name,
         workspace: ws,
         obstacles: ObstacleSet::new(polygons.into_iter().map(|(_, p)| p).collect()),
-        robot: Robot {
-            base,
-            links: raw.links,
-        },
+        robot: raw.robot,
         query,
     })
 }

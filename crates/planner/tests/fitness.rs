@@ -12,10 +12,10 @@ use rand::SeedableRng;
 /// links of the same total length.
 fn narrow_passage_with(links: usize) -> Scene {
     let paper = fixtures::narrow_passage();
-    let robot = Robot {
-        base: paper.base,
-        links: vec![paper.links.iter().sum::<f64>() / links as f64; links],
-    };
+    let robot = Robot::new(
+        paper.base,
+        vec![paper.links.iter().sum::<f64>() / links as f64; links],
+    );
     Scene::new(
         format!("narrow-passage-{links}"),
         paper.workspace,

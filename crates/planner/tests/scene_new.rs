@@ -7,7 +7,7 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
 }
 
 fn robot(base: Point, links: Vec<f64>) -> Robot {
-    Robot { base, links }
+    Robot::new(base, links)
 }
 
 fn messages(e: planner::SceneError) -> Vec<String> {

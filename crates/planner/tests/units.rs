@@ -14,10 +14,10 @@ fn scaled(scene: &Scene, factor: f64) -> Scene {
         .iter()
         .map(|poly| Polygon::new(poly.vertices().iter().map(|&v| p(v)).collect()).unwrap())
         .collect();
-    let robot = Robot {
-        base: p(scene.robot().base),
-        links: scene.robot().links.iter().map(|l| l * factor).collect(),
-    };
+    let robot = Robot::new(
+        p(scene.robot().base),
+        scene.robot().links.iter().map(|l| l * factor).collect(),
+    );
     let query = scene.query().map(|q| Query {
         start: p(q.start),
         goal: p(q.goal),

@@ -68,7 +68,17 @@ pub fn ccd(robot: &Robot, target: Point, q: &mut [f64], config: &CcdConfig) -> f
             let (u, v) = (tip - pivot, target - pivot);
             let turn = (u.x * v.y - u.y * v.x).atan2(u.dot(&v));
             if turn.is_finite() && turn != 0.0 {
-                q[j] = wrap(q[j] + turn);
+                // A limited joint turns as far as its limit allows.
+                let limit = robot.joint_limit(j);
+                let turn = if limit.is_finite() {
+                    let to = (q[j] + turn).clamp(-limit, limit);
+                    let turn = to - q[j];
+                    q[j] = to;
+                    turn
+                } else {
+                    q[j] = wrap(q[j] + turn);
+                    turn
+                };
                 let (s, c) = turn.sin_cos();
                 tip = pivot + geometry::Vector2::new(c * u.x - s * u.y, s * u.x + c * u.y);
             }
@@ -103,11 +113,11 @@ pub fn free_ik<R: Rng + ?Sized>(
         match (attempt, near) {
             (0, Some(start)) => q.copy_from_slice(start),
             (0, None) => continue,
-            _ => q.iter_mut().for_each(|x| *x = random_angle(rng)),
+            _ => random_configuration(robot, &mut q, rng),
         }
         if ccd(robot, target, &mut q, config) < config.tolerance {
             robot.joint_points_into(&q, &mut points);
-            if !checker.collides(&points) {
+            if robot.within_limits(&q) && !checker.collides(&points) {
                 return Some(q);
             }
         }
@@ -140,10 +150,7 @@ pub fn sampled_ik<R: Rng + ?Sized>(
     }
     let (a, b) = (robot.links[n - 2], robot.links[n - 1]);
     let (inner, outer) = ((a - b).abs(), a + b);
-    let proximal = Robot {
-        base: robot.base,
-        links: robot.links[..n - 2].to_vec(),
-    };
+    let proximal = proximal_arm(robot);
     // The aim lies at least 5% of the annulus's width inside it, so the
     // wrist need only come within 4% of the width: a few sweeps.
     let pull = CcdConfig {
@@ -158,13 +165,13 @@ pub fn sampled_ik<R: Rng + ?Sized>(
         // while its link collides: near a wall or an obstacle most random
         // angles fail, and one bad joint should not waste the others.
         let (mut p, mut heading) = (robot.base, 0.0_f64);
-        for (angle, &length) in q[..n - 2].iter_mut().zip(&robot.links) {
+        for (k, (angle, &length)) in q[..n - 2].iter_mut().zip(&robot.links).enumerate() {
             let mut placed = false;
             for _ in 0..LINK_REDRAWS {
-                *angle = random_angle(rng);
+                *angle = robot.random_joint_angle(k, rng);
                 let (s, c) = (heading + *angle).sin_cos();
                 let next = p + geometry::Vector2::new(c, s) * length;
-                if !checker.link_collides(p, next) {
+                if !checker.link_collides(k, p, next) {
                     (p, heading, placed) = (next, heading + *angle, true);
                     break;
                 }
@@ -173,7 +180,11 @@ pub fn sampled_ik<R: Rng + ?Sized>(
                 continue 'attempt;
             }
         }
-        q[n - 2..].iter_mut().for_each(|x| *x = random_angle(rng));
+        // (The last two are drawn too, though the closure sets them: it
+        // keeps the random stream of every attempt the same length.)
+        for (k, x) in q.iter_mut().enumerate().skip(n - 2) {
+            *x = robot.random_joint_angle(k, rng);
+        }
         let d = (target - p).norm();
         if n > 2 && !(d > inner && d < outer) {
             // A random point of the annulus, then the proximal joints to it.
@@ -262,6 +273,8 @@ pub fn path_ik(
         q.push(wrap(absolute - heading));
         heading = absolute;
     }
+    // Limited joints bent too far are clamped; CCD then works from there.
+    robot.clamp_to_limits(&mut q);
     let refine = CcdConfig {
         restarts: 0,
         ..*ccd_config
@@ -271,7 +284,7 @@ pub fn path_ik(
     }
     let mut pts = Vec::with_capacity(n + 1);
     robot.joint_points_into(&q, &mut pts);
-    (!checker.collides(&pts)).then_some(q)
+    (robot.within_limits(&q) && !checker.collides(&pts)).then_some(q)
 }
 
 /// Draws of one joint of [`sampled_ik`] before the attempt is given up.
@@ -280,7 +293,7 @@ const LINK_REDRAWS: usize = 8;
 /// The closure of the last two links: sets `q[n−2]` and `q[n−1]` so that the
 /// end effector reaches `target` from the wrist that `q[..n−2]` places,
 /// with the elbow bent the way `elbow_up` says. `false` if the wrist is out
-/// of the two links' reach.
+/// of the two links' reach, or the two joints would pass their limits.
 fn close_tail(
     robot: &Robot,
     proximal: &Robot,
@@ -306,7 +319,27 @@ fn close_tail(
     let shoulder = v.y.atan2(v.x) - (b * elbow.sin()).atan2(a + b * elbow.cos());
     q[n - 2] = wrap(shoulder - heading);
     q[n - 1] = wrap(elbow);
-    true
+    q[n - 2].abs() <= robot.joint_limit(n - 2) && q[n - 1].abs() <= robot.joint_limit(n - 1)
+}
+
+/// The arm's first `n − 2` links (with their widths and limits): the part
+/// that [`close_tail`] leaves as it is.
+fn proximal_arm(robot: &Robot) -> Robot {
+    let m = robot.dof() - 2;
+    Robot {
+        base: robot.base,
+        links: robot.links[..m].to_vec(),
+        thickness: robot.thickness.iter().take(m).copied().collect(),
+        joint_limits: robot.joint_limits.iter().take(m).copied().collect(),
+        self_collision: robot.self_collision,
+    }
+}
+
+/// Fills `q` with a uniformly random configuration of the arm's joint space.
+pub fn random_configuration<R: Rng + ?Sized>(robot: &Robot, q: &mut [f64], rng: &mut R) {
+    for (k, x) in q.iter_mut().enumerate() {
+        *x = robot.random_joint_angle(k, rng);
+    }
 }
 
 /// A collision-free configuration reaching `target` close to `previous`
@@ -328,10 +361,7 @@ pub fn near_ik<R: Rng + ?Sized>(
     if n < 3 {
         return None;
     }
-    let proximal = Robot {
-        base: robot.base,
-        links: robot.links[..n - 2].to_vec(),
-    };
+    let proximal = proximal_arm(robot);
     let elbow_up = wrap(previous[n - 1]) >= 0.0;
     let mut q = previous.to_vec();
     let mut points = Vec::with_capacity(n + 1);
@@ -341,13 +371,14 @@ pub fn near_ik<R: Rng + ?Sized>(
             for (x, &p) in q[..n - 2].iter_mut().zip(&previous[..n - 2]) {
                 *x = p + rng.random_range(-sigma..=sigma);
             }
+            robot.clamp_to_limits(&mut q[..n - 2]);
             let elbow = if m % 4 == 3 { !elbow_up } else { elbow_up };
             if !close_tail(robot, &proximal, &mut q, target, elbow) {
                 continue;
             }
             robot.joint_points_into(&q, &mut points);
             if (points[n] - target).norm() < tolerance && !checker.collides(&points) {
-                let d = super::rrt::distance(previous, &q);
+                let d = super::rrt::distance(robot, previous, &q);
                 if best.as_ref().is_none_or(|(bd, _)| d < *bd) {
                     best = Some((d, q.clone()));
                 }
@@ -431,12 +462,13 @@ mod tests {
             }
         }
         // Spread over the self-motion manifold, not one shape twenty times.
+        let robot = s.robot();
         let far = shapes[..20]
             .iter()
             .flat_map(|a| {
                 shapes[..20]
                     .iter()
-                    .map(move |b| crate::cspace::rrt::distance(a, b))
+                    .map(move |b| crate::cspace::rrt::distance(robot, a, b))
             })
             .fold(0.0_f64, f64::max);
         assert!(far > 1.0, "largest joint distance between solutions {far}");
@@ -454,7 +486,7 @@ mod tests {
         let near = near_ik(s.robot(), &c, target, &from, 1e-9, &mut rng).expect("a near solution");
         assert!((s.robot().end_effector(&near) - target).norm() < 1e-9);
         assert!(!c.collides(&s.robot().joint_points(&near)));
-        let moved = crate::cspace::rrt::distance(&from, &near);
+        let moved = crate::cspace::rrt::distance(s.robot(), &from, &near);
         assert!(
             moved < 1.0,
             "joints moved {moved} rad in all for a 0.5 step"
@@ -475,10 +507,7 @@ mod tests {
                 geometry::Polygon::rectangle(0.0, gap, w, 1.25 - gap).unwrap(),
                 geometry::Polygon::rectangle(w + gap, gap, 1.25, 1.25 - gap).unwrap(),
             ],
-            Robot {
-                base: Point::new(1e-3, gap / 2.0),
-                links: vec![1.0 / n as f64; n],
-            },
+            Robot::new(Point::new(1e-3, gap / 2.0), vec![1.0 / n as f64; n]),
             None,
         )
         .unwrap();

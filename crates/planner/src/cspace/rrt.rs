@@ -17,7 +17,7 @@ use std::time::Instant;
 use geometry::Point;
 use rand::{Rng, RngExt};
 
-use super::ik::{CcdConfig, ccd, random_angle};
+use super::ik::{CcdConfig, ccd, random_configuration};
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
 use crate::kinematics::{angle_difference, wrap};
@@ -80,6 +80,9 @@ pub struct RrtOutcome {
 /// parent, taken in the direction a path travels it.
 struct Tree {
     dof: usize,
+    /// Per joint, whether it is limited (measured the direct way, not round
+    /// the circle).
+    limited: Vec<bool>,
     q: Vec<f64>,
     wrapped: Vec<f64>,
     parent: Vec<usize>,
@@ -94,9 +97,12 @@ const ROOT: MotionCertificate = MotionCertificate {
 };
 
 impl Tree {
-    fn new(dof: usize) -> Self {
+    fn new(robot: &Robot) -> Self {
         Tree {
-            dof,
+            dof: robot.dof(),
+            limited: (0..robot.dof())
+                .map(|k| robot.joint_limit(k).is_finite())
+                .collect(),
             q: Vec::new(),
             wrapped: Vec::new(),
             parent: Vec::new(),
@@ -126,9 +132,14 @@ impl Tree {
             let d: f64 = node
                 .iter()
                 .zip(&target)
-                .map(|(&a, &b)| {
+                .zip(&self.limited)
+                .map(|((&a, &b), &limited)| {
                     let ad = (b - a).abs();
-                    ad.min(std::f64::consts::TAU - ad)
+                    if limited {
+                        ad
+                    } else {
+                        ad.min(std::f64::consts::TAU - ad)
+                    }
                 })
                 .sum();
             if d < best_d {
@@ -151,12 +162,25 @@ impl Tree {
     }
 }
 
-/// The circle metric: the sum of the joints' shorter-way differences.
-pub fn distance(a: &[f64], b: &[f64]) -> f64 {
+/// The joint-space metric of `robot`: the sum of the joints' motions, each
+/// the way [`Robot::joint_step`] moves it (the shorter way round for a free
+/// joint: OMPL's compound SO(2) metric).
+pub fn distance(robot: &Robot, a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
-        .map(|(&x, &y)| circle_difference(x, y).abs())
+        .enumerate()
+        .map(|(k, (&x, &y))| step(robot, k, x, y).abs())
         .sum()
+}
+
+/// [`Robot::joint_step`], with the circle's case by [`circle_difference`].
+#[inline]
+fn step(robot: &Robot, k: usize, a: f64, b: f64) -> f64 {
+    if robot.joint_limit(k).is_finite() {
+        b - a
+    } else {
+        circle_difference(a, b)
+    }
 }
 
 /// [`angle_difference`] without a division for the common case: angles
@@ -197,7 +221,7 @@ impl Search<'_, '_> {
     fn extend(&self, tree: &mut Tree, target: &[f64], toward_root: bool) -> Step {
         let near = tree.nearest(target);
         let from = tree.node(near).to_vec();
-        let d = distance(&from, target);
+        let d = distance(self.robot, &from, target);
         let (q, reached) = if d <= self.range {
             (target.to_vec(), true)
         } else {
@@ -205,7 +229,8 @@ impl Search<'_, '_> {
             let q = from
                 .iter()
                 .zip(target)
-                .map(|(&x, &y)| wrap(x + s * circle_difference(x, y)))
+                .enumerate()
+                .map(|(k, (&x, &y))| wrap(x + s * step(self.robot, k, x, y)))
                 .collect();
             (q, false)
         };
@@ -268,14 +293,14 @@ pub fn rrt_connect<R: Rng + ?Sized>(
         checker,
         range: config.range_factor * n as f64 * std::f64::consts::PI,
     };
-    let mut start_tree = Tree::new(n);
+    let mut start_tree = Tree::new(robot);
     for (k, q) in start.iter().enumerate() {
         match k.checked_sub(1) {
             None => start_tree.push(q, usize::MAX, ROOT),
             Some(parent) => start_tree.push(q, parent, start_certificates[parent]),
         };
     }
-    let mut goal_tree = Tree::new(n);
+    let mut goal_tree = Tree::new(robot);
     let mut outcome = RrtOutcome {
         path: None,
         certificates: Vec::new(),
@@ -344,7 +369,7 @@ pub fn rrt_connect<R: Rng + ?Sized>(
                 };
                 ccd(robot, target, &mut sample, &pull);
             }
-            _ => sample.iter_mut().for_each(|x| *x = random_angle(rng)),
+            _ => random_configuration(robot, &mut sample, rng),
         }
         let reached_a = match search.extend(a, &sample, !a_is_start) {
             Step::Trapped => None,

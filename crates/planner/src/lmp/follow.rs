@@ -149,7 +149,7 @@ pub fn follow_path<R: Rng + ?Sized>(
     config: &LmpConfig,
     rng: &mut R,
 ) -> LmpRun {
-    let checker = CollisionChecker::new(scene, config.collision);
+    let checker = CollisionChecker::for_robot(scene, robot, config.collision);
     let goals = intermediate_goals(path, config.spacing);
     let mut run = LmpRun {
         goals: goals.clone(),

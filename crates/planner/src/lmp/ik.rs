@@ -42,7 +42,14 @@ impl<'a> IkProblem<'a> {
             goal,
             v_max,
             collision_floor: PAPER_GOAL_TOLERANCE,
-            domains: vec![Domain::ANGLE; robot.dof()],
+            // A limited joint's gene has walls at its limits; a free one
+            // wraps round, as in the paper.
+            domains: (0..robot.dof())
+                .map(|k| match robot.joint_limit(k) {
+                    l if l.is_finite() => Domain::Interval { lo: -l, hi: l },
+                    _ => Domain::ANGLE,
+                })
+                .collect(),
         }
     }
 
@@ -223,10 +230,7 @@ mod fitness_tests {
             "wall",
             Workspace::new(20.0, 20.0),
             vec![Polygon::rectangle(9.0, 0.0, 11.0, 8.0).unwrap()],
-            Robot {
-                base: pt(5.0, 2.0),
-                links: vec![6.0, 6.0],
-            },
+            Robot::new(pt(5.0, 2.0), vec![6.0, 6.0]),
             None,
         )
         .unwrap();
@@ -255,10 +259,7 @@ mod fitness_tests {
             "wall",
             Workspace::new(40.0, 40.0),
             vec![Polygon::rectangle(10.0, 0.0, 12.0, 39.0).unwrap()],
-            Robot {
-                base: pt(5.0, 5.0),
-                links: vec![4.0, 4.0],
-            },
+            Robot::new(pt(5.0, 5.0), vec![4.0, 4.0]),
             None,
         )
         .unwrap();

@@ -1,12 +1,13 @@
 //! Joint-space motions between configurations: the straight interpolation,
-//! each joint the shorter way round, and its sampled collision check.
+//! each free joint the shorter way round and each limited one the direct
+//! way ([`Robot::joint_step`]), and its sampled collision check.
 
 use crate::collision::CollisionChecker;
 use crate::kinematics::angle_difference;
 use crate::scene::Robot;
 
-/// Whether the straight joint-space motion from `a` to `b`, each joint the
-/// shorter way round, is collision-free when checked at steps of at most
+/// Whether the straight joint-space motion from `a` to `b` (each joint as
+/// [`Robot::joint_step`] moves it) stays within the joint limits and is collision-free when checked at steps of at most
 /// `step` radians of the largest joint change (both ends included).
 pub fn motion_is_free(
     robot: &Robot,
@@ -15,11 +16,10 @@ pub fn motion_is_free(
     b: &[f64],
     step: f64,
 ) -> bool {
-    let deltas: Vec<f64> = a
-        .iter()
-        .zip(b)
-        .map(|(&x, &y)| angle_difference(x, y))
-        .collect();
+    if !(robot.within_limits(a) && robot.within_limits(b)) {
+        return false;
+    }
+    let deltas = robot.joint_steps(a, b);
     let largest = deltas.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
     let steps = ((largest / step.max(1e-6)).ceil() as usize).max(1);
     let mut angles = vec![0.0; a.len()];
