@@ -15,13 +15,17 @@
 //!   manipulator "corridor"), arms of 10 to 30 links from a straight start.
 //! - [`scaling`]: the scaling benchmark, random scenes of 10 to 1,000
 //!   obstacles: building the global planner, the first class, a plan.
+//! - [`assembly`]: the assembly search: rank module assemblies for a task
+//!   by success and cost, in parallel and in shards, resumable.
 //! - [`charts`]: SVG bar charts and heat maps of results.
 //! - the function [`benchmark_log`]: records as an OMPL benchmark log (through the
 //!   `ompl-log` crate), for Planner Arena.
 //!
-//! It uses only the planner's public API, and knows nothing of command lines,
-//! terminals or files: callers pass progress callbacks and write what they
-//! get. JSON values (`serde_json`) are its output format.
+//! It uses only the planner's public API, and knows nothing of command lines
+//! or terminals: callers pass progress callbacks. JSON values (`serde_json`)
+//! are its output format. Only the assembly search touches files: its task
+//! and catalogue, and its output folder, which a resumed or merged run must
+//! read back.
 //!
 //! ```no_run
 //! use evaluate::{HierarchicalContender, TrialProtocol, run_trials, summary::Summary};
@@ -38,6 +42,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod assembly;
 pub mod charts;
 pub mod corridors;
 pub mod experiments;

@@ -202,11 +202,16 @@ impl Planner<'_> {
         point: Point,
         near: Option<&[f64]>,
     ) -> Option<Vec<f64>> {
-        let stream = self
-            .gpp
-            .class_stream(robot.base, point, robot.reach(), &self.config.gpp, None)
-            .ok()?;
-        let mut candidates = stream.take(PATH_IK_CLASSES).flat_map(|class| {
+        let classes: Vec<PathClass> = match self.cached_classes(robot.base, point, robot.reach()) {
+            Some(classes) => classes.into_iter().take(PATH_IK_CLASSES).collect(),
+            None => self
+                .gpp
+                .class_stream(robot.base, point, robot.reach(), &self.config.gpp, None)
+                .ok()?
+                .take(PATH_IK_CLASSES)
+                .collect(),
+        };
+        let mut candidates = classes.into_iter().flat_map(|class| {
             [true, false]
                 .into_iter()
                 .filter_map(|left| {
@@ -298,10 +303,25 @@ impl Planner<'_> {
             }
             _ => {
                 // Classes on demand: the next only when the previous failed.
-                let mut stream = self
-                    .gpp
-                    .class_stream(query.start, query.goal, robot.reach(), &cfg.gpp, deadline)
-                    .map_err(QueryError::Gpp)?;
+                // From the shared cache when there is one (the assembly
+                // search), else searched for this arm alone.
+                let mut cached = self
+                    .cached_classes(query.start, query.goal, robot.reach())
+                    .map(|c| c.into_iter());
+                let mut stream = match cached {
+                    Some(_) => None,
+                    None => Some(
+                        self.gpp
+                            .class_stream(
+                                query.start,
+                                query.goal,
+                                robot.reach(),
+                                &cfg.gpp,
+                                deadline,
+                            )
+                            .map_err(QueryError::Gpp)?,
+                    ),
+                };
                 let tries = HGPP_CLASSES.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
                 let mut best = Chain::new(start.clone());
                 let mut solved = None;
@@ -310,7 +330,12 @@ impl Planner<'_> {
                     if deadline.is_some_and(|d| Instant::now() > d) {
                         break;
                     }
-                    let Some(class) = stream.next() else { break };
+                    let next = match (&mut cached, &mut stream) {
+                        (Some(c), _) => c.next(),
+                        (None, Some(s)) => s.next(),
+                        (None, None) => None,
+                    };
+                    let Some(class) = next else { break };
                     classes.push(class);
                     let class = &classes[k];
                     let (chain, attempt) =
@@ -328,7 +353,7 @@ impl Planner<'_> {
                     }
                 }
                 plan.classes_found = classes.len();
-                plan.gpp_expansions = stream.expansions();
+                plan.gpp_expansions = stream.as_ref().map_or(0, |s| s.expansions());
                 match solved {
                     Some(chain) => {
                         let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {

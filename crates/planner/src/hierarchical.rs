@@ -15,6 +15,8 @@
 //! [`PlannerConfig::time_limit`], which reads the wall clock; it is off by
 //! default.
 
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use ga::{Population, Problem};
@@ -121,19 +123,34 @@ pub struct PlannerConfig {
 impl PlannerConfig {
     /// The paper's parameters for `scene` with `policy`.
     pub fn paper(scene: &Scene, policy: Policy) -> Self {
+        Self::paper_for(scene, scene.robot(), policy)
+    }
+
+    /// The paper's parameters for `robot` (its joint count and length) in
+    /// `scene`'s workspace, with `policy`.
+    pub fn paper_for(scene: &Scene, robot: &Robot, policy: Policy) -> Self {
         PlannerConfig {
             kind: PlannerKind::Paper,
             policy,
             gpp: GppConfig::default(),
-            lmp: LmpConfig::default_for(scene),
+            lmp: LmpConfig::default_for_robot(scene, robot),
             start_attempts: 3,
             class_attempts: 1,
             start_sigma: 0.4,
             max_classes: None,
             time_limit: None,
             rrt: RrtConfig::default(),
-            ccd: CcdConfig::for_arm(scene.robot().reach()),
+            ccd: CcdConfig::for_arm(robot.reach()),
             repair_depth: 3,
+        }
+    }
+
+    /// The parameters of `kind` for `robot` in `scene`'s workspace: as
+    /// [`for_kind`](Self::for_kind), sized for another arm than the scene's.
+    pub fn for_robot(scene: &Scene, robot: &Robot, kind: PlannerKind) -> Self {
+        PlannerConfig {
+            kind,
+            ..PlannerConfig::paper_for(scene, robot, Policy::AllClasses)
         }
     }
 
@@ -242,9 +259,28 @@ pub struct PreparedQuery {
 #[derive(Clone, Debug)]
 pub struct Planner<'a> {
     pub(crate) scene: &'a Scene,
-    pub(crate) gpp: GlobalPlanner,
+    /// Shared by the planners [`Planner::with_config`] makes.
+    pub(crate) gpp: Arc<GlobalPlanner>,
     pub(crate) config: PlannerConfig,
+    /// With [`Planner::share_classes`]: each query's first classes, searched
+    /// once for the longest arm and shared by every arm (and thread).
+    pub(crate) class_cache: Option<Arc<ClassCache>>,
 }
+
+/// The first classes of each (start, goal), searched once with the cutoff
+/// of the longest arm that will ask: an arm takes those within its own
+/// cutoff, which are the first ones its own search would find (the search
+/// is shortest first; only its expansion and memory caps could end the
+/// longer search sooner).
+#[derive(Debug)]
+pub(crate) struct ClassCache {
+    arm_length: f64,
+    classes: Mutex<HashMap<[u64; 4], Arc<Vec<PathClass>>>>,
+}
+
+/// How many classes the cache keeps per (start, goal): as many as hgpp's
+/// planner asks of one stream.
+const CACHED_CLASSES: usize = 4;
 
 impl<'a> Planner<'a> {
     /// Builds the global planner for `scene`.
@@ -262,9 +298,88 @@ impl<'a> Planner<'a> {
     ) -> Result<Self, GppError> {
         Ok(Planner {
             scene,
-            gpp: GlobalPlanner::new_within(scene, deadline)?,
+            gpp: Arc::new(GlobalPlanner::new_within(scene, deadline)?),
             config,
+            class_cache: None,
         })
+    }
+
+    /// A planner of the same scene with another configuration (another
+    /// arm, say), sharing this one's global planner and class cache: no
+    /// decomposition or graph is built again.
+    pub fn with_config(&self, config: PlannerConfig) -> Planner<'a> {
+        Planner {
+            scene: self.scene,
+            gpp: Arc::clone(&self.gpp),
+            config,
+            class_cache: self.class_cache.clone(),
+        }
+    }
+
+    /// Shares each query's class search among every arm this planner (and
+    /// those [`with_config`](Self::with_config) makes from it) plans for:
+    /// the search runs once per (start, goal), with the cutoff of an arm of
+    /// length `longest_arm`, and each arm takes the classes within its own
+    /// cutoff. For evaluating many arms on the same queries (the assembly
+    /// search); arms longer than `longest_arm` search on their own.
+    pub fn share_classes(&mut self, longest_arm: f64) {
+        self.class_cache = Some(Arc::new(ClassCache {
+            arm_length: longest_arm,
+            classes: Mutex::new(HashMap::new()),
+        }));
+    }
+
+    /// The first classes from `start` to `goal` for an arm of length
+    /// `arm_length`, from the shared cache when there is one that serves
+    /// this arm, else `None` (search on your own).
+    pub(crate) fn cached_classes(
+        &self,
+        start: Point,
+        goal: Point,
+        arm_length: f64,
+    ) -> Option<Vec<PathClass>> {
+        let cache = self.class_cache.as_ref()?;
+        if arm_length > cache.arm_length {
+            return None;
+        }
+        let key = [start.x, start.y, goal.x, goal.y].map(f64::to_bits);
+        let found = cache
+            .classes
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&key)
+            .cloned();
+        let all = match found {
+            Some(all) => all,
+            None => {
+                // Searched outside the lock (other queries go on); two
+                // threads may both search one key, and find the same.
+                let all: Vec<PathClass> = match self.gpp.class_stream(
+                    start,
+                    goal,
+                    cache.arm_length,
+                    &self.config.gpp,
+                    None,
+                ) {
+                    Ok(stream) => stream.take(CACHED_CLASSES).collect(),
+                    Err(_) => Vec::new(),
+                };
+                let all = Arc::new(all);
+                cache
+                    .classes
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .insert(key, Arc::clone(&all));
+                all
+            }
+        };
+        let cutoff = self.config.gpp.cutoff_factor * arm_length;
+        Some(
+            all.iter()
+                .filter(|c| c.length <= cutoff)
+                .cloned()
+                .collect(),
+        )
     }
 
     /// The configuration.

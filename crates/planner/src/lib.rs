@@ -32,13 +32,16 @@
 //! - [`Scene`], [`Robot`], [`Query`]: the validated scene, the arm (with its
 //!   forward kinematics), an end-effector query.
 //! - [`SceneError`], [`SceneProblem`], [`Position`]: every problem of a scene
-//!   file, with its line and column.
+//!   file, with its line and column; [`SourceMap`], the positions of a RON
+//!   text's values, for other RON files validated the same way.
 //! - [`MAX_COORDINATE`]: the largest workspace side accepted.
 //! - [`Point`], [`Polygon`], [`Workspace`]: the geometry types scenes are made of.
 //!
 //! Planning
 //! - [`Planner`], [`PlannerConfig`], [`Policy`]: the hierarchical planner of
-//!   one scene and its parameters.
+//!   one scene and its parameters; [`Planner::with_config`] and
+//!   [`Planner::share_classes`] let many arms share one global planner and
+//!   one class search per query.
 //! - [`Plan`], [`ClassAttempt`], [`PlanFailure`], [`QueryError`]: what a query
 //!   gave, what it tried, why it failed or was refused.
 //! - [`StartIk`], [`PreparedQuery`]: the start's inverse kinematics (the one
@@ -91,5 +94,5 @@ pub use lmp::{
 };
 pub use plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
 pub use scene::{MAX_COORDINATE, MAX_SCENE_BYTES, Query, Robot, Scene, SceneError, SceneProblem};
-pub use source_map::Position;
+pub use source_map::{Position, SourceMap};
 pub use svg::{escape as escape_xml, render_scene};

@@ -31,7 +31,7 @@ pub(crate) use motion::{continuous_valid, mean_joint_variation};
 use ga::GaConfig;
 
 use crate::collision::CollisionOptions;
-use crate::scene::Scene;
+use crate::scene::{Robot, Scene};
 
 /// The paper's collision penalty `V_max`.
 pub const PAPER_V_MAX: f64 = 1000.0;
@@ -143,19 +143,30 @@ impl LmpConfig {
         distal_mutation: f64,
         kind: MutationKind,
     ) -> Self {
-        let dof = scene.robot().dof();
+        Self::paper_for(scene, scene.robot(), base_mutation, distal_mutation, kind)
+    }
+
+    /// [`paper`](Self::paper) for `robot` (its joint count and length)
+    /// rather than the scene's arm.
+    pub fn paper_for(
+        scene: &Scene,
+        robot: &Robot,
+        base_mutation: f64,
+        distal_mutation: f64,
+        kind: MutationKind,
+    ) -> Self {
+        let dof = robot.dof();
         let mut ga = GaConfig::paper(ga::linear_rates(base_mutation, distal_mutation, dof));
         ga.mutation = kind.mutation(ga.mutation.rates);
         // The paper's lengths are for its 48-unit arm; they scale with the
         // arm, so a scene drawn in other units plans the same (on the paper
         // scenes the unit is 1 and these are the paper's numbers).
-        let unit = scene.robot().reach() / PAPER_ARM_LENGTH;
+        let unit = robot.reach() / PAPER_ARM_LENGTH;
         LmpConfig {
             population: GaConfig::PAPER_POPULATION,
             ga,
             goal_tolerance: PAPER_GOAL_TOLERANCE * unit,
-            spacing: (scene.workspace().width + scene.workspace().height) / scene.robot().reach()
-                * unit,
+            spacing: (scene.workspace().width + scene.workspace().height) / robot.reach() * unit,
             v_max: PAPER_V_MAX,
             fail_factor: 2.0,
             reuse_population: true,
@@ -168,8 +179,14 @@ impl LmpConfig {
 
     /// The paper's parameters with the default mutation rates and operator.
     pub fn default_for(scene: &Scene) -> Self {
-        Self::paper(
+        Self::default_for_robot(scene, scene.robot())
+    }
+
+    /// [`default_for`](Self::default_for) for `robot` rather than the scene's arm.
+    pub fn default_for_robot(scene: &Scene, robot: &Robot) -> Self {
+        Self::paper_for(
             scene,
+            robot,
             DEFAULT_BASE_MUTATION,
             DEFAULT_DISTAL_MUTATION,
             MutationKind::default(),

@@ -1,0 +1,398 @@
+//! The two input files of an assembly search, read and validated: the
+//! module catalogue and the task. Both are RON; every problem is reported
+//! as `file:line:col: message`, as scene files are.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use planner::{MAX_SCENE_BYTES, Point, Position, Query, Scene, SourceMap};
+use serde::Deserialize;
+
+/// One standard module: a link and the joint at its base.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Module {
+    /// Its name, as assemblies are written (`short-long-long`).
+    pub name: String,
+    /// The link's length.
+    pub length: f64,
+    /// What one costs (any unit; an assembly costs the sum of its modules).
+    pub cost: f64,
+    /// The joint at the module's base turns within ±this (radians);
+    /// `f64::INFINITY` when it turns freely.
+    pub joint_limit: f64,
+    /// The link's width (0: thin).
+    pub thickness: f64,
+    /// At most this many of it in one assembly.
+    pub max_count: usize,
+}
+
+/// The modules an assembly is made of, and how many it may have.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Catalogue {
+    /// The modules, in file order (assemblies refer to them by index).
+    pub modules: Vec<Module>,
+    /// The fewest modules of an assembly.
+    pub min_modules: usize,
+    /// The most modules of an assembly.
+    pub max_modules: usize,
+}
+
+/// Random queries drawn by the paper's protocol with the base fixed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RandomQueries {
+    /// How many.
+    pub count: usize,
+    /// Their seed (query `k` draws from its own stream of it).
+    pub seed: u64,
+}
+
+/// A task: a scene and the queries every assembly must plan.
+#[derive(Clone, Debug)]
+pub struct Task {
+    /// The task file.
+    pub file: PathBuf,
+    /// The scene file (resolved against the task file's folder).
+    pub scene_file: PathBuf,
+    /// The scene: workspace, obstacles, base (its links are ignored;
+    /// its `self_collision` applies to every assembly).
+    pub scene: Scene,
+    /// The queries given in the file.
+    pub queries: Vec<Query>,
+    /// Further random queries, if asked for.
+    pub random_queries: Option<RandomQueries>,
+    /// The fraction of queries an assembly must solve, in (0, 1].
+    pub required_success: f64,
+    /// Seconds each query may take (a guard: a query that hits it makes
+    /// the result depend on the machine; records say so).
+    pub time_limit: f64,
+}
+
+/// Problems with an input file: every one found, with its position.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputError {
+    /// The file.
+    pub file: PathBuf,
+    /// Problems, with their positions where known.
+    pub problems: Vec<(Option<Position>, String)>,
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (k, (at, message)) in self.problems.iter().enumerate() {
+            if k > 0 {
+                writeln!(f)?;
+            }
+            match at {
+                Some(p) => write!(f, "{}:{}:{}: {message}", self.file.display(), p.line, p.col)?,
+                None => write!(f, "{}: {message}", self.file.display())?,
+            }
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// The most assemblies a catalogue may describe: beyond it, enumerating
+/// them alone takes too long to be what the user meant.
+pub const MAX_ASSEMBLIES: usize = 2_000_000;
+/// The most modules one assembly may have.
+pub const MAX_MODULES: usize = 64;
+/// The most queries of a task.
+pub const MAX_QUERIES: usize = 10_000;
+
+fn read_text(path: &Path) -> Result<String, InputError> {
+    use std::io::Read;
+    let fail = |message: String| InputError {
+        file: path.to_path_buf(),
+        problems: vec![(None, message)],
+    };
+    let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot read the file: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SCENE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| fail(format!("cannot read the file: {e}")))?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(fail(format!(
+            "the file is larger than {} MiB",
+            MAX_SCENE_BYTES >> 20
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        fail(format!(
+            "the file is not UTF-8 text (byte {} is invalid)",
+            e.utf8_error().valid_up_to()
+        ))
+    })
+}
+
+fn parse_ron<T: for<'de> Deserialize<'de>>(text: &str, path: &Path) -> Result<T, InputError> {
+    ron::from_str(text).map_err(|e| InputError {
+        file: path.to_path_buf(),
+        problems: vec![(
+            Some(Position {
+                line: e.span.start.line,
+                col: e.span.start.col,
+            }),
+            e.code.to_string(),
+        )],
+    })
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CatalogueFile {
+    modules: Vec<ModuleFile>,
+    min_modules: usize,
+    max_modules: usize,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModuleFile {
+    name: String,
+    length: f64,
+    cost: f64,
+    #[serde(default)]
+    joint_limit: Option<f64>,
+    #[serde(default)]
+    thickness: Option<f64>,
+    #[serde(default)]
+    max_count: Option<usize>,
+}
+
+impl Catalogue {
+    /// Reads and validates the catalogue at `path`.
+    pub fn load(path: impl AsRef<Path>) -> Result<Catalogue, InputError> {
+        let path = path.as_ref();
+        Catalogue::parse(&read_text(path)?, path)
+    }
+
+    /// Parses and validates catalogue text; `file` names it in errors.
+    pub fn parse(text: &str, file: impl AsRef<Path>) -> Result<Catalogue, InputError> {
+        let file = file.as_ref();
+        let raw: CatalogueFile = parse_ron(text, file)?;
+        let map = SourceMap::build(text);
+        let mut problems = Vec::new();
+        let mut report = |path: &str, message: String| problems.push((map.find(path), message));
+        if raw.modules.is_empty() {
+            report("modules", "the catalogue has no modules".into());
+        }
+        let mut modules = Vec::new();
+        for (k, m) in raw.modules.into_iter().enumerate() {
+            let at = |f: &str| format!("modules[{k}].{f}");
+            if m.name.is_empty()
+                || m.name.chars().count() > 64
+                || m.name.chars().any(|c| c.is_control() || c == '-' || c == ',')
+            {
+                report(
+                    &at("name"),
+                    format!("module {k}: the name must be 1 to 64 characters, without control characters, '-' or ','"),
+                );
+            }
+            if modules.iter().any(|o: &Module| o.name == m.name) {
+                report(&at("name"), format!("module {k}: the name {:?} is used twice", m.name));
+            }
+            if !(m.length.is_finite() && m.length > 0.0 && m.length <= 2e4) {
+                report(
+                    &at("length"),
+                    format!("module {k}: the length must be positive and at most 2e4, found {}", m.length),
+                );
+            }
+            if !(m.cost.is_finite() && m.cost >= 0.0) {
+                report(
+                    &at("cost"),
+                    format!("module {k}: the cost must be finite and not negative, found {}", m.cost),
+                );
+            }
+            if let Some(l) = m.joint_limit
+                && (l.is_nan() || l <= 0.0)
+            {
+                report(
+                    &at("joint_limit"),
+                    format!("module {k}: the joint limit must be a positive angle in radians, found {l}"),
+                );
+            }
+            if let Some(w) = m.thickness
+                && !(w.is_finite() && w >= 0.0 && w <= 2e4)
+            {
+                report(
+                    &at("thickness"),
+                    format!("module {k}: the thickness must be finite and not negative, found {w}"),
+                );
+            }
+            if m.max_count == Some(0) {
+                report(&at("max_count"), format!("module {k}: max_count must be at least 1"));
+            }
+            modules.push(Module {
+                name: m.name,
+                length: m.length,
+                cost: m.cost,
+                joint_limit: match m.joint_limit {
+                    Some(l) if l < std::f64::consts::PI => l,
+                    _ => f64::INFINITY,
+                },
+                thickness: m.thickness.unwrap_or(0.0),
+                max_count: m.max_count.unwrap_or(usize::MAX),
+            });
+        }
+        if raw.min_modules == 0 {
+            report("min_modules", "min_modules must be at least 1".into());
+        }
+        if raw.max_modules < raw.min_modules {
+            report(
+                "max_modules",
+                format!(
+                    "max_modules ({}) is below min_modules ({})",
+                    raw.max_modules, raw.min_modules
+                ),
+            );
+        }
+        if raw.max_modules > MAX_MODULES {
+            report(
+                "max_modules",
+                format!("max_modules is {}; assemblies have at most {MAX_MODULES} modules", raw.max_modules),
+            );
+        }
+        let catalogue = Catalogue {
+            modules,
+            min_modules: raw.min_modules,
+            max_modules: raw.max_modules,
+        };
+        drop(report);
+        if problems.is_empty() {
+            let count = catalogue.count_assemblies(MAX_ASSEMBLIES + 1);
+            if count > MAX_ASSEMBLIES {
+                problems.push((map.find("max_modules"), 
+                    format!("the catalogue describes over {MAX_ASSEMBLIES} assemblies; lower max_modules or cap modules with max_count"),
+                ));
+            }
+        }
+        if problems.is_empty() {
+            Ok(catalogue)
+        } else {
+            Err(InputError {
+                file: file.to_path_buf(),
+                problems,
+            })
+        }
+    }
+
+    /// How many assemblies the catalogue describes, counting up to `cap`.
+    pub fn count_assemblies(&self, cap: usize) -> usize {
+        let mut count = 0usize;
+        super::search::for_each_sequence(self, &mut |_| {
+            count += 1;
+            count < cap
+        });
+        count
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TaskFile {
+    scene: String,
+    #[serde(default)]
+    queries: Vec<QueryFile>,
+    #[serde(default)]
+    random_queries: Option<RandomFile>,
+    required_success: f64,
+    #[serde(default)]
+    time_limit: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct QueryFile {
+    start: (f64, f64),
+    goal: (f64, f64),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RandomFile {
+    count: usize,
+    seed: u64,
+}
+
+/// The default seconds per query of a task.
+pub const DEFAULT_QUERY_TIME_LIMIT: f64 = 5.0;
+
+impl Task {
+    /// Reads and validates the task at `path`, and the scene it names.
+    pub fn load(path: impl AsRef<Path>) -> Result<Task, InputError> {
+        let path = path.as_ref();
+        let text = read_text(path)?;
+        let raw: TaskFile = parse_ron(&text, path)?;
+        let map = SourceMap::build(&text);
+        let mut problems = Vec::new();
+        let mut report = |at: &str, message: String| problems.push((map.find(at), message));
+        let folder = path.parent().unwrap_or(Path::new("."));
+        let scene_file = folder.join(&raw.scene);
+        let scene = match Scene::load(&scene_file) {
+            Ok(s) => Some(s),
+            Err(e) => {
+                report("scene", format!("the scene {:?} is not valid:\n{e}", raw.scene));
+                None
+            }
+        };
+        if !(raw.required_success > 0.0 && raw.required_success <= 1.0) {
+            report(
+                "required_success",
+                format!("required_success must be in (0, 1], found {}", raw.required_success),
+            );
+        }
+        let time_limit = raw.time_limit.unwrap_or(DEFAULT_QUERY_TIME_LIMIT);
+        if !(time_limit > 0.0 && time_limit <= 3600.0) {
+            report(
+                "time_limit",
+                format!("time_limit must be in (0, 3600] seconds, found {time_limit}"),
+            );
+        }
+        let random = raw.random_queries.map(|r| RandomQueries {
+            count: r.count,
+            seed: r.seed,
+        });
+        let total = raw.queries.len() + random.map_or(0, |r| r.count);
+        if total == 0 {
+            report("queries", "the task has no queries (give queries or random_queries)".into());
+        }
+        if total > MAX_QUERIES {
+            report("queries", format!("the task has {total} queries; at most {MAX_QUERIES}"));
+        }
+        let pt = |(x, y): (f64, f64)| Point::new(x, y);
+        let queries: Vec<Query> = raw
+            .queries
+            .iter()
+            .map(|q| Query {
+                start: pt(q.start),
+                goal: pt(q.goal),
+            })
+            .collect();
+        if let Some(scene) = &scene {
+            for (k, q) in queries.iter().enumerate() {
+                for (field, p) in [("start", q.start), ("goal", q.goal)] {
+                    if let Err(m) = scene.check_free_point(p, &format!("query {k}: the {field}")) {
+                        report(&format!("queries[{k}].{field}"), m);
+                    }
+                }
+            }
+        }
+        match scene {
+            Some(scene) if problems.is_empty() => Ok(Task {
+                file: path.to_path_buf(),
+                scene_file,
+                scene,
+                queries,
+                random_queries: random,
+                required_success: raw.required_success,
+                time_limit,
+            }),
+            _ => Err(InputError {
+                file: path.to_path_buf(),
+                problems,
+            }),
+        }
+    }
+}

@@ -1,0 +1,410 @@
+//! The output folder of an assembly search: records appended as they come
+//! (so an interrupted run resumes), then the summary, the front as CSV and
+//! SVG, and the best assembly's motions. Merging shard folders gives the
+//! files of the unsharded run.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use planner::escape_xml as escape;
+use serde_json::{Value, json};
+
+use super::inputs::{Catalogue, Task};
+use super::search::{AssemblyRecord, PreparedTask, Progress, Shard, Stop, enumerate, rank};
+
+/// The records file of an output folder.
+pub const RECORDS: &str = "assemblies.jsonl";
+/// What the run was (task, catalogue, seed, shard), for resuming and merging.
+pub const RUN: &str = "run.json";
+
+/// One run of `hgpp assemble`.
+#[derive(Clone, Debug)]
+pub struct RunSpec {
+    /// The task file.
+    pub task: PathBuf,
+    /// The catalogue file.
+    pub catalogue: PathBuf,
+    /// The seed.
+    pub seed: u64,
+    /// The shard.
+    pub shard: Shard,
+}
+
+/// A fingerprint of a file's bytes (FNV-1a, 64 bits): resuming or merging
+/// outputs of other inputs is an error, not a mix.
+fn fingerprint(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+    }
+    Ok(format!("{h:016x}"))
+}
+
+fn run_json(spec: &RunSpec, task: &Task) -> Result<Value> {
+    Ok(json!({
+        "task": spec.task.display().to_string(),
+        "catalogue": spec.catalogue.display().to_string(),
+        "fingerprint": {
+            "task": fingerprint(&spec.task)?,
+            "scene": fingerprint(&task.scene_file)?,
+            "catalogue": fingerprint(&spec.catalogue)?,
+        },
+        "seed": spec.seed,
+        "shard": [spec.shard.index, spec.shard.count],
+    }))
+}
+
+/// Reads the records of a folder; a last line cut short by an interrupted
+/// write is dropped (with `repair`, the file is rewritten without it).
+fn read_records(dir: &Path, repair: bool) -> Result<Vec<AssemblyRecord>> {
+    let path = dir.join(RECORDS);
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(Vec::new());
+    };
+    let mut records = Vec::new();
+    let mut good = String::new();
+    let lines: Vec<&str> = text.lines().collect();
+    for (k, line) in lines.iter().enumerate() {
+        let parsed = serde_json::from_str::<Value>(line)
+            .ok()
+            .and_then(|v| AssemblyRecord::from_json(&v));
+        match parsed {
+            Some(r) => {
+                records.push(r);
+                good.push_str(line);
+                good.push('\n');
+            }
+            None if k + 1 == lines.len() && !text.ends_with('\n') => {}
+            None => bail!("{}:{}: not an assembly record", path.display(), k + 1),
+        }
+    }
+    if repair && good.len() != text.len() {
+        std::fs::write(&path, good)?;
+    }
+    Ok(records)
+}
+
+/// What [`assemble`] produced.
+#[derive(Debug)]
+pub struct AssembleOutcome {
+    /// The summary written to `summary.json`.
+    pub summary: Value,
+    /// Records resumed from an earlier run.
+    pub resumed: usize,
+}
+
+/// Runs (or resumes) the search of `spec` into `dir`, and writes its files.
+pub fn assemble(spec: &RunSpec, dir: &Path, progress: &mut dyn FnMut(Progress)) -> Result<AssembleOutcome> {
+    let task = Task::load(&spec.task)?;
+    let catalogue = Catalogue::load(&spec.catalogue)?;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let run = run_json(spec, &task)?;
+    let run_path = dir.join(RUN);
+    if let Ok(text) = std::fs::read_to_string(&run_path) {
+        let old: Value = serde_json::from_str(&text).unwrap_or(Value::Null);
+        if old != run {
+            bail!(
+                "{} holds a run of other inputs, seed or shard ({}); give another --out or remove it",
+                dir.display(),
+                run_path.display()
+            );
+        }
+    } else {
+        std::fs::write(&run_path, serde_json::to_string_pretty(&run)? + "\n")?;
+    }
+    let done = read_records(dir, true)?;
+    let resumed = done.len();
+    let prepared = PreparedTask::new(&task, &catalogue).map_err(anyhow::Error::msg)?;
+    let queries = prepared.queries.len();
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(dir.join(RECORDS))?;
+    let records = prepared.search(
+        spec.shard,
+        spec.seed,
+        done,
+        &mut |r| {
+            // One line per record, flushed: an interruption loses at most
+            // the assemblies in flight.
+            writeln!(file, "{}", r.to_json(queries))?;
+            file.flush()
+        },
+        progress,
+    )?;
+    let summary = write_outputs(dir, &prepared, &records, spec.seed, &run)?;
+    Ok(AssembleOutcome { summary, resumed })
+}
+
+/// Merges shard folders into `out`: exactly the files of the unsharded run
+/// (the records' wall times aside).
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
+    if dirs.is_empty() {
+        bail!("no folders to merge");
+    }
+    let mut runs = Vec::new();
+    for d in dirs {
+        let path = d.join(RUN);
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("{} is not an assembly output folder (no {RUN})", d.display()))?;
+        let v: Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+        runs.push(v);
+    }
+    let first = &runs[0];
+    for (d, r) in dirs.iter().zip(&runs) {
+        for field in ["task", "catalogue", "fingerprint", "seed"] {
+            if r[field] != first[field] {
+                bail!(
+                    "{} is a run of other inputs than {} ({field} differs)",
+                    d.display(),
+                    dirs[0].display()
+                );
+            }
+        }
+    }
+    let count = first["shard"][1].as_u64().unwrap_or(0) as usize;
+    let mut seen = vec![false; count + 1];
+    for (d, r) in dirs.iter().zip(&runs) {
+        let (i, n) = (r["shard"][0].as_u64().unwrap_or(0) as usize, r["shard"][1].as_u64().unwrap_or(0) as usize);
+        if n != count || i == 0 || i > n {
+            bail!("{}: shard {i}/{n} does not belong to a split into {count}", d.display());
+        }
+        if std::mem::replace(&mut seen[i], true) {
+            bail!("{}: shard {i}/{n} is given twice", d.display());
+        }
+    }
+    if let Some(i) = (1..=count).find(|&i| !seen[i]) {
+        bail!("shard {i}/{count} is missing");
+    }
+    let spec = RunSpec {
+        task: PathBuf::from(first["task"].as_str().unwrap_or_default()),
+        catalogue: PathBuf::from(first["catalogue"].as_str().unwrap_or_default()),
+        seed: first["seed"].as_u64().unwrap_or(0),
+        shard: Shard::ALL,
+    };
+    let task = Task::load(&spec.task)?;
+    let catalogue = Catalogue::load(&spec.catalogue)?;
+    let run = run_json(&spec, &task)?;
+    if run["fingerprint"] != first["fingerprint"] {
+        bail!("the task, scene or catalogue changed since the shards ran");
+    }
+    let mut records = Vec::new();
+    for d in dirs {
+        records.extend(read_records(d, false)?);
+    }
+    records.sort_by_key(|r| r.assembly.id);
+    records.dedup_by_key(|r| r.assembly.id);
+    let expected = enumerate(&catalogue).len();
+    if records.len() != expected {
+        bail!(
+            "the shards hold {} of the {expected} assemblies: a shard did not finish (rerun it to resume)",
+            records.len()
+        );
+    }
+    std::fs::create_dir_all(out)?;
+    std::fs::write(out.join(RUN), serde_json::to_string_pretty(&run)? + "\n")?;
+    let prepared = PreparedTask::new(&task, &catalogue).map_err(anyhow::Error::msg)?;
+    write_outputs(out, &prepared, &records, spec.seed, &run)
+}
+
+fn front_entry(r: &AssemblyRecord, queries: usize) -> Value {
+    json!({
+        "id": r.assembly.id,
+        "modules": r.name,
+        "links": r.links,
+        "cost": r.cost,
+        "success": r.success(queries),
+        "solved": r.solved(),
+        "certified": r.outcomes.iter().filter(|o| o.certified).count(),
+        "queries": queries,
+        "joint_travel": r.joint_travel(),
+    })
+}
+
+/// Writes the summary, the front (CSV and SVG) and the best assembly's
+/// motions into `dir`, and the records sorted by id; returns the summary.
+fn write_outputs(
+    dir: &Path,
+    prepared: &PreparedTask<'_>,
+    records: &[AssemblyRecord],
+    seed: u64,
+    run: &Value,
+) -> Result<Value> {
+    let n = prepared.queries.len();
+    let required = prepared.task.required_success;
+    let (front, rest) = rank(records, n, required);
+    let by_id = |id: usize| records.iter().find(|r| r.assembly.id == id).expect("ranked ids are records");
+    let mut ranking: Vec<Value> = front.iter().map(|&id| front_entry(by_id(id), n)).collect();
+    ranking.extend(rest.iter().map(|&id| {
+        let r = by_id(id);
+        json!({ "id": id, "modules": r.name, "cost": r.cost, "links": r.links.len() })
+    }));
+    let count = |s: Stop| records.iter().filter(|r| r.stop == s).count();
+    let summary = json!({
+        "task": run["task"],
+        "catalogue": run["catalogue"],
+        "seed": seed,
+        "required_success": required,
+        "queries": prepared.queries.iter().map(|q| json!({
+            "start": [q.start.x, q.start.y], "goal": [q.goal.x, q.goal.y]
+        })).collect::<Vec<_>>(),
+        "assemblies": records.len(),
+        "out_of_reach": count(Stop::OutOfReach),
+        "front": front,
+        "ranking": ranking,
+        "best": front.first().map(|&id| front_entry(by_id(id), n)),
+        // How this run got there: differs between sharded and unsharded
+        // runs (early rejection sees only its own shard), unlike the above.
+        "run": {
+            "shard": run["shard"],
+            "completed": count(Stop::Completed),
+            "below_required_success": count(Stop::BelowRequired),
+            "dominated": count(Stop::Dominated),
+            "queries_planned": records.iter().map(|r| r.outcomes.len()).sum::<usize>(),
+            "planning_s": records.iter().map(|r| r.time_ms()).sum::<f64>() / 1e3,
+        },
+    });
+    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&summary)? + "\n")?;
+    let mut lines = String::new();
+    for r in records {
+        lines.push_str(&r.to_json(n).to_string());
+        lines.push('\n');
+    }
+    std::fs::write(dir.join(RECORDS), lines)?;
+    let mut csv = String::from("rank,id,modules,links,cost,success,solved,queries,joint_travel\n");
+    for (k, &id) in front.iter().enumerate() {
+        let r = by_id(id);
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{},{:.6}",
+            k + 1,
+            id,
+            r.name,
+            r.links.len(),
+            r.cost,
+            r.success(n),
+            r.solved(),
+            n,
+            r.joint_travel()
+        );
+    }
+    std::fs::write(dir.join("front.csv"), csv)?;
+    std::fs::write(dir.join("front.svg"), front_chart(records, &front, n))?;
+    if let Some(&best) = front.first() {
+        let record = by_id(best);
+        for k in 0..n {
+            if let Some((robot, plan)) = prepared.replan(record, k, seed) {
+                let scene = &prepared.task.scene;
+                std::fs::write(
+                    dir.join(format!("best-query-{k}.svg")),
+                    planner::plan_figure(scene, &robot, &plan, 1),
+                )?;
+                std::fs::write(
+                    dir.join(format!("best-query-{k}.html")),
+                    planner::plan_html(scene, &robot, &plan),
+                )?;
+            }
+        }
+    }
+    Ok(summary)
+}
+
+/// The Pareto chart: success against cost of every completed assembly,
+/// the front marked and joined.
+fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> String {
+    let (w, h, left, right, top, bottom) = (720.0, 460.0, 70.0, 30.0, 50.0, 60.0);
+    let done: Vec<&AssemblyRecord> = records.iter().filter(|r| r.stop == Stop::Completed).collect();
+    let max_cost = done.iter().map(|r| r.cost).fold(0.0, f64::max).max(1e-9) * 1.08;
+    let x = |c: f64| left + c / max_cost * (w - left - right);
+    let y = |s: f64| h - bottom - s * (h - top - bottom);
+    let font = r#"font-family="Helvetica, Arial, sans-serif""#;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}"><rect width="100%" height="100%" fill="white"/>"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="28" text-anchor="middle" font-size="17" {font}>Assemblies: success against cost ({} completed, {} on the front)</text>"#,
+        w / 2.0,
+        done.len(),
+        front.len()
+    );
+    for k in 0..=4 {
+        let v = k as f64 / 4.0;
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left}" y1="{0}" x2="{1}" y2="{0}" stroke="#ddd"/><text x="{2}" y="{3}" text-anchor="end" font-size="12" {font}>{4:.0}%</text>"##,
+            y(v),
+            w - right,
+            left - 6.0,
+            y(v) + 4.0,
+            v * 100.0
+        );
+        let c = max_cost * k as f64 / 4.0;
+        let _ = writeln!(
+            s,
+            r##"<text x="{}" y="{}" text-anchor="middle" font-size="12" {font}>{:.1}</text>"##,
+            x(c),
+            h - bottom + 18.0,
+            c
+        );
+    }
+    let _ = writeln!(
+        s,
+        r##"<line x1="{left}" y1="{0}" x2="{1}" y2="{0}" stroke="#333"/><line x1="{left}" y1="{2}" x2="{left}" y2="{0}" stroke="#333"/>"##,
+        h - bottom,
+        w - right,
+        top
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="{}" text-anchor="middle" font-size="13" {font}>cost</text><text x="18" y="{}" text-anchor="middle" font-size="13" transform="rotate(-90 18 {})" {font}>success rate</text>"#,
+        (left + w - right) / 2.0,
+        h - 16.0,
+        (top + h - bottom) / 2.0,
+        (top + h - bottom) / 2.0
+    );
+    for r in &done {
+        let _ = writeln!(
+            s,
+            r##"<circle cx="{:.2}" cy="{:.2}" r="4" fill="#9aa5b1" fill-opacity="0.6"><title>{}</title></circle>"##,
+            x(r.cost),
+            y(r.success(queries)),
+            escape(&r.name)
+        );
+    }
+    let pts: Vec<(f64, f64)> = front
+        .iter()
+        .filter_map(|id| records.iter().find(|r| r.assembly.id == *id))
+        .map(|r| (x(r.cost), y(r.success(queries))))
+        .collect();
+    if pts.len() > 1 {
+        let mut sorted = pts.clone();
+        sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let path: Vec<String> = sorted.iter().map(|(a, b)| format!("{a:.2},{b:.2}")).collect();
+        let _ = writeln!(
+            s,
+            r##"<polyline points="{}" fill="none" stroke="#d62828" stroke-width="2"/>"##,
+            path.join(" ")
+        );
+    }
+    for (k, id) in front.iter().enumerate() {
+        if let Some(r) = records.iter().find(|r| r.assembly.id == *id) {
+            let (cx, cy) = (x(r.cost), y(r.success(queries)));
+            let _ = writeln!(
+                s,
+                r##"<circle cx="{cx:.2}" cy="{cy:.2}" r="6" fill="#d62828"/><text x="{:.2}" y="{:.2}" font-size="12" {font}>{}{}</text>"##,
+                cx + 9.0,
+                cy - 8.0,
+                if k == 0 { "best: " } else { "" },
+                escape(&r.name)
+            );
+        }
+    }
+    s.push_str("</svg>\n");
+    s
+}

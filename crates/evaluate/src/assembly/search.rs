@@ -1,0 +1,648 @@
+//! Enumerating assemblies, evaluating them on a task's queries with early
+//! rejection, and ranking them.
+
+use std::time::Instant;
+
+use planner::{Plan, Planner, PlannerConfig, PlannerKind, Query, Robot, Scene};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde_json::{Value, json};
+
+use super::inputs::{Catalogue, Task};
+
+/// One assembly: an ordered sequence of modules, base first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assembly {
+    /// Its index in the catalogue's enumeration (by module count, then
+    /// lexicographically by module index): the same in every shard.
+    pub id: usize,
+    /// Module indices into the catalogue, base first.
+    pub modules: Vec<usize>,
+}
+
+impl Assembly {
+    /// Its cost: the sum of its modules'.
+    pub fn cost(&self, c: &Catalogue) -> f64 {
+        self.modules.iter().map(|&m| c.modules[m].cost).sum()
+    }
+    /// Its reach: the sum of its links.
+    pub fn reach(&self, c: &Catalogue) -> f64 {
+        self.modules.iter().map(|&m| c.modules[m].length).sum()
+    }
+    /// Its name: the module names joined by `-`.
+    pub fn name(&self, c: &Catalogue) -> String {
+        let names: Vec<&str> = self.modules.iter().map(|&m| c.modules[m].name.as_str()).collect();
+        names.join("-")
+    }
+    /// The arm it makes on `base`, with self-collision as `self_collision`.
+    pub fn robot(&self, c: &Catalogue, base: planner::Point, self_collision: bool) -> Robot {
+        let m = |k: &usize| &c.modules[*k];
+        Robot::new(base, self.modules.iter().map(|k| m(k).length).collect())
+            .with_thickness(self.modules.iter().map(|k| m(k).thickness).collect())
+            .with_joint_limits(self.modules.iter().map(|k| m(k).joint_limit).collect())
+            .with_self_collision(self_collision)
+    }
+}
+
+/// Calls `visit` with every module sequence of the catalogue, in id order,
+/// until it returns `false`. (Recursion depth: at most
+/// [`MAX_MODULES`](super::inputs::MAX_MODULES), checked on loading.)
+pub(crate) fn for_each_sequence(c: &Catalogue, visit: &mut dyn FnMut(&[usize]) -> bool) {
+    fn extend(
+        c: &Catalogue,
+        len: usize,
+        seq: &mut Vec<usize>,
+        counts: &mut [usize],
+        visit: &mut dyn FnMut(&[usize]) -> bool,
+    ) -> bool {
+        if seq.len() == len {
+            return visit(seq);
+        }
+        for m in 0..c.modules.len() {
+            if counts[m] < c.modules[m].max_count {
+                counts[m] += 1;
+                seq.push(m);
+                let go_on = extend(c, len, seq, counts, visit);
+                seq.pop();
+                counts[m] -= 1;
+                if !go_on {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+    let mut counts = vec![0; c.modules.len()];
+    for len in c.min_modules..=c.max_modules.min(super::inputs::MAX_MODULES) {
+        if !extend(c, len, &mut Vec::with_capacity(len), &mut counts, visit) {
+            return;
+        }
+    }
+}
+
+/// Every assembly of the catalogue, in id order.
+pub fn enumerate(c: &Catalogue) -> Vec<Assembly> {
+    let mut out = Vec::new();
+    for_each_sequence(c, &mut |seq| {
+        out.push(Assembly {
+            id: out.len(),
+            modules: seq.to_vec(),
+        });
+        true
+    });
+    out
+}
+
+/// One query's outcome for one assembly.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QueryOutcome {
+    /// Solved, with a certified motion.
+    pub solved: bool,
+    /// Every motion certified.
+    pub certified: bool,
+    /// The failure kind, if any.
+    pub failure: Option<String>,
+    /// The stage that solved it.
+    pub stage: Option<String>,
+    /// The joint travel of the motion (radians, summed over joints): its
+    /// duration at unit joint speed.
+    pub joint_travel: f64,
+    /// Wall time, milliseconds (not reproducible; never ranked by).
+    pub time_ms: f64,
+}
+
+/// Why an assembly's evaluation ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// Every query was tried.
+    Completed,
+    /// A query point is out of the arm's reach (no query was planned).
+    OutOfReach,
+    /// It can no longer solve the required fraction.
+    BelowRequired,
+    /// A cheaper or equal assembly already solves at least as many as it
+    /// still could: it cannot reach the Pareto front.
+    Dominated,
+}
+
+impl Stop {
+    /// The name in records.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stop::Completed => "completed",
+            Stop::OutOfReach => "out-of-reach",
+            Stop::BelowRequired => "below-required-success",
+            Stop::Dominated => "dominated",
+        }
+    }
+    /// The stop of `name`.
+    pub fn from_name(name: &str) -> Option<Stop> {
+        [Stop::Completed, Stop::OutOfReach, Stop::BelowRequired, Stop::Dominated]
+            .into_iter()
+            .find(|s| s.name() == name)
+    }
+}
+
+/// What the search found of one assembly.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AssemblyRecord {
+    /// The assembly.
+    pub assembly: Assembly,
+    /// Its name.
+    pub name: String,
+    /// Link lengths.
+    pub links: Vec<f64>,
+    /// Its cost.
+    pub cost: f64,
+    /// Outcomes of the queries tried, in query order.
+    pub outcomes: Vec<QueryOutcome>,
+    /// Why it ended.
+    pub stop: Stop,
+}
+
+impl AssemblyRecord {
+    /// Queries solved.
+    pub fn solved(&self) -> usize {
+        self.outcomes.iter().filter(|o| o.solved).count()
+    }
+    /// Its success rate over `queries` (exact once completed).
+    pub fn success(&self, queries: usize) -> f64 {
+        self.solved() as f64 / queries.max(1) as f64
+    }
+    /// Joint travel over the solved queries.
+    pub fn joint_travel(&self) -> f64 {
+        self.outcomes.iter().filter(|o| o.solved).map(|o| o.joint_travel).sum()
+    }
+    /// Wall time of all its queries, milliseconds.
+    pub fn time_ms(&self) -> f64 {
+        self.outcomes.iter().map(|o| o.time_ms).sum()
+    }
+
+    /// The JSON record (one line of `assemblies.jsonl`).
+    pub fn to_json(&self, queries: usize) -> Value {
+        json!({
+            "id": self.assembly.id,
+            "modules": self.name,
+            "module_indices": self.assembly.modules,
+            "links": self.links,
+            "cost": self.cost,
+            "queries": queries,
+            "tried": self.outcomes.len(),
+            "solved": self.solved(),
+            "certified": self.outcomes.iter().filter(|o| o.certified).count(),
+            "joint_travel": self.joint_travel(),
+            "time_ms": self.time_ms(),
+            "stopped": self.stop.name(),
+            "outcomes": self.outcomes.iter().map(|o| json!({
+                "solved": o.solved,
+                "certified": o.certified,
+                "failure": o.failure,
+                "stage": o.stage,
+                "joint_travel": o.joint_travel,
+                "time_ms": o.time_ms,
+            })).collect::<Vec<_>>(),
+        })
+    }
+
+    /// Reads a record written by [`to_json`](Self::to_json); `None` if it
+    /// is not one.
+    pub fn from_json(v: &Value) -> Option<AssemblyRecord> {
+        let f = |x: &Value| x.as_f64();
+        let outcomes = v["outcomes"]
+            .as_array()?
+            .iter()
+            .map(|o| {
+                Some(QueryOutcome {
+                    solved: o["solved"].as_bool()?,
+                    certified: o["certified"].as_bool()?,
+                    failure: o["failure"].as_str().map(str::to_owned),
+                    stage: o["stage"].as_str().map(str::to_owned),
+                    joint_travel: f(&o["joint_travel"])?,
+                    time_ms: f(&o["time_ms"])?,
+                })
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some(AssemblyRecord {
+            assembly: Assembly {
+                id: v["id"].as_u64()? as usize,
+                modules: v["module_indices"]
+                    .as_array()?
+                    .iter()
+                    .map(|m| m.as_u64().map(|m| m as usize))
+                    .collect::<Option<_>>()?,
+            },
+            name: v["modules"].as_str()?.to_owned(),
+            links: v["links"].as_array()?.iter().map(f).collect::<Option<_>>()?,
+            cost: f(&v["cost"])?,
+            outcomes,
+            stop: Stop::from_name(v["stopped"].as_str()?)?,
+        })
+    }
+}
+
+/// A deterministic 1/n of the assemblies: shard `i` of `n` (1-based) holds
+/// the ids congruent to `i − 1` modulo `n`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, from 1.
+    pub index: usize,
+    /// How many.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole search.
+    pub const ALL: Shard = Shard { index: 1, count: 1 };
+    /// Whether the assembly `id` is in this shard.
+    pub fn holds(self, id: usize) -> bool {
+        id % self.count == self.index - 1
+    }
+}
+
+/// What the search reports as it goes.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Assemblies finished (skipped, rejected or completed), resumed ones included.
+    pub done: usize,
+    /// Assemblies in this shard.
+    pub total: usize,
+    /// Assemblies completed that meet the required success.
+    pub meeting: usize,
+}
+
+/// A task made ready: its queries (random ones drawn) and a planner whose
+/// global planner and class searches all assemblies share.
+#[derive(Debug)]
+pub struct PreparedTask<'t> {
+    /// The task.
+    pub task: &'t Task,
+    /// The catalogue.
+    pub catalogue: &'t Catalogue,
+    /// Every query: the file's, then the random ones.
+    pub queries: Vec<Query>,
+    /// The shared planner (its own configuration is the longest arm's).
+    planner: Planner<'t>,
+    /// The longest reach of any assembly.
+    pub longest_reach: f64,
+}
+
+/// Assemblies evaluated in one batch between dominance checks. Fixed, so
+/// that the result does not depend on the number of threads.
+const BATCH: usize = 16;
+
+/// A per-(assembly, query) seed, from the run's seed: independent of the
+/// shard and of the order of evaluation.
+fn plan_seed(seed: u64, id: usize, query: usize) -> u64 {
+    let mut z = seed ^ (id as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ ((query as u64) << 48);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl<'t> PreparedTask<'t> {
+    /// Builds the global planner once and draws the random queries.
+    ///
+    /// A random query is drawn by the paper's protocol with the base fixed:
+    /// start and goal uniform in the free part of the disc the longest
+    /// assembly reaches, each accepted when that assembly's start inverse
+    /// kinematics (one GA run, the paper's reachability test, with its widths
+    /// and limits) reaches it. A point some assembly reaches lies in that
+    /// disc; the test is of the longest, which reaches the most.
+    pub fn new(task: &'t Task, catalogue: &'t Catalogue) -> Result<Self, String> {
+        let scene: &Scene = &task.scene;
+        let all = enumerate(catalogue);
+        let longest = all
+            .iter()
+            .max_by(|a, b| a.reach(catalogue).total_cmp(&b.reach(catalogue)).then(b.id.cmp(&a.id)))
+            .ok_or("the catalogue describes no assembly")?;
+        let longest_reach = longest.reach(catalogue);
+        let base = scene.robot().base;
+        let robot = longest.robot(catalogue, base, scene.robot().self_collision);
+        let config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
+        let mut planner = Planner::new(scene, config).map_err(|e| e.to_string())?;
+        planner.share_classes(longest_reach);
+        let mut queries = task.queries.clone();
+        if let Some(r) = task.random_queries {
+            let mut rng = ChaCha8Rng::seed_from_u64(r.seed);
+            for k in 0..r.count {
+                rng.set_stream(k as u64);
+                let mut point = || -> Option<planner::Point> {
+                    for _ in 0..2000 {
+                        let (rad, phi) = (
+                            longest_reach * rng.random_range(0.0f64..1.0).sqrt(),
+                            rng.random_range(0.0..std::f64::consts::TAU),
+                        );
+                        let p = planner::Point::new(base.x + rad * phi.cos(), base.y + rad * phi.sin());
+                        if scene.check_free_point(p, "point").is_ok()
+                            && planner.solve_start(&robot, p, 1, &mut rng).reached
+                        {
+                            return Some(p);
+                        }
+                    }
+                    None
+                };
+                let (Some(start), Some(goal)) = (point(), point()) else {
+                    return Err(format!(
+                        "random query {k}: no point the longest assembly reaches turned up in 2000 draws"
+                    ));
+                };
+                queries.push(Query { start, goal });
+            }
+        }
+        Ok(PreparedTask {
+            task,
+            catalogue,
+            queries,
+            planner,
+            longest_reach,
+        })
+    }
+
+    /// Whether `a` can reach every query point, by the cheap bounds: no
+    /// farther than its reach, no nearer than its longest link less the
+    /// rest.
+    pub fn in_reach(&self, a: &Assembly) -> bool {
+        let base = self.task.scene.robot().base;
+        let reach = a.reach(self.catalogue);
+        let longest = a
+            .modules
+            .iter()
+            .map(|&m| self.catalogue.modules[m].length)
+            .fold(0.0, f64::max);
+        let inner = (2.0 * longest - reach).max(0.0);
+        self.queries.iter().all(|q| {
+            [q.start, q.goal].iter().all(|p| {
+                let d = (*p - base).norm();
+                d <= reach * (1.0 + 1e-9) && d >= inner
+            })
+        })
+    }
+
+    /// Plans query `k` for `a`.
+    fn plan(&self, a: &Assembly, robot: &Robot, planner: &Planner<'_>, k: usize, seed: u64) -> QueryOutcome {
+        let t0 = Instant::now();
+        let result = planner.plan(robot, &self.queries[k], plan_seed(seed, a.id, k));
+        let time_ms = t0.elapsed().as_secs_f64() * 1e3;
+        match result {
+            Ok(plan) => outcome_of(robot, &plan, time_ms),
+            Err(e) => QueryOutcome {
+                solved: false,
+                certified: false,
+                failure: Some(format!("refused: {e}")),
+                stage: None,
+                joint_travel: 0.0,
+                time_ms,
+            },
+        }
+    }
+
+    /// Evaluates `a` query by query, stopping early against `front`
+    /// (completed assemblies that meet the required success, as (cost,
+    /// success)).
+    fn evaluate(&self, a: &Assembly, front: &[(f64, f64)], seed: u64) -> AssemblyRecord {
+        let c = self.catalogue;
+        let scene = &self.task.scene;
+        let robot = a.robot(c, scene.robot().base, scene.robot().self_collision);
+        let mut record = AssemblyRecord {
+            assembly: a.clone(),
+            name: a.name(c),
+            links: robot.links.clone(),
+            cost: a.cost(c),
+            outcomes: Vec::new(),
+            stop: Stop::Completed,
+        };
+        if !self.in_reach(a) {
+            record.stop = Stop::OutOfReach;
+            return record;
+        }
+        let n = self.queries.len();
+        let required = self.task.required_success;
+        let mut config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
+        config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
+        let planner = self.planner.with_config(config);
+        for k in 0..=n {
+            let solved = record.solved();
+            let upper = (solved + n - k) as f64 / n as f64;
+            if upper + 1e-12 < required {
+                record.stop = Stop::BelowRequired;
+                return record;
+            }
+            if dominated(record.cost, upper, front) {
+                record.stop = Stop::Dominated;
+                return record;
+            }
+            if k == n {
+                break;
+            }
+            record.outcomes.push(self.plan(a, &robot, &planner, k, seed));
+        }
+        record
+    }
+
+    /// Runs the search over the assemblies of `shard`, skipping those in
+    /// `done` (a resumed run's records, which also count for dominance),
+    /// calling `finished` with each new record in a deterministic order and
+    /// `progress` after each batch. Returns every record of the shard,
+    /// `done` included, by id.
+    pub fn search(
+        &self,
+        shard: Shard,
+        seed: u64,
+        done: Vec<AssemblyRecord>,
+        finished: &mut dyn FnMut(&AssemblyRecord) -> std::io::Result<()>,
+        progress: &mut dyn FnMut(Progress),
+    ) -> std::io::Result<Vec<AssemblyRecord>> {
+        let c = self.catalogue;
+        let n = self.queries.len();
+        let required = self.task.required_success;
+        let mut mine: Vec<Assembly> = enumerate(c).into_iter().filter(|a| shard.holds(a.id)).collect();
+        let total = mine.len();
+        let done_ids: std::collections::HashSet<usize> = done.iter().map(|r| r.assembly.id).collect();
+        mine.retain(|a| !done_ids.contains(&a.id));
+        // Cheapest first: a cheap assembly that meets the requirement
+        // rejects every dearer one that cannot beat it, unplanned.
+        mine.sort_by(|a, b| {
+            a.cost(c)
+                .total_cmp(&b.cost(c))
+                .then(a.modules.len().cmp(&b.modules.len()))
+                .then(a.id.cmp(&b.id))
+        });
+        let mut records = done;
+        let meets = |r: &AssemblyRecord| r.stop == Stop::Completed && r.success(n) + 1e-12 >= required;
+        let mut front: Vec<(f64, f64)> = records.iter().filter(|r| meets(r)).map(|r| (r.cost, r.success(n))).collect();
+        progress(Progress {
+            done: records.len(),
+            total,
+            meeting: front.len(),
+        });
+        for batch in mine.chunks(BATCH) {
+            let snapshot = front.clone();
+            let new: Vec<AssemblyRecord> = batch
+                .par_iter()
+                .map(|a| self.evaluate(a, &snapshot, seed))
+                .collect();
+            for r in new {
+                finished(&r)?;
+                if meets(&r) {
+                    front.push((r.cost, r.success(n)));
+                }
+                records.push(r);
+            }
+            progress(Progress {
+                done: records.len(),
+                total,
+                meeting: front.len(),
+            });
+        }
+        records.sort_by_key(|r| r.assembly.id);
+        Ok(records)
+    }
+
+    /// The plan of query `k` for the assembly of `record`, as the search
+    /// made it (same seed), for drawing.
+    pub fn replan(&self, record: &AssemblyRecord, k: usize, seed: u64) -> Option<(Robot, Plan)> {
+        let scene = &self.task.scene;
+        let robot = record.assembly.robot(self.catalogue, scene.robot().base, scene.robot().self_collision);
+        let mut config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
+        config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
+        let planner = self.planner.with_config(config);
+        let plan = planner
+            .plan(&robot, &self.queries[k], plan_seed(seed, record.assembly.id, k))
+            .ok()?;
+        Some((robot, plan))
+    }
+}
+
+/// Whether an assembly of `cost` that can still reach at most `upper`
+/// success is beaten by one of `front`: as cheap or cheaper, at least as
+/// successful, and strictly better in one.
+fn dominated(cost: f64, upper: f64, front: &[(f64, f64)]) -> bool {
+    front
+        .iter()
+        .any(|&(c, s)| c <= cost && s + 1e-12 >= upper && (c < cost || s > upper + 1e-12))
+}
+
+fn outcome_of(robot: &Robot, plan: &Plan, time_ms: f64) -> QueryOutcome {
+    let joint_travel = plan
+        .configurations
+        .windows(2)
+        .map(|w| robot.joint_steps(&w[0], &w[1]).iter().map(|d| d.abs()).sum::<f64>())
+        .sum();
+    QueryOutcome {
+        solved: plan.solved && plan.certified,
+        certified: plan.certified,
+        failure: plan.failure.as_ref().map(|f| f.kind().to_owned()),
+        stage: plan.stage.map(|s| s.name().to_owned()),
+        joint_travel,
+        time_ms,
+    }
+}
+
+/// The ranking of a search's records: the Pareto front of (success, cost)
+/// among completed assemblies that meet the required success, ordered by
+/// success (descending), cost, module count, joint travel and id; then
+/// every other assembly in reach, by cost, module count and id. The
+/// assemblies early rejection stopped are never on the front (a front
+/// member beats them), so this is the same however the records were split
+/// between shards or threads.
+pub fn rank(records: &[AssemblyRecord], queries: usize, required: f64) -> (Vec<usize>, Vec<usize>) {
+    let eligible: Vec<&AssemblyRecord> = records
+        .iter()
+        .filter(|r| r.stop == Stop::Completed && r.success(queries) + 1e-12 >= required)
+        .collect();
+    let mut front: Vec<&AssemblyRecord> = eligible
+        .iter()
+        .copied()
+        .filter(|a| {
+            !eligible.iter().any(|b| {
+                let (sa, sb) = (a.success(queries), b.success(queries));
+                sb >= sa && b.cost <= a.cost && (sb > sa || b.cost < a.cost)
+            })
+        })
+        .collect();
+    front.sort_by(|a, b| {
+        b.success(queries)
+            .total_cmp(&a.success(queries))
+            .then(a.cost.total_cmp(&b.cost))
+            .then(a.links.len().cmp(&b.links.len()))
+            .then(a.joint_travel().total_cmp(&b.joint_travel()))
+            .then(a.assembly.id.cmp(&b.assembly.id))
+    });
+    let front_ids: Vec<usize> = front.iter().map(|r| r.assembly.id).collect();
+    let mut rest: Vec<&AssemblyRecord> = records
+        .iter()
+        .filter(|r| r.stop != Stop::OutOfReach && !front_ids.contains(&r.assembly.id))
+        .collect();
+    rest.sort_by(|a, b| {
+        a.cost
+            .total_cmp(&b.cost)
+            .then(a.links.len().cmp(&b.links.len()))
+            .then(a.assembly.id.cmp(&b.assembly.id))
+    });
+    (front_ids, rest.iter().map(|r| r.assembly.id).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly::inputs::Module;
+
+    fn catalogue(caps: [usize; 3], min: usize, max: usize) -> Catalogue {
+        let m = |name: &str, cap| Module {
+            name: name.into(),
+            length: 1.0,
+            cost: 1.0,
+            joint_limit: f64::INFINITY,
+            thickness: 0.0,
+            max_count: cap,
+        };
+        Catalogue {
+            modules: vec![m("a", caps[0]), m("b", caps[1]), m("c", caps[2])],
+            min_modules: min,
+            max_modules: max,
+        }
+    }
+
+    #[test]
+    fn enumeration_lists_every_sequence_once_in_id_order() {
+        let all = enumerate(&catalogue([9, 9, 9], 2, 3));
+        assert_eq!(all.len(), 9 + 27);
+        assert_eq!(all[0].modules, vec![0, 0]);
+        assert_eq!(all[1].modules, vec![0, 1]);
+        assert_eq!(all[9].modules, vec![0, 0, 0]);
+        assert_eq!(all[35].modules, vec![2, 2, 2]);
+        let mut seen: Vec<&Vec<usize>> = all.iter().map(|a| &a.modules).collect();
+        seen.sort();
+        seen.dedup();
+        assert_eq!(seen.len(), all.len());
+        assert!(all.iter().enumerate().all(|(k, a)| a.id == k));
+    }
+
+    #[test]
+    fn module_caps_remove_the_sequences_that_use_too_many() {
+        let all = enumerate(&catalogue([1, 9, 9], 2, 2));
+        // Nine pairs less "a-a".
+        assert_eq!(all.len(), 8);
+        assert!(all.iter().all(|a| a.modules != vec![0, 0]));
+    }
+
+    #[test]
+    fn shards_partition_the_ids() {
+        for n in [1, 3, 7] {
+            for id in 0..50 {
+                let holders = (1..=n).filter(|&i| Shard { index: i, count: n }.holds(id)).count();
+                assert_eq!(holders, 1);
+            }
+        }
+    }
+
+    #[test]
+    fn dominance_needs_a_cheaper_or_equal_assembly_at_least_as_successful() {
+        assert!(dominated(3.0, 1.0, &[(2.0, 1.0)]));
+        assert!(!dominated(3.0, 1.0, &[(2.0, 0.9)]));
+        assert!(!dominated(3.0, 1.0, &[(3.0, 1.0)]), "a tie is not dominated");
+        assert!(dominated(3.0, 0.8, &[(3.0, 0.9)]));
+        assert!(!dominated(1.0, 0.5, &[(2.0, 1.0)]));
+    }
+}
