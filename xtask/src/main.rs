@@ -10,6 +10,7 @@ mod experiments;
 mod files;
 mod robustness;
 mod scaling;
+mod slurm;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -39,6 +40,8 @@ enum Task {
     Figures,
     /// Write every scene in scenes/ as SVG into docs/scenes/.
     RenderScenes,
+    /// deploy/slurm/ end to end on a throw-away single-node Slurm cluster (installs slurm-wlm, munge if missing).
+    SlurmTest(slurm::SlurmTestArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -55,6 +58,7 @@ fn main() -> std::process::ExitCode {
         Some(Task::Scaling(a)) => scaling::run(&a),
         Some(Task::Figures) => figures(),
         Some(Task::RenderScenes) => render_scenes(),
+        Some(Task::SlurmTest(a)) => slurm::run(&a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
