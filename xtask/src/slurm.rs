@@ -45,6 +45,15 @@ pub struct SlurmTestArgs {
     /// Only the cluster plumbing (submit.sh, the job array, the dependent merge) with a stand-in hgpp.
     #[arg(long)]
     smoke: bool,
+    /// The hgpp binary to test (default: build the workspace's release hgpp).
+    #[arg(long)]
+    hgpp: Option<PathBuf>,
+    /// The task of the assemble runs (default: examples/assembly/task.ron).
+    #[arg(long)]
+    task: Option<PathBuf>,
+    /// The catalogue of the assemble runs (default: examples/assembly/catalogue.ron).
+    #[arg(long)]
+    catalogue: Option<PathBuf>,
     /// Seconds to wait for the jobs of one cluster run.
     #[arg(long, default_value_t = 600, value_parser = clap::value_parser!(u64).range(1..))]
     timeout: u64,
@@ -76,8 +85,11 @@ pub fn run(args: &SlurmTestArgs) -> Result<()> {
     let reference = if args.smoke {
         None
     } else {
-        let hgpp = build_hgpp()?;
-        let (task, catalogue) = assembly_example(&hgpp)?;
+        let hgpp = match &args.hgpp {
+            Some(p) => std::path::absolute(p)?,
+            None => build_hgpp()?,
+        };
+        let (task, catalogue) = assembly_inputs(&hgpp, args)?;
         let local = dir.path.join("local");
         println!(
             "slurm-test: unsharded reference: hgpp assemble --seed {SEED} --out {}",
@@ -1026,9 +1038,9 @@ fn build_hgpp() -> Result<PathBuf> {
         .context("cargo built no hgpp executable")
 }
 
-/// The example task and catalogue, after checking that this hgpp has the
-/// assemble and merge-assemblies commands.
-fn assembly_example(hgpp: &Path) -> Result<(PathBuf, PathBuf)> {
+/// The task and catalogue (by default the example's), after checking that
+/// this hgpp has the assemble and merge-assemblies commands.
+fn assembly_inputs(hgpp: &Path, args: &SlurmTestArgs) -> Result<(PathBuf, PathBuf)> {
     for command in ["assemble", "merge-assemblies"] {
         let ok = Command::new(hgpp)
             .args([command, "--help"])
@@ -1043,8 +1055,14 @@ fn assembly_example(hgpp: &Path) -> Result<(PathBuf, PathBuf)> {
         );
     }
     let example = root().join("examples/assembly");
-    let task = example.join("task.ron");
-    let catalogue = example.join("catalogue.ron");
+    let task = match &args.task {
+        Some(p) => std::path::absolute(p)?,
+        None => example.join("task.ron"),
+    };
+    let catalogue = match &args.catalogue {
+        Some(p) => std::path::absolute(p)?,
+        None => example.join("catalogue.ron"),
+    };
     for f in [&task, &catalogue] {
         ensure!(f.is_file(), "no {}", f.display());
     }
