@@ -15,6 +15,7 @@ use clap::{Parser, Subcommand};
 use planner::Point;
 use planner::Scene;
 
+mod assemble;
 mod commands;
 use commands::{graph, plan};
 
@@ -77,6 +78,43 @@ enum Command {
     },
     /// Plan the scene's query (or the one given) and report, draw or animate it.
     Plan(PlanArgs),
+    /// Rank the assemblies of a module catalogue for a task: the Pareto
+    /// front of (success, cost), written to a folder; resumable, shardable.
+    Assemble {
+        /// Task file (RON): a scene, queries, the required success.
+        task: PathBuf,
+        /// Module catalogue (RON).
+        #[arg(long)]
+        catalogue: PathBuf,
+        /// Seed of every plan.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: one per core). The result does not depend on it.
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+        threads: Option<u16>,
+        /// Evaluate shard i of n (1 ≤ i ≤ n): a deterministic 1/n of the assemblies.
+        #[arg(long, value_parser = assemble::parse_shard, default_value = "1/1")]
+        shard: evaluate::assembly::Shard,
+        /// Output folder (created; an interrupted run in it resumes).
+        #[arg(long, default_value = "assembly-out")]
+        out: PathBuf,
+        /// Print summary.json.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Merge the output folders of the shards of one `assemble` run into
+    /// the unsharded result.
+    MergeAssemblies {
+        /// Shard output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Print summary.json.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// Arguments of `hgpp plan`.
@@ -321,7 +359,9 @@ fn output_clash(command: &Command) -> Option<String> {
                 .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
                 .collect(),
         ),
-        Command::Check { .. } => return None,
+        Command::Check { .. } | Command::Assemble { .. } | Command::MergeAssemblies { .. } => {
+            return None;
+        }
     };
     // The same file, however named: compared canonically where it exists.
     let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
@@ -376,6 +416,25 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
         )
         .map(|()| 0),
         Command::Plan(args) => plan(&args, io),
+        Command::Assemble {
+            task,
+            catalogue,
+            seed,
+            threads,
+            shard,
+            out,
+            json,
+        } => assemble::assemble(
+            &task,
+            &catalogue,
+            seed,
+            threads.map(usize::from),
+            shard,
+            &out,
+            json,
+            io,
+        ),
+        Command::MergeAssemblies { dirs, out, json } => assemble::merge(&dirs, &out, json, io),
     }
 }
 

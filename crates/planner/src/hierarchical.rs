@@ -374,12 +374,7 @@ impl<'a> Planner<'a> {
             }
         };
         let cutoff = self.config.gpp.cutoff_factor * arm_length;
-        Some(
-            all.iter()
-                .filter(|c| c.length <= cutoff)
-                .cloned()
-                .collect(),
-        )
+        Some(all.iter().filter(|c| c.length <= cutoff).cloned().collect())
     }
 
     /// The configuration.

@@ -183,26 +183,39 @@ impl Catalogue {
             let at = |f: &str| format!("modules[{k}].{f}");
             if m.name.is_empty()
                 || m.name.chars().count() > 64
-                || m.name.chars().any(|c| c.is_control() || c == '-' || c == ',')
+                || m.name
+                    .chars()
+                    .any(|c| c.is_control() || c == '-' || c == ',')
             {
                 report(
                     &at("name"),
-                    format!("module {k}: the name must be 1 to 64 characters, without control characters, '-' or ','"),
+                    format!(
+                        "module {k}: the name must be 1 to 64 characters, without control characters, '-' or ','"
+                    ),
                 );
             }
             if modules.iter().any(|o: &Module| o.name == m.name) {
-                report(&at("name"), format!("module {k}: the name {:?} is used twice", m.name));
+                report(
+                    &at("name"),
+                    format!("module {k}: the name {:?} is used twice", m.name),
+                );
             }
             if !(m.length.is_finite() && m.length > 0.0 && m.length <= 2e4) {
                 report(
                     &at("length"),
-                    format!("module {k}: the length must be positive and at most 2e4, found {}", m.length),
+                    format!(
+                        "module {k}: the length must be positive and at most 2e4, found {}",
+                        m.length
+                    ),
                 );
             }
             if !(m.cost.is_finite() && m.cost >= 0.0) {
                 report(
                     &at("cost"),
-                    format!("module {k}: the cost must be finite and not negative, found {}", m.cost),
+                    format!(
+                        "module {k}: the cost must be finite and not negative, found {}",
+                        m.cost
+                    ),
                 );
             }
             if let Some(l) = m.joint_limit
@@ -210,11 +223,13 @@ impl Catalogue {
             {
                 report(
                     &at("joint_limit"),
-                    format!("module {k}: the joint limit must be a positive angle in radians, found {l}"),
+                    format!(
+                        "module {k}: the joint limit must be a positive angle in radians, found {l}"
+                    ),
                 );
             }
             if let Some(w) = m.thickness
-                && !(w.is_finite() && w >= 0.0 && w <= 2e4)
+                && !(w.is_finite() && (0.0..=2e4).contains(&w))
             {
                 report(
                     &at("thickness"),
@@ -222,7 +237,10 @@ impl Catalogue {
                 );
             }
             if m.max_count == Some(0) {
-                report(&at("max_count"), format!("module {k}: max_count must be at least 1"));
+                report(
+                    &at("max_count"),
+                    format!("module {k}: max_count must be at least 1"),
+                );
             }
             modules.push(Module {
                 name: m.name,
@@ -251,7 +269,10 @@ impl Catalogue {
         if raw.max_modules > MAX_MODULES {
             report(
                 "max_modules",
-                format!("max_modules is {}; assemblies have at most {MAX_MODULES} modules", raw.max_modules),
+                format!(
+                    "max_modules is {}; assemblies have at most {MAX_MODULES} modules",
+                    raw.max_modules
+                ),
             );
         }
         let catalogue = Catalogue {
@@ -259,7 +280,6 @@ impl Catalogue {
             min_modules: raw.min_modules,
             max_modules: raw.max_modules,
         };
-        drop(report);
         if problems.is_empty() {
             let count = catalogue.count_assemblies(MAX_ASSEMBLIES + 1);
             if count > MAX_ASSEMBLIES {
@@ -333,14 +353,20 @@ impl Task {
         let scene = match Scene::load(&scene_file) {
             Ok(s) => Some(s),
             Err(e) => {
-                report("scene", format!("the scene {:?} is not valid:\n{e}", raw.scene));
+                report(
+                    "scene",
+                    format!("the scene {:?} is not valid:\n{e}", raw.scene),
+                );
                 None
             }
         };
         if !(raw.required_success > 0.0 && raw.required_success <= 1.0) {
             report(
                 "required_success",
-                format!("required_success must be in (0, 1], found {}", raw.required_success),
+                format!(
+                    "required_success must be in (0, 1], found {}",
+                    raw.required_success
+                ),
             );
         }
         let time_limit = raw.time_limit.unwrap_or(DEFAULT_QUERY_TIME_LIMIT);
@@ -356,10 +382,16 @@ impl Task {
         });
         let total = raw.queries.len() + random.map_or(0, |r| r.count);
         if total == 0 {
-            report("queries", "the task has no queries (give queries or random_queries)".into());
+            report(
+                "queries",
+                "the task has no queries (give queries or random_queries)".into(),
+            );
         }
         if total > MAX_QUERIES {
-            report("queries", format!("the task has {total} queries; at most {MAX_QUERIES}"));
+            report(
+                "queries",
+                format!("the task has {total} queries; at most {MAX_QUERIES}"),
+            );
         }
         let pt = |(x, y): (f64, f64)| Point::new(x, y);
         let queries: Vec<Query> = raw

@@ -30,6 +30,9 @@ pub struct RunSpec {
     pub seed: u64,
     /// The shard.
     pub shard: Shard,
+    /// Worker threads (`None`: the current rayon pool). Not part of the
+    /// result: any number gives the same.
+    pub threads: Option<usize>,
 }
 
 /// A fingerprint of a file's bytes (FNV-1a, 64 bits): resuming or merging
@@ -97,7 +100,11 @@ pub struct AssembleOutcome {
 }
 
 /// Runs (or resumes) the search of `spec` into `dir`, and writes its files.
-pub fn assemble(spec: &RunSpec, dir: &Path, progress: &mut dyn FnMut(Progress)) -> Result<AssembleOutcome> {
+pub fn assemble(
+    spec: &RunSpec,
+    dir: &Path,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<AssembleOutcome> {
     let task = Task::load(&spec.task)?;
     let catalogue = Catalogue::load(&spec.catalogue)?;
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
@@ -123,9 +130,14 @@ pub fn assemble(spec: &RunSpec, dir: &Path, progress: &mut dyn FnMut(Progress)) 
         .create(true)
         .append(true)
         .open(dir.join(RECORDS))?;
+    let pool = match spec.threads {
+        Some(n) => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build()?),
+        None => None,
+    };
     let records = prepared.search(
         spec.shard,
         spec.seed,
+        pool.as_ref(),
         done,
         &mut |r| {
             // One line per record, flushed: an interruption loses at most
@@ -148,9 +160,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
     let mut runs = Vec::new();
     for d in dirs {
         let path = d.join(RUN);
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("{} is not an assembly output folder (no {RUN})", d.display()))?;
-        let v: Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+        let text = std::fs::read_to_string(&path).with_context(|| {
+            format!(
+                "{} is not an assembly output folder (no {RUN})",
+                d.display()
+            )
+        })?;
+        let v: Value =
+            serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
         runs.push(v);
     }
     let first = &runs[0];
@@ -168,9 +185,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
     let count = first["shard"][1].as_u64().unwrap_or(0) as usize;
     let mut seen = vec![false; count + 1];
     for (d, r) in dirs.iter().zip(&runs) {
-        let (i, n) = (r["shard"][0].as_u64().unwrap_or(0) as usize, r["shard"][1].as_u64().unwrap_or(0) as usize);
+        let (i, n) = (
+            r["shard"][0].as_u64().unwrap_or(0) as usize,
+            r["shard"][1].as_u64().unwrap_or(0) as usize,
+        );
         if n != count || i == 0 || i > n {
-            bail!("{}: shard {i}/{n} does not belong to a split into {count}", d.display());
+            bail!(
+                "{}: shard {i}/{n} does not belong to a split into {count}",
+                d.display()
+            );
         }
         if std::mem::replace(&mut seen[i], true) {
             bail!("{}: shard {i}/{n} is given twice", d.display());
@@ -184,6 +207,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
         catalogue: PathBuf::from(first["catalogue"].as_str().unwrap_or_default()),
         seed: first["seed"].as_u64().unwrap_or(0),
         shard: Shard::ALL,
+        threads: None,
     };
     let task = Task::load(&spec.task)?;
     let catalogue = Catalogue::load(&spec.catalogue)?;
@@ -236,7 +260,12 @@ fn write_outputs(
     let n = prepared.queries.len();
     let required = prepared.task.required_success;
     let (front, rest) = rank(records, n, required);
-    let by_id = |id: usize| records.iter().find(|r| r.assembly.id == id).expect("ranked ids are records");
+    let by_id = |id: usize| {
+        records
+            .iter()
+            .find(|r| r.assembly.id == id)
+            .expect("ranked ids are records")
+    };
     let mut ranking: Vec<Value> = front.iter().map(|&id| front_entry(by_id(id), n)).collect();
     ranking.extend(rest.iter().map(|&id| {
         let r = by_id(id);
@@ -267,7 +296,10 @@ fn write_outputs(
             "planning_s": records.iter().map(|r| r.time_ms()).sum::<f64>() / 1e3,
         },
     });
-    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&summary)? + "\n")?;
+    std::fs::write(
+        dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary)? + "\n",
+    )?;
     let mut lines = String::new();
     for r in records {
         lines.push_str(&r.to_json(n).to_string());
@@ -316,7 +348,10 @@ fn write_outputs(
 /// the front marked and joined.
 fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> String {
     let (w, h, left, right, top, bottom) = (720.0, 460.0, 70.0, 30.0, 50.0, 60.0);
-    let done: Vec<&AssemblyRecord> = records.iter().filter(|r| r.stop == Stop::Completed).collect();
+    let done: Vec<&AssemblyRecord> = records
+        .iter()
+        .filter(|r| r.stop == Stop::Completed)
+        .collect();
     let max_cost = done.iter().map(|r| r.cost).fold(0.0, f64::max).max(1e-9) * 1.08;
     let x = |c: f64| left + c / max_cost * (w - left - right);
     let y = |s: f64| h - bottom - s * (h - top - bottom);
@@ -385,7 +420,10 @@ fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> S
     if pts.len() > 1 {
         let mut sorted = pts.clone();
         sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let path: Vec<String> = sorted.iter().map(|(a, b)| format!("{a:.2},{b:.2}")).collect();
+        let path: Vec<String> = sorted
+            .iter()
+            .map(|(a, b)| format!("{a:.2},{b:.2}"))
+            .collect();
         let _ = writeln!(
             s,
             r##"<polyline points="{}" fill="none" stroke="#d62828" stroke-width="2"/>"##,

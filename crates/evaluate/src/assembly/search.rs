@@ -32,7 +32,11 @@ impl Assembly {
     }
     /// Its name: the module names joined by `-`.
     pub fn name(&self, c: &Catalogue) -> String {
-        let names: Vec<&str> = self.modules.iter().map(|&m| c.modules[m].name.as_str()).collect();
+        let names: Vec<&str> = self
+            .modules
+            .iter()
+            .map(|&m| c.modules[m].name.as_str())
+            .collect();
         names.join("-")
     }
     /// The arm it makes on `base`, with self-collision as `self_collision`.
@@ -138,9 +142,14 @@ impl Stop {
     }
     /// The stop of `name`.
     pub fn from_name(name: &str) -> Option<Stop> {
-        [Stop::Completed, Stop::OutOfReach, Stop::BelowRequired, Stop::Dominated]
-            .into_iter()
-            .find(|s| s.name() == name)
+        [
+            Stop::Completed,
+            Stop::OutOfReach,
+            Stop::BelowRequired,
+            Stop::Dominated,
+        ]
+        .into_iter()
+        .find(|s| s.name() == name)
     }
 }
 
@@ -172,7 +181,11 @@ impl AssemblyRecord {
     }
     /// Joint travel over the solved queries.
     pub fn joint_travel(&self) -> f64 {
-        self.outcomes.iter().filter(|o| o.solved).map(|o| o.joint_travel).sum()
+        self.outcomes
+            .iter()
+            .filter(|o| o.solved)
+            .map(|o| o.joint_travel)
+            .sum()
     }
     /// Wall time of all its queries, milliseconds.
     pub fn time_ms(&self) -> f64 {
@@ -233,7 +246,11 @@ impl AssemblyRecord {
                     .collect::<Option<_>>()?,
             },
             name: v["modules"].as_str()?.to_owned(),
-            links: v["links"].as_array()?.iter().map(f).collect::<Option<_>>()?,
+            links: v["links"]
+                .as_array()?
+                .iter()
+                .map(f)
+                .collect::<Option<_>>()?,
             cost: f(&v["cost"])?,
             outcomes,
             stop: Stop::from_name(v["stopped"].as_str()?)?,
@@ -314,7 +331,11 @@ impl<'t> PreparedTask<'t> {
         let all = enumerate(catalogue);
         let longest = all
             .iter()
-            .max_by(|a, b| a.reach(catalogue).total_cmp(&b.reach(catalogue)).then(b.id.cmp(&a.id)))
+            .max_by(|a, b| {
+                a.reach(catalogue)
+                    .total_cmp(&b.reach(catalogue))
+                    .then(b.id.cmp(&a.id))
+            })
             .ok_or("the catalogue describes no assembly")?;
         let longest_reach = longest.reach(catalogue);
         let base = scene.robot().base;
@@ -333,7 +354,8 @@ impl<'t> PreparedTask<'t> {
                             longest_reach * rng.random_range(0.0f64..1.0).sqrt(),
                             rng.random_range(0.0..std::f64::consts::TAU),
                         );
-                        let p = planner::Point::new(base.x + rad * phi.cos(), base.y + rad * phi.sin());
+                        let p =
+                            planner::Point::new(base.x + rad * phi.cos(), base.y + rad * phi.sin());
                         if scene.check_free_point(p, "point").is_ok()
                             && planner.solve_start(&robot, p, 1, &mut rng).reached
                         {
@@ -380,7 +402,14 @@ impl<'t> PreparedTask<'t> {
     }
 
     /// Plans query `k` for `a`.
-    fn plan(&self, a: &Assembly, robot: &Robot, planner: &Planner<'_>, k: usize, seed: u64) -> QueryOutcome {
+    fn plan(
+        &self,
+        a: &Assembly,
+        robot: &Robot,
+        planner: &Planner<'_>,
+        k: usize,
+        seed: u64,
+    ) -> QueryOutcome {
         let t0 = Instant::now();
         let result = planner.plan(robot, &self.queries[k], plan_seed(seed, a.id, k));
         let time_ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -435,20 +464,25 @@ impl<'t> PreparedTask<'t> {
             if k == n {
                 break;
             }
-            record.outcomes.push(self.plan(a, &robot, &planner, k, seed));
+            record
+                .outcomes
+                .push(self.plan(a, &robot, &planner, k, seed));
         }
         record
     }
 
-    /// Runs the search over the assemblies of `shard`, skipping those in
+    /// Runs the search over the assemblies of `shard` (on `pool`, or the
+    /// current rayon pool), skipping those in
     /// `done` (a resumed run's records, which also count for dominance),
     /// calling `finished` with each new record in a deterministic order and
     /// `progress` after each batch. Returns every record of the shard,
     /// `done` included, by id.
+    #[allow(clippy::too_many_arguments)]
     pub fn search(
         &self,
         shard: Shard,
         seed: u64,
+        pool: Option<&rayon::ThreadPool>,
         done: Vec<AssemblyRecord>,
         finished: &mut dyn FnMut(&AssemblyRecord) -> std::io::Result<()>,
         progress: &mut dyn FnMut(Progress),
@@ -456,9 +490,13 @@ impl<'t> PreparedTask<'t> {
         let c = self.catalogue;
         let n = self.queries.len();
         let required = self.task.required_success;
-        let mut mine: Vec<Assembly> = enumerate(c).into_iter().filter(|a| shard.holds(a.id)).collect();
+        let mut mine: Vec<Assembly> = enumerate(c)
+            .into_iter()
+            .filter(|a| shard.holds(a.id))
+            .collect();
         let total = mine.len();
-        let done_ids: std::collections::HashSet<usize> = done.iter().map(|r| r.assembly.id).collect();
+        let done_ids: std::collections::HashSet<usize> =
+            done.iter().map(|r| r.assembly.id).collect();
         mine.retain(|a| !done_ids.contains(&a.id));
         // Cheapest first: a cheap assembly that meets the requirement
         // rejects every dearer one that cannot beat it, unplanned.
@@ -469,8 +507,13 @@ impl<'t> PreparedTask<'t> {
                 .then(a.id.cmp(&b.id))
         });
         let mut records = done;
-        let meets = |r: &AssemblyRecord| r.stop == Stop::Completed && r.success(n) + 1e-12 >= required;
-        let mut front: Vec<(f64, f64)> = records.iter().filter(|r| meets(r)).map(|r| (r.cost, r.success(n))).collect();
+        let meets =
+            |r: &AssemblyRecord| r.stop == Stop::Completed && r.success(n) + 1e-12 >= required;
+        let mut front: Vec<(f64, f64)> = records
+            .iter()
+            .filter(|r| meets(r))
+            .map(|r| (r.cost, r.success(n)))
+            .collect();
         progress(Progress {
             done: records.len(),
             total,
@@ -478,10 +521,16 @@ impl<'t> PreparedTask<'t> {
         });
         for batch in mine.chunks(BATCH) {
             let snapshot = front.clone();
-            let new: Vec<AssemblyRecord> = batch
-                .par_iter()
-                .map(|a| self.evaluate(a, &snapshot, seed))
-                .collect();
+            let run = || -> Vec<AssemblyRecord> {
+                batch
+                    .par_iter()
+                    .map(|a| self.evaluate(a, &snapshot, seed))
+                    .collect()
+            };
+            let new = match pool {
+                Some(pool) => pool.install(run),
+                None => run(),
+            };
             for r in new {
                 finished(&r)?;
                 if meets(&r) {
@@ -503,12 +552,20 @@ impl<'t> PreparedTask<'t> {
     /// made it (same seed), for drawing.
     pub fn replan(&self, record: &AssemblyRecord, k: usize, seed: u64) -> Option<(Robot, Plan)> {
         let scene = &self.task.scene;
-        let robot = record.assembly.robot(self.catalogue, scene.robot().base, scene.robot().self_collision);
+        let robot = record.assembly.robot(
+            self.catalogue,
+            scene.robot().base,
+            scene.robot().self_collision,
+        );
         let mut config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
         config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
         let planner = self.planner.with_config(config);
         let plan = planner
-            .plan(&robot, &self.queries[k], plan_seed(seed, record.assembly.id, k))
+            .plan(
+                &robot,
+                &self.queries[k],
+                plan_seed(seed, record.assembly.id, k),
+            )
             .ok()?;
         Some((robot, plan))
     }
@@ -527,7 +584,13 @@ fn outcome_of(robot: &Robot, plan: &Plan, time_ms: f64) -> QueryOutcome {
     let joint_travel = plan
         .configurations
         .windows(2)
-        .map(|w| robot.joint_steps(&w[0], &w[1]).iter().map(|d| d.abs()).sum::<f64>())
+        .map(|w| {
+            robot
+                .joint_steps(&w[0], &w[1])
+                .iter()
+                .map(|d| d.abs())
+                .sum::<f64>()
+        })
         .sum();
     QueryOutcome {
         solved: plan.solved && plan.certified,
@@ -631,7 +694,9 @@ mod tests {
     fn shards_partition_the_ids() {
         for n in [1, 3, 7] {
             for id in 0..50 {
-                let holders = (1..=n).filter(|&i| Shard { index: i, count: n }.holds(id)).count();
+                let holders = (1..=n)
+                    .filter(|&i| Shard { index: i, count: n }.holds(id))
+                    .count();
                 assert_eq!(holders, 1);
             }
         }
@@ -641,7 +706,10 @@ mod tests {
     fn dominance_needs_a_cheaper_or_equal_assembly_at_least_as_successful() {
         assert!(dominated(3.0, 1.0, &[(2.0, 1.0)]));
         assert!(!dominated(3.0, 1.0, &[(2.0, 0.9)]));
-        assert!(!dominated(3.0, 1.0, &[(3.0, 1.0)]), "a tie is not dominated");
+        assert!(
+            !dominated(3.0, 1.0, &[(3.0, 1.0)]),
+            "a tie is not dominated"
+        );
         assert!(dominated(3.0, 0.8, &[(3.0, 0.9)]));
         assert!(!dominated(1.0, 0.5, &[(2.0, 1.0)]));
     }

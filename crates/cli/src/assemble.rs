@@ -1,0 +1,164 @@
+//! `hgpp assemble` and `hgpp merge-assemblies`: thin over
+//! `evaluate::assembly`.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, bail};
+use evaluate::assembly::{self, Progress, RunSpec, Shard};
+
+use crate::Io;
+
+/// Parses `i/n` with 1 ≤ i ≤ n.
+pub(crate) fn parse_shard(s: &str) -> std::result::Result<Shard, String> {
+    let bad = || format!("expected i/n with 1 ≤ i ≤ n (e.g. 2/7), found {s:?}");
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (i, n): (usize, usize) = (
+        i.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if i == 0 || n == 0 || i > n || n > 1_000_000 {
+        return Err(bad());
+    }
+    Ok(Shard { index: i, count: n })
+}
+
+/// Progress on a terminal as a bar, else as a line per tenth.
+struct Reporter {
+    bar: Option<indicatif::ProgressBar>,
+    next_tenth: usize,
+}
+
+impl Reporter {
+    fn new() -> Self {
+        Reporter {
+            bar: None,
+            next_tenth: 0,
+        }
+    }
+    fn report(&mut self, p: Progress, err: &mut dyn std::io::Write) {
+        if std::io::stderr().is_terminal() {
+            let bar = self.bar.get_or_insert_with(|| {
+                let bar = indicatif::ProgressBar::new(p.total as u64);
+                bar.set_style(
+                    indicatif::ProgressStyle::with_template(
+                        "{bar:40} {pos}/{len} assemblies, {msg} [{elapsed_precise}, eta {eta}]",
+                    )
+                    .expect("a valid template"),
+                );
+                bar
+            });
+            bar.set_position(p.done as u64);
+            bar.set_message(format!("{} meet the required success", p.meeting));
+            return;
+        }
+        let tenth = (p.done * 10).checked_div(p.total).unwrap_or(10);
+        if tenth >= self.next_tenth {
+            let _ = writeln!(
+                err,
+                "assemble: {}/{} assemblies done, {} meet the required success",
+                p.done, p.total, p.meeting
+            );
+            self.next_tenth = tenth + 1;
+        }
+    }
+}
+
+/// `hgpp assemble`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn assemble(
+    task: &Path,
+    catalogue: &Path,
+    seed: u64,
+    threads: Option<usize>,
+    shard: Shard,
+    out: &Path,
+    json: bool,
+    io: &mut Io<'_>,
+) -> Result<u8> {
+    let spec = RunSpec {
+        task: absolute(task)?,
+        catalogue: absolute(catalogue)?,
+        seed,
+        shard,
+        threads,
+    };
+    let mut reporter = Reporter::new();
+    let err = &mut *io.err;
+    let outcome = assembly::assemble(&spec, out, &mut |p| reporter.report(p, err))?;
+    if let Some(bar) = reporter.bar {
+        bar.finish();
+    }
+    if outcome.resumed > 0 {
+        writeln!(
+            io.err,
+            "assemble: resumed {} assemblies from {}",
+            outcome.resumed,
+            out.display()
+        )?;
+    }
+    print_summary(&outcome.summary, out, json, io)?;
+    Ok(0)
+}
+
+/// `hgpp merge-assemblies`.
+pub(crate) fn merge(dirs: &[PathBuf], out: &Path, json: bool, io: &mut Io<'_>) -> Result<u8> {
+    if dirs.iter().any(|d| same(d, out)) {
+        bail!("--out {} is one of the folders merged", out.display());
+    }
+    let summary = assembly::merge(dirs, out)?;
+    print_summary(&summary, out, json, io)?;
+    Ok(0)
+}
+
+fn same(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
+
+fn absolute(p: &Path) -> Result<PathBuf> {
+    Ok(std::path::absolute(p)?)
+}
+
+fn print_summary(
+    summary: &serde_json::Value,
+    out: &Path,
+    json: bool,
+    io: &mut Io<'_>,
+) -> Result<()> {
+    if json {
+        writeln!(io.out, "{}", serde_json::to_string_pretty(summary)?)?;
+        return Ok(());
+    }
+    let front = summary["front"].as_array().map_or(0, Vec::len);
+    writeln!(
+        io.out,
+        "{} assemblies ({} out of reach), {} queries; {} on the Pareto front (success, cost):",
+        summary["assemblies"],
+        summary["out_of_reach"],
+        summary["queries"].as_array().map_or(0, Vec::len),
+        front
+    )?;
+    for entry in summary["ranking"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .take(front)
+    {
+        writeln!(
+            io.out,
+            "  {:>6.1}%  cost {:<8}  {} ({} links)",
+            entry["success"].as_f64().unwrap_or(0.0) * 100.0,
+            entry["cost"],
+            entry["modules"].as_str().unwrap_or(""),
+            entry["links"].as_array().map_or(0, Vec::len),
+        )?;
+    }
+    if front == 0 {
+        writeln!(io.out, "  (no assembly meets the required success)")?;
+    }
+    writeln!(io.out, "written to {}", out.display())?;
+    Ok(())
+}
