@@ -352,8 +352,13 @@ fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> S
         .iter()
         .filter(|r| r.stop == Stop::Completed)
         .collect();
-    let max_cost = done.iter().map(|r| r.cost).fold(0.0, f64::max).max(1e-9) * 1.08;
-    let x = |c: f64| left + c / max_cost * (w - left - right);
+    // The cost axis spans the completed assemblies' costs, with a margin.
+    let lo = done.iter().map(|r| r.cost).fold(f64::INFINITY, f64::min);
+    let hi = done.iter().map(|r| r.cost).fold(0.0, f64::max);
+    let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
+    let pad = ((hi - lo) * 0.1).max(0.5);
+    let (min_cost, max_cost) = ((lo - pad).max(0.0), hi + pad);
+    let x = |c: f64| left + (c - min_cost) / (max_cost - min_cost) * (w - left - right);
     let y = |s: f64| h - bottom - s * (h - top - bottom);
     let font = r#"font-family="Helvetica, Arial, sans-serif""#;
     let mut s = String::new();
@@ -379,7 +384,7 @@ fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> S
             y(v) + 4.0,
             v * 100.0
         );
-        let c = max_cost * k as f64 / 4.0;
+        let c = min_cost + (max_cost - min_cost) * k as f64 / 4.0;
         let _ = writeln!(
             s,
             r##"<text x="{}" y="{}" text-anchor="middle" font-size="12" {font}>{:.1}</text>"##,
@@ -436,8 +441,9 @@ fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> S
             let _ = writeln!(
                 s,
                 r##"<circle cx="{cx:.2}" cy="{cy:.2}" r="6" fill="#d62828"/><text x="{:.2}" y="{:.2}" font-size="12" {font}>{}{}</text>"##,
-                cx + 9.0,
-                cy - 8.0,
+                // Front members at one point are labelled one under another.
+                (cx + 9.0).min(w - right - 220.0),
+                cy - 8.0 + 15.0 * k as f64,
                 if k == 0 { "best: " } else { "" },
                 escape(&r.name)
             );
