@@ -14,7 +14,7 @@ use std::f64::consts::{PI, TAU};
 /// The bundled modular arm: widths 0.8 to 0.4, limits ±2.6 but the first
 /// joint, self-collision on.
 fn modular_scene() -> Scene {
-    Scene::load(root().join("scenes/modular-arm.ron")).unwrap()
+    Scene::load(root().join("examples/modular-arm.ron")).unwrap()
 }
 
 fn joints(base: Point, links: &[f64], angles: &[f64]) -> Vec<Point> {
@@ -112,7 +112,7 @@ fn configurations(plan: &Value) -> Vec<Vec<f64>> {
 /// The scene's widths and limits as this file reads them from the RON text,
 /// not through the planner's accessors.
 fn radii_and_limits() -> (Vec<f64>, Vec<f64>) {
-    let text = std::fs::read_to_string(root().join("scenes/modular-arm.ron")).unwrap();
+    let text = std::fs::read_to_string(root().join("examples/modular-arm.ron")).unwrap();
     let list = |field: &str| -> Vec<f64> {
         let at = text.find(field).unwrap();
         let open = at + text[at..].find('[').unwrap();
@@ -149,7 +149,7 @@ fn verify_limits(configs: &[Vec<f64>], limits: &[f64]) {
 fn certified_planners_keep_every_capsule_clear_and_every_joint_within_its_limits() {
     let scene = modular_scene();
     let (radii, limits) = radii_and_limits();
-    let file = root().join("scenes/modular-arm.ron");
+    let file = root().join("examples/modular-arm.ron");
     let file = file.to_str().unwrap();
     for planner in ["hgpp", "rrt-connect"] {
         for seed in ["1", "2"] {
@@ -176,7 +176,7 @@ fn certified_planners_keep_every_capsule_clear_and_every_joint_within_its_limits
 fn the_paper_planner_keeps_its_genes_within_the_joint_limits() {
     let (radii, limits) = radii_and_limits();
     let scene = modular_scene();
-    let file = root().join("scenes/modular-arm.ron");
+    let file = root().join("examples/modular-arm.ron");
     let p = plan(&[
         "plan",
         file.to_str().unwrap(),
@@ -199,7 +199,7 @@ fn the_paper_planner_keeps_its_genes_within_the_joint_limits() {
 
 #[test]
 fn a_start_configuration_beyond_a_limit_is_refused_with_the_joint_named() {
-    let file = root().join("scenes/modular-arm.ron");
+    let file = root().join("examples/modular-arm.ron");
     let out = hgpp(&[
         "plan",
         file.to_str().unwrap(),
@@ -217,7 +217,7 @@ fn a_start_configuration_beyond_a_limit_is_refused_with_the_joint_named() {
 #[test]
 fn widths_and_limits_in_a_scene_file_are_validated_with_their_positions() {
     let dir = temp_dir("modular_scene_errors");
-    let text = std::fs::read_to_string(root().join("scenes/modular-arm.ron"))
+    let text = std::fs::read_to_string(root().join("examples/modular-arm.ron"))
         .unwrap()
         .replace(
             "[0.8, 0.8, 0.6, 0.6, 0.4, 0.4]",

@@ -147,11 +147,14 @@ fn print_summary(
         .flatten()
         .take(front)
     {
+        // Costs are sums of decimals: shown to six places, trailing zeros off.
+        let cost = format!("{:.6}", entry["cost"].as_f64().unwrap_or(0.0));
+        let cost = cost.trim_end_matches('0').trim_end_matches('.');
         writeln!(
             io.out,
             "  {:>6.1}%  cost {:<8}  {} ({} links)",
             entry["success"].as_f64().unwrap_or(0.0) * 100.0,
-            entry["cost"],
+            cost,
             entry["modules"].as_str().unwrap_or(""),
             entry["links"].as_array().map_or(0, Vec::len),
         )?;

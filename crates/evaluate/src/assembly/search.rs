@@ -121,7 +121,8 @@ pub struct QueryOutcome {
 pub enum Stop {
     /// Every query was tried.
     Completed,
-    /// A query point is out of the arm's reach (no query was planned).
+    /// Too few queries are within the arm's reach to meet the required
+    /// success (no query was planned).
     OutOfReach,
     /// It can no longer solve the required fraction.
     BelowRequired,
@@ -381,10 +382,10 @@ impl<'t> PreparedTask<'t> {
         })
     }
 
-    /// Whether `a` can reach every query point, by the cheap bounds: no
-    /// farther than its reach, no nearer than its longest link less the
-    /// rest.
-    pub fn in_reach(&self, a: &Assembly) -> bool {
+    /// Which queries `a` may reach, by the cheap bounds: both points no
+    /// farther from the base than its reach, and no nearer than its longest
+    /// link less the rest.
+    pub fn in_reach(&self, a: &Assembly) -> Vec<bool> {
         let base = self.task.scene.robot().base;
         let reach = a.reach(self.catalogue);
         let longest = a
@@ -393,12 +394,15 @@ impl<'t> PreparedTask<'t> {
             .map(|&m| self.catalogue.modules[m].length)
             .fold(0.0, f64::max);
         let inner = (2.0 * longest - reach).max(0.0);
-        self.queries.iter().all(|q| {
-            [q.start, q.goal].iter().all(|p| {
-                let d = (*p - base).norm();
-                d <= reach * (1.0 + 1e-9) && d >= inner
+        self.queries
+            .iter()
+            .map(|q| {
+                [q.start, q.goal].iter().all(|p| {
+                    let d = (*p - base).norm();
+                    d <= reach * (1.0 + 1e-9) && d >= inner
+                })
             })
-        })
+            .collect()
     }
 
     /// Plans query `k` for `a`.
@@ -441,12 +445,15 @@ impl<'t> PreparedTask<'t> {
             outcomes: Vec::new(),
             stop: Stop::Completed,
         };
-        if !self.in_reach(a) {
+        let n = self.queries.len();
+        let required = self.task.required_success;
+        let reachable = self.in_reach(a);
+        let in_reach = reachable.iter().filter(|&&r| r).count();
+        if (in_reach as f64) / (n as f64) + 1e-12 < required {
+            // Too few queries in reach to meet the requirement: not planned.
             record.stop = Stop::OutOfReach;
             return record;
         }
-        let n = self.queries.len();
-        let required = self.task.required_success;
         let mut config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
         config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
         let planner = self.planner.with_config(config);
@@ -464,9 +471,18 @@ impl<'t> PreparedTask<'t> {
             if k == n {
                 break;
             }
-            record
-                .outcomes
-                .push(self.plan(a, &robot, &planner, k, seed));
+            record.outcomes.push(if reachable[k] {
+                self.plan(a, &robot, &planner, k, seed)
+            } else {
+                QueryOutcome {
+                    solved: false,
+                    certified: false,
+                    failure: Some("out-of-reach".into()),
+                    stage: None,
+                    joint_travel: 0.0,
+                    time_ms: 0.0,
+                }
+            });
         }
         record
     }
