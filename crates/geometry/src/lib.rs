@@ -19,6 +19,7 @@ pub mod obstacles;
 pub mod polygon;
 pub mod predicates;
 pub mod segment;
+mod simplicity;
 pub mod swept;
 pub mod tolerance;
 pub mod workspace;

@@ -352,6 +352,9 @@ fn signed_area2(vs: &[Point]) -> f64 {
 /// independent of the order of the vertices: for a triangle it is the
 /// height over the longest side, as in [`crate::orientation`].
 fn all_on_one_line(vs: &[Point]) -> bool {
+    if clearly_not_on_one_line(vs) {
+        return false;
+    }
     let (mut p, mut q, mut d2) = (vs[0], vs[0], 0.0);
     for (i, &a) in vs.iter().enumerate() {
         for &b in &vs[i + 1..] {
@@ -363,6 +366,36 @@ fn all_on_one_line(vs: &[Point]) -> bool {
     }
     let len = d2.sqrt();
     len <= EPS || vs.iter().all(|&v| cross(p, q, v).abs() <= EPS * len)
+}
+
+/// Whether three vertices span a triangle too wide for every vertex to lie
+/// within `EPS` of one line, in O(n): then [`all_on_one_line`] is false
+/// without its O(n²) search for the diameter. A set within `EPS` of a line
+/// lies in a strip `2 EPS` wide (plus rounding), and so does each of its
+/// triangles, whose width is twice its area over its longest side.
+fn clearly_not_on_one_line(vs: &[Point]) -> bool {
+    let far_from = |o: Point| {
+        vs.iter()
+            .copied()
+            .max_by(|a, b| (a - o).norm_squared().total_cmp(&(b - o).norm_squared()))
+            .unwrap_or(o)
+    };
+    let a = far_from(vs[0]);
+    let b = far_from(a);
+    let Some(c) = vs
+        .iter()
+        .copied()
+        .max_by(|u, v| cross(a, b, *u).abs().total_cmp(&cross(a, b, *v).abs()))
+    else {
+        return false;
+    };
+    let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
+    let scale = vs
+        .iter()
+        .fold(0.0_f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+    let width = cross(a, b, c).abs() / longest;
+    // Comparisons with NaN are false: overflowing input takes the slow way.
+    width > 4.0 * EPS + 1e-12 * scale
 }
 
 /// Even-odd parity of the crossings of the ray from `p` towards +x with the
@@ -393,31 +426,31 @@ pub(crate) fn ccw_angle(u: crate::Vector, w: crate::Vector) -> f64 {
 /// Rejects vertex lists whose edges meet anywhere but at shared end points of
 /// adjacent edges, or whose adjacent edges fold back onto each other. With
 /// `proper_only`, only proper crossings of edges are rejected.
+///
+/// The error names the first bad pair of edges (lowest `edge_a`, then
+/// lowest `edge_b`) for up to [`EXACT_PAIR_UP_TO`] vertices; above that it
+/// names the bad pair the sweep found, to keep the check O(n log n).
+///
+/// A sweep line (Shamos–Hoey, [`crate::simplicity`]) decides in O(n log n)
+/// for every polygon whose edges keep a few `EPS` apart; for the rest (edges
+/// closer than that which the tolerance does not call touching, or a
+/// polygon that touches itself when only crossings are asked for) every
+/// pair of edges is tested, O(n²), as the sweep's pairs are: by
+/// [`Segment::intersect`] and the same rule.
 fn check_simple(vs: &[Point], proper_only: bool) -> Result<(), PolygonError> {
-    let n = vs.len();
-    let edge = |i: usize| Segment::new(vs[i], vs[(i + 1) % n]);
-    for i in 0..n {
-        for j in (i + 1)..n {
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            let hit = edge(i).intersect(&edge(j));
-            let bad = if proper_only {
-                matches!(hit, SegmentIntersection::Proper(_))
-            } else if adjacent {
-                // Adjacent edges share one vertex; anything more is a fold.
-                matches!(
-                    hit,
-                    SegmentIntersection::Overlap(_) | SegmentIntersection::Proper(_)
-                )
-            } else {
-                hit.is_some()
-            };
-            if bad {
-                return Err(PolygonError::SelfIntersection {
-                    edge_a: i,
-                    edge_b: j,
-                });
-            }
-        }
+    use crate::simplicity::{Sweep, first_bad_pair, sweep};
+    let pair = match sweep(vs, proper_only) {
+        Sweep::Clean => None,
+        Sweep::Found(a, b) if vs.len() > EXACT_PAIR_UP_TO => Some((a, b)),
+        // The first pair, as the quadratic scan orders them.
+        Sweep::Found(..) | Sweep::Unsure => first_bad_pair(vs, proper_only),
+    };
+    match pair {
+        None => Ok(()),
+        Some((edge_a, edge_b)) => Err(PolygonError::SelfIntersection { edge_a, edge_b }),
     }
-    Ok(())
 }
+
+/// Up to this many vertices, a self-intersection names the first bad pair
+/// of edges (found by testing every pair, O(n²)).
+pub const EXACT_PAIR_UP_TO: usize = 2000;
