@@ -43,6 +43,9 @@ pub(crate) struct ClassOptions {
     pub(crate) cutoff: f64,
     pub(crate) search: SearchArg,
     pub(crate) max_classes: usize,
+    /// `--time-limit`: the limit and the deadline it sets (from the start
+    /// of the command).
+    pub(crate) time_limit: Option<(std::time::Duration, std::time::Instant)>,
 }
 
 pub(crate) fn graph(
@@ -57,12 +60,32 @@ pub(crate) fn graph(
         cutoff,
         search,
         max_classes,
+        time_limit,
     } = options;
+    let deadline = time_limit.map(|(_, d)| d);
+    let out_of_time = |during: &str, note: &str| {
+        let limit = time_limit.map_or(0.0, |(t, _)| t.as_secs_f64());
+        anyhow::anyhow!(
+            "the time limit of {limit} s ran out {during} of {}{note}",
+            scene_path.display()
+        )
+    };
     let scene = load(scene_path)?;
+    if deadline.is_some_and(|d| std::time::Instant::now() > d) {
+        return Err(out_of_time("while loading the scene", ""));
+    }
     // The command line checked the cutoff (0, 6]: beyond a few arm lengths
     // the number of classes explodes (195,000 at 10 on narrow-passage)
     // while no arm could follow such paths.
-    let gpp = GlobalPlanner::new(&scene)?;
+    let gpp = match GlobalPlanner::new_within(&scene, deadline) {
+        Err(planner::GppError::TimeLimit) => {
+            return Err(out_of_time(
+                "while building the global planner (decomposition and visibility graph)",
+                "",
+            ));
+        }
+        other => other?,
+    };
     let query = if start.is_some() || goal.is_some() || scene.query().is_some() {
         Some(query_of(&scene, scene_path, start, goal)?)
     } else {
@@ -84,12 +107,21 @@ pub(crate) fn graph(
                 scene.robot().reach(),
                 &config,
                 Some(max_classes),
-                None,
+                deadline,
             )
             .with_context(|| format!("cannot search paths in {}", scene_path.display()))?,
         ),
         None => None,
     };
+    if let Some(s) = search
+        .as_ref()
+        .filter(|s| s.stopped_by == Some(planner::SearchStop::Deadline))
+    {
+        return Err(out_of_time(
+            "during the class search",
+            &format!(" ({} classes found)", s.classes.len()),
+        ));
+    }
     if let Some(out) = output {
         let figure = planner::graph_figure(
             &scene,

@@ -74,6 +74,11 @@ enum Command {
         /// Find and show at most this many classes, shortest first.
         #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100_000))]
         classes: u32,
+        /// Give up after this many seconds (a positive number): loading,
+        /// the decomposition, the visibility graph and the class search
+        /// count against it.
+        #[arg(long, value_parser = parse_seconds, allow_hyphen_values = true)]
+        time_limit: Option<std::time::Duration>,
     },
     /// Plan the scene's query (or the one given) and report, draw or animate it.
     Plan(PlanArgs),
@@ -362,6 +367,7 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
             cutoff,
             search,
             classes,
+            time_limit,
         } => graph(
             &scene,
             (start, goal),
@@ -371,6 +377,7 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
                 cutoff,
                 search,
                 max_classes: classes as usize,
+                time_limit: time_limit.map(|t| (t, std::time::Instant::now() + t)),
             },
             io,
         )
