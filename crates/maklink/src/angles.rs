@@ -92,10 +92,10 @@ impl Sector {
 /// At a vertex of an obstacle the obstacle blocks its interior angle; on the
 /// inside of one of its edges it blocks a half-plane. On a wall the outside
 /// half-plane is blocked; at a corner, three quadrants.
-pub(crate) fn blocked_sectors_at(
+pub(crate) fn blocked_sectors_at<'a>(
     p: Point,
     workspace: &Workspace,
-    obstacles: &[Polygon],
+    obstacles: impl IntoIterator<Item = &'a Polygon>,
 ) -> Vec<Sector> {
     let mut blocked = Vec::new();
     if let Some(free) = workspace_free_sector(p, workspace) {

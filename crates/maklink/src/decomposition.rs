@@ -381,8 +381,9 @@ impl Decomposition {
     }
 
     /// [`build`](Self::build), giving up with [`MaklinkError::TimeLimit`]
-    /// once `deadline` has passed (checked between rings and every few
-    /// hundred candidates).
+    /// once `deadline` has passed (checked after the nodes are set up,
+    /// every 64 vertices of a ring's listing, between rings and every 256
+    /// candidates of a selection).
     pub fn build_within(
         workspace: &Workspace,
         obstacles: &[Polygon],
@@ -391,6 +392,9 @@ impl Decomposition {
         validate(workspace, obstacles)?;
         let mut builder = Builder::new(workspace, obstacles);
         builder.deadline = deadline;
+        if builder.out_of_time() {
+            return Err(MaklinkError::TimeLimit);
+        }
         builder.paper_pass();
         if builder.non_convex > 0 && !builder.timed_out {
             let second_pass = builder.fallback_candidates();
@@ -512,16 +516,52 @@ struct Builder<'a> {
 impl<'a> Builder<'a> {
     fn new(workspace: &'a Workspace, obstacles: &'a [Polygon]) -> Self {
         let mut nodes: Vec<Node> = Vec::new();
+        // Each vertex joins the first list whose point is within EPS of it.
+        // The lists' points are bucketed in cells wider than EPS, so the
+        // candidates are in the vertex's cell and the eight around it.
         let mut vertex_lists: Vec<(Point, Vec<(usize, usize)>)> = Vec::new();
+        let cell = 64.0 * EPS;
+        let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+        let mut buckets: std::collections::HashMap<(i64, i64), Vec<usize>> =
+            std::collections::HashMap::new();
         for (k, poly) in obstacles.iter().enumerate() {
             for (i, &v) in poly.vertices().iter().enumerate() {
-                match vertex_lists.iter_mut().find(|(p, _)| (p - v).norm() <= EPS) {
-                    Some((_, list)) => list.push((k, i)),
-                    None => vertex_lists.push((v, vec![(k, i)])),
+                let (x, y) = key(v);
+                let first = (-1..=1)
+                    .flat_map(|dx| {
+                        (-1..=1).map(move |dy| (x.saturating_add(dx), y.saturating_add(dy)))
+                    })
+                    .filter_map(|c| buckets.get(&c))
+                    .flatten()
+                    .copied()
+                    .filter(|&l| (vertex_lists[l].0 - v).norm() <= EPS)
+                    .min();
+                match first {
+                    Some(l) => vertex_lists[l].1.push((k, i)),
+                    None => {
+                        buckets.entry((x, y)).or_default().push(vertex_lists.len());
+                        vertex_lists.push((v, vec![(k, i)]));
+                    }
                 }
             }
         }
-        let free_at = |p: Point| free_sectors(&blocked_sectors_at(p, workspace, obstacles));
+        let aabbs: Vec<Aabb> = obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect();
+        let grid = AabbGrid::new(crate::free_space::workspace_box(workspace), &aabbs, 2.0);
+        // Only the obstacles whose boxes hold the point can block it.
+        let free_at = |p: Point| {
+            let mut near: Vec<usize> = Vec::new();
+            let _ = grid.visit_box(&Aabb { min: p, max: p }, |k| {
+                near.push(k);
+                ControlFlow::<()>::Continue(())
+            });
+            near.sort_unstable();
+            near.dedup();
+            free_sectors(&blocked_sectors_at(
+                p,
+                workspace,
+                near.iter().map(|&k| &obstacles[k]),
+            ))
+        };
         for (p, list) in vertex_lists {
             nodes.push(Node::new(p, NodeKind::Vertices(list), free_at(p)));
         }
@@ -535,8 +575,6 @@ impl<'a> Builder<'a> {
             .iter()
             .filter(|n| !n.is_convex())
             .count();
-        let aabbs: Vec<Aabb> = obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect();
-        let grid = AabbGrid::new(crate::free_space::workspace_box(workspace), &aabbs, 2.0);
         Builder {
             workspace,
             obstacles,
@@ -605,6 +643,10 @@ impl<'a> Builder<'a> {
             let grid = PointGrid::new(&points, hi);
             let mut ring = Vec::new();
             for (p, &point) in points.iter().enumerate() {
+                // A ring of a large scene lists for tens of milliseconds.
+                if p % 64 == 63 && self.out_of_time() {
+                    return;
+                }
                 let near = grid.near(point).filter(|&q| q > p);
                 self.candidates_from(&initial, p, near, (lo, hi), &mut foot_keys, &mut ring);
             }
