@@ -797,3 +797,59 @@ pub(crate) mod streams {
         stream(seed, u64::MAX)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene() -> Scene {
+        Scene::load(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/narrow-passage.ron"
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn shared_classes_are_the_first_classes_each_arm_would_find_itself() {
+        let s = scene();
+        let q = s.query().unwrap();
+        let mut shared = Planner::new(&s, PlannerConfig::for_kind(&s, PlannerKind::Hgpp)).unwrap();
+        shared.share_classes(60.0);
+        for reach in [30.0, 40.0, 48.0, 60.0] {
+            let cached = shared.cached_classes(q.start, q.goal, reach).unwrap();
+            let own: Vec<PathClass> = shared
+                .gpp
+                .class_stream(q.start, q.goal, reach, &shared.config.gpp, None)
+                .unwrap()
+                .take(cached.len())
+                .collect();
+            assert_eq!(cached, own, "reach {reach}");
+            assert!(cached.iter().all(|c| c.length <= 2.5 * reach));
+        }
+        // A longer arm than the cache serves searches on its own.
+        assert!(shared.cached_classes(q.start, q.goal, 61.0).is_none());
+        // Planners made from it share the cache and the global planner.
+        let other = shared.with_config(shared.config.clone());
+        assert!(Arc::ptr_eq(&other.gpp, &shared.gpp));
+        assert!(Arc::ptr_eq(
+            other.class_cache.as_ref().unwrap(),
+            shared.class_cache.as_ref().unwrap()
+        ));
+    }
+
+    #[test]
+    fn a_plan_with_shared_classes_is_the_plan_without() {
+        let s = scene();
+        let q = s.query().unwrap();
+        let alone = Planner::new(&s, PlannerConfig::for_kind(&s, PlannerKind::Hgpp)).unwrap();
+        let mut shared = alone.with_config(alone.config.clone());
+        shared.share_classes(s.robot().reach());
+        for seed in [1, 2] {
+            let a = alone.plan(s.robot(), &q, seed).unwrap();
+            let b = shared.plan(s.robot(), &q, seed).unwrap();
+            assert_eq!(a.configurations, b.configurations, "seed {seed}");
+            assert_eq!(a.solved, b.solved);
+        }
+    }
+}

@@ -435,15 +435,21 @@ fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> S
             path.join(" ")
         );
     }
+    let mut labelled: Vec<(f64, f64)> = Vec::new();
     for (k, id) in front.iter().enumerate() {
         if let Some(r) = records.iter().find(|r| r.assembly.id == *id) {
             let (cx, cy) = (x(r.cost), y(r.success(queries)));
+            // Members at one point are labelled one under another.
+            let below = labelled
+                .iter()
+                .filter(|&&(a, b)| (a - cx).abs() < 1.0 && (b - cy).abs() < 1.0)
+                .count();
+            labelled.push((cx, cy));
             let _ = writeln!(
                 s,
                 r##"<circle cx="{cx:.2}" cy="{cy:.2}" r="6" fill="#d62828"/><text x="{:.2}" y="{:.2}" font-size="12" {font}>{}{}</text>"##,
-                // Front members at one point are labelled one under another.
                 (cx + 9.0).min(w - right - 220.0),
-                cy - 8.0 + 15.0 * k as f64,
+                cy - 8.0 + 15.0 * below as f64,
                 if k == 0 { "best: " } else { "" },
                 escape(&r.name)
             );

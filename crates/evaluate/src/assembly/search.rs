@@ -457,21 +457,25 @@ impl<'t> PreparedTask<'t> {
         let mut config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
         config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
         let planner = self.planner.with_config(config);
-        for k in 0..=n {
-            let solved = record.solved();
-            let upper = (solved + n - k) as f64 / n as f64;
+        // Stops once even solving every query still in reach would not
+        // meet the requirement, or would not beat a front member.
+        let stop_at = |record: &AssemblyRecord, k: usize| {
+            let still = reachable[k..].iter().filter(|&&r| r).count();
+            let upper = (record.solved() + still) as f64 / n as f64;
             if upper + 1e-12 < required {
-                record.stop = Stop::BelowRequired;
+                Some(Stop::BelowRequired)
+            } else if dominated(record.cost, upper, front) {
+                Some(Stop::Dominated)
+            } else {
+                None
+            }
+        };
+        for (k, &in_reach) in reachable.iter().enumerate() {
+            if let Some(stop) = stop_at(&record, k) {
+                record.stop = stop;
                 return record;
             }
-            if dominated(record.cost, upper, front) {
-                record.stop = Stop::Dominated;
-                return record;
-            }
-            if k == n {
-                break;
-            }
-            record.outcomes.push(if reachable[k] {
+            record.outcomes.push(if in_reach {
                 self.plan(a, &robot, &planner, k, seed)
             } else {
                 QueryOutcome {
@@ -483,6 +487,9 @@ impl<'t> PreparedTask<'t> {
                     time_ms: 0.0,
                 }
             });
+        }
+        if let Some(stop) = stop_at(&record, n) {
+            record.stop = stop;
         }
         record
     }
