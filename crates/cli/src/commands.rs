@@ -237,15 +237,15 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     if let Some(n) = args.iterations {
         config.rrt.max_iterations = n as usize;
     }
-    let deadline = args.time_limit.map(|limit| t0 + limit);
+    let deadline = args.time_limit.map(|limit| io.work_deadline(limit));
     let plan = match Planner::new_within(&scene, config, deadline) {
         // Out of time before planning could start: an unsolved plan.
         Err(planner::GppError::TimeLimit) => Ok(Plan::out_of_time(robot.base, query, t0.elapsed())),
         Err(e) => return Err(e.into()),
         Ok(mut planner) => {
-            if let Some(limit) = args.time_limit {
-                let left = limit
-                    .saturating_sub(t0.elapsed())
+            if let Some(deadline) = deadline {
+                let left = deadline
+                    .saturating_duration_since(std::time::Instant::now())
                     .max(std::time::Duration::from_nanos(1));
                 let mut config = planner.config().clone();
                 config.time_limit = Some(left);

@@ -300,6 +300,7 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
+    let started = std::time::Instant::now();
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => {
@@ -312,7 +313,7 @@ where
             return u8::try_from(e.exit_code()).unwrap_or(2);
         }
     };
-    let mut ctx = Io { out, err };
+    let mut ctx = Io { out, err, started };
     if let Some(clash) = output_clash(&cli.command) {
         let _ = writeln!(ctx.err, "error: {clash}");
         return 2;
@@ -343,6 +344,21 @@ where
 pub(crate) struct Io<'a> {
     pub(crate) out: &'a mut dyn Write,
     pub(crate) err: &'a mut dyn Write,
+    /// When the command started (before its arguments were parsed).
+    pub(crate) started: std::time::Instant,
+}
+
+impl Io<'_> {
+    /// The instant by which a command given `--time-limit limit` must end
+    /// its work: counted from the command's start, less a reserve for
+    /// writing the output and exiting (3% of the limit, at most 20 ms), so
+    /// that the whole command keeps to the limit.
+    pub(crate) fn work_deadline(&self, limit: std::time::Duration) -> std::time::Instant {
+        let reserve = limit
+            .mul_f64(0.03)
+            .min(std::time::Duration::from_millis(20));
+        self.started + limit.saturating_sub(reserve)
+    }
 }
 
 /// Exit status of `hgpp plan` when planning ran but found no motion.
@@ -417,7 +433,7 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
                 cutoff,
                 search,
                 max_classes: classes as usize,
-                time_limit: time_limit.map(|t| (t, std::time::Instant::now() + t)),
+                time_limit: time_limit.map(|t| (t, io.work_deadline(t))),
             },
             io,
         )
