@@ -239,3 +239,70 @@ fn bad_catalogues_and_shards_are_clear_errors() {
         assert_eq!(o.status, 2, "{shard}: {}", o.stderr);
     }
 }
+
+/// Regressions from a review: a catalogue whose caps allow no assembly once
+/// hung the enumeration, a huge random count overflowed, and costs whose
+/// sum is infinite wrote records that could not be read back.
+#[test]
+fn regression_hostile_catalogues_and_tasks_are_refused_at_once() {
+    let dir = temp_dir("assembly_hostile");
+    let task = example("task.ron");
+    let modules: Vec<String> = (0..20)
+        .map(|k| format!("(name: \"m{k}\", length: 1.0, cost: 1.0, max_count: Some(1))"))
+        .collect();
+    let caps = dir.join("caps.ron");
+    std::fs::write(
+        &caps,
+        format!(
+            "(modules: [{}], min_modules: 21, max_modules: 21)",
+            modules.join(", ")
+        ),
+    )
+    .unwrap();
+    let o = hgpp(&[
+        "assemble",
+        &task,
+        "--catalogue",
+        caps.to_str().unwrap(),
+        "--out",
+        dir.join("o").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status, 1);
+    assert!(o.stderr.contains("describes no assembly"), "{}", o.stderr);
+    let costly = dir.join("costly.ron");
+    std::fs::write(
+        &costly,
+        "(modules: [(name: \"a\", length: 9.0, cost: 1e308)], min_modules: 4, max_modules: 4)",
+    )
+    .unwrap();
+    let o = hgpp(&[
+        "assemble",
+        &task,
+        "--catalogue",
+        costly.to_str().unwrap(),
+        "--out",
+        dir.join("o").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status, 1);
+    assert!(
+        o.stderr.contains("module 0: the cost must be in"),
+        "{}",
+        o.stderr
+    );
+    let huge = dir.join("huge.ron");
+    let text = std::fs::read_to_string(&task)
+        .unwrap()
+        .replace("count: 4", "count: 18446744073709551615")
+        .replace("../../scenes/", &format!("{}/scenes/", root().display()));
+    std::fs::write(&huge, text).unwrap();
+    let o = hgpp(&[
+        "assemble",
+        huge.to_str().unwrap(),
+        "--catalogue",
+        &example("catalogue.ron"),
+        "--out",
+        dir.join("o").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status, 1);
+    assert!(o.stderr.contains("queries; at most"), "{}", o.stderr);
+}

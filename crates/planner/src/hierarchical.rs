@@ -16,7 +16,7 @@
 //! default.
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use ga::{Population, Problem};
@@ -267,20 +267,27 @@ pub struct Planner<'a> {
     pub(crate) class_cache: Option<Arc<ClassCache>>,
 }
 
-/// The first classes of each (start, goal), searched once with the cutoff
-/// of the longest arm that will ask: an arm takes those within its own
-/// cutoff, which are the first ones its own search would find (the search
-/// is shortest first; only its expansion and memory caps could end the
-/// longer search sooner).
+/// The first classes of given (start, goal) pairs, searched once, before
+/// any plan, with the cutoff of the longest arm that will ask: an arm takes
+/// those within its own cutoff, which are the first ones its own search
+/// would find (the search is shortest first). A pair whose search failed
+/// or stopped at a cap before it had enough classes is not kept: arms
+/// search it on their own, as they do any pair not given. Read-only once
+/// made, so no plan depends on which thread asked first.
 #[derive(Debug)]
 pub(crate) struct ClassCache {
     arm_length: f64,
-    classes: Mutex<HashMap<[u64; 4], Arc<Vec<PathClass>>>>,
+    gpp: GppConfig,
+    classes: HashMap<[u64; 4], Vec<PathClass>>,
 }
 
 /// How many classes the cache keeps per (start, goal): as many as hgpp's
 /// planner asks of one stream.
 const CACHED_CLASSES: usize = 4;
+
+fn pair_key(start: Point, goal: Point) -> [u64; 4] {
+    [start.x, start.y, goal.x, goal.y].map(f64::to_bits)
+}
 
 impl<'a> Planner<'a> {
     /// Builds the global planner for `scene`.
@@ -316,22 +323,43 @@ impl<'a> Planner<'a> {
         }
     }
 
-    /// Shares each query's class search among every arm this planner (and
-    /// those [`with_config`](Self::with_config) makes from it) plans for:
-    /// the search runs once per (start, goal), with the cutoff of an arm of
-    /// length `longest_arm`, and each arm takes the classes within its own
-    /// cutoff. For evaluating many arms on the same queries (the assembly
-    /// search); arms longer than `longest_arm` search on their own.
-    pub fn share_classes(&mut self, longest_arm: f64) {
+    /// Shares the class searches of `pairs` (start, goal) among every arm
+    /// this planner (and those [`with_config`](Self::with_config) makes from
+    /// it) plans for: each runs now, once, with the cutoff of an arm of
+    /// length `longest_arm` (and this planner's GPP configuration), and each
+    /// arm takes the classes within its own cutoff; they are the classes
+    /// its own search would find first, so plans are the same as without.
+    /// For evaluating many arms on the same queries (the assembly search):
+    /// give each query's (start, goal), and (base, start) and (base, goal),
+    /// which the long-arm inverse kinematics asks for. Arms longer than
+    /// `longest_arm`, other pairs and other GPP configurations search on
+    /// their own.
+    pub fn share_classes(&mut self, longest_arm: f64, pairs: &[(Point, Point)]) {
+        let mut classes = HashMap::new();
+        for &(start, goal) in pairs {
+            let Ok(mut stream) =
+                self.gpp
+                    .class_stream(start, goal, longest_arm, &self.config.gpp, None)
+            else {
+                continue;
+            };
+            let found: Vec<PathClass> = stream.by_ref().take(CACHED_CLASSES).collect();
+            // Cut short by a cap: a shorter arm's own search might find more.
+            let complete = found.len() == CACHED_CLASSES || stream.stopped_by().is_none();
+            if complete {
+                classes.insert(pair_key(start, goal), found);
+            }
+        }
         self.class_cache = Some(Arc::new(ClassCache {
             arm_length: longest_arm,
-            classes: Mutex::new(HashMap::new()),
+            gpp: self.config.gpp,
+            classes,
         }));
     }
 
     /// The first classes from `start` to `goal` for an arm of length
-    /// `arm_length`, from the shared cache when there is one that serves
-    /// this arm, else `None` (search on your own).
+    /// `arm_length`, from the shared cache when it holds them for this arm
+    /// and configuration, else `None` (search on your own).
     pub(crate) fn cached_classes(
         &self,
         start: Point,
@@ -339,40 +367,10 @@ impl<'a> Planner<'a> {
         arm_length: f64,
     ) -> Option<Vec<PathClass>> {
         let cache = self.class_cache.as_ref()?;
-        if arm_length > cache.arm_length {
+        if arm_length > cache.arm_length || cache.gpp != self.config.gpp {
             return None;
         }
-        let key = [start.x, start.y, goal.x, goal.y].map(f64::to_bits);
-        let found = cache
-            .classes
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .get(&key)
-            .cloned();
-        let all = match found {
-            Some(all) => all,
-            None => {
-                // Searched outside the lock (other queries go on); two
-                // threads may both search one key, and find the same.
-                let all: Vec<PathClass> = match self.gpp.class_stream(
-                    start,
-                    goal,
-                    cache.arm_length,
-                    &self.config.gpp,
-                    None,
-                ) {
-                    Ok(stream) => stream.take(CACHED_CLASSES).collect(),
-                    Err(_) => Vec::new(),
-                };
-                let all = Arc::new(all);
-                cache
-                    .classes
-                    .lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .insert(key, Arc::clone(&all));
-                all
-            }
-        };
+        let all = cache.classes.get(&pair_key(start, goal))?;
         let cutoff = self.config.gpp.cutoff_factor * arm_length;
         Some(all.iter().filter(|c| c.length <= cutoff).cloned().collect())
     }
@@ -815,7 +813,7 @@ mod tests {
         let s = scene();
         let q = s.query().unwrap();
         let mut shared = Planner::new(&s, PlannerConfig::for_kind(&s, PlannerKind::Hgpp)).unwrap();
-        shared.share_classes(60.0);
+        shared.share_classes(60.0, &[(q.start, q.goal)]);
         for reach in [30.0, 40.0, 48.0, 60.0] {
             let cached = shared.cached_classes(q.start, q.goal, reach).unwrap();
             let own: Vec<PathClass> = shared
@@ -827,8 +825,10 @@ mod tests {
             assert_eq!(cached, own, "reach {reach}");
             assert!(cached.iter().all(|c| c.length <= 2.5 * reach));
         }
-        // A longer arm than the cache serves searches on its own.
+        // A longer arm than the cache serves, and a pair not given, search
+        // on their own.
         assert!(shared.cached_classes(q.start, q.goal, 61.0).is_none());
+        assert!(shared.cached_classes(q.goal, q.start, 48.0).is_none());
         // Planners made from it share the cache and the global planner.
         let other = shared.with_config(shared.config.clone());
         assert!(Arc::ptr_eq(&other.gpp, &shared.gpp));
@@ -843,9 +843,14 @@ mod tests {
         let s = scene();
         let q = s.query().unwrap();
         let alone = Planner::new(&s, PlannerConfig::for_kind(&s, PlannerKind::Hgpp)).unwrap();
+        let base = s.robot().base;
         let mut shared = alone.with_config(alone.config.clone());
-        shared.share_classes(s.robot().reach());
-        for seed in [1, 2] {
+        // Shared for an arm longer than the one planned.
+        shared.share_classes(
+            1.4 * s.robot().reach(),
+            &[(q.start, q.goal), (base, q.start), (base, q.goal)],
+        );
+        for seed in [1, 2, 3] {
             let a = alone.plan(s.robot(), &q, seed).unwrap();
             let b = shared.plan(s.robot(), &q, seed).unwrap();
             assert_eq!(a.configurations, b.configurations, "seed {seed}");

@@ -154,15 +154,20 @@ impl Robot {
         self.thickness.get(k).map_or(0.0, |w| 0.5 * w)
     }
 
-    /// The limit of joint `k` (`f64::INFINITY` for a free joint).
+    /// The limit of joint `k` (`f64::INFINITY` for a free joint; a limit
+    /// of π or more, which allows every angle, is a free joint too, however
+    /// the field was filled).
     #[inline]
     pub fn joint_limit(&self, k: usize) -> f64 {
-        self.joint_limits.get(k).copied().unwrap_or(f64::INFINITY)
+        match self.joint_limits.get(k) {
+            Some(&l) if l < std::f64::consts::PI => l,
+            _ => f64::INFINITY,
+        }
     }
 
     /// Whether any joint has a limit.
     pub fn has_joint_limits(&self) -> bool {
-        self.joint_limits.iter().any(|l| l.is_finite())
+        (0..self.joint_limits.len()).any(|k| self.joint_limit(k).is_finite())
     }
 
     /// Whether any link has a width.

@@ -100,6 +100,9 @@ pub const MAX_ASSEMBLIES: usize = 2_000_000;
 pub const MAX_MODULES: usize = 64;
 /// The most queries of a task.
 pub const MAX_QUERIES: usize = 10_000;
+/// The largest cost of one module: sums of up to [`MAX_MODULES`] stay exact
+/// enough and finite.
+pub const MAX_COST: f64 = 1e12;
 
 fn read_text(path: &Path) -> Result<String, InputError> {
     use std::io::Read;
@@ -179,6 +182,7 @@ impl Catalogue {
             report("modules", "the catalogue has no modules".into());
         }
         let mut modules = Vec::new();
+        let mut names = std::collections::HashSet::new();
         for (k, m) in raw.modules.into_iter().enumerate() {
             let at = |f: &str| format!("modules[{k}].{f}");
             if m.name.is_empty()
@@ -194,7 +198,7 @@ impl Catalogue {
                     ),
                 );
             }
-            if modules.iter().any(|o: &Module| o.name == m.name) {
+            if !names.insert(m.name.clone()) {
                 report(
                     &at("name"),
                     format!("module {k}: the name {:?} is used twice", m.name),
@@ -209,11 +213,11 @@ impl Catalogue {
                     ),
                 );
             }
-            if !(m.cost.is_finite() && m.cost >= 0.0) {
+            if !(m.cost.is_finite() && (0.0..=MAX_COST).contains(&m.cost)) {
                 report(
                     &at("cost"),
                     format!(
-                        "module {k}: the cost must be finite and not negative, found {}",
+                        "module {k}: the cost must be in [0, {MAX_COST:e}], found {}",
                         m.cost
                     ),
                 );
@@ -280,6 +284,20 @@ impl Catalogue {
             min_modules: raw.min_modules,
             max_modules: raw.max_modules,
         };
+        let capacity = catalogue
+            .modules
+            .iter()
+            .map(|m| m.max_count)
+            .fold(0usize, usize::saturating_add);
+        if !catalogue.modules.is_empty() && capacity < raw.min_modules {
+            problems.push((
+                map.find("min_modules"),
+                format!(
+                    "the module caps allow at most {capacity} modules, fewer than min_modules ({}): the catalogue describes no assembly",
+                    raw.min_modules
+                ),
+            ));
+        }
         if problems.is_empty() {
             let count = catalogue.count_assemblies(MAX_ASSEMBLIES + 1);
             if count > MAX_ASSEMBLIES {
@@ -380,7 +398,10 @@ impl Task {
             count: r.count,
             seed: r.seed,
         });
-        let total = raw.queries.len() + random.map_or(0, |r| r.count);
+        let total = raw
+            .queries
+            .len()
+            .saturating_add(random.map_or(0, |r| r.count));
         if total == 0 {
             report(
                 "queries",

@@ -87,7 +87,24 @@ fn read_records(dir: &Path, repair: bool) -> Result<Vec<AssemblyRecord>> {
     if repair && good.len() != text.len() {
         std::fs::write(&path, good)?;
     }
-    Ok(records)
+    // One record per assembly: a repeat must say the same (wall times aside).
+    records.sort_by_key(|r| r.assembly.id);
+    let mut unique: Vec<AssemblyRecord> = Vec::with_capacity(records.len());
+    for r in records {
+        match unique.last() {
+            Some(u) if u.assembly.id == r.assembly.id => {
+                if !same_result(u, &r) {
+                    bail!(
+                        "{}: assembly {} has two records that disagree",
+                        path.display(),
+                        r.assembly.id
+                    );
+                }
+            }
+            _ => unique.push(r),
+        }
+    }
+    Ok(unique)
 }
 
 /// What [`assemble`] produced.
@@ -220,6 +237,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
         records.extend(read_records(d, false)?);
     }
     records.sort_by_key(|r| r.assembly.id);
+    for w in records.windows(2) {
+        if w[0].assembly.id == w[1].assembly.id && !same_result(&w[0], &w[1]) {
+            bail!(
+                "assembly {} has records in two folders that disagree",
+                w[0].assembly.id
+            );
+        }
+    }
     records.dedup_by_key(|r| r.assembly.id);
     let expected = enumerate(&catalogue).len();
     if records.len() != expected {
@@ -232,6 +257,16 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
     std::fs::write(out.join(RUN), serde_json::to_string_pretty(&run)? + "\n")?;
     let prepared = PreparedTask::new(&task, &catalogue).map_err(anyhow::Error::msg)?;
     write_outputs(out, &prepared, &records, spec.seed, &run)
+}
+
+/// Whether two records of one assembly say the same, wall times aside.
+fn same_result(a: &AssemblyRecord, b: &AssemblyRecord) -> bool {
+    let strip = |r: &AssemblyRecord| {
+        let mut r = r.clone();
+        r.outcomes.iter_mut().for_each(|o| o.time_ms = 0.0);
+        r
+    };
+    strip(a) == strip(b)
 }
 
 fn front_entry(r: &AssemblyRecord, queries: usize) -> Value {

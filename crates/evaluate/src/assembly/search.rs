@@ -22,9 +22,12 @@ pub struct Assembly {
 }
 
 impl Assembly {
-    /// Its cost: the sum of its modules'.
+    /// Its cost: the sum of its modules', added in module-index order, so
+    /// that permutations of the same modules cost exactly the same.
     pub fn cost(&self, c: &Catalogue) -> f64 {
-        self.modules.iter().map(|&m| c.modules[m].cost).sum()
+        let mut sorted = self.modules.clone();
+        sorted.sort_unstable();
+        sorted.iter().map(|&m| c.modules[m].cost).sum()
     }
     /// Its reach: the sum of its links.
     pub fn reach(&self, c: &Catalogue) -> f64 {
@@ -62,6 +65,18 @@ pub(crate) fn for_each_sequence(c: &Catalogue, visit: &mut dyn FnMut(&[usize]) -
     ) -> bool {
         if seq.len() == len {
             return visit(seq);
+        }
+        // Not enough modules left under their caps to fill the sequence:
+        // nothing below (without this, caps below the length would walk
+        // every partial sequence for none).
+        let left: usize = c
+            .modules
+            .iter()
+            .zip(counts.iter())
+            .map(|(m, &n)| m.max_count.saturating_sub(n))
+            .fold(0usize, usize::saturating_add);
+        if left < len - seq.len() {
+            return true;
         }
         for m in 0..c.modules.len() {
             if counts[m] < c.modules[m].max_count {
@@ -343,7 +358,6 @@ impl<'t> PreparedTask<'t> {
         let robot = longest.robot(catalogue, base, scene.robot().self_collision);
         let config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
         let mut planner = Planner::new(scene, config).map_err(|e| e.to_string())?;
-        planner.share_classes(longest_reach);
         let mut queries = task.queries.clone();
         if let Some(r) = task.random_queries {
             let mut rng = ChaCha8Rng::seed_from_u64(r.seed);
@@ -373,6 +387,12 @@ impl<'t> PreparedTask<'t> {
                 queries.push(Query { start, goal });
             }
         }
+        // Every query's class searches, once, before any plan is timed.
+        let pairs: Vec<(planner::Point, planner::Point)> = queries
+            .iter()
+            .flat_map(|q| [(q.start, q.goal), (base, q.start), (base, q.goal)])
+            .collect();
+        planner.share_classes(longest_reach, &pairs);
         Ok(PreparedTask {
             task,
             catalogue,
@@ -393,7 +413,9 @@ impl<'t> PreparedTask<'t> {
             .iter()
             .map(|&m| self.catalogue.modules[m].length)
             .fold(0.0, f64::max);
-        let inner = (2.0 * longest - reach).max(0.0);
+        // Within the planner's goal tolerance of the inner circle counts.
+        let tolerance = planner::PAPER_GOAL_TOLERANCE * reach / 48.0;
+        let inner = (2.0 * longest - reach - tolerance).max(0.0);
         self.queries
             .iter()
             .map(|q| {
@@ -711,6 +733,19 @@ mod tests {
         // Nine pairs less "a-a".
         assert_eq!(all.len(), 8);
         assert!(all.iter().all(|a| a.modules != vec![0, 0]));
+    }
+
+    #[test]
+    fn regression_permutations_of_the_same_modules_cost_the_same() {
+        let mut c = catalogue([9, 9, 9], 3, 3);
+        for (m, cost) in c.modules.iter_mut().zip([0.1, 0.2, 0.3]) {
+            m.cost = cost;
+        }
+        let all = enumerate(&c);
+        let cost = |seq: &[usize]| all.iter().find(|a| a.modules == seq).unwrap().cost(&c);
+        // Summed in sequence order, 0.1 + 0.2 + 0.3 and 0.3 + 0.2 + 0.1 differ.
+        assert_eq!(cost(&[0, 1, 2]), cost(&[2, 1, 0]));
+        assert_eq!(cost(&[0, 1, 2]), cost(&[1, 2, 0]));
     }
 
     #[test]
