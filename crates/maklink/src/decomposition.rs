@@ -396,7 +396,7 @@ impl Decomposition {
             return Err(MaklinkError::TimeLimit);
         }
         builder.paper_pass();
-        if builder.non_convex > 0 && !builder.timed_out {
+        if builder.non_convex > 0 && !builder.out_of_time() {
             let second_pass = builder.fallback_candidates();
             builder.select(second_pass);
         }

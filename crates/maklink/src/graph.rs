@@ -104,9 +104,22 @@ impl VisibilityGraph {
                     late.store(true, Relaxed);
                     return Vec::new();
                 }
-                ((a + 1)..n)
-                    .filter(|&b| free_space.segment_is_free(&Segment::new(nodes[a], nodes[b])))
-                    .collect()
+                let mut row = Vec::new();
+                for b in (a + 1)..n {
+                    // A row of a large scene walks thousands of segments:
+                    // the deadline is looked at within it too.
+                    if b % 64 == 0
+                        && (late.load(Relaxed)
+                            || deadline.is_some_and(|d| std::time::Instant::now() > d))
+                    {
+                        late.store(true, Relaxed);
+                        return Vec::new();
+                    }
+                    if free_space.segment_is_free(&Segment::new(nodes[a], nodes[b])) {
+                        row.push(b);
+                    }
+                }
+                row
             })
             .collect();
         if late.into_inner() {

@@ -245,6 +245,12 @@ impl Planner<'_> {
         let mut rng = streams::certified(seed);
         let mut plan = Plan::new(robot.base, *query);
         let start_is_a_point = start.is_none();
+        // Out of time already (building the global planner took it all).
+        if deadline.is_some_and(|d| Instant::now() > d) {
+            plan.failure = Some(PlanFailure::TimeLimit);
+            plan.time = t0.elapsed();
+            return Ok(plan);
+        }
         let start = match start {
             Some(q) => q.to_vec(),
             None => match self.thorough_ik(

@@ -165,6 +165,9 @@ impl GlobalPlanner {
         let graph = VisibilityGraph::new_within(&decomposition, deadline).map_err(late)?;
         let homotopy =
             HomotopyContext::new(&scene.workspace(), obstacles).map_err(GppError::Homotopy)?;
+        if deadline.is_some_and(|d| Instant::now() > d) {
+            return Err(GppError::TimeLimit);
+        }
         Ok(GlobalPlanner {
             decomposition,
             graph,
