@@ -49,3 +49,46 @@ pub fn temp_dir(test: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("create temp dir");
     dir
 }
+
+/// The `configurations` of a plan printed by `hgpp plan --json`, as
+/// joint-angle lists.
+pub fn plan_configurations(plan: &serde_json::Value) -> Vec<Vec<f64>> {
+    plan["configurations"]
+        .as_array()
+        .expect("a plan has configurations")
+        .iter()
+        .map(|c| {
+            c.as_array()
+                .expect("a configuration is a list")
+                .iter()
+                .map(|a| a.as_f64().expect("an angle is a number"))
+                .collect()
+        })
+        .collect()
+}
+
+/// Writes a scene file of `obstacles` in `workspace` with the RON texts of
+/// `robot` and `query`, in the test's folder; its path.
+pub fn write_scene(
+    test: &str,
+    workspace: &geometry::Workspace,
+    obstacles: &[geometry::Polygon],
+    robot: &str,
+    query: &str,
+) -> std::path::PathBuf {
+    let mut text = format!(
+        "(name: \"{test}\", workspace: (width: {}, height: {}), obstacles: [",
+        workspace.width, workspace.height
+    );
+    for o in obstacles {
+        text.push('[');
+        for v in o.vertices() {
+            text.push_str(&format!("({}, {}),", v.x, v.y));
+        }
+        text.push_str("],");
+    }
+    text.push_str(&format!("], robot: {robot}, query: {query})"));
+    let file = temp_dir(test).join("scene.ron");
+    std::fs::write(&file, text).unwrap();
+    file
+}

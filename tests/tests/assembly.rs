@@ -33,6 +33,22 @@ fn assemble(out: &std::path::Path, extra: &[&str]) -> Value {
     serde_json::from_str(&o.stdout).unwrap()
 }
 
+/// `hgpp assemble TASK --catalogue CATALOGUE --out OUT`, as it exits.
+fn assemble_into(
+    task: &str,
+    catalogue: &std::path::Path,
+    out: &std::path::Path,
+) -> hgpp_tests::Outcome {
+    hgpp(&[
+        "assemble",
+        task,
+        "--catalogue",
+        catalogue.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
 fn ranking(dir: &std::path::Path) -> String {
     let s: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
@@ -205,14 +221,7 @@ fn bad_catalogues_and_shards_are_clear_errors() {
     )
     .unwrap();
     let task = example("task.ron");
-    let o = hgpp(&[
-        "assemble",
-        &task,
-        "--catalogue",
-        bad.to_str().unwrap(),
-        "--out",
-        dir.join("o").to_str().unwrap(),
-    ]);
+    let o = assemble_into(&task, &bad, &dir.join("o"));
     assert_eq!(o.status, 1);
     assert!(
         o.stderr.contains("bad.ron:3:") && o.stderr.contains("module 0: the length"),
@@ -259,14 +268,7 @@ fn regression_hostile_catalogues_and_tasks_are_refused_at_once() {
         ),
     )
     .unwrap();
-    let o = hgpp(&[
-        "assemble",
-        &task,
-        "--catalogue",
-        caps.to_str().unwrap(),
-        "--out",
-        dir.join("o").to_str().unwrap(),
-    ]);
+    let o = assemble_into(&task, &caps, &dir.join("o"));
     assert_eq!(o.status, 1);
     assert!(o.stderr.contains("describes no assembly"), "{}", o.stderr);
     let costly = dir.join("costly.ron");
@@ -275,14 +277,7 @@ fn regression_hostile_catalogues_and_tasks_are_refused_at_once() {
         "(modules: [(name: \"a\", length: 9.0, cost: 1e308)], min_modules: 4, max_modules: 4)",
     )
     .unwrap();
-    let o = hgpp(&[
-        "assemble",
-        &task,
-        "--catalogue",
-        costly.to_str().unwrap(),
-        "--out",
-        dir.join("o").to_str().unwrap(),
-    ]);
+    let o = assemble_into(&task, &costly, &dir.join("o"));
     assert_eq!(o.status, 1);
     assert!(
         o.stderr.contains("module 0: the cost must be in"),

@@ -8,23 +8,13 @@ use hgpp_tests::{hgpp, scene};
 /// Writes the scene of `obstacles` with a six-link arm at a corridor
 /// crossing of `fixtures::jittered_grid` and its usual query.
 fn write_grid_scene(test: &str, workspace: &Workspace, obstacles: &[Polygon]) -> String {
-    let mut text = format!(
-        "(name: \"{test}\", workspace: (width: {}, height: {}), obstacles: [",
-        workspace.width, workspace.height
+    let file = hgpp_tests::write_scene(
+        test,
+        workspace,
+        obstacles,
+        "(base: (14.5, 14.5), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0])",
+        "Some((start: (14.5, 38.5), goal: (38.5, 14.5)))",
     );
-    for o in obstacles {
-        text.push('[');
-        for v in o.vertices() {
-            text.push_str(&format!("({}, {}),", v.x, v.y));
-        }
-        text.push_str("],");
-    }
-    text.push_str(
-        "], robot: (base: (14.5, 14.5), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0]), \
-         query: Some((start: (14.5, 38.5), goal: (38.5, 14.5))))",
-    );
-    let file = hgpp_tests::temp_dir(test).join("scene.ron");
-    std::fs::write(&file, text).unwrap();
     file.to_str().unwrap().to_owned()
 }
 

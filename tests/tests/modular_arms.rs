@@ -5,11 +5,12 @@
 //! free ones the shorter way round), sampled every 0.05°, keeping each
 //! capsule clear of walls, obstacles and the arm's other links.
 
+use fixtures::joint_motion_samples_within as samples;
 use geometry::{Point, Polygon, Segment, pt, segment_distance};
-use hgpp_tests::{hgpp, root, temp_dir};
+use hgpp_tests::{hgpp, plan_configurations as configurations, root, temp_dir};
 use planner::Scene;
 use serde_json::Value;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 /// The bundled modular arm: widths 0.8 to 0.4, limits ±2.6 but the first
 /// joint, self-collision on.
@@ -65,48 +66,6 @@ fn arm_is_free(scene: &Scene, arm: &[Point], radii: &[f64]) -> Result<(), String
         }
     }
     Ok(())
-}
-
-/// The motion from `a` to `b` sampled every `step_deg` of the largest joint
-/// change: limited joints (limit below π) the direct way, free ones the
-/// shorter way round.
-fn samples(a: &[f64], b: &[f64], limits: &[f64], step_deg: f64) -> Vec<Vec<f64>> {
-    let d: Vec<f64> = a
-        .iter()
-        .zip(b)
-        .zip(limits)
-        .map(|((x, y), &l)| {
-            if l < PI {
-                y - x
-            } else {
-                let d = (y - x).rem_euclid(TAU);
-                if d > PI { d - TAU } else { d }
-            }
-        })
-        .collect();
-    let largest = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let n = ((largest / step_deg.to_radians()).ceil() as usize).max(1);
-    (0..=n)
-        .map(|i| {
-            let t = i as f64 / n as f64;
-            a.iter().zip(&d).map(|(x, dx)| x + t * dx).collect()
-        })
-        .collect()
-}
-
-fn configurations(plan: &Value) -> Vec<Vec<f64>> {
-    plan["configurations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| {
-            c.as_array()
-                .unwrap()
-                .iter()
-                .map(|a| a.as_f64().unwrap())
-                .collect()
-        })
-        .collect()
 }
 
 /// The scene's widths and limits as this file reads them from the RON text,

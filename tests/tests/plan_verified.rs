@@ -3,7 +3,7 @@
 //! with the planner's bookkeeping.
 
 use geometry::{Point, Polygon, Segment, SweptRegion, Workspace, pt};
-use hgpp_tests::{hgpp, scene};
+use hgpp_tests::{hgpp, plan_configurations as configurations, scene, write_scene};
 use planner::Scene;
 use serde_json::Value;
 
@@ -45,22 +45,6 @@ fn assert_interpolation_free(scene: &Scene, base: Point, configs: &[Vec<f64>], s
             }
         }
     }
-}
-
-/// The plan's configurations, as joint-angle lists.
-fn configurations(plan: &Value) -> Vec<Vec<f64>> {
-    plan["configurations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| {
-            c.as_array()
-                .unwrap()
-                .iter()
-                .map(|a| a.as_f64().unwrap())
-                .collect()
-        })
-        .collect()
 }
 
 fn point(v: &Value) -> Point {
@@ -582,32 +566,6 @@ fn grid_scene(test: &str, k: usize) -> std::path::PathBuf {
     let robot = "(base: (5.0, 5.0), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0])";
     let query = "Some((start: (6.0, 30.0), goal: (35.0, 35.0)))";
     write_scene(test, &Workspace::new(size, size), &obstacles, robot, query)
-}
-
-/// Writes a scene file of `obstacles` in `workspace` with the RON texts of
-/// `robot` and `query`, in the test's folder; its path.
-fn write_scene(
-    test: &str,
-    workspace: &Workspace,
-    obstacles: &[Polygon],
-    robot: &str,
-    query: &str,
-) -> std::path::PathBuf {
-    let mut text = format!(
-        "(name: \"{test}\", workspace: (width: {}, height: {}), obstacles: [",
-        workspace.width, workspace.height
-    );
-    for o in obstacles {
-        text.push('[');
-        for v in o.vertices() {
-            text.push_str(&format!("({}, {}),", v.x, v.y));
-        }
-        text.push_str("],");
-    }
-    text.push_str(&format!("], robot: {robot}, query: {query})"));
-    let file = hgpp_tests::temp_dir(test).join("scene.ron");
-    std::fs::write(&file, text).unwrap();
-    file
 }
 
 #[test]

@@ -93,6 +93,8 @@ pub use lmp::{
     LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,
 };
 pub use plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
-pub use scene::{MAX_COORDINATE, MAX_SCENE_BYTES, Query, Robot, Scene, SceneError, SceneProblem};
+pub use scene::{
+    MAX_COORDINATE, MAX_SCENE_BYTES, Query, Robot, Scene, SceneError, SceneProblem, read_input_text,
+};
 pub use source_map::{Position, SourceMap};
 pub use svg::{escape as escape_xml, render_scene};

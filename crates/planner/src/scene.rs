@@ -403,32 +403,13 @@ impl Scene {
     /// At most [`MAX_SCENE_BYTES`] are read: a longer file (or a device
     /// such as `/dev/zero`) is an error, not a read until memory runs out.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
-        use std::io::Read;
         let path = path.as_ref();
-        let fail = |message: String| SceneError {
+        let text = read_input_text(path).map_err(|message| SceneError {
             file: Some(path.to_path_buf()),
             problems: vec![SceneProblem {
                 position: None,
                 message,
             }],
-        };
-        let file =
-            std::fs::File::open(path).map_err(|e| fail(format!("cannot read the file: {e}")))?;
-        let mut bytes = Vec::new();
-        file.take(MAX_SCENE_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(|e| fail(format!("cannot read the file: {e}")))?;
-        if bytes.len() as u64 > MAX_SCENE_BYTES {
-            return Err(fail(format!(
-                "the file is larger than {} MiB, the most a scene may be",
-                MAX_SCENE_BYTES >> 20
-            )));
-        }
-        let text = String::from_utf8(bytes).map_err(|e| {
-            fail(format!(
-                "the file is not UTF-8 text (byte {} is invalid)",
-                e.utf8_error().valid_up_to()
-            ))
         })?;
         Scene::parse(&text, path)
     }
@@ -595,6 +576,30 @@ pub const MAX_LINKS: usize = 1000;
 
 /// The longest scene name, in characters.
 pub const MAX_NAME_CHARS: usize = 200;
+
+/// Reads the text of an input file (a scene, or another RON file validated
+/// the same way): at most [`MAX_SCENE_BYTES`], and UTF-8. The error says
+/// why not, without the file's name (the caller names it).
+pub fn read_input_text(path: &Path) -> Result<String, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SCENE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read the file: {e}"))?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(format!(
+            "the file is larger than {} MiB, the most an input file may be",
+            MAX_SCENE_BYTES >> 20
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "the file is not UTF-8 text (byte {} is invalid)",
+            e.utf8_error().valid_up_to()
+        )
+    })
+}
 
 /// The largest scene file [`Scene::load`] reads, in bytes (16 MiB: a
 /// thousand-obstacle scene is well under 1 MiB).

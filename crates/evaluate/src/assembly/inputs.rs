@@ -5,7 +5,7 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use planner::{MAX_SCENE_BYTES, Point, Position, Query, Scene, SourceMap};
+use planner::{Point, Position, Query, Scene, SourceMap};
 use serde::Deserialize;
 
 /// One standard module: a link and the joint at its base.
@@ -105,27 +105,9 @@ pub const MAX_QUERIES: usize = 10_000;
 pub const MAX_COST: f64 = 1e12;
 
 fn read_text(path: &Path) -> Result<String, InputError> {
-    use std::io::Read;
-    let fail = |message: String| InputError {
+    planner::read_input_text(path).map_err(|message| InputError {
         file: path.to_path_buf(),
         problems: vec![(None, message)],
-    };
-    let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot read the file: {e}")))?;
-    let mut bytes = Vec::new();
-    file.take(MAX_SCENE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| fail(format!("cannot read the file: {e}")))?;
-    if bytes.len() as u64 > MAX_SCENE_BYTES {
-        return Err(fail(format!(
-            "the file is larger than {} MiB",
-            MAX_SCENE_BYTES >> 20
-        )));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        fail(format!(
-            "the file is not UTF-8 text (byte {} is invalid)",
-            e.utf8_error().valid_up_to()
-        ))
     })
 }
 
