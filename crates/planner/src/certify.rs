@@ -9,8 +9,12 @@
 //! `M_k = Σ_{i ≤ k} |Δθ_i| · R_ik`, where `R_ik = l_i + … + l_k` bounds the
 //! distance from joint i to any point of link k in every configuration. No
 //! point of link k can then travel `c_k` before `t + c_k / M_k`, so the
-//! motion is free up to `t + min_k c_k / M_k` (for a pair of links, the sum of
-//! their speeds against their distance). It advances by that step until it
+//! motion is free up to `t + min_k c_k / M_k` (for a pair of links j < k,
+//! the speed of link k relative to link j, which only the joints between
+//! them cause, against their distance). A folded chain's points are much
+//! nearer its joints than `R_ik`: a second bound takes the distances at t
+//! and how fast they can grow over the step (see `SpeedBounds`), and the
+//! step is the longer of the two. It advances by that step until it
 //! passes t = 1; if the step falls below [`MIN_STEP`] (the motion grazes an
 //! obstacle) or more than [`MAX_STEPS`] are needed, the motion is not
 //! certified.
@@ -81,14 +85,6 @@ pub fn certify_motion(
     let a: Vec<f64> = a.iter().map(|&x| wrap(x)).collect();
     let a = a.as_slice();
     let deltas = robot.joint_steps(a, b);
-    // Speed bound of each link: Σ_{i ≤ k} |Δθ_i| · (l_i + … + l_k).
-    let speed: Vec<f64> = (0..n)
-        .map(|k| {
-            (0..=k)
-                .map(|i| deltas[i].abs() * robot.links[i..=k].iter().sum::<f64>())
-                .sum()
-        })
-        .collect();
     let mut angles = a.to_vec();
     let mut points: Vec<Point> = Vec::with_capacity(n + 1);
     // A colliding end, or a colliding configuration halfway, is the common
@@ -114,6 +110,7 @@ pub fn certify_motion(
     if collides_at(0.0, &mut angles, &mut points) {
         return collision(0);
     }
+    let mut bounds = SpeedBounds::new(robot, &deltas);
     let options = checker.options();
     // The checker's thin-link tests are fuzzy by a few EPS (inflated boxes,
     // near-collinear touching), so each link's margin is its radius and 4 EPS.
@@ -144,6 +141,7 @@ pub fn certify_motion(
             }
             robot.joint_points_into(&angles, &mut points);
         }
+        bounds.moved();
         let remaining = 1.0 - t;
         for (b, end) in until.iter_mut().enumerate() {
             if *end > t {
@@ -167,9 +165,9 @@ pub fn certify_motion(
                 };
                 // Obstacles farther than this link can travel in the rest
                 // of the motion need no exact distance.
-                let reach = speed[k] * remaining + margin;
+                let reach = bounds.straight[k] * remaining + margin;
                 let obstacle = checker.obstacles().segment_clearance(&link, reach + 1.0);
-                (wall.min(obstacle) - margin, speed[k])
+                (wall.min(obstacle) - margin, bounds.link(k, &points))
             } else {
                 let (j, k) = pairs[b - n];
                 let d = geometry::segment_distance(
@@ -178,14 +176,10 @@ pub fn certify_motion(
                 ) - checker.link_radius(j)
                     - checker.link_radius(k)
                     - EPS;
-                (d, speed[j] + speed[k])
+                (d, bounds.pair(j, k, &points))
             };
             min_clearance = min_clearance.min(c);
-            let step = if speed > 0.0 {
-                c / speed
-            } else {
-                f64::INFINITY
-            };
+            let step = speed.step(c);
             if step.is_nan() || step < MIN_STEP || c <= 0.0 {
                 // The motion grazes an obstacle here (or the bound is lost).
                 return MotionCertificate {
@@ -211,6 +205,156 @@ pub fn certify_motion(
         certified: false,
         min_clearance,
         steps: budget,
+    }
+}
+
+/// A bound on how fast the points of a link (or of one link relative to
+/// another) move with t, over a step of t from the current configuration.
+#[derive(Clone, Copy, Debug)]
+struct Speed {
+    /// Valid over the whole motion: the straight-arm worst case.
+    straight: f64,
+    /// Valid at the current t, from the arm's shape there.
+    now: f64,
+    /// How fast `now` can grow with t.
+    growth: f64,
+}
+
+impl Speed {
+    /// The longest step of t over which points no faster than this travel
+    /// at most `c`: `c / straight`, or the root h of
+    /// `now · h + growth · h² / 2 = c` (the distance the linearly growing
+    /// bound allows), whichever is longer (both are bounds).
+    fn step(self, c: f64) -> f64 {
+        let straight = if self.straight > 0.0 {
+            c / self.straight
+        } else {
+            f64::INFINITY
+        };
+        let shaped = if self.growth > 0.0 {
+            2.0 * c / (self.now + (self.now * self.now + 2.0 * self.growth * c).sqrt())
+        } else if self.now > 0.0 {
+            c / self.now
+        } else {
+            f64::INFINITY
+        };
+        straight.max(shaped)
+    }
+}
+
+/// The speed bounds of one motion, whose joints turn at the constant rates
+/// `Δθ_i` (relative angles, so turning joint i turns everything beyond it
+/// about joint point p_i).
+///
+/// A point P of link k moves at `|dP/dt| ≤ Σ_{i ≤ k} |Δθ_i| · |P − p_i|`,
+/// and `|P − p_i| ≤ D_ik = max(|p_k − p_i|, |p_{k+1} − p_i|)` (distance to a
+/// point is convex along the link). `D_ik ≤ L_ik = l_i + … + l_k` always
+/// (the straight arm, the bound for the whole motion); at the current
+/// configuration `D_ik` is usually much smaller for a folded chain. It can
+/// grow only as the joints between i and k turn: `|p_j − p_i|` changes at
+/// most at `Σ_{i < m < j} |Δθ_m| · |p_j − p_m|` (joint i and those before it
+/// turn p_j about p_i or turn both rigidly), so `D_ik` grows at most at
+/// `S_ik = Σ_{i < m ≤ k} |Δθ_m| · L_mk`, and over a step h from t the speed
+/// of link k is at most `Σ_i |Δθ_i| (D_ik(t) + h S_ik)`.
+///
+/// Two links j < k move relative to each other only by the joints between
+/// them: in link j's frame the joints up to j turn nothing, so link k's
+/// points move at most at `Σ_{j < i ≤ k} |Δθ_i| · |P − p_i|`, which bounds
+/// how fast their distance changes (no longer the sum of both links' speeds).
+struct SpeedBounds {
+    n: usize,
+    /// |Δθ_i|.
+    rate: Vec<f64>,
+    /// Link k's speed over the whole motion, `Σ_{i ≤ k} |Δθ_i| L_ik`.
+    straight: Vec<f64>,
+    /// `[k * n + i]`: `Σ_{i ≤ m ≤ k} |Δθ_m| L_mk`, the straight-arm bound of
+    /// link k's speed from joints i to k.
+    straight_from: Vec<f64>,
+    /// `[k * n + i]`: `Σ_{i ≤ m ≤ k} |Δθ_m| S_mk`.
+    growth_from: Vec<f64>,
+    /// `[k * n + i]`: `Σ_{i ≤ m ≤ k} |Δθ_m| min(D_mk + EPS, L_mk)` at the
+    /// current t, for the links whose `fresh[k]` is set.
+    now_from: Vec<f64>,
+    fresh: Vec<bool>,
+    lengths: Vec<f64>,
+}
+
+impl SpeedBounds {
+    fn new(robot: &Robot, deltas: &[f64]) -> Self {
+        let n = robot.dof();
+        let rate: Vec<f64> = deltas.iter().map(|d| d.abs()).collect();
+        let mut straight_from = vec![0.0; n * n];
+        let mut growth_from = vec![0.0; n * n];
+        for k in 0..n {
+            // Down from joint k: L_mk, S_mk and the sums from m to k.
+            let (mut length, mut s, mut straight, mut growth) = (0.0, 0.0, 0.0, 0.0);
+            for m in (0..=k).rev() {
+                if m < k {
+                    // S_mk = S_(m+1)k + |Δθ_(m+1)| L_(m+1)k.
+                    s += rate[m + 1] * length;
+                }
+                length += robot.links[m];
+                straight += rate[m] * length;
+                growth += rate[m] * s;
+                straight_from[k * n + m] = straight;
+                growth_from[k * n + m] = growth;
+            }
+        }
+        let straight = (0..n).map(|k| straight_from[k * n]).collect();
+        SpeedBounds {
+            n,
+            rate,
+            straight,
+            straight_from,
+            growth_from,
+            now_from: vec![0.0; n * n],
+            fresh: vec![false; n],
+            lengths: robot.links.clone(),
+        }
+    }
+
+    /// The arm moved: the shape bounds must be taken again.
+    fn moved(&mut self) {
+        self.fresh.fill(false);
+    }
+
+    /// The sums of `now_from` for link k at the configuration `points`.
+    fn refresh(&mut self, k: usize, points: &[Point]) {
+        if self.fresh[k] {
+            return;
+        }
+        let n = self.n;
+        let (near, far) = (points[k], points[k + 1]);
+        let (mut length, mut now) = (0.0, 0.0);
+        for m in (0..=k).rev() {
+            length += self.lengths[m];
+            let p = points[m];
+            let d = (near - p).norm().max((far - p).norm()) + EPS;
+            now += self.rate[m] * d.min(length);
+            self.now_from[k * n + m] = now;
+        }
+        self.fresh[k] = true;
+    }
+
+    /// Link k's speed against the fixed walls and obstacles.
+    fn link(&mut self, k: usize, points: &[Point]) -> Speed {
+        self.from(0, k, points)
+    }
+
+    /// How fast links j < k can approach each other.
+    fn pair(&mut self, j: usize, k: usize, points: &[Point]) -> Speed {
+        self.from(j + 1, k, points)
+    }
+
+    /// The speed of link k's points from joints i to k.
+    fn from(&mut self, i: usize, k: usize, points: &[Point]) -> Speed {
+        self.refresh(k, points);
+        let at = k * self.n + i;
+        Speed {
+            straight: self.straight_from[at],
+            now: self.now_from[at],
+            growth: self.growth_from[at],
+        }
     }
 }
 
@@ -240,6 +384,121 @@ mod tests {
         assert!(cert.certified, "{cert:?}");
         assert!(cert.steps < 10, "{cert:?}");
         assert!(cert.min_clearance > 1.0, "{cert:?}");
+    }
+
+    /// The shape bounds against the motion itself: over random steps from
+    /// random folded configurations of a 30-link chain, no point of a link
+    /// moves farther than its bound allows (against the fixed world, and
+    /// relative to every non-adjacent link, in that link's frame), and they
+    /// are much tighter than the straight-arm bounds.
+    #[test]
+    fn the_shape_speed_bounds_hold_over_a_step_for_long_folded_chains() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let n: usize = 30;
+        let (mut shaped, mut straight) = (0.0, 0.0);
+        for _ in 0..40 {
+            let links: Vec<f64> = (0..n).map(|_| rng.random_range(0.02..0.05)).collect();
+            let robot = Robot::new(pt(0.0, 0.0), links);
+            // Random shapes, and zigzags folded nearly flat (which unfold
+            // fastest: their shape bound must grow).
+            let a: Vec<f64> = if rng.random_bool(0.5) {
+                (0..n).map(|_| rng.random_range(-3.0..3.0)).collect()
+            } else {
+                (0..n)
+                    .map(|k| if k % 2 == 0 { 3.1 } else { -3.1 })
+                    .collect()
+            };
+            let spread = rng.random_range(0.01..1.5);
+            let d: Vec<f64> = (0..n).map(|_| rng.random_range(-spread..spread)).collect();
+            let at = |t: f64| -> Vec<Point> {
+                let q: Vec<f64> = a.iter().zip(&d).map(|(x, dx)| x + t * dx).collect();
+                robot.joint_points(&q)
+            };
+            // Points of link k at link parameter u, in the frame of link
+            // j's far joint and heading (the world's with j = None).
+            let local = |p: &[Point], t: f64, j: Option<usize>, k: usize, u: f64| -> Point {
+                let x = p[k] + (p[k + 1] - p[k]) * u;
+                let Some(j) = j else { return x };
+                let heading: f64 = (0..=j).map(|i| a[i] + t * d[i]).sum();
+                let (s, c) = heading.sin_cos();
+                let v = x - p[j + 1];
+                pt(c * v.x + s * v.y, -s * v.x + c * v.y)
+            };
+            let t0 = rng.random_range(0.0..0.7);
+            let p0 = at(t0);
+            let mut bounds = SpeedBounds::new(&robot, &d);
+            bounds.moved();
+            for k in 0..n {
+                for j in std::iter::once(None).chain((0..k.saturating_sub(1)).map(Some)) {
+                    let speed = match j {
+                        None => bounds.link(k, &p0),
+                        Some(j) => bounds.pair(j, k, &p0),
+                    };
+                    shaped += speed.now;
+                    straight += speed.straight;
+                    for h in [1e-3, 1e-2, 0.03, 0.1, 0.3] {
+                        let p1 = at(t0 + h);
+                        let allowed =
+                            (speed.now * h + speed.growth * h * h / 2.0).min(speed.straight * h);
+                        // The lemma behind it: Σ |Δθ_i| · |P − p_i| at t0 + h
+                        // (joints from the first one that moves link k
+                        // against j) is within the bound that grows with h.
+                        let first = j.map_or(0, |j| j + 1);
+                        for u in [0.0, 0.3, 0.7, 1.0] {
+                            let x = p1[k] + (p1[k + 1] - p1[k]) * u;
+                            let lever: f64 =
+                                (first..=k).map(|i| d[i].abs() * (x - p1[i]).norm()).sum();
+                            assert!(
+                                lever <= speed.now + speed.growth * h + 1e-12,
+                                "link {k} against {j:?}: speed {lever} > {} at {h}",
+                                speed.now + speed.growth * h
+                            );
+                        }
+                        for u in [0.0, 0.3, 0.7, 1.0] {
+                            let moved =
+                                (local(&p1, t0 + h, j, k, u) - local(&p0, t0, j, k, u)).norm();
+                            assert!(
+                                moved <= allowed + 1e-12,
+                                "link {k} against {j:?}: moved {moved} > {allowed} in {h}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(shaped < 0.5 * straight, "{shaped} against {straight}");
+    }
+
+    /// A folded 30-link arm in an empty world moving a little: certified in
+    /// far fewer steps than the straight-arm bounds needed.
+    #[test]
+    fn a_folded_long_arm_certifies_in_few_steps() {
+        let n = 30;
+        let s = Scene::new(
+            "folded",
+            Workspace::new(40.0, 40.0),
+            vec![],
+            Robot::new(pt(20.0, 20.0), vec![0.5; n]),
+            None,
+        )
+        .unwrap();
+        let c = CollisionChecker::new(
+            &s,
+            CollisionOptions {
+                self_collision: true,
+                ..CollisionOptions::default()
+            },
+        );
+        // A zigzag: alternate links nearly fold back.
+        let a: Vec<f64> = (0..n)
+            .map(|k| if k % 2 == 0 { 2.6 } else { -2.6 })
+            .collect();
+        let b: Vec<f64> = a.iter().map(|x| x + 0.05).collect();
+        let cert = certify_motion(s.robot(), &c, &a, &b);
+        assert!(cert.certified, "{cert:?}");
+        // 83 steps with the straight-arm bounds alone, 16 with the shape bounds.
+        assert!(cert.steps < 40, "{cert:?}");
     }
 
     #[test]
