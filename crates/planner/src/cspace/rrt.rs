@@ -334,8 +334,10 @@ pub fn rrt_connect<R: Rng + ?Sized>(
             }
         }
         // A new goal root now and then (always while there is none), less
-        // often as the goal tree grows: sampling one can cost milliseconds.
-        let every = 16 << outcome.goals.min(6);
+        // often with every attempt, found or not: sampling one can cost
+        // milliseconds, and where the quick IK finds nothing (a long arm's
+        // goal in a corridor) retrying at a fixed rate took most of the time.
+        let every = 16 << goal_attempts.min(6);
         if outcome.goals < config.max_goals.max(1) && (goal_tree.len() == 0 || it % every == 0) {
             goal_attempts += 1;
             if let Some(q) = goal(rng) {
