@@ -369,7 +369,14 @@ impl Planner<'_> {
                     }
                     None => {
                         // The fallback grows from every configuration reached.
-                        let guide = classes.first().map(|c| c.path.as_slice());
+                        // Guided by the first class's path, except for long
+                        // arms: on the 30-link corridor (10 s, seeds 5 to
+                        // 14) the guided search solved 2 of 10 seeds, the
+                        // unguided one 9 (docs/performance.md).
+                        let guide = classes
+                            .first()
+                            .filter(|_| robot.dof() < LONG_ARM_LINKS)
+                            .map(|c| c.path.as_slice());
                         let out = rrt_connect(
                             robot,
                             &checker,
