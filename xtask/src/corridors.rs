@@ -27,8 +27,10 @@ pub struct CorridorArgs {
     /// Time limit per run, seconds.
     #[arg(long, default_value_t = 10.0)]
     time_limit: f64,
-    /// Iterations of the c-space search per run.
-    #[arg(long, default_value_t = 200_000)]
+    /// Iterations of the c-space search per run: a cap above what the time
+    /// limit allows (OMPL's planners have none), so that the limit decides.
+    /// At 200,000 the 30-link arm's last seeds stopped after 2 to 3 s.
+    #[arg(long, default_value_t = 1_000_000)]
     iterations: usize,
     /// Worker threads (default: one per core).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
