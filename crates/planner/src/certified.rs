@@ -222,8 +222,8 @@ impl Planner<'_> {
         match near {
             None => candidates.next(),
             Some(near) => candidates.min_by(|a, b| {
-                crate::cspace::rrt::distance(robot, near, a)
-                    .total_cmp(&crate::cspace::rrt::distance(robot, near, b))
+                crate::cspace::metric::distance(robot, near, a)
+                    .total_cmp(&crate::cspace::metric::distance(robot, near, b))
             }),
         }
     }

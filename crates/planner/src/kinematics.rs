@@ -5,6 +5,7 @@
 
 use geometry::Point;
 
+pub use crate::angles::{angle_difference, wrap};
 use crate::scene::Robot;
 
 impl Robot {
@@ -108,27 +109,6 @@ impl Robot {
         let mut tip = self.base;
         self.walk_joints(angles, |_, p| tip = p);
         tip
-    }
-}
-
-/// The smallest signed difference `b − a` of two angles, in `(−π, π]`.
-pub fn angle_difference(a: f64, b: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let d = (b - a).rem_euclid(tau);
-    if d > std::f64::consts::PI { d - tau } else { d }
-}
-
-/// `x` wrapped into `[-π, π)`.
-pub fn wrap(x: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    if (-PI..PI).contains(&x) {
-        x
-    } else if (PI..3.0 * PI).contains(&x) {
-        x - TAU
-    } else if (-3.0 * PI..-PI).contains(&x) {
-        x + TAU
-    } else {
-        (x + PI).rem_euclid(TAU) - PI
     }
 }
 

@@ -61,6 +61,7 @@
 //! - [`render_scene`], [`graph_figure`], [`plan_figure`], [`plan_html`]: SVG
 //!   and HTML; [`escape_xml`] for callers that draw their own.
 
+mod angles;
 mod certified;
 mod certify;
 mod collision;

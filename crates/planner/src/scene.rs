@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use geometry::{Location, ObstacleSet, Point, Polygon, PolygonError, Workspace, polygons_overlap};
 use serde::Deserialize;
 
-use crate::kinematics::wrap;
+use crate::angles::wrap;
 use crate::source_map::{Position, SourceMap};
 
 /// A validated scene: valid by construction. The only ways to make one are

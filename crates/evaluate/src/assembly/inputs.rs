@@ -301,7 +301,7 @@ impl Catalogue {
     /// How many assemblies the catalogue describes, counting up to `cap`.
     pub fn count_assemblies(&self, cap: usize) -> usize {
         let mut count = 0usize;
-        super::search::for_each_sequence(self, &mut |_| {
+        for_each_sequence(self, &mut |_| {
             count += 1;
             count < cap
         });
@@ -428,6 +428,54 @@ impl Task {
                 file: path.to_path_buf(),
                 problems,
             }),
+        }
+    }
+}
+
+/// Calls `visit` with every module sequence of the catalogue, in id order,
+/// until it returns `false`. (Recursion depth: at most
+/// [`MAX_MODULES`], checked on loading.)
+pub(crate) fn for_each_sequence(c: &Catalogue, visit: &mut dyn FnMut(&[usize]) -> bool) {
+    fn extend(
+        c: &Catalogue,
+        len: usize,
+        seq: &mut Vec<usize>,
+        counts: &mut [usize],
+        visit: &mut dyn FnMut(&[usize]) -> bool,
+    ) -> bool {
+        if seq.len() == len {
+            return visit(seq);
+        }
+        // Not enough modules left under their caps to fill the sequence:
+        // nothing below (without this, caps below the length would walk
+        // every partial sequence for none).
+        let left: usize = c
+            .modules
+            .iter()
+            .zip(counts.iter())
+            .map(|(m, &n)| m.max_count.saturating_sub(n))
+            .fold(0usize, usize::saturating_add);
+        if left < len - seq.len() {
+            return true;
+        }
+        for m in 0..c.modules.len() {
+            if counts[m] < c.modules[m].max_count {
+                counts[m] += 1;
+                seq.push(m);
+                let go_on = extend(c, len, seq, counts, visit);
+                seq.pop();
+                counts[m] -= 1;
+                if !go_on {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+    let mut counts = vec![0; c.modules.len()];
+    for len in c.min_modules..=c.max_modules.min(MAX_MODULES) {
+        if !extend(c, len, &mut Vec::with_capacity(len), &mut counts, visit) {
+            return;
         }
     }
 }

@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use super::inputs::{Catalogue, Task};
+use super::inputs::{Catalogue, Task, for_each_sequence};
 
 /// One assembly: an ordered sequence of modules, base first.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,54 +49,6 @@ impl Assembly {
             .with_thickness(self.modules.iter().map(|k| m(k).thickness).collect())
             .with_joint_limits(self.modules.iter().map(|k| m(k).joint_limit).collect())
             .with_self_collision(self_collision)
-    }
-}
-
-/// Calls `visit` with every module sequence of the catalogue, in id order,
-/// until it returns `false`. (Recursion depth: at most
-/// [`MAX_MODULES`](super::inputs::MAX_MODULES), checked on loading.)
-pub(crate) fn for_each_sequence(c: &Catalogue, visit: &mut dyn FnMut(&[usize]) -> bool) {
-    fn extend(
-        c: &Catalogue,
-        len: usize,
-        seq: &mut Vec<usize>,
-        counts: &mut [usize],
-        visit: &mut dyn FnMut(&[usize]) -> bool,
-    ) -> bool {
-        if seq.len() == len {
-            return visit(seq);
-        }
-        // Not enough modules left under their caps to fill the sequence:
-        // nothing below (without this, caps below the length would walk
-        // every partial sequence for none).
-        let left: usize = c
-            .modules
-            .iter()
-            .zip(counts.iter())
-            .map(|(m, &n)| m.max_count.saturating_sub(n))
-            .fold(0usize, usize::saturating_add);
-        if left < len - seq.len() {
-            return true;
-        }
-        for m in 0..c.modules.len() {
-            if counts[m] < c.modules[m].max_count {
-                counts[m] += 1;
-                seq.push(m);
-                let go_on = extend(c, len, seq, counts, visit);
-                seq.pop();
-                counts[m] -= 1;
-                if !go_on {
-                    return false;
-                }
-            }
-        }
-        true
-    }
-    let mut counts = vec![0; c.modules.len()];
-    for len in c.min_modules..=c.max_modules.min(super::inputs::MAX_MODULES) {
-        if !extend(c, len, &mut Vec::with_capacity(len), &mut counts, visit) {
-            return;
-        }
     }
 }
 

@@ -222,7 +222,7 @@ pub fn path_ik(
     left_first: bool,
 ) -> Option<Vec<f64>> {
     let n = robot.dof();
-    let cum = super::rrt::cumulative_lengths(path);
+    let cum = super::path::cumulative_lengths(path);
     let total = *cum.last()?;
     let reach = robot.reach();
     if path.len() < 2 || total.is_nan() || total <= 0.0 || total > reach {
@@ -233,8 +233,8 @@ pub fn path_ik(
     let half_width = |l: f64| 0.5 * l * (1.0 - cos_a * cos_a).max(0.0).sqrt();
     let tangent = |s: f64| {
         let (a, b) = (
-            super::rrt::point_at(path, &cum, (s - 1e-6 * reach).max(0.0)),
-            super::rrt::point_at(path, &cum, (s + 1e-6 * reach).min(total)),
+            super::path::point_at(path, &cum, (s - 1e-6 * reach).max(0.0)),
+            super::path::point_at(path, &cum, (s + 1e-6 * reach).min(total)),
         );
         let d = b - a;
         let len = d.norm();
@@ -262,7 +262,7 @@ pub fn path_ik(
         } else {
             side * half_width(l)
         };
-        points.push(super::rrt::point_at(path, &cum, s) + normal * offset);
+        points.push(super::path::point_at(path, &cum, s) + normal * offset);
     }
     // Angles from the joint points (relative, as the arm measures them).
     let mut q = Vec::with_capacity(n);
@@ -378,7 +378,7 @@ pub fn near_ik<R: Rng + ?Sized>(
             }
             robot.joint_points_into(&q, &mut points);
             if (points[n] - target).norm() < tolerance && !checker.collides(&points) {
-                let d = super::rrt::distance(robot, previous, &q);
+                let d = super::metric::distance(robot, previous, &q);
                 if best.as_ref().is_none_or(|(bd, _)| d < *bd) {
                     best = Some((d, q.clone()));
                 }
@@ -468,7 +468,7 @@ mod tests {
             .flat_map(|a| {
                 shapes[..20]
                     .iter()
-                    .map(move |b| crate::cspace::rrt::distance(robot, a, b))
+                    .map(move |b| crate::cspace::metric::distance(robot, a, b))
             })
             .fold(0.0_f64, f64::max);
         assert!(far > 1.0, "largest joint distance between solutions {far}");
@@ -486,7 +486,7 @@ mod tests {
         let near = near_ik(s.robot(), &c, target, &from, 1e-9, &mut rng).expect("a near solution");
         assert!((s.robot().end_effector(&near) - target).norm() < 1e-9);
         assert!(!c.collides(&s.robot().joint_points(&near)));
-        let moved = crate::cspace::rrt::distance(s.robot(), &from, &near);
+        let moved = crate::cspace::metric::distance(s.robot(), &from, &near);
         assert!(
             moved < 1.0,
             "joints moved {moved} rad in all for a 0.5 step"

@@ -18,9 +18,11 @@ use geometry::Point;
 use rand::{Rng, RngExt};
 
 use super::ik::{CcdConfig, ccd, random_configuration};
+use super::metric::{distance, step};
+use super::path::{cumulative_lengths, point_at};
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
-use crate::kinematics::{angle_difference, wrap};
+use crate::kinematics::wrap;
 use crate::scene::Robot;
 
 const RANGE_FACTOR: f64 = 0.1;
@@ -159,44 +161,6 @@ impl Tree {
             configurations.push(self.node(i).to_vec());
         }
         (configurations, edges)
-    }
-}
-
-/// The joint-space metric of `robot`: the sum of the joints' motions, each
-/// the way [`Robot::joint_step`] moves it (the shorter way round for a free
-/// joint: OMPL's compound SO(2) metric).
-pub fn distance(robot: &Robot, a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .enumerate()
-        .map(|(k, (&x, &y))| step(robot, k, x, y).abs())
-        .sum()
-}
-
-/// [`Robot::joint_step`], with the circle's case by [`circle_difference`].
-#[inline]
-fn step(robot: &Robot, k: usize, a: f64, b: f64) -> f64 {
-    if robot.joint_limit(k).is_finite() {
-        b - a
-    } else {
-        circle_difference(a, b)
-    }
-}
-
-/// [`angle_difference`] without a division for the common case: angles
-/// within a few turns of each other (tree nodes are wrapped into one turn).
-#[inline]
-fn circle_difference(a: f64, b: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let d = b - a;
-    if d > PI && d <= 3.0 * PI {
-        d - TAU
-    } else if d <= -PI && d > -3.0 * PI {
-        d + TAU
-    } else if d.abs() <= PI {
-        d
-    } else {
-        angle_difference(a, b)
     }
 }
 
@@ -428,28 +392,4 @@ fn shortcut<R: Rng + ?Sized>(
             edges.splice(i..j, [certificate]);
         }
     }
-}
-
-pub(crate) fn cumulative_lengths(path: &[Point]) -> Vec<f64> {
-    let mut cum = vec![0.0];
-    for w in path.windows(2) {
-        cum.push(cum[cum.len() - 1] + (w[1] - w[0]).norm());
-    }
-    cum
-}
-
-pub(crate) fn point_at(path: &[Point], cum: &[f64], s: f64) -> Point {
-    let k = cum
-        .partition_point(|&c| c < s)
-        .clamp(1, path.len().max(2) - 1);
-    if path.len() < 2 {
-        return path[0];
-    }
-    let len = cum[k] - cum[k - 1];
-    let t = if len > 0.0 {
-        (s - cum[k - 1]) / len
-    } else {
-        0.0
-    };
-    path[k - 1] + (path[k] - path[k - 1]) * t.clamp(0.0, 1.0)
 }

@@ -1,0 +1,31 @@
+//! Workspace paths as the c-space tools follow them: arc length along a
+//! polyline, and the point at a given arc length.
+
+use geometry::Point;
+
+/// The arc length at each vertex of `path` (0 at the first).
+pub(crate) fn cumulative_lengths(path: &[Point]) -> Vec<f64> {
+    let mut cum = vec![0.0];
+    for w in path.windows(2) {
+        cum.push(cum[cum.len() - 1] + (w[1] - w[0]).norm());
+    }
+    cum
+}
+
+/// The point of `path` at arc length `s` (clamped to the path), given its
+/// [`cumulative_lengths`] `cum`.
+pub(crate) fn point_at(path: &[Point], cum: &[f64], s: f64) -> Point {
+    let k = cum
+        .partition_point(|&c| c < s)
+        .clamp(1, path.len().max(2) - 1);
+    if path.len() < 2 {
+        return path[0];
+    }
+    let len = cum[k] - cum[k - 1];
+    let t = if len > 0.0 {
+        (s - cum[k - 1]) / len
+    } else {
+        0.0
+    };
+    path[k - 1] + (path[k] - path[k - 1]) * t.clamp(0.0, 1.0)
+}
