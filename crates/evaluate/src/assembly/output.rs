@@ -470,25 +470,42 @@ fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> S
             path.join(" ")
         );
     }
-    let mut labelled: Vec<(f64, f64)> = Vec::new();
-    for (k, id) in front.iter().enumerate() {
-        if let Some(r) = records.iter().find(|r| r.assembly.id == *id) {
-            let (cx, cy) = (x(r.cost), y(r.success(queries)));
-            // Members at one point are labelled one under another.
-            let below = labelled
-                .iter()
-                .filter(|&&(a, b)| (a - cx).abs() < 1.0 && (b - cy).abs() < 1.0)
-                .count();
-            labelled.push((cx, cy));
-            let _ = writeln!(
+    // Members at one point are labelled one under another, at most
+    // LABELS_PER_POINT of them, then a count of the rest.
+    const LABELS_PER_POINT: usize = 3;
+    let points: Vec<(f64, f64)> = front
+        .iter()
+        .filter_map(|id| records.iter().find(|r| r.assembly.id == *id))
+        .map(|r| (x(r.cost), y(r.success(queries))))
+        .collect();
+    let near = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1.0 && (a.1 - b.1).abs() < 1.0;
+    for (k, (id, &(cx, cy))) in front.iter().zip(&points).enumerate() {
+        let Some(r) = records.iter().find(|r| r.assembly.id == *id) else {
+            continue;
+        };
+        let below = points[..k].iter().filter(|&&p| near(p, (cx, cy))).count();
+        let at_point = points.iter().filter(|&&p| near(p, (cx, cy))).count();
+        let label = match below {
+            b if b < LABELS_PER_POINT => {
+                format!("{}{}", if k == 0 { "best: " } else { "" }, escape(&r.name))
+            }
+            b if b == LABELS_PER_POINT => format!("and {} more", at_point - LABELS_PER_POINT),
+            _ => String::new(),
+        };
+        let _ = write!(
+            s,
+            r##"<circle cx="{cx:.2}" cy="{cy:.2}" r="6" fill="#d62828"><title>{}</title></circle>"##,
+            escape(&r.name)
+        );
+        if !label.is_empty() {
+            let _ = write!(
                 s,
-                r##"<circle cx="{cx:.2}" cy="{cy:.2}" r="6" fill="#d62828"/><text x="{:.2}" y="{:.2}" font-size="12" {font}>{}{}</text>"##,
+                r##"<text x="{:.2}" y="{:.2}" font-size="12" {font}>{label}</text>"##,
                 (cx + 9.0).min(w - right - 220.0),
                 cy - 8.0 + 15.0 * below as f64,
-                if k == 0 { "best: " } else { "" },
-                escape(&r.name)
             );
         }
+        s.push('\n');
     }
     s.push_str("</svg>\n");
     s
