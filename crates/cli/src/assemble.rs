@@ -77,8 +77,8 @@ pub(crate) fn assemble(
     io: &mut Io<'_>,
 ) -> Result<u8> {
     let spec = RunSpec {
-        task: absolute(task)?,
-        catalogue: absolute(catalogue)?,
+        task: std::path::absolute(task)?,
+        catalogue: std::path::absolute(catalogue)?,
         seed,
         shard,
         threads,
@@ -103,23 +103,12 @@ pub(crate) fn assemble(
 
 /// `hgpp merge-assemblies`.
 pub(crate) fn merge(dirs: &[PathBuf], out: &Path, json: bool, io: &mut Io<'_>) -> Result<u8> {
-    if dirs.iter().any(|d| same(d, out)) {
+    if dirs.iter().any(|d| crate::same_file(d, out)) {
         bail!("--out {} is one of the folders merged", out.display());
     }
     let summary = assembly::merge(dirs, out)?;
     print_summary(&summary, out, json, io)?;
     Ok(0)
-}
-
-fn same(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => a == b,
-    }
-}
-
-fn absolute(p: &Path) -> Result<PathBuf> {
-    Ok(std::path::absolute(p)?)
 }
 
 fn print_summary(

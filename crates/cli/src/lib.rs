@@ -384,11 +384,7 @@ fn output_clash(command: &Command) -> Option<String> {
             return None;
         }
     };
-    // The same file, however named: compared canonically where it exists.
-    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => a == b,
-    };
+    let same = same_file;
     for (k, (flag, out)) in outputs.iter().enumerate() {
         if same(out, scene) {
             return Some(format!(
@@ -404,6 +400,15 @@ fn output_clash(command: &Command) -> Option<String> {
         }
     }
     None
+}
+
+/// Whether two paths name the same file, however named: compared
+/// canonically where they exist.
+pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
 }
 
 fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {

@@ -99,11 +99,7 @@ impl<'a> CollisionChecker<'a> {
     /// kinematics) collides with an obstacle, a wall, or (optionally) itself.
     #[inline]
     pub fn collides(&self, points: &[Point]) -> bool {
-        let ws = &self.workspace;
-        let near_wall = |p: &Point, r: f64| {
-            let m = r + geometry::tolerance::EPS;
-            p.x <= m || p.y <= m || p.x >= ws.width - m || p.y >= ws.height - m
-        };
+        let near_wall = |p: &Point, r: f64| self.near_wall(*p, r);
         if self.thin {
             // Walls: the workspace is convex, so joints inside keep links
             // inside (the base is free).
@@ -130,11 +126,7 @@ impl<'a> CollisionChecker<'a> {
     #[inline]
     pub(crate) fn link_collides(&self, k: usize, a: Point, b: Point) -> bool {
         let r = self.link_radius(k);
-        let ws = &self.workspace;
-        let m = r + geometry::tolerance::EPS;
-        let near_wall =
-            |p: Point| p.x <= m || p.y <= m || p.x >= ws.width - m || p.y >= ws.height - m;
-        if near_wall(b) || (!self.thin && near_wall(a)) {
+        if self.near_wall(b, r) || (!self.thin && self.near_wall(a, r)) {
             return true;
         }
         let link = Segment::new(a, b);
@@ -143,6 +135,13 @@ impl<'a> CollisionChecker<'a> {
         } else {
             self.obstacles.capsule_hits(&link, r)
         }
+    }
+
+    /// Whether `p` lies within `r` (and EPS) of a workspace wall.
+    #[inline]
+    fn near_wall(&self, p: Point, r: f64) -> bool {
+        let (ws, m) = (&self.workspace, r + geometry::tolerance::EPS);
+        p.x <= m || p.y <= m || p.x >= ws.width - m || p.y >= ws.height - m
     }
 
     /// Whether two non-adjacent links of the chain come within the sum of

@@ -85,10 +85,10 @@ pub struct Robot {
     /// Each joint's limit, in radians: joint k turns within
     /// `[-joint_limits[k], joint_limits[k]]` of its zero (the previous
     /// link's direction; for the first joint, +x), and moves between two
-    /// angles the direct way, never through the far side. `f64::INFINITY`
-    /// (and any limit of π or more, which [`Robot::with_joint_limits`]
-    /// turns into it) is a joint that turns freely, on the circle. Empty
-    /// means every joint turns freely.
+    /// angles the direct way, never through the far side. `f64::INFINITY`,
+    /// and any limit of π or more (read as infinite by
+    /// [`Robot::joint_limit`]), is a joint that turns freely, on the circle.
+    /// Empty means every joint turns freely.
     pub joint_limits: Vec<f64>,
     /// Whether non-adjacent links must not touch each other.
     pub self_collision: bool,
@@ -116,16 +116,7 @@ impl Robot {
     /// The same arm with joint limits `limits` (one per joint; a limit of π
     /// or more, or `f64::INFINITY`, is a free joint).
     pub fn with_joint_limits(mut self, limits: Vec<f64>) -> Robot {
-        self.joint_limits = limits
-            .into_iter()
-            .map(|l| {
-                if l >= std::f64::consts::PI {
-                    f64::INFINITY
-                } else {
-                    l
-                }
-            })
-            .collect();
+        self.joint_limits = limits;
         self
     }
 

@@ -295,12 +295,9 @@ fn write_outputs(
     let n = prepared.queries.len();
     let required = prepared.task.required_success;
     let (front, rest) = rank(records, n, required);
-    let by_id = |id: usize| {
-        records
-            .iter()
-            .find(|r| r.assembly.id == id)
-            .expect("ranked ids are records")
-    };
+    let index: std::collections::HashMap<usize, &AssemblyRecord> =
+        records.iter().map(|r| (r.assembly.id, r)).collect();
+    let by_id = |id: usize| index[&id];
     let mut ranking: Vec<Value> = front.iter().map(|&id| front_entry(by_id(id), n)).collect();
     ranking.extend(rest.iter().map(|&id| {
         let r = by_id(id);
@@ -359,7 +356,14 @@ fn write_outputs(
         );
     }
     std::fs::write(dir.join("front.csv"), csv)?;
-    std::fs::write(dir.join("front.svg"), front_chart(records, &front, n))?;
+    std::fs::write(
+        dir.join("front.svg"),
+        front_chart(
+            records,
+            &front.iter().map(|&id| by_id(id)).collect::<Vec<_>>(),
+            n,
+        ),
+    )?;
     if let Some(&best) = front.first() {
         let record = by_id(best);
         for k in 0..n {
@@ -381,7 +385,7 @@ fn write_outputs(
 
 /// The Pareto chart: success against cost of every completed assembly,
 /// the front marked and joined.
-fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> String {
+fn front_chart(records: &[AssemblyRecord], front: &[&AssemblyRecord], queries: usize) -> String {
     let (w, h, left, right, top, bottom) = (720.0, 460.0, 70.0, 30.0, 50.0, 60.0);
     let done: Vec<&AssemblyRecord> = records
         .iter()
@@ -454,7 +458,6 @@ fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> S
     }
     let pts: Vec<(f64, f64)> = front
         .iter()
-        .filter_map(|id| records.iter().find(|r| r.assembly.id == *id))
         .map(|r| (x(r.cost), y(r.success(queries))))
         .collect();
     if pts.len() > 1 {
@@ -475,14 +478,10 @@ fn front_chart(records: &[AssemblyRecord], front: &[usize], queries: usize) -> S
     const LABELS_PER_POINT: usize = 3;
     let points: Vec<(f64, f64)> = front
         .iter()
-        .filter_map(|id| records.iter().find(|r| r.assembly.id == *id))
         .map(|r| (x(r.cost), y(r.success(queries))))
         .collect();
     let near = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1.0 && (a.1 - b.1).abs() < 1.0;
-    for (k, (id, &(cx, cy))) in front.iter().zip(&points).enumerate() {
-        let Some(r) = records.iter().find(|r| r.assembly.id == *id) else {
-            continue;
-        };
+    for (k, (r, &(cx, cy))) in front.iter().zip(&points).enumerate() {
         let below = points[..k].iter().filter(|&&p| near(p, (cx, cy))).count();
         let at_point = points.iter().filter(|&&p| near(p, (cx, cy))).count();
         let label = match below {

@@ -379,6 +379,19 @@ impl<'t> PreparedTask<'t> {
             .collect()
     }
 
+    /// The arm `a` makes on the task's base (self-collision as the scene says).
+    fn robot_of(&self, a: &Assembly) -> Robot {
+        let base = self.task.scene.robot();
+        a.robot(self.catalogue, base.base, base.self_collision)
+    }
+
+    /// The shared planner, configured for `robot` with the task's time limit.
+    fn planner_for(&self, robot: &Robot) -> Planner<'t> {
+        let mut config = PlannerConfig::for_robot(&self.task.scene, robot, PlannerKind::Hgpp);
+        config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
+        self.planner.with_config(config)
+    }
+
     /// Plans query `k` for `a`.
     fn plan(
         &self,
@@ -409,8 +422,7 @@ impl<'t> PreparedTask<'t> {
     /// success)).
     fn evaluate(&self, a: &Assembly, front: &[(f64, f64)], seed: u64) -> AssemblyRecord {
         let c = self.catalogue;
-        let scene = &self.task.scene;
-        let robot = a.robot(c, scene.robot().base, scene.robot().self_collision);
+        let robot = self.robot_of(a);
         let mut record = AssemblyRecord {
             assembly: a.clone(),
             name: a.name(c),
@@ -428,9 +440,7 @@ impl<'t> PreparedTask<'t> {
             record.stop = Stop::OutOfReach;
             return record;
         }
-        let mut config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
-        config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
-        let planner = self.planner.with_config(config);
+        let planner = self.planner_for(&robot);
         // Stops once even solving every query still in reach would not
         // meet the requirement, or would not beat a front member.
         let stop_at = |record: &AssemblyRecord, k: usize| {
@@ -496,25 +506,31 @@ impl<'t> PreparedTask<'t> {
             done.iter().map(|r| r.assembly.id).collect();
         mine.retain(|a| !done_ids.contains(&a.id));
         // Cheapest first: a cheap assembly that meets the requirement
-        // rejects every dearer one that cannot beat it, unplanned.
-        mine.sort_by(|a, b| {
-            a.cost(c)
-                .total_cmp(&b.cost(c))
+        // rejects every dearer one that cannot beat it, unplanned. (Costs
+        // computed once, not per comparison.)
+        let mut keyed: Vec<(f64, Assembly)> = mine.into_iter().map(|a| (a.cost(c), a)).collect();
+        keyed.sort_by(|(ca, a), (cb, b)| {
+            ca.total_cmp(cb)
                 .then(a.modules.len().cmp(&b.modules.len()))
                 .then(a.id.cmp(&b.id))
         });
+        let mine: Vec<Assembly> = keyed.into_iter().map(|(_, a)| a).collect();
         let mut records = done;
         let meets =
             |r: &AssemblyRecord| r.stop == Stop::Completed && r.success(n) + 1e-12 >= required;
-        let mut front: Vec<(f64, f64)> = records
-            .iter()
-            .filter(|r| meets(r))
-            .map(|r| (r.cost, r.success(n)))
-            .collect();
+        // What early rejection compares with: the (cost, success) of the
+        // completed assemblies that meet the requirement, only those no
+        // other of them matches or beats (they answer `dominated` the same).
+        let mut front: Vec<(f64, f64)> = Vec::new();
+        let mut meeting = 0;
+        for r in records.iter().filter(|r| meets(r)) {
+            add_to_front(&mut front, (r.cost, r.success(n)));
+            meeting += 1;
+        }
         progress(Progress {
             done: records.len(),
             total,
-            meeting: front.len(),
+            meeting,
         });
         for batch in mine.chunks(BATCH) {
             let snapshot = front.clone();
@@ -531,14 +547,15 @@ impl<'t> PreparedTask<'t> {
             for r in new {
                 finished(&r)?;
                 if meets(&r) {
-                    front.push((r.cost, r.success(n)));
+                    add_to_front(&mut front, (r.cost, r.success(n)));
+                    meeting += 1;
                 }
                 records.push(r);
             }
             progress(Progress {
                 done: records.len(),
                 total,
-                meeting: front.len(),
+                meeting,
             });
         }
         records.sort_by_key(|r| r.assembly.id);
@@ -548,15 +565,8 @@ impl<'t> PreparedTask<'t> {
     /// The plan of query `k` for the assembly of `record`, as the search
     /// made it (same seed), for drawing.
     pub fn replan(&self, record: &AssemblyRecord, k: usize, seed: u64) -> Option<(Robot, Plan)> {
-        let scene = &self.task.scene;
-        let robot = record.assembly.robot(
-            self.catalogue,
-            scene.robot().base,
-            scene.robot().self_collision,
-        );
-        let mut config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
-        config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
-        let planner = self.planner.with_config(config);
+        let robot = self.robot_of(&record.assembly);
+        let planner = self.planner_for(&robot);
         let plan = planner
             .plan(
                 &robot,
@@ -575,6 +585,18 @@ fn dominated(cost: f64, upper: f64, front: &[(f64, f64)]) -> bool {
     front
         .iter()
         .any(|&(c, s)| c <= cost && s + 1e-12 >= upper && (c < cost || s > upper + 1e-12))
+}
+
+/// Adds `(cost, success)` to `front`, keeping only entries that no other
+/// matches or beats in both: an entry matched or beaten by another answers
+/// [`dominated`] no differently (whatever it dominates, the other does),
+/// so the set stays small however many assemblies complete.
+fn add_to_front(front: &mut Vec<(f64, f64)>, (cost, success): (f64, f64)) {
+    if front.iter().any(|&(c, s)| c <= cost && s >= success) {
+        return;
+    }
+    front.retain(|&(c, s)| !(cost <= c && success >= s));
+    front.push((cost, success));
 }
 
 fn outcome_of(robot: &Robot, plan: &Plan, time_ms: f64) -> QueryOutcome {
@@ -698,6 +720,33 @@ mod tests {
         // Summed in sequence order, 0.1 + 0.2 + 0.3 and 0.3 + 0.2 + 0.1 differ.
         assert_eq!(cost(&[0, 1, 2]), cost(&[2, 1, 0]));
         assert_eq!(cost(&[0, 1, 2]), cost(&[1, 2, 0]));
+    }
+
+    #[test]
+    fn the_kept_front_answers_dominance_as_every_entry_would() {
+        let entries = [
+            (3.0, 0.6),
+            (2.0, 0.6),
+            (2.0, 0.6),
+            (4.0, 1.0),
+            (5.0, 1.0),
+            (1.0, 0.2),
+            (2.5, 0.8),
+        ];
+        let mut kept = Vec::new();
+        for &e in &entries {
+            add_to_front(&mut kept, e);
+        }
+        assert_eq!(kept, vec![(2.0, 0.6), (4.0, 1.0), (1.0, 0.2), (2.5, 0.8)]);
+        for cost in [0.5, 1.0, 2.0, 2.5, 3.0, 4.0, 4.5, 6.0] {
+            for upper in [0.2, 0.4, 0.6, 0.8, 1.0] {
+                assert_eq!(
+                    dominated(cost, upper, &kept),
+                    dominated(cost, upper, &entries),
+                    "cost {cost}, upper {upper}"
+                );
+            }
+        }
     }
 
     #[test]
