@@ -328,6 +328,7 @@ pub(crate) fn plan_json(
             "goals_reached": a.goals_reached,
             "failure": a.failure.as_ref().map(|f| f.to_string()),
             "failure_kind": a.failure.as_ref().map(|f| f.kind()),
+            "finished_after_ms": a.finished_after.as_secs_f64() * 1e3,
         })).collect::<Vec<_>>(),
         "failure": plan.failure.as_ref().map(|f| f.to_string()),
         "failure_kind": plan.failure.as_ref().map(|f| f.kind()),

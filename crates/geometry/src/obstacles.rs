@@ -147,8 +147,15 @@ impl ObstacleSet {
     pub fn segment_clearance(&self, s: &Segment, limit: f64) -> f64 {
         let sb = s.aabb();
         let mut best = limit;
-        for ((bb, range), poly) in self.entries.iter().zip(&self.polygons) {
+        for (k, ((bb, range), poly)) in self.entries.iter().zip(&self.polygons).enumerate() {
             if sb.distance(bb) >= best {
+                continue;
+            }
+            if self.is_rect[k] {
+                best = best.min(segment_rect_distance(s, bb));
+                if best <= 0.0 {
+                    return 0.0;
+                }
                 continue;
             }
             if poly.contains(s.a) {
@@ -220,6 +227,40 @@ fn segment_hits_rect(s: &Segment, bb: &Aabb) -> bool {
         side(bb.min.x, bb.max.y),
     ];
     !(d.iter().all(|&v| v > tol) || d.iter().all(|&v| v < -tol))
+}
+
+/// The distance from closed segment `s` to the solid axis-aligned box `bb`
+/// (an obstacle's box, grown by `EPS`, so at most the distance to the
+/// obstacle itself): 0 when they meet. Disjoint, two convex sets are
+/// nearest at a vertex of one, so the distance is the least of the
+/// segment's end points to the box and the box's corners to the segment:
+/// two clamps and four projections, against sixteen for the four edges.
+#[inline]
+fn segment_rect_distance(s: &Segment, bb: &Aabb) -> f64 {
+    let sb = s.aabb();
+    let overlap = sb.min.x <= bb.max.x
+        && bb.min.x <= sb.max.x
+        && sb.min.y <= bb.max.y
+        && bb.min.y <= sb.max.y;
+    if overlap && segment_hits_rect(s, bb) {
+        return 0.0;
+    }
+    let to_box = |p: Point| {
+        let dx = (bb.min.x - p.x).max(p.x - bb.max.x).max(0.0);
+        let dy = (bb.min.y - p.y).max(p.y - bb.max.y).max(0.0);
+        dx * dx + dy * dy
+    };
+    let to_segment = |x: f64, y: f64| {
+        let c = Point::new(x, y);
+        (c - s.closest_point(c)).norm_squared()
+    };
+    to_box(s.a)
+        .min(to_box(s.b))
+        .min(to_segment(bb.min.x, bb.min.y))
+        .min(to_segment(bb.max.x, bb.min.y))
+        .min(to_segment(bb.max.x, bb.max.y))
+        .min(to_segment(bb.min.x, bb.max.y))
+        .sqrt()
 }
 
 /// Whether closed segment `s` and edge `e` (`[ax, ay, bx, by]`) share a point,

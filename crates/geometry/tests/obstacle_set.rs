@@ -280,6 +280,40 @@ proptest! {
         prop_assert_eq!(set.capsule_hits(&s, 0.0), set.segment_hits(&s));
     }
 
+    /// The certificate's clearance bound: never above the true distance (it
+    /// must be a lower bound), and the distance itself, to within the
+    /// boxes' `EPS` growth, below the limit; at least the limit beyond it.
+    /// The narrow-passage obstacles are rectangles (the box fast path); the
+    /// triangle and the L-shape take the edge loop.
+    #[test]
+    fn segment_clearance_is_the_distance_below_its_limit(
+        a in scene_point(),
+        len in 0.0..12.0f64,
+        heading in 0.0..std::f64::consts::TAU,
+        limit in 0.5..30.0f64,
+        mixed in any::<bool>(),
+    ) {
+        let set = if mixed {
+            let mut polygons = narrow_passage().obstacles;
+            polygons.push(Polygon::new(vec![pt(2.0, 44.0), pt(10.0, 44.0), pt(6.0, 50.0)]).unwrap());
+            polygons.push(Polygon::new(vec![
+                pt(22.0, 44.0), pt(32.0, 44.0), pt(32.0, 46.0), pt(24.0, 46.0), pt(24.0, 51.0), pt(22.0, 51.0),
+            ]).unwrap());
+            ObstacleSet::new(polygons)
+        } else {
+            scene()
+        };
+        let s = Segment::new(a, pt(a.x + len * heading.cos(), a.y + len * heading.sin()));
+        let d = distance_to_obstacles(&set, &s);
+        let c = set.segment_clearance(&s, limit);
+        prop_assert!(c <= d + 1e-9, "clearance {} above the distance {}", c, d);
+        if d < limit {
+            prop_assert!(c >= d - 2.0 * EPS, "clearance {} far below the distance {}", c, d);
+        } else {
+            prop_assert!(c >= limit - 2.0 * EPS, "clearance {} below the limit {} (distance {})", c, limit, d);
+        }
+    }
+
     /// A capsule hits exactly when the link passes within its radius of an
     /// obstacle, by an independently computed distance. Cases within 1e-6 of
     /// the radius are left to the tolerance and skipped.

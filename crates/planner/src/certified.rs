@@ -481,10 +481,6 @@ impl Planner<'_> {
             evaluations: 0,
             finished_after: std::time::Duration::ZERO,
         };
-        let near_ik_cfg = CcdConfig {
-            restarts: GOAL_SAMPLE_RESTARTS,
-            ..cfg.ccd
-        };
         for (g, &goal) in goals.iter().enumerate() {
             let previous = chain.last().to_vec();
             // Long arms track the arm laid along the free space from the
@@ -502,12 +498,12 @@ impl Planner<'_> {
             } else if reached {
                 q
             } else {
-                // Near the previous configuration first (small motions),
-                // then from random restarts; where CCD finds nothing free the
-                // fallback's search does better than a GA here.
-                let found = near_ik(robot, checker, goal, &previous, cfg.ccd.tolerance, rng)
-                    .or_else(|| free_ik(robot, checker, goal, Some(&previous), &near_ik_cfg, rng));
-                match found {
+                // Near the previous configuration (small motions). Where
+                // that finds nothing free, the fallback's search does better
+                // than CCD from random restarts: on narrow-passage those
+                // solved no more trials, and without them 21 more of 1000
+                // finish within 1 ms (docs/performance.md).
+                match near_ik(robot, checker, goal, &previous, cfg.ccd.tolerance, rng) {
                     Some(q) => q,
                     None => {
                         attempt.failure = Some(LmpFailure::NoFreeConfiguration { goal: g });

@@ -125,17 +125,19 @@ pub fn free_ik<R: Rng + ?Sized>(
     None
 }
 
-/// A collision-free configuration reaching `target` exactly, drawn close to
-/// uniformly over the arm's self-motion manifold: random angles for every
-/// joint but the last two, then the last two links closed analytically
-/// (two-link inverse kinematics, either elbow). The proximal links are laid
-/// one by one, a joint redrawn while its link collides. Where the wrist falls
-/// out of the two links' annulus around the target, a few CCD sweeps of the
-/// proximal joints pull it to a random point of the annulus first. Each
-/// attempt costs one forward kinematics and one collision check (about a
-/// microsecond for six links), against CCD's tens of sweeps, and its
-/// solutions are spread over every arm shape, not curled at the target the
-/// way CCD's are, so in clutter far more of them are free.
+/// A collision-free configuration reaching `target` exactly, drawn spread
+/// over the arm's self-motion manifold: every joint but the last two turned
+/// at random among the angles from which the rest of the arm can still reach
+/// the target (an arc, in closed form), then the last two links closed
+/// analytically (two-link inverse kinematics, either elbow). The proximal
+/// links are laid one by one, a joint redrawn while its link collides. Where
+/// no arc exists (or it lies beyond a joint's limit) the angle is uniform,
+/// and if the wrist then falls out of the two links' annulus around the
+/// target, a few CCD sweeps of the proximal joints pull it to a random point
+/// of the annulus. Each attempt costs one forward kinematics and one
+/// collision check (about a microsecond for six links), against CCD's tens
+/// of sweeps, and its solutions are spread over every arm shape, not curled
+/// at the target the way CCD's are, so in clutter far more of them are free.
 pub fn sampled_ik<R: Rng + ?Sized>(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
@@ -158,6 +160,19 @@ pub fn sampled_ik<R: Rng + ?Sized>(
         max_sweeps: 8,
         restarts: 0,
     };
+    // Per proximal link, the distances from the target at which its far end
+    // leaves the rest of the arm able to reach it (the reach of links k+1..,
+    // from the longest less the others up to their sum), 5% of the width
+    // inside.
+    let aims: Vec<(f64, f64)> = (0..n - 2)
+        .map(|k| {
+            let rest = &robot.links[k + 1..];
+            let sum: f64 = rest.iter().sum();
+            let longest = rest.iter().copied().fold(0.0, f64::max);
+            let inner = (2.0 * longest - sum).max(0.0);
+            (inner + 0.05 * (sum - inner), inner + 0.95 * (sum - inner))
+        })
+        .collect();
     let mut q = vec![0.0; n];
     let mut points = Vec::with_capacity(n + 1);
     'attempt: for _ in 0..attempts {
@@ -165,14 +180,33 @@ pub fn sampled_ik<R: Rng + ?Sized>(
         // while its link collides: near a wall or an obstacle most random
         // angles fail, and one bad joint should not waste the others.
         let (mut p, mut heading) = (robot.base, 0.0_f64);
+        let mut wrist_in_annulus = false;
         for (k, (angle, &length)) in q[..n - 2].iter_mut().zip(&robot.links).enumerate() {
+            // Each link is turned so that the rest of the arm can still
+            // reach the target from its end (in closed form, where the CCD
+            // pull below costs tens of trigonometric calls); the last
+            // proximal one so that the wrist lands in the two links'
+            // annulus. Where no turn does, or the one drawn passes the
+            // joint's limit, a uniform one (and the pull).
+            let (aim_inner, aim_outer) = aims[k];
+            let arc = annulus_arc(p, length, target, aim_inner, aim_outer);
             let mut placed = false;
             for _ in 0..LINK_REDRAWS {
-                *angle = robot.random_joint_angle(k, rng);
+                let drawn = arc.map(|(towards, lo, hi)| {
+                    let offset = rng.random_range(lo..=hi);
+                    let side = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+                    wrap(towards + side * offset - heading)
+                });
+                let aimed = drawn.is_some_and(|a| a.abs() <= robot.joint_limit(k));
+                *angle = match drawn {
+                    Some(a) if aimed => a,
+                    _ => robot.random_joint_angle(k, rng),
+                };
                 let (s, c) = (heading + *angle).sin_cos();
                 let next = p + geometry::Vector2::new(c, s) * length;
                 if !checker.link_collides(k, p, next) {
                     (p, heading, placed) = (next, heading + *angle, true);
+                    wrist_in_annulus = aimed;
                     break;
                 }
             }
@@ -180,13 +214,8 @@ pub fn sampled_ik<R: Rng + ?Sized>(
                 continue 'attempt;
             }
         }
-        // (The last two are drawn too, though the closure sets them: it
-        // keeps the random stream of every attempt the same length.)
-        for (k, x) in q.iter_mut().enumerate().skip(n - 2) {
-            *x = robot.random_joint_angle(k, rng);
-        }
         let d = (target - p).norm();
-        if n > 2 && !(d > inner && d < outer) {
+        if n > 2 && !wrist_in_annulus && !(d > inner && d < outer) {
             // A random point of the annulus, then the proximal joints to it.
             let r = inner + (outer - inner) * rng.random_range(0.05..0.95);
             let phi = random_angle(rng);
@@ -285,6 +314,36 @@ pub fn path_ik(
     let mut pts = Vec::with_capacity(n + 1);
     robot.joint_points_into(&q, &mut pts);
     (robot.within_limits(&q) && !checker.collides(&pts)).then_some(q)
+}
+
+/// The headings of a link of `length` from `p` that put its far end in the
+/// annulus `inner..=outer` around `target`: `(towards, lo, hi)`, the heading
+/// of `target` from `p` and the range of offsets from it, either side.
+/// `None` when no heading does (or `p` sits on the target).
+///
+/// By the law of cosines the end lies at distance r from the target when
+/// cos(offset) = (length² + D² − r²) / (2 · length · D), D = |target − p|,
+/// and r falls as the offset shrinks, so the annulus is the offsets between
+/// the angles for r = inner and r = outer.
+fn annulus_arc(
+    p: Point,
+    length: f64,
+    target: Point,
+    inner: f64,
+    outer: f64,
+) -> Option<(f64, f64, f64)> {
+    let v = target - p;
+    let d = v.norm();
+    if !(d > 1e-12 * (length + outer)) {
+        return None;
+    }
+    let cos_at = |r: f64| (length * length + d * d - r * r) / (2.0 * length * d);
+    let (near, far) = (cos_at(inner), cos_at(outer));
+    if far > 1.0 || near < -1.0 {
+        return None;
+    }
+    let (lo, hi) = (near.min(1.0).acos(), far.max(-1.0).acos());
+    (lo <= hi).then(|| (v.y.atan2(v.x), lo, hi))
 }
 
 /// Draws of one joint of [`sampled_ik`] before the attempt is given up.
