@@ -334,7 +334,7 @@ fn annulus_arc(
 ) -> Option<(f64, f64, f64)> {
     let v = target - p;
     let d = v.norm();
-    if !(d > 1e-12 * (length + outer)) {
+    if d.is_nan() || d <= 1e-12 * (length + outer) {
         return None;
     }
     let cos_at = |r: f64| (length * length + d * d - r * r) / (2.0 * length * d);
