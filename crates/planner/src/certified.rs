@@ -22,7 +22,7 @@ use rand::Rng;
 
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
-use crate::cspace::ik::{CcdConfig, ccd, free_ik, near_ik, path_ik, sampled_ik};
+use crate::cspace::ik::{CcdConfig, ccd, finish_laid, free_ik, laid_along, near_ik, sampled_ik};
 use crate::cspace::rrt::{RrtConfig, RrtOutcome, Sampler, rrt_connect};
 use crate::gpp::PathClass;
 use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
@@ -39,7 +39,7 @@ const TRACK_SPACING: f64 = 0.3;
 /// Random restarts of the CCD inverse kinematics per goal sample.
 const GOAL_SAMPLE_RESTARTS: usize = 100;
 /// Arms of this many links or more track a class by laying the arm along
-/// the free space from the base (`path_ik`) first.
+/// the free space from the base (`laid_along`) first.
 const LONG_ARM_LINKS: usize = 10;
 /// GPP classes from the base along which a thorough IK lays the arm.
 const PATH_IK_CLASSES: usize = 3;
@@ -189,12 +189,12 @@ impl Planner<'_> {
     }
 
     /// The arm laid along one of the GPP's shortest paths from its base to
-    /// `point` ([`path_ik`]), the first of [`PATH_IK_CLASSES`] that is free:
+    /// `point` ([`laid_along`]), the first of [`PATH_IK_CLASSES`] that is free:
     /// where the solutions are a thin set along a passage (a long arm's goal
     /// in a corridor), which random sampling does not find.
     ///
-    /// With `near`, of all the free ones (each path, both zigzag phases),
-    /// the one nearest `near` in joint space: tracking then moves little.
+    /// With `near`, the free one whose layout is nearest `near` in joint
+    /// space (each path, both zigzag phases): tracking then moves little.
     fn laid_along_path(
         &self,
         robot: &Robot,
@@ -211,21 +211,22 @@ impl Planner<'_> {
                 .take(PATH_IK_CLASSES)
                 .collect(),
         };
-        let mut candidates = classes.into_iter().flat_map(|class| {
-            [true, false]
-                .into_iter()
-                .filter_map(|left| {
-                    path_ik(robot, checker, &class.path, point, &self.config.ccd, left)
-                })
-                .collect::<Vec<_>>()
-        });
-        match near {
-            None => candidates.next(),
-            Some(near) => candidates.min_by(|a, b| {
-                crate::cspace::metric::distance(robot, near, a)
-                    .total_cmp(&crate::cspace::metric::distance(robot, near, b))
-            }),
+        // Every path, both zigzag phases; with `near`, nearest first. The
+        // layouts are ranked before CCD closes them (CCD moves a laid arm
+        // little, and closing all of them was half of a 10-link tracking's
+        // time), and the first that closes and is free is taken.
+        let mut layouts: Vec<Vec<f64>> = classes
+            .iter()
+            .flat_map(|class| [true, false].map(|left| laid_along(robot, &class.path, left)))
+            .flatten()
+            .collect();
+        if let Some(near) = near {
+            let d = |q: &[f64]| crate::cspace::metric::distance(robot, near, q);
+            layouts.sort_by(|a, b| d(a).total_cmp(&d(b)));
         }
+        layouts
+            .into_iter()
+            .find_map(|q| finish_laid(robot, checker, q, point, &self.config.ccd))
     }
 
     /// hgpp's planner or the RRT-Connect baseline, by the configured kind, on
@@ -446,8 +447,11 @@ impl Planner<'_> {
             }
         }
         plan.path = class_path;
-        plan.measure_motions(robot, &checker, cfg.lmp.continuous_step);
+        // The planning time, without the sampled re-check below: that is a
+        // figure for the report (an oracle independent of the planner), which
+        // a benchmark harness would not time either.
         plan.time = t0.elapsed();
+        plan.measure_motions(robot, &checker, cfg.lmp.continuous_step);
         Ok(plan)
     }
 

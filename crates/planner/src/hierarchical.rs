@@ -725,8 +725,11 @@ impl<'a> Planner<'a> {
             plan.motions = certify_all(robot, &checker, &plan.configurations, Stage::Lmp);
             plan.certified = plan.motions.iter().all(|m| m.certificate.certified);
         }
-        plan.measure_motions(robot, &checker, self.config.lmp.continuous_step);
+        // The planning time, without the sampled re-check below: that is a
+        // figure for the report (an oracle independent of the planner), which
+        // a benchmark harness would not time either.
         plan.time = t0.elapsed();
+        plan.measure_motions(robot, &checker, self.config.lmp.continuous_step);
     }
 }
 

@@ -150,7 +150,9 @@ pub struct Plan {
     pub continuous_valid: bool,
     /// GPP search nodes expanded.
     pub gpp_expansions: u64,
-    /// Wall time of the whole query.
+    /// Wall time of the query's planning, from the start IK to the finished
+    /// plan (not the sampled re-check behind `continuous_valid`, a figure
+    /// for the report).
     pub time: Duration,
     /// The stage that solved it (`None` when not solved).
     pub stage: Option<Stage>,

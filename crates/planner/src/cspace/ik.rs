@@ -233,23 +233,18 @@ pub fn sampled_ik<R: Rng + ?Sized>(
     None
 }
 
-/// A configuration laid along a free workspace `path` from the base to
-/// `target`: joint k sits on the path where the links so far have carried
-/// the arm, offset to alternate sides so that the arm's extra length
-/// (its reach minus the path's length) is taken up by a gentle zigzag; CCD
-/// then closes the last gap to the target; `left_first` picks the side of
-/// the first offset. For long arms whose goal
+/// A configuration laid along a free workspace `path` from the base to its
+/// end (the target): joint k sits on the path where the links so far have
+/// carried the arm, offset to alternate sides so that the arm's extra length
+/// (its reach minus the path's length) is taken up by a gentle zigzag;
+/// `left_first` picks the side of the first offset. [`finish_laid`] then
+/// closes the last gap to the target. For long arms whose goal
 /// configurations are a thin set along a passage (a 30-link arm bent round
-/// a corridor's corner), which random sampling does not find. `None` if the
-/// path is longer than the arm or the result collides.
-pub fn path_ik(
-    robot: &Robot,
-    checker: &CollisionChecker<'_>,
-    path: &[Point],
-    target: Point,
-    ccd_config: &CcdConfig,
-    left_first: bool,
-) -> Option<Vec<f64>> {
+/// a corridor's corner), which random sampling does not find. The layout is
+/// cheap (no iteration, no collision check), so a caller choosing among
+/// several paths can rank the layouts first and finish only the one it
+/// wants. `None` if the path is longer than the arm.
+pub fn laid_along(robot: &Robot, path: &[Point], left_first: bool) -> Option<Vec<f64>> {
     let n = robot.dof();
     let cum = super::path::cumulative_lengths(path);
     let total = *cum.last()?;
@@ -304,6 +299,19 @@ pub fn path_ik(
     }
     // Limited joints bent too far are clamped; CCD then works from there.
     robot.clamp_to_limits(&mut q);
+    Some(q)
+}
+
+/// A layout of [`laid_along`] closed onto `target` by CCD; `None` unless it
+/// gets there within the tolerance, within the joint limits and free.
+pub fn finish_laid(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    mut q: Vec<f64>,
+    target: Point,
+    ccd_config: &CcdConfig,
+) -> Option<Vec<f64>> {
+    let n = robot.dof();
     let refine = CcdConfig {
         restarts: 0,
         ..*ccd_config
@@ -553,7 +561,7 @@ mod tests {
     }
 
     #[test]
-    fn path_ik_lays_a_long_arm_round_a_corridor_corner() {
+    fn laid_along_lays_a_long_arm_round_a_corridor_corner() {
         // OMPL's planar-manipulator corridor for 30 links: a channel along
         // the floor, a slot up between two blocks, the goal up in the slot.
         let n = 30;
@@ -584,7 +592,9 @@ mod tests {
             goal,
         ];
         let ccd_config = CcdConfig::for_arm(s.robot().reach());
-        let q = path_ik(s.robot(), &c, &path, goal, &ccd_config, true).expect("a laid-out arm");
+        let q = laid_along(s.robot(), &path, true)
+            .and_then(|q| finish_laid(s.robot(), &c, q, goal, &ccd_config))
+            .expect("a laid-out arm");
         let points = s.robot().joint_points(&q);
         assert!((points[n] - goal).norm() < ccd_config.tolerance);
         // Re-checked: inside the workspace, clear of both blocks, and no two
