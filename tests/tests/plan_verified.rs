@@ -628,3 +628,41 @@ fn regression_the_time_limit_covers_building_the_global_planner() {
     assert_eq!(plan["solved"], false);
     assert_eq!(plan["failure_kind"], "time-limit");
 }
+
+#[test]
+fn a_query_with_no_motion_is_reported_infeasible_with_its_proof() {
+    // The base in a passage 3 wide and 20 long, links of 5: neither link 1
+    // nor link 2 can turn round inside it, so the arm cannot leave it on
+    // both sides. The start is out of the left end, the goal out of the
+    // right end: each is reachable, the motion between them does not exist.
+    let file = write_scene(
+        "infeasible_slot",
+        &Workspace::new(40.0, 30.0),
+        &[
+            Polygon::rectangle(10.0, 0.0, 30.0, 13.5).unwrap(),
+            Polygon::rectangle(10.0, 16.5, 30.0, 30.0).unwrap(),
+        ],
+        "(base: (20.0, 15.0), links: [5.0, 5.0, 5.0])",
+        "Some((start: (5.873, 17.823), goal: (34.127, 17.823)))",
+    );
+    let (status, plan) = plan_json(&["plan", file.to_str().unwrap(), "--json"]);
+    assert_eq!(status, 3, "{plan}");
+    assert_eq!(plan["solved"], false);
+    assert_eq!(plan["failure_kind"], "infeasible", "{plan}");
+    assert!(
+        plan["failure"]
+            .as_str()
+            .unwrap()
+            .contains("no collision-free motion exists")
+    );
+    // The baseline does not look for proofs: its search just fails.
+    let (status, plan) = plan_json(&[
+        "plan",
+        file.to_str().unwrap(),
+        "--json",
+        "--planner",
+        "rrt-connect",
+    ]);
+    assert_eq!(status, 3, "{plan}");
+    assert_eq!(plan["failure_kind"], "search-failed", "{plan}");
+}

@@ -12,7 +12,11 @@ use evaluate::{
     CertifiedContender, Contender, Contenders, HierarchicalContender, Record, Trial, TrialProtocol,
     rerun_trials, run_trials,
 };
-use planner::{LmpConfig, Planner, PlannerConfig, PlannerKind, Policy, Scene};
+use planner::{
+    DEFAULT_GRID, InfeasibilityProof, LmpConfig, Planner, PlannerConfig, PlannerKind, Policy,
+    Scene, prove_infeasible,
+};
+use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::files::{load, root, scene_files, write};
@@ -244,8 +248,41 @@ fn rerun_unsolved(
     config.rrt.max_goals = 64;
     long.set_config(config);
     let contender = CertifiedContender::new(&long, PlannerKind::Hgpp);
+    // First the proofs (milliseconds each): a trial proven infeasible needs
+    // no long run.
+    let t0 = Instant::now();
+    let tolerance = planner.config().ccd.tolerance;
+    let proofs: Vec<Option<InfeasibilityProof>> = pool.install(|| {
+        unsolved
+            .par_iter()
+            .map(|t| {
+                let robot = t.robot(scene.robot());
+                prove_infeasible(scene, &robot, &t.query(), None, DEFAULT_GRID, tolerance)
+            })
+            .collect()
+    });
+    let proven: Vec<usize> = unsolved
+        .iter()
+        .zip(&proofs)
+        .filter(|(_, p)| p.is_some())
+        .map(|(t, _)| t.index)
+        .collect();
     println!(
-        "  rerunning the {} trials hgpp left unsolved, {limit} s each",
+        "  proven infeasible (no motion exists; first two joints, {DEFAULT_GRID}² cells): {} of {} {:?} ({:.1} s)",
+        proven.len(),
+        unsolved.len(),
+        proven,
+        t0.elapsed().as_secs_f64()
+    );
+    let unsolved: Vec<Trial> = unsolved
+        .iter()
+        .zip(&proofs)
+        .filter(|(_, p)| p.is_none())
+        .map(|(t, _)| t.clone())
+        .collect();
+    let unsolved = unsolved.as_slice();
+    println!(
+        "  rerunning the other {} trials hgpp left unsolved, {limit} s each",
         unsolved.len()
     );
     let t0 = Instant::now();
@@ -258,7 +295,7 @@ fn rerun_unsolved(
     let infeasible: Vec<&evaluate::TrialOutcome> =
         outcomes.iter().filter(|o| !o.records[0].solved).collect();
     println!(
-        "  solved by a long run: {} {:?}; probably infeasible (no path in {limit} s): {} ({:.0} s)",
+        "  solved by a long run: {} {:?}; probably infeasible (not proven, no path in {limit} s): {} ({:.0} s)",
         solved.len(),
         solved,
         infeasible.len(),
@@ -281,7 +318,9 @@ fn rerun_unsolved(
         }
     }
     let summary = json!({
-        "unsolved": unsolved.len(),
+        "unsolved": unsolved.len() + proven.len(),
+        "proven_infeasible": proven,
+        "proof_grid": DEFAULT_GRID,
         "time_limit_s": limit,
         "solved_by_long_run": solved,
         "probably_infeasible": infeasible.iter().map(|o| o.trial.index).collect::<Vec<_>>(),

@@ -4,7 +4,8 @@
 //! [`Polygon`]s, the axis-aligned [`Workspace`] rectangle, the predicates that
 //! relate them (orientation, segment intersection, point location, vertex
 //! angles, polygon overlap), the [`SweptRegion`] of an arm motion (the paper's
-//! Fig. 7–8 check) and an [`ObstacleSet`] tuned for the planner's hot loop.
+//! Fig. 7–8 check), an [`ObstacleSet`] tuned for the planner's hot loop, and
+//! a [`GeodesicField`] that bounds shortest paths round the obstacles.
 //!
 //! All coordinates are `f64`; the public point and vector types are
 //! nalgebra's [`Point2`] and [`Vector2`]. Every predicate follows the single
@@ -14,6 +15,7 @@
 //! This crate depends on no other crate of hgpp.
 
 pub mod aabb;
+pub mod geodesic;
 pub mod grid;
 pub mod obstacles;
 pub mod polygon;
@@ -25,6 +27,7 @@ pub mod tolerance;
 pub mod workspace;
 
 pub use aabb::Aabb;
+pub use geodesic::GeodesicField;
 pub use grid::AabbGrid;
 pub use nalgebra::{Point2, Vector2};
 pub use obstacles::ObstacleSet;

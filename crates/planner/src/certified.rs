@@ -26,6 +26,7 @@ use crate::cspace::ik::{CcdConfig, ccd, finish_laid, free_ik, laid_along, near_i
 use crate::cspace::rrt::{RrtConfig, RrtOutcome, Sampler, rrt_connect};
 use crate::gpp::PathClass;
 use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
+use crate::infeasibility::prove_infeasible;
 use crate::kinematics::wrap;
 use crate::lmp::{self, LmpFailure};
 use crate::plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
@@ -60,6 +61,11 @@ pub(crate) enum IkEffort {
 /// GA runs behind CCD for the start configuration: a start the trial
 /// protocol found reachable with one GA run should not be given up on.
 const START_GA_RUNS: usize = 12;
+/// Cells per joint of the infeasibility proof hgpp tries when its search
+/// fails: about 5 ms on a paper scene. (Tried before the fallback instead,
+/// it cost every fallback those 5 ms: the narrow-passage median went from
+/// 0.72 to 2.2 ms.)
+const PROOF_GRID: usize = 256;
 /// Iterations of the c-space search that bridges one motion in a repair.
 const REPAIR_ITERATIONS: usize = 150;
 
@@ -439,6 +445,26 @@ impl Planner<'_> {
             None => {
                 plan.failure = Some(if deadline.is_some_and(|d| Instant::now() > d) {
                     PlanFailure::TimeLimit
+                } else if let Some(proof) = (cfg.kind == PlannerKind::Hgpp)
+                    .then(|| {
+                        // Why the search failed: where no motion exists, the
+                        // failure says so, with its proof (milliseconds,
+                        // against the search's tens).
+                        prove_infeasible(
+                            self.scene,
+                            robot,
+                            query,
+                            (!start_is_a_point).then_some(start.as_slice()),
+                            PROOF_GRID,
+                            cfg.ccd.tolerance,
+                        )
+                    })
+                    .flatten()
+                {
+                    PlanFailure::Infeasible {
+                        grid: proof.grid,
+                        components: proof.components,
+                    }
                 } else {
                     PlanFailure::SearchFailed
                 });

@@ -69,6 +69,7 @@ mod cspace;
 mod figures;
 mod gpp;
 mod hierarchical;
+mod infeasibility;
 mod kinematics;
 mod lmp;
 mod plan;
@@ -89,6 +90,7 @@ pub use gpp::{
 pub use hierarchical::{
     Planner, PlannerConfig, PlannerKind, Policy, PreparedQuery, QueryError, StartIk,
 };
+pub use infeasibility::{DEFAULT_GRID, InfeasibilityProof, prove_infeasible};
 pub use lmp::{
     DEFAULT_BASE_MUTATION, DEFAULT_DISTAL_MUTATION, DEFAULT_MUTATION_SIGMA, IkProblem, LmpConfig,
     LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,

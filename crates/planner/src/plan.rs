@@ -65,6 +65,18 @@ pub enum PlanFailure {
     /// classes failed) found no path within its iteration budget.
     #[error("the c-space search found no path within its budget")]
     SearchFailed,
+    /// No collision-free motion exists: the first two joints' free cells
+    /// that could hold the start and those that could hold the goal are not
+    /// connected ([`crate::prove_infeasible`]).
+    #[error(
+        "no collision-free motion exists: on a {grid}×{grid} grid of the first two joints, no connected set of free cells holds both a start and a goal configuration ({components} sets)"
+    )]
+    Infeasible {
+        /// Cells per joint of the proof.
+        grid: usize,
+        /// Connected sets of free cells.
+        components: usize,
+    },
 }
 
 impl PlanFailure {
@@ -76,6 +88,7 @@ impl PlanFailure {
             PlanFailure::AllClassesFailed => "classes-failed",
             PlanFailure::TimeLimit => "time-limit",
             PlanFailure::SearchFailed => "search-failed",
+            PlanFailure::Infeasible { .. } => "infeasible",
         }
     }
 }

@@ -1,0 +1,237 @@
+//! Lower bounds on how far apart two points are for anything that must go
+//! round the obstacles: the shortest-path (geodesic) distance among convex
+//! polygonal obstacles, from below, for a whole disk of start points.
+//!
+//! An arm's links lie in free space, so the links beyond a joint form a free
+//! polyline from that joint to the end effector: if even the shortest way
+//! round the obstacles is longer than those links, no configuration with the
+//! joint there reaches the target. This module gives the distance side of
+//! that argument; `planner::infeasibility` the configuration side.
+//!
+//! A shortest path in the closure of the free space is straight, or bends
+//! only at obstacle corners, so it is a straight leg from the start to the
+//! target or to a corner it sees, then a shortest corner path
+//! ([`GeodesicField`] finds those by Dijkstra on the corners' visibility
+//! graph). Every test here errs toward *shorter*: a segment counts as blocked
+//! only when it passes through an obstacle's interior by more than a margin,
+//! and the workspace's walls are ignored, so the bounds are never above the
+//! true distance.
+
+use crate::{Point, Polygon, Vector};
+
+/// One convex obstacle as inward half-planes: `n · p ≥ c` for each edge,
+/// `n` the unit inward normal.
+#[derive(Clone, Debug)]
+struct HalfPlanes {
+    planes: Vec<(Vector, f64)>,
+}
+
+impl HalfPlanes {
+    fn new(polygon: &Polygon) -> Self {
+        // Polygons are stored counter-clockwise: the inside is to the left.
+        let planes = polygon
+            .edges()
+            .filter_map(|e| {
+                let d = e.b - e.a;
+                let len = d.norm();
+                (len > 0.0).then(|| {
+                    let n = Vector::new(-d.y, d.x) / len;
+                    (n, n.dot(&e.a.coords))
+                })
+            })
+            .collect();
+        HalfPlanes { planes }
+    }
+
+    /// Whether the closed segment `a`–`b` meets the obstacle shrunk by
+    /// `margin` (the points at least `margin` inside every edge's line),
+    /// by clipping the segment against each half-plane (Cyrus–Beck).
+    fn meets_shrunk(&self, a: Point, b: Point, margin: f64) -> bool {
+        let d = b - a;
+        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        for &(n, c) in &self.planes {
+            // n·(a + t d) ≥ c + margin.
+            let at = n.dot(&a.coords) - c - margin;
+            let rate = n.dot(&d);
+            if rate == 0.0 {
+                if at < 0.0 {
+                    return false;
+                }
+            } else {
+                let t = -at / rate;
+                if rate > 0.0 {
+                    lo = lo.max(t);
+                } else {
+                    hi = hi.min(t);
+                }
+                if lo > hi {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+/// Shortest-path distances to one target among convex obstacles, from
+/// below: [`GeodesicField::lower_bound`] never exceeds the length of any
+/// path from a point of its disk to the target that avoids the obstacles'
+/// interiors.
+#[derive(Clone, Debug)]
+pub struct GeodesicField {
+    target: Point,
+    obstacles: Vec<HalfPlanes>,
+    corners: Vec<Point>,
+    /// Per corner, its shortest corner-path distance to the target
+    /// (infinite when no path was found).
+    distance: Vec<f64>,
+    /// The margin by which a segment must enter an interior to count as
+    /// blocked: rounding must not block a path that grazes a corner.
+    slack: f64,
+}
+
+impl GeodesicField {
+    /// The field of `target` among `obstacles`; `None` if one of them is not
+    /// convex (the half-plane tests would be wrong for it).
+    pub fn new(obstacles: &[Polygon], target: Point) -> Option<Self> {
+        if !obstacles.iter().all(Polygon::is_convex) {
+            return None;
+        }
+        let scale = obstacles
+            .iter()
+            .flat_map(|p| p.vertices())
+            .chain(std::iter::once(&target))
+            .fold(1.0_f64, |m, v| m.max(v.x.abs()).max(v.y.abs()));
+        let mut field = GeodesicField {
+            target,
+            obstacles: obstacles.iter().map(HalfPlanes::new).collect(),
+            corners: obstacles
+                .iter()
+                .flat_map(|p| p.vertices())
+                .copied()
+                .collect(),
+            distance: Vec::new(),
+            slack: 1e-9 * scale,
+        };
+        field.distance = field.dijkstra();
+        Some(field)
+    }
+
+    /// Whether some obstacle's interior, shrunk by `margin` beyond the
+    /// slack, lies across the segment.
+    fn blocked(&self, a: Point, b: Point, margin: f64) -> bool {
+        self.obstacles
+            .iter()
+            .any(|o| o.meets_shrunk(a, b, margin + self.slack))
+    }
+
+    /// Dijkstra from the target over the corners (dense: a few hundred
+    /// corners at most in the scenes this is for).
+    fn dijkstra(&self) -> Vec<f64> {
+        let n = self.corners.len();
+        let mut distance: Vec<f64> = self
+            .corners
+            .iter()
+            .map(|&c| {
+                if self.blocked(self.target, c, 0.0) {
+                    f64::INFINITY
+                } else {
+                    (c - self.target).norm()
+                }
+            })
+            .collect();
+        let mut done = vec![false; n];
+        for _ in 0..n {
+            let Some(u) = (0..n)
+                .filter(|&i| !done[i] && distance[i].is_finite())
+                .min_by(|&a, &b| distance[a].total_cmp(&distance[b]))
+            else {
+                break;
+            };
+            done[u] = true;
+            for v in 0..n {
+                if done[v] {
+                    continue;
+                }
+                let via = distance[u] + (self.corners[v] - self.corners[u]).norm();
+                if via < distance[v] && !self.blocked(self.corners[u], self.corners[v], 0.0) {
+                    distance[v] = via;
+                }
+            }
+        }
+        distance
+    }
+
+    /// A lower bound on the obstacle-avoiding distance to the target from
+    /// every point within `radius` of `p`: the least, over the straight leg
+    /// to the target and over the legs to each corner, of the leg's length
+    /// less `radius` plus the corner's distance, skipping the legs that an
+    /// obstacle blocks for the whole disk (it lies across them more than
+    /// `radius` deep, so every segment from the disk passes through its
+    /// interior). Infinite if every leg is blocked.
+    pub fn lower_bound(&self, p: Point, radius: f64) -> f64 {
+        let mut best = f64::INFINITY;
+        let direct = (self.target - p).norm() - radius;
+        if direct < best && !self.blocked(p, self.target, radius) {
+            best = direct;
+        }
+        for (&c, &d) in self.corners.iter().zip(&self.distance) {
+            let via = (c - p).norm() - radius + d;
+            if via < best && !self.blocked(p, c, radius) {
+                best = via;
+            }
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pt;
+
+    fn wall() -> Polygon {
+        Polygon::rectangle(4.0, -10.0, 6.0, 10.0).unwrap()
+    }
+
+    #[test]
+    fn straight_when_nothing_is_in_the_way() {
+        let f = GeodesicField::new(&[wall()], pt(0.0, 20.0)).unwrap();
+        assert!((f.lower_bound(pt(0.0, 0.0), 0.0) - 20.0).abs() < 1e-9);
+        assert!((f.lower_bound(pt(0.0, 0.0), 1.0) - 19.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn round_the_wall_by_its_corners() {
+        // From (0, 0) to (10, 0) round the wall x ∈ [4, 6], |y| ≤ 10:
+        // up to (4, 10), across to (6, 10), down: 2·√(16 + 100) + 2.
+        let f = GeodesicField::new(&[wall()], pt(10.0, 0.0)).unwrap();
+        let exact = 2.0 * (16.0_f64 + 100.0).sqrt() + 2.0;
+        assert!((f.lower_bound(pt(0.0, 0.0), 0.0) - exact).abs() < 1e-9);
+        // A disk of radius 0.5 gets at most 0.5 nearer.
+        let disk = f.lower_bound(pt(0.0, 0.0), 0.5);
+        assert!(disk <= exact - 0.5 + 1e-9 && disk > exact - 1.0);
+    }
+
+    #[test]
+    fn a_path_along_an_edge_is_not_blocked() {
+        // Along the wall's face from corner to corner: the corner path may
+        // graze the obstacle, so the bound must allow it.
+        let f = GeodesicField::new(&[wall()], pt(4.0, 10.0)).unwrap();
+        assert!((f.lower_bound(pt(4.0, -10.0), 0.0) - 20.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn refuses_a_non_convex_obstacle() {
+        let l = Polygon::new(vec![
+            pt(0.0, 0.0),
+            pt(4.0, 0.0),
+            pt(4.0, 1.0),
+            pt(1.0, 1.0),
+            pt(1.0, 4.0),
+            pt(0.0, 4.0),
+        ])
+        .unwrap();
+        assert!(GeodesicField::new(&[l], pt(9.0, 9.0)).is_none());
+    }
+}

@@ -1,0 +1,181 @@
+//! Proofs that a query has no collision-free motion: when one is found, no
+//! planner can solve the query, however long it runs.
+//!
+//! The proof looks at the arm's first two joints only. Every valid
+//! configuration keeps links 1 and 2 out of the obstacles and inside the
+//! workspace, and the links beyond joint 2 form a free polyline from joint
+//! 2's far end `p2` to the end effector, so the shortest way round the
+//! obstacles from `p2` to the end effector is at most their length. Cut the
+//! torus of (θ1, θ2) into an N × N grid and mark a cell *excluded* when some
+//! point of link 1 or 2, at the cell's centre, is inside an obstacle (or
+//! outside the workspace) by more than that point can move within the cell:
+//! then every configuration of the cell collides. A continuous motion passes
+//! through a chain of cells that touch (edge or corner), none excluded. A
+//! cell can hold the start only if a point within `p2`'s reach over the cell
+//! is close enough to the start round the obstacles
+//! ([`geometry::GeodesicField`]), and likewise the goal. If no connected set
+//! of non-excluded cells holds both a start cell and a goal cell, there is
+//! no motion.
+//!
+//! Everything errs toward "possible": other links, thickness, joint limits
+//! and self-collision are ignored (they only remove configurations), so a
+//! proof is sound for every arm the query could use; a query that is not
+//! proven infeasible may still be.
+
+use geometry::{GeodesicField, Point, Vector2};
+
+use crate::kinematics::wrap;
+use crate::scene::{Query, Robot, Scene};
+
+/// Cells per joint of the default grid: a cell is 1.4° wide.
+pub const DEFAULT_GRID: usize = 512;
+
+/// A proof that a query has no motion, and its figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InfeasibilityProof {
+    /// Cells per joint.
+    pub grid: usize,
+    /// Cells not excluded (some configuration in them may be free).
+    pub open_cells: usize,
+    /// Connected sets of open cells.
+    pub components: usize,
+    /// Open cells that may hold the start configuration.
+    pub start_cells: usize,
+    /// Open cells that may hold a goal configuration.
+    pub goal_cells: usize,
+}
+
+/// Where along a link its points are sampled for the exclusion test.
+const SAMPLES: [f64; 5] = [0.2, 0.4, 0.6, 0.8, 1.0];
+
+/// Tries to prove that `query` (from `start`, a configuration, when given;
+/// else from any configuration reaching `query.start`) has no collision-free
+/// motion for `robot` in `scene`, on a `grid` × `grid` decomposition of the
+/// first two joints. `None` when no proof is found (the query may well be
+/// feasible), when the arm has fewer than two links, or when an obstacle is
+/// not convex (the distance bound needs convex obstacles).
+pub fn prove_infeasible(
+    scene: &Scene,
+    robot: &Robot,
+    query: &Query,
+    start: Option<&[f64]>,
+    grid: usize,
+    tolerance: f64,
+) -> Option<InfeasibilityProof> {
+    let n = robot.dof();
+    if n < 2 || grid < 4 {
+        return None;
+    }
+    let polygons = scene.obstacles().polygons();
+    let to_goal = GeodesicField::new(polygons, query.goal)?;
+    let to_start = GeodesicField::new(polygons, query.start)?;
+    let (l1, l2) = (robot.links[0], robot.links[1]);
+    // The end effector is within `tolerance` of the target; two free points
+    // that close are joined round any obstacle wider than that by a path of
+    // at most 4 · tolerance.
+    let rest: f64 = robot.links[2..].iter().sum::<f64>() + 4.0 * tolerance;
+    let ws = scene.workspace();
+    let cell = std::f64::consts::TAU / grid as f64;
+    let half = 0.5 * cell;
+    // How far a point can move within a cell: |Δθ1|, |Δθ2| ≤ half, a point
+    // of link 1 at fraction s moves at most s·l1·half, one of link 2 at
+    // most l1·half + s·l2·2·half (θ2 is relative, so link 2 turns by both).
+    let far1 = |s: f64| s * l1 * half;
+    let far2 = |s: f64| l1 * half + s * l2 * 2.0 * half;
+    let centre = |i: usize| -std::f64::consts::PI + (i as f64 + 0.5) * cell;
+    let depth = |p: Point| -> f64 {
+        // Outside the workspace counts as inside an obstacle, by the
+        // distance to it; inside an obstacle, by the distance to its edge.
+        let outside = (-p.x).max(p.x - ws.width).max(-p.y).max(p.y - ws.height);
+        if outside > 0.0 {
+            return outside;
+        }
+        polygons
+            .iter()
+            .filter(|o| o.contains(p))
+            .map(|o| {
+                o.edges()
+                    .map(|e| geometry::point_segment_distance(p, &e))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    };
+    let mut open = vec![false; grid * grid];
+    let mut start_ok = vec![false; grid * grid];
+    let mut goal_ok = vec![false; grid * grid];
+    let start_cell = start.map(|q| {
+        let index = |a: f64| {
+            let k = ((wrap(a) + std::f64::consts::PI) / cell).floor() as usize;
+            k.min(grid - 1)
+        };
+        index(q[0]) * grid + index(q[1])
+    });
+    // The reach of p2 over a cell, for the distance bounds.
+    let p2_radius = far2(1.0);
+    for i in 0..grid {
+        let t1 = centre(i);
+        let u1 = Vector2::new(t1.cos(), t1.sin());
+        let p1 = robot.base + u1 * l1;
+        let link1_in = SAMPLES
+            .iter()
+            .any(|&s| depth(robot.base + u1 * (s * l1)) > far1(s) + 1e-9 * l1);
+        for j in 0..grid {
+            let k = i * grid + j;
+            if link1_in {
+                continue;
+            }
+            let t2 = t1 + centre(j);
+            let u2 = Vector2::new(t2.cos(), t2.sin());
+            let excluded = SAMPLES
+                .iter()
+                .any(|&s| depth(p1 + u2 * (s * l2)) > far2(s) + 1e-9 * l2);
+            if excluded {
+                continue;
+            }
+            open[k] = true;
+            let p2 = p1 + u2 * l2;
+            start_ok[k] = match start_cell {
+                Some(c) => c == k,
+                None => to_start.lower_bound(p2, p2_radius) <= rest,
+            };
+            goal_ok[k] = to_goal.lower_bound(p2, p2_radius) <= rest;
+        }
+    }
+    // Connected sets of open cells, 8-neighbours on the torus.
+    let mut component = vec![usize::MAX; grid * grid];
+    let mut components = 0;
+    let mut stack = Vec::new();
+    for k0 in 0..grid * grid {
+        if !open[k0] || component[k0] != usize::MAX {
+            continue;
+        }
+        let (mut has_start, mut has_goal) = (false, false);
+        component[k0] = components;
+        stack.push(k0);
+        while let Some(k) = stack.pop() {
+            has_start |= start_ok[k];
+            has_goal |= goal_ok[k];
+            let (i, j) = (k / grid, k % grid);
+            for di in [grid - 1, 0, 1] {
+                for dj in [grid - 1, 0, 1] {
+                    let m = ((i + di) % grid) * grid + (j + dj) % grid;
+                    if open[m] && component[m] == usize::MAX {
+                        component[m] = components;
+                        stack.push(m);
+                    }
+                }
+            }
+        }
+        if has_start && has_goal {
+            return None;
+        }
+        components += 1;
+    }
+    Some(InfeasibilityProof {
+        grid,
+        open_cells: open.iter().filter(|&&o| o).count(),
+        components,
+        start_cells: start_ok.iter().filter(|&&o| o).count(),
+        goal_cells: goal_ok.iter().filter(|&&o| o).count(),
+    })
+}

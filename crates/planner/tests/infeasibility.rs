@@ -1,0 +1,167 @@
+//! `prove_infeasible`: it must never claim that a feasible query has no
+//! motion (checked on queries made feasible by construction: two
+//! configurations joined by a certified motion), and it finds the proof for
+//! an arm boxed into a slot.
+
+use geometry::{Point, Polygon, Workspace, pt};
+use planner::{
+    CollisionChecker, CollisionOptions, DEFAULT_GRID, Query, Robot, Scene, certify_motion,
+    prove_infeasible,
+};
+use rand::{Rng, RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A horizontal passage 3 wide from x = 10 to 30, the base in its middle,
+/// a 3-link arm of reach 15: neither link 1 nor link 2 can turn round in
+/// it, so the arm leaves it on the side its links point to.
+fn slot() -> Scene {
+    Scene::new(
+        "slot",
+        Workspace::new(40.0, 30.0),
+        vec![
+            Polygon::rectangle(10.0, 0.0, 30.0, 13.5).unwrap(),
+            Polygon::rectangle(10.0, 16.5, 30.0, 30.0).unwrap(),
+        ],
+        Robot::new(pt(20.0, 15.0), vec![5.0, 5.0, 5.0]),
+        None,
+    )
+    .unwrap()
+}
+
+fn random_free<R: Rng>(scene: &Scene, robot: &Robot, rng: &mut R) -> Vec<f64> {
+    let checker = CollisionChecker::for_robot(scene, robot, CollisionOptions::default());
+    loop {
+        let q: Vec<f64> = (0..robot.dof())
+            .map(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+            .collect();
+        if !checker.collides(&robot.joint_points(&q)) {
+            return q;
+        }
+    }
+}
+
+/// Queries between two configurations that a certified motion joins, in
+/// the bundled scenes from random free bases and in the slot: every one is
+/// feasible, so none may be proven infeasible, as points or from the start
+/// configuration.
+#[test]
+fn never_proves_a_query_that_a_certified_motion_solves() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut checked = 0;
+    for name in ["narrow-passage", "large-obstacle"] {
+        let scene = Scene::load(fixtures::scene_file(name)).unwrap();
+        let ws = scene.workspace();
+        for _ in 0..40 {
+            let base: Point = loop {
+                let p = pt(
+                    rng.random_range(0.0..ws.width),
+                    rng.random_range(0.0..ws.height),
+                );
+                if !scene.obstacles().contains(p) && p.x > 0.5 && p.y > 0.5 {
+                    break p;
+                }
+            };
+            let robot = scene.robot().on_base(base);
+            let checker = CollisionChecker::for_robot(&scene, &robot, CollisionOptions::default());
+            let a = random_free(&scene, &robot, &mut rng);
+            // Small and large moves: the large ones rarely certify, but
+            // those that do swing the first joints far.
+            let spread = if rng.random_bool(0.5) { 0.3 } else { 2.5 };
+            let b: Vec<f64> = a
+                .iter()
+                .map(|x| x + rng.random_range(-spread..spread))
+                .collect();
+            if !certify_motion(&robot, &checker, &a, &b).certified {
+                continue;
+            }
+            let query = Query {
+                start: robot.end_effector(&a),
+                goal: robot.end_effector(&b),
+            };
+            for grid in [64, DEFAULT_GRID] {
+                assert_eq!(
+                    prove_infeasible(&scene, &robot, &query, None, grid, 1e-6),
+                    None,
+                    "{name} {base:?} {a:?} → {b:?}"
+                );
+                assert_eq!(
+                    prove_infeasible(&scene, &robot, &query, Some(&a), grid, 1e-6),
+                    None,
+                    "{name} {base:?} from {a:?}"
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "only {checked} certified pairs");
+}
+
+/// The slot: a start out of its left end and a goal out of its right end
+/// are each reachable, but not from one another.
+#[test]
+fn proves_an_arm_boxed_into_a_slot() {
+    let scene = slot();
+    let robot = scene.robot().clone();
+    let checker = CollisionChecker::for_robot(&scene, &robot, CollisionOptions::default());
+    // Both ends are reachable by free configurations.
+    let left = [std::f64::consts::PI, 0.0, -0.6];
+    let right = [0.0, 0.0, 0.6];
+    for q in [&left[..], &right[..]] {
+        assert!(!checker.collides(&robot.joint_points(q)));
+    }
+    let query = Query {
+        start: robot.end_effector(&left),
+        goal: robot.end_effector(&right),
+    };
+    let proof = prove_infeasible(&scene, &robot, &query, None, DEFAULT_GRID, 1e-6)
+        .expect("no motion leaves the slot on both sides");
+    assert!(
+        proof.components >= 2 && proof.start_cells > 0 && proof.goal_cells > 0,
+        "{proof:?}"
+    );
+    // From a start configuration too, and on a coarse grid.
+    assert!(prove_infeasible(&scene, &robot, &query, Some(&left), 64, 1e-6).is_some());
+    // The same side is feasible: no proof.
+    let near_left = Query {
+        start: robot.end_effector(&left),
+        goal: robot.end_effector(&[std::f64::consts::PI, 0.0, 0.6]),
+    };
+    assert_eq!(
+        prove_infeasible(&scene, &robot, &near_left, None, DEFAULT_GRID, 1e-6),
+        None
+    );
+}
+
+/// A non-convex obstacle: no proof is attempted (the distance bound holds
+/// for convex obstacles only).
+#[test]
+fn attempts_no_proof_round_a_non_convex_obstacle() {
+    let scene = Scene::new(
+        "l-shape",
+        Workspace::new(40.0, 30.0),
+        vec![
+            Polygon::rectangle(10.0, 0.0, 30.0, 13.5).unwrap(),
+            Polygon::new(vec![
+                pt(10.0, 16.5),
+                pt(30.0, 16.5),
+                pt(30.0, 30.0),
+                pt(25.0, 30.0),
+                pt(25.0, 20.0),
+                pt(10.0, 20.0),
+            ])
+            .unwrap(),
+        ],
+        Robot::new(pt(20.0, 15.0), vec![5.0, 5.0, 5.0]),
+        None,
+    )
+    .unwrap();
+    let robot = scene.robot().clone();
+    let query = Query {
+        start: robot.end_effector(&[std::f64::consts::PI, 0.0, -0.6]),
+        goal: robot.end_effector(&[0.0, 0.0, 0.6]),
+    };
+    assert_eq!(
+        prove_infeasible(&scene, &robot, &query, None, DEFAULT_GRID, 1e-6),
+        None
+    );
+}
