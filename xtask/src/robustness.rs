@@ -14,7 +14,7 @@ use evaluate::{
 };
 use planner::{
     DEFAULT_GRID, InfeasibilityProof, LmpConfig, Planner, PlannerConfig, PlannerKind, Policy,
-    Scene, prove_infeasible,
+    Scene, cell_map, prove_infeasible,
 };
 use rayon::prelude::*;
 use serde_json::{Value, json};
@@ -274,6 +274,29 @@ fn rerun_unsolved(
         proven,
         t0.elapsed().as_secs_f64()
     );
+    // The first proof of the scene, drawn: the cell map of its first two
+    // joints.
+    if let Some(t) = unsolved
+        .iter()
+        .zip(&proofs)
+        .find(|(_, p)| p.is_some())
+        .map(|(t, _)| t)
+    {
+        let robot = t.robot(scene.robot());
+        if let Some(map) = cell_map(scene, &robot, &t.query(), None, DEFAULT_GRID, tolerance) {
+            let title = format!(
+                "{} trial {}: no motion exists (no set holds blue and green)",
+                scene.name(),
+                t.index
+            );
+            let svg = planner::cell_map_figure(&map, &title);
+            let name = format!("proof-{}-{}.svg", scene.name(), t.index);
+            write(&out.join(&name), &svg)?;
+            if docs {
+                write(&root().join("docs/figures").join(&name), &svg)?;
+            }
+        }
+    }
     let unsolved: Vec<Trial> = unsolved
         .iter()
         .zip(&proofs)

@@ -307,3 +307,88 @@ show(0);
         max = n.saturating_sub(1),
     )
 }
+
+/// An infeasibility proof's cell map: the torus of the first two joints
+/// (θ1 across, θ2 up, each over [−π, π)), excluded cells in the obstacles'
+/// grey, each connected set of open cells in a pale colour of its own,
+/// cells that may hold the start in blue and those that may hold a goal in
+/// green. The proof is that no set holds both colours. Rows are drawn as
+/// runs of equal cells, so a fine grid stays a small file.
+pub fn cell_map_figure(map: &crate::infeasibility::CellMap, title: &str) -> String {
+    use crate::infeasibility::Cell;
+    let tau = std::f64::consts::TAU;
+    let mut s = Svg::new(tau, tau, PANEL_PX / tau);
+    let n = map.grid;
+    let side = tau / n as f64;
+    // One colour per cell kind, as it is drawn.
+    let colour = |cell: Cell| -> (&'static str, f64) {
+        match cell {
+            Cell::Excluded => (palette::OBSTACLE, 1.0),
+            Cell::Open {
+                start: true,
+                goal: true,
+                ..
+            } => ("#8e44ad", 0.9),
+            Cell::Open { start: true, .. } => (palette::START, 0.9),
+            Cell::Open { goal: true, .. } => (palette::GOAL, 0.9),
+            Cell::Open { component, .. } => {
+                (palette::SERIES[component % palette::SERIES.len()], 0.25)
+            }
+        }
+    };
+    for j in 0..n {
+        let mut i = 0;
+        while i < n {
+            let c = colour(map.cells[i * n + j]);
+            let mut end = i + 1;
+            while end < n && colour(map.cells[end * n + j]) == c {
+                end += 1;
+            }
+            let (x0, y0) = (i as f64 * side, j as f64 * side);
+            let (x1, y1) = (end as f64 * side, y0 + side);
+            s.polygon(
+                &[
+                    Point::new(x0, y0),
+                    Point::new(x1, y0),
+                    Point::new(x1, y1),
+                    Point::new(x0, y1),
+                ],
+                // Crisp edges: sub-pixel rows would show seams between them.
+                &format!(
+                    r#"fill="{}" fill-opacity="{}" stroke="none" shape-rendering="crispEdges""#,
+                    c.0, c.1
+                ),
+            );
+            i = end;
+        }
+    }
+    s.polygon(
+        &[
+            Point::new(0.0, 0.0),
+            Point::new(tau, 0.0),
+            Point::new(tau, tau),
+            Point::new(0.0, tau),
+        ],
+        r##"fill="none" stroke="#222" stroke-width="1""##,
+    );
+    for (at, label) in [(0.0, "−π"), (0.5 * tau, "0"), (tau, "π")] {
+        s.text(Point::new(at, 0.0), -6.0, 14.0, 11.0, label);
+        s.text(Point::new(0.0, at), -12.0, 4.0, 11.0, label);
+    }
+    // (Line 0 is left for the θ1 axis's labels.)
+    svg::caption_line(&mut s, 1, title);
+    svg::caption_line(
+        &mut s,
+        2,
+        &format!("θ1 across, θ2 up, {n}² cells; grey: every configuration collides;"),
+    );
+    svg::caption_line(
+        &mut s,
+        3,
+        &format!(
+            "pale: the {} connected sets of the rest; blue may hold the start, green a goal",
+            map.components
+        ),
+    );
+    s.finish()
+}

@@ -62,6 +62,79 @@ pub fn prove_infeasible(
     grid: usize,
     tolerance: f64,
 ) -> Option<InfeasibilityProof> {
+    cell_map(scene, robot, query, start, grid, tolerance)?.proof()
+}
+
+/// What the decomposition says of one cell of the first two joints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cell {
+    /// Every configuration in it collides.
+    Excluded,
+    /// Some configuration in it may be free.
+    Open {
+        /// Its connected set of open cells.
+        component: usize,
+        /// Whether it may hold the start configuration.
+        start: bool,
+        /// Whether it may hold a goal configuration.
+        goal: bool,
+    },
+}
+
+/// The decomposition of a query's first two joints: `cells[i * grid + j]`
+/// is the cell of θ1 in the i-th and θ2 in the j-th interval of [−π, π).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CellMap {
+    /// Cells per joint.
+    pub grid: usize,
+    /// The cells, θ1-major.
+    pub cells: Vec<Cell>,
+    /// Connected sets of open cells.
+    pub components: usize,
+}
+
+impl CellMap {
+    /// The proof the map gives: `Some` when no connected set of open cells
+    /// holds both a start and a goal cell.
+    pub fn proof(&self) -> Option<InfeasibilityProof> {
+        let mut has = vec![(false, false); self.components];
+        let (mut open, mut starts, mut goals) = (0, 0, 0);
+        for cell in &self.cells {
+            if let Cell::Open {
+                component,
+                start,
+                goal,
+            } = *cell
+            {
+                open += 1;
+                starts += usize::from(start);
+                goals += usize::from(goal);
+                has[component].0 |= start;
+                has[component].1 |= goal;
+            }
+        }
+        has.iter()
+            .all(|&(s, g)| !(s && g))
+            .then_some(InfeasibilityProof {
+                grid: self.grid,
+                open_cells: open,
+                components: self.components,
+                start_cells: starts,
+                goal_cells: goals,
+            })
+    }
+}
+
+/// The cell decomposition behind [`prove_infeasible`], for pictures and for
+/// callers that want more than the verdict; `None` as there.
+pub fn cell_map(
+    scene: &Scene,
+    robot: &Robot,
+    query: &Query,
+    start: Option<&[f64]>,
+    grid: usize,
+    tolerance: f64,
+) -> Option<CellMap> {
     let n = robot.dof();
     if n < 2 || grid < 4 {
         return None;
@@ -149,12 +222,9 @@ pub fn prove_infeasible(
         if !open[k0] || component[k0] != usize::MAX {
             continue;
         }
-        let (mut has_start, mut has_goal) = (false, false);
         component[k0] = components;
         stack.push(k0);
         while let Some(k) = stack.pop() {
-            has_start |= start_ok[k];
-            has_goal |= goal_ok[k];
             let (i, j) = (k / grid, k % grid);
             for di in [grid - 1, 0, 1] {
                 for dj in [grid - 1, 0, 1] {
@@ -166,16 +236,24 @@ pub fn prove_infeasible(
                 }
             }
         }
-        if has_start && has_goal {
-            return None;
-        }
         components += 1;
     }
-    Some(InfeasibilityProof {
+    let cells = (0..grid * grid)
+        .map(|k| {
+            if open[k] {
+                Cell::Open {
+                    component: component[k],
+                    start: start_ok[k],
+                    goal: goal_ok[k],
+                }
+            } else {
+                Cell::Excluded
+            }
+        })
+        .collect();
+    Some(CellMap {
         grid,
-        open_cells: open.iter().filter(|&&o| o).count(),
+        cells,
         components,
-        start_cells: start_ok.iter().filter(|&&o| o).count(),
-        goal_cells: goal_ok.iter().filter(|&&o| o).count(),
     })
 }

@@ -58,7 +58,8 @@
 //!   the hot loop).
 //!
 //! Pictures
-//! - [`render_scene`], [`graph_figure`], [`plan_figure`], [`plan_html`]: SVG
+//! - [`render_scene`], [`graph_figure`], [`plan_figure`], [`plan_html`],
+//!   [`cell_map_figure`]: SVG
 //!   and HTML; [`escape_xml`] for callers that draw their own.
 
 mod angles;
@@ -83,14 +84,16 @@ pub use certify::{MotionCertificate, certify_motion};
 pub use collision::{CollisionChecker, CollisionOptions};
 pub use cspace::ik::CcdConfig;
 pub use cspace::rrt::RrtConfig;
-pub use figures::{graph_figure, plan_figure, plan_html};
+pub use figures::{cell_map_figure, graph_figure, plan_figure, plan_html};
 pub use gpp::{
     ClassSearch, ClassStream, GlobalPlanner, GppConfig, GppError, PathClass, Search, SearchStop,
 };
 pub use hierarchical::{
     Planner, PlannerConfig, PlannerKind, Policy, PreparedQuery, QueryError, StartIk,
 };
-pub use infeasibility::{DEFAULT_GRID, InfeasibilityProof, prove_infeasible};
+pub use infeasibility::{
+    Cell, CellMap, DEFAULT_GRID, InfeasibilityProof, cell_map, prove_infeasible,
+};
 pub use lmp::{
     DEFAULT_BASE_MUTATION, DEFAULT_DISTAL_MUTATION, DEFAULT_MUTATION_SIGMA, IkProblem, LmpConfig,
     LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,
