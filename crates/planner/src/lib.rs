@@ -48,6 +48,12 @@
 //!   entry point, [`Planner::solve_start`]) and a query made ready for the
 //!   local planner ([`Planner::prepare`], [`Planner::follow_class`]).
 //!
+//! Proofs that no motion exists
+//! - [`prove_infeasible`], [`InfeasibilityProof`], [`DEFAULT_GRID`]: a cell
+//!   decomposition of the first two joints that finds no connected way from
+//!   the start to the goal; [`cell_map`], [`CellMap`], [`Cell`] for the
+//!   cells themselves.
+//!
 //! The two levels
 //! - [`GlobalPlanner`], [`GppConfig`], [`Search`], [`ClassSearch`],
 //!   [`PathClass`], [`GppError`]: MAKLINK graph and homotopy classes.
