@@ -380,6 +380,14 @@ impl Planner<'_> {
                         }
                         (Some(chain), stage)
                     }
+                    None if cfg.prove_before_fallback
+                        && self.proof(robot, query, &start, start_is_a_point).is_some() =>
+                    {
+                        // No motion exists: the fallback would spend its
+                        // whole budget for nothing. (The failure is proven
+                        // again below: it costs milliseconds.)
+                        (None, Stage::Fallback)
+                    }
                     None => {
                         // The fallback grows from every configuration reached.
                         // Guided by the first class's path, except for long
@@ -450,14 +458,7 @@ impl Planner<'_> {
                         // Why the search failed: where no motion exists, the
                         // failure says so, with its proof (milliseconds,
                         // against the search's tens).
-                        prove_infeasible(
-                            self.scene,
-                            robot,
-                            query,
-                            (!start_is_a_point).then_some(start.as_slice()),
-                            PROOF_GRID,
-                            cfg.ccd.tolerance,
-                        )
+                        self.proof(robot, query, &start, start_is_a_point)
                     })
                     .flatten()
                 {
@@ -479,6 +480,25 @@ impl Planner<'_> {
         plan.time = t0.elapsed();
         plan.measure_motions(robot, &checker, cfg.lmp.continuous_step);
         Ok(plan)
+    }
+
+    /// hgpp's proof that `query` has no motion, from `start` when the query
+    /// started from a configuration, else from any start configuration.
+    fn proof(
+        &self,
+        robot: &Robot,
+        query: &Query,
+        start: &[f64],
+        start_is_a_point: bool,
+    ) -> Option<crate::infeasibility::InfeasibilityProof> {
+        prove_infeasible(
+            self.scene,
+            robot,
+            query,
+            (!start_is_a_point).then_some(start),
+            PROOF_GRID,
+            self.config.ccd.tolerance,
+        )
     }
 
     /// Follows class `k` from `start` with CCD tracking and certified,

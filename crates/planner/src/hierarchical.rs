@@ -118,6 +118,13 @@ pub struct PlannerConfig {
     /// How many times hgpp halves a motion it cannot certify before it
     /// searches c-space between the two configurations.
     pub repair_depth: usize,
+    /// Whether hgpp tries its proof of infeasibility before its fallback
+    /// instead of after it fails. A proof costs about 5 ms on a paper scene:
+    /// before, every fallback pays it (the robustness median on
+    /// narrow-passage went from 0.72 to 2.2 ms); after, only the failures
+    /// do. Worth it where failures dominate, as in an assembly search, whose
+    /// failing queries cost a fallback's whole budget (off by default).
+    pub prove_before_fallback: bool,
 }
 
 impl PlannerConfig {
@@ -142,6 +149,7 @@ impl PlannerConfig {
             rrt: RrtConfig::default(),
             ccd: CcdConfig::for_arm(robot.reach()),
             repair_depth: 3,
+            prove_before_fallback: false,
         }
     }
 

@@ -165,3 +165,56 @@ fn attempts_no_proof_round_a_non_convex_obstacle() {
         None
     );
 }
+
+/// `prove_before_fallback` changes only when the proof is tried: a plan
+/// that succeeds is the same plan, and a query with no motion fails with
+/// the proof either way.
+#[test]
+fn proving_before_the_fallback_changes_no_outcome() {
+    use planner::{PlanFailure, Planner, PlannerConfig, PlannerKind};
+    let slot = slot();
+    let paper = Scene::load(fixtures::scene_file("narrow-passage")).unwrap();
+    for (scene, query) in [
+        (
+            &slot,
+            Query {
+                start: pt(5.873, 17.823),
+                goal: pt(34.127, 17.823),
+            },
+        ),
+        (&paper, paper.query().unwrap()),
+        (
+            &paper,
+            Query {
+                start: pt(8.0, 30.0),
+                goal: pt(50.0, 40.0),
+            },
+        ),
+    ] {
+        let plans: Vec<_> = [false, true]
+            .into_iter()
+            .map(|first| {
+                let mut config = PlannerConfig::for_kind(scene, PlannerKind::Hgpp);
+                config.prove_before_fallback = first;
+                let planner = Planner::new(scene, config).unwrap();
+                planner.plan(scene.robot(), &query, 3).unwrap()
+            })
+            .collect();
+        assert_eq!(plans[0].solved, plans[1].solved, "{}", scene.name());
+        assert_eq!(
+            plans[0].configurations,
+            plans[1].configurations,
+            "{}",
+            scene.name()
+        );
+        if !plans[0].solved {
+            assert!(
+                plans
+                    .iter()
+                    .all(|p| matches!(p.failure, Some(PlanFailure::Infeasible { .. }))),
+                "{:?}",
+                plans[0].failure
+            );
+        }
+    }
+}

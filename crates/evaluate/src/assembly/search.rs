@@ -385,10 +385,14 @@ impl<'t> PreparedTask<'t> {
         a.robot(self.catalogue, base.base, base.self_collision)
     }
 
-    /// The shared planner, configured for `robot` with the task's time limit.
+    /// The shared planner, configured for `robot` with the task's time limit,
+    /// proving infeasibility before its fallback.
     fn planner_for(&self, robot: &Robot) -> Planner<'t> {
         let mut config = PlannerConfig::for_robot(&self.task.scene, robot, PlannerKind::Hgpp);
         config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
+        // Most of a search's time goes to queries an arm fails: a proof that
+        // no motion exists spares the fallback's whole budget for them.
+        config.prove_before_fallback = true;
         self.planner.with_config(config)
     }
 
