@@ -251,7 +251,12 @@ fn rerun_unsolved(
     // First the proofs (milliseconds each): a trial proven infeasible needs
     // no long run.
     let t0 = Instant::now();
-    let tolerance = planner.config().ccd.tolerance;
+    // The loosest reach the planner accepts (its GA IK's), as hgpp proves.
+    let tolerance = planner
+        .config()
+        .ccd
+        .tolerance
+        .max(planner.config().lmp.goal_tolerance);
     let proofs: Vec<Option<InfeasibilityProof>> = pool.install(|| {
         unsolved
             .par_iter()

@@ -80,6 +80,9 @@ impl HalfPlanes {
 #[derive(Clone, Debug)]
 pub struct GeodesicField {
     target: Point,
+    /// The target is any point within this distance of `target` (a goal
+    /// reached within a tolerance).
+    target_radius: f64,
     obstacles: Vec<HalfPlanes>,
     corners: Vec<Point>,
     /// Per corner, its shortest corner-path distance to the target
@@ -94,6 +97,15 @@ impl GeodesicField {
     /// The field of `target` among `obstacles`; `None` if one of them is not
     /// convex (the half-plane tests would be wrong for it).
     pub fn new(obstacles: &[Polygon], target: Point) -> Option<Self> {
+        Self::around(obstacles, target, 0.0)
+    }
+
+    /// The field of every point within `radius` of `target`: the bound is
+    /// below the distance to the nearest of them. For a target reached
+    /// within a tolerance: a point a tolerance away may lie behind an
+    /// obstacle thinner than that, or round a sharp corner, so the target
+    /// cannot be taken as a point and the tolerance added on after.
+    pub fn around(obstacles: &[Polygon], target: Point, radius: f64) -> Option<Self> {
         if !obstacles.iter().all(Polygon::is_convex) {
             return None;
         }
@@ -104,6 +116,7 @@ impl GeodesicField {
             .fold(1.0_f64, |m, v| m.max(v.x.abs()).max(v.y.abs()));
         let mut field = GeodesicField {
             target,
+            target_radius: radius.max(0.0),
             obstacles: obstacles.iter().map(HalfPlanes::new).collect(),
             corners: obstacles
                 .iter()
@@ -133,10 +146,12 @@ impl GeodesicField {
             .corners
             .iter()
             .map(|&c| {
-                if self.blocked(self.target, c, 0.0) {
+                // The last leg, from a corner to some point of the target's
+                // disk: skipped only if blocked for all of them.
+                if self.blocked(self.target, c, self.target_radius) {
                     f64::INFINITY
                 } else {
-                    (c - self.target).norm()
+                    (c - self.target).norm() - self.target_radius
                 }
             })
             .collect();
@@ -162,8 +177,8 @@ impl GeodesicField {
         distance
     }
 
-    /// A lower bound on the obstacle-avoiding distance to the target from
-    /// every point within `radius` of `p`: the least, over the straight leg
+    /// A lower bound on the obstacle-avoiding distance to the target (its
+    /// disk) from every point within `radius` of `p`: the least, over the straight leg
     /// to the target and over the legs to each corner, of the leg's length
     /// less `radius` plus the corner's distance, skipping the legs that an
     /// obstacle blocks for the whole disk (it lies across them more than
@@ -171,8 +186,10 @@ impl GeodesicField {
     /// interior). Infinite if every leg is blocked.
     pub fn lower_bound(&self, p: Point, radius: f64) -> f64 {
         let mut best = f64::INFINITY;
-        let direct = (self.target - p).norm() - radius;
-        if direct < best && !self.blocked(p, self.target, radius) {
+        // A point of a segment from one disk to the other lies within the
+        // larger radius of the segment between the centres.
+        let direct = (self.target - p).norm() - radius - self.target_radius;
+        if direct < best && !self.blocked(p, self.target, radius.max(self.target_radius)) {
             best = direct;
         }
         for (&c, &d) in self.corners.iter().zip(&self.distance) {
@@ -219,6 +236,21 @@ mod tests {
         // graze the obstacle, so the bound must allow it.
         let f = GeodesicField::new(&[wall()], pt(4.0, 10.0)).unwrap();
         assert!((f.lower_bound(pt(4.0, -10.0), 0.0) - 20.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn regression_a_target_disk_reaches_behind_a_wall_thinner_than_its_radius() {
+        // The wall is 5e-5 thick; the target's disk of radius 1.5e-4 lies
+        // on both sides of it, so from the near side the bound is about 0,
+        // not the way round the wall (it was, when the radius was added
+        // after the fact).
+        let wall = Polygon::rectangle(50.0, 1.0, 50.00005, 90.0).unwrap();
+        let f = GeodesicField::around(std::slice::from_ref(&wall), pt(50.000075, 50.0), 1.5e-4)
+            .unwrap();
+        assert!(f.lower_bound(pt(49.99995, 50.0), 0.0) <= 0.0);
+        // As a point, the target is round the wall's top end, 80 away.
+        let point = GeodesicField::new(&[wall], pt(50.000075, 50.0)).unwrap();
+        assert!(point.lower_bound(pt(49.99995, 50.0), 0.0) > 70.0);
     }
 
     #[test]

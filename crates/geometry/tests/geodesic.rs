@@ -88,4 +88,25 @@ proptest! {
         let bound = field.lower_bound(a, r);
         prop_assert!(bound <= exact + 1e-9 * exact.max(1.0), "bound {} above the path {} from {:?}", bound, exact, p);
     }
+
+    /// For a disk round the target too: never above the shortest path from
+    /// a free point of the start disk to a free point of the target disk.
+    #[test]
+    fn the_bound_between_two_disks_is_below_every_path_between_them(
+        a in field_point(),
+        b in field_point(),
+        r in 0.0..3.0f64,
+        rt in 0.0..3.0f64,
+        angles in (0.0..std::f64::consts::TAU, 0.0..std::f64::consts::TAU),
+        along in (0.0..=1.0f64, 0.0..=1.0f64),
+    ) {
+        let obs = obstacles();
+        let p = pt(a.x + r * along.0 * angles.0.cos(), a.y + r * along.0 * angles.0.sin());
+        let e = pt(b.x + rt * along.1 * angles.1.cos(), b.y + rt * along.1 * angles.1.sin());
+        prop_assume!(free(&obs, p) && free(&obs, e));
+        let field = GeodesicField::around(&obs, b, rt).unwrap();
+        let exact = shortest(&obs, p, e);
+        let bound = field.lower_bound(a, r);
+        prop_assert!(bound <= exact + 1e-9 * exact.max(1.0), "bound {} above the path {} from {:?} to {:?}", bound, exact, p, e);
+    }
 }

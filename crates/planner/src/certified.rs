@@ -497,7 +497,14 @@ impl Planner<'_> {
             query,
             (!start_is_a_point).then_some(start),
             PROOF_GRID,
-            self.config.ccd.tolerance,
+            // The loosest reach the planner accepts: its IK takes a GA
+            // solution within the LMP's goal tolerance, far looser than
+            // CCD's (a proof at CCD's would rule out configurations the
+            // planner itself would use).
+            self.config
+                .ccd
+                .tolerance
+                .max(self.config.lmp.goal_tolerance),
         )
     }
 

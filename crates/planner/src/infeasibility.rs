@@ -51,9 +51,12 @@ const SAMPLES: [f64; 5] = [0.2, 0.4, 0.6, 0.8, 1.0];
 /// Tries to prove that `query` (from `start`, a configuration, when given;
 /// else from any configuration reaching `query.start`) has no collision-free
 /// motion for `robot` in `scene`, on a `grid` × `grid` decomposition of the
-/// first two joints. `None` when no proof is found (the query may well be
-/// feasible), when the arm has fewer than two links, or when an obstacle is
-/// not convex (the distance bound needs convex obstacles).
+/// first two joints, the end effector reaching the start and the goal within
+/// `tolerance` (the loosest the caller accepts). `None` when no proof is
+/// found (the query may well be feasible), when the arm has fewer than two
+/// links, when its base is not free and strictly inside the workspace, or
+/// when an obstacle is not convex (the distance bound needs convex
+/// obstacles).
 pub fn prove_infeasible(
     scene: &Scene,
     robot: &Robot,
@@ -140,14 +143,21 @@ pub fn cell_map(
         return None;
     }
     let polygons = scene.obstacles().polygons();
-    let to_goal = GeodesicField::new(polygons, query.goal)?;
-    let to_start = GeodesicField::new(polygons, query.start)?;
-    let (l1, l2) = (robot.links[0], robot.links[1]);
-    // The end effector is within `tolerance` of the target; two free points
-    // that close are joined round any obstacle wider than that by a path of
-    // at most 4 · tolerance.
-    let rest: f64 = robot.links[2..].iter().sum::<f64>() + 4.0 * tolerance;
     let ws = scene.workspace();
+    // The argument needs the base free and strictly inside the workspace
+    // (then a link point outside means a joint outside); the planner checks
+    // it (`Planner::check_query`), a caller of this function may not have.
+    let b = robot.base;
+    if !(b.x > 0.0 && b.y > 0.0 && b.x < ws.width && b.y < ws.height)
+        || scene.obstacles().contains(b)
+    {
+        return None;
+    }
+    // The end effector is within `tolerance` of the targets: their disks.
+    let to_goal = GeodesicField::around(polygons, query.goal, tolerance)?;
+    let to_start = GeodesicField::around(polygons, query.start, tolerance)?;
+    let (l1, l2) = (robot.links[0], robot.links[1]);
+    let rest: f64 = robot.links[2..].iter().sum::<f64>();
     let cell = std::f64::consts::TAU / grid as f64;
     let half = 0.5 * cell;
     // How far a point can move within a cell: |Δθ1|, |Δθ2| ≤ half, a point

@@ -218,3 +218,78 @@ fn proving_before_the_fallback_changes_no_outcome() {
         }
     }
 }
+
+/// A goal a tolerance away behind a wall thinner than the tolerance: the
+/// arm's end effector already reaches it (a motion of length zero), so no
+/// proof may exist. (The proof once added the tolerance after bounding the
+/// way to the goal as a point, and proved this query infeasible.)
+#[test]
+fn regression_a_goal_within_tolerance_behind_a_thin_wall_is_not_proven_infeasible() {
+    let wall = Polygon::rectangle(50.0, 1.0, 50.00005, 90.0).unwrap();
+    let block = Polygon::rectangle(20.0, 12.0, 48.0, 60.0).unwrap();
+    let (p2, p3, tip) = (pt(17.0, 10.0), pt(48.5, 11.5), pt(49.99995, 50.0));
+    let (d3, d4) = (p3 - p2, tip - p3);
+    let (h3, h4) = (d3.y.atan2(d3.x), d4.y.atan2(d4.x));
+    let robot = Robot::new(pt(10.0, 10.0), vec![3.5, 3.5, d3.norm(), d4.norm()]);
+    let scene = Scene::new(
+        "thin",
+        Workspace::new(100.0, 100.0),
+        vec![wall, block],
+        robot.clone(),
+        None,
+    )
+    .unwrap();
+    let q = [0.0, 0.0, h3, h4 - h3];
+    let checker = CollisionChecker::for_robot(&scene, &robot, CollisionOptions::default());
+    assert!(!checker.collides(&robot.joint_points(&q)));
+    let goal = pt(50.000075, 50.0);
+    let tolerance = 2e-6 * robot.reach();
+    assert!((robot.end_effector(&q) - goal).norm() < tolerance);
+    let query = Query {
+        start: robot.end_effector(&q),
+        goal,
+    };
+    assert_eq!(
+        prove_infeasible(&scene, &robot, &query, Some(&q), DEFAULT_GRID, tolerance),
+        None
+    );
+    assert_eq!(
+        prove_infeasible(&scene, &robot, &query, None, DEFAULT_GRID, tolerance),
+        None
+    );
+}
+
+/// A 30-link arm whose free configuration ends 0.05 from the goal, within
+/// the GA's goal tolerance (0.0625 for this arm) though not CCD's: a proof
+/// at the tolerance the planner accepts must not exist. (hgpp once proved at
+/// CCD's tolerance, which rules out goal configurations its own IK returns.)
+#[test]
+fn regression_a_proof_at_the_planners_loosest_tolerance_keeps_its_goal_configurations() {
+    let block = Polygon::rectangle(20.0, 10.005, 30.0, 30.0).unwrap();
+    let robot = Robot::new(pt(10.0, 10.0), vec![1.0; 30]);
+    let scene = Scene::new(
+        "long",
+        Workspace::new(60.0, 40.0),
+        vec![block],
+        robot.clone(),
+        None,
+    )
+    .unwrap();
+    let a: f64 = 0.05;
+    let goal = pt(30.0, 10.005) + geometry::Vector2::new(a.sin(), a.cos()) * 10.045;
+    let mut q = vec![0.0; 30];
+    let d = goal - pt(30.0, 10.0);
+    q[20] = d.y.atan2(d.x);
+    let checker = CollisionChecker::for_robot(&scene, &robot, CollisionOptions::default());
+    assert!(!checker.collides(&robot.joint_points(&q)));
+    let loosest = planner::LmpConfig::default_for_robot(&scene, &robot).goal_tolerance;
+    assert!((robot.end_effector(&q) - goal).norm() < loosest);
+    let query = Query {
+        start: robot.end_effector(&q),
+        goal,
+    };
+    assert_eq!(
+        prove_infeasible(&scene, &robot, &query, Some(&q), DEFAULT_GRID, loosest),
+        None
+    );
+}
