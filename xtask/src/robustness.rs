@@ -251,12 +251,8 @@ fn rerun_unsolved(
     // First the proofs (milliseconds each): a trial proven infeasible needs
     // no long run.
     let t0 = Instant::now();
-    // The loosest reach the planner accepts (its GA IK's), as hgpp proves.
-    let tolerance = planner
-        .config()
-        .ccd
-        .tolerance
-        .max(planner.config().lmp.goal_tolerance);
+    // The loosest reach the planner accepts, as hgpp proves.
+    let tolerance = planner.config().reach_tolerance();
     let proofs: Vec<Option<InfeasibilityProof>> = pool.install(|| {
         unsolved
             .par_iter()

@@ -237,12 +237,7 @@ fn segment_hits_rect(s: &Segment, bb: &Aabb) -> bool {
 /// two clamps and four projections, against sixteen for the four edges.
 #[inline]
 fn segment_rect_distance(s: &Segment, bb: &Aabb) -> f64 {
-    let sb = s.aabb();
-    let overlap = sb.min.x <= bb.max.x
-        && bb.min.x <= sb.max.x
-        && sb.min.y <= bb.max.y
-        && bb.min.y <= sb.max.y;
-    if overlap && segment_hits_rect(s, bb) {
+    if s.aabb().intersects(bb) && segment_hits_rect(s, bb) {
         return 0.0;
     }
     let to_box = |p: Point| {

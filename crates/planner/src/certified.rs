@@ -227,8 +227,13 @@ impl Planner<'_> {
             .flatten()
             .collect();
         if let Some(near) = near {
-            let d = |q: &[f64]| crate::cspace::metric::distance(robot, near, q);
-            layouts.sort_by(|a, b| d(a).total_cmp(&d(b)));
+            // Each distance once (a sort's comparator would take them again).
+            let mut ranked: Vec<(f64, Vec<f64>)> = layouts
+                .into_iter()
+                .map(|q| (crate::cspace::metric::distance(robot, near, &q), q))
+                .collect();
+            ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+            layouts = ranked.into_iter().map(|(_, q)| q).collect();
         }
         layouts
             .into_iter()
@@ -298,6 +303,9 @@ impl Planner<'_> {
         let mut other_starts: Option<Sampler<'_, rand_chacha::ChaCha8Rng>> =
             start_is_a_point.then_some(&mut sample_start);
         let mut class_path = Vec::new();
+        // hgpp's proof of infeasibility, when it tries one (before its
+        // fallback, or after the fallback failed): tried at most once.
+        let proof = std::cell::OnceCell::new();
         let (chain, stage) = match cfg.kind {
             PlannerKind::RrtConnect => {
                 let out = rrt_connect(
@@ -381,11 +389,12 @@ impl Planner<'_> {
                         (Some(chain), stage)
                     }
                     None if cfg.prove_before_fallback
-                        && self.proof(robot, query, &start, start_is_a_point).is_some() =>
+                        && proof
+                            .get_or_init(|| self.proof(robot, query, &start, start_is_a_point))
+                            .is_some() =>
                     {
                         // No motion exists: the fallback would spend its
-                        // whole budget for nothing. (The failure is proven
-                        // again below: it costs milliseconds.)
+                        // whole budget for nothing.
                         (None, Stage::Fallback)
                     }
                     None => {
@@ -457,10 +466,10 @@ impl Planner<'_> {
                     .then(|| {
                         // Why the search failed: where no motion exists, the
                         // failure says so, with its proof (milliseconds,
-                        // against the search's tens).
-                        self.proof(robot, query, &start, start_is_a_point)
+                        // against the search's tens; tried once per plan).
+                        proof.get_or_init(|| self.proof(robot, query, &start, start_is_a_point))
                     })
-                    .flatten()
+                    .and_then(Option::as_ref)
                 {
                     PlanFailure::Infeasible {
                         grid: proof.grid,
@@ -497,14 +506,7 @@ impl Planner<'_> {
             query,
             (!start_is_a_point).then_some(start),
             PROOF_GRID,
-            // The loosest reach the planner accepts: its IK takes a GA
-            // solution within the LMP's goal tolerance, far looser than
-            // CCD's (a proof at CCD's would rule out configurations the
-            // planner itself would use).
-            self.config
-                .ccd
-                .tolerance
-                .max(self.config.lmp.goal_tolerance),
+            self.config.reach_tolerance(),
         )
     }
 

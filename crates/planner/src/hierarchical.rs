@@ -128,6 +128,15 @@ pub struct PlannerConfig {
 }
 
 impl PlannerConfig {
+    /// How close to a point the planner's end effector must come to count
+    /// as there: the loosest tolerance it accepts. Its IK takes a GA
+    /// solution within the LMP's goal tolerance, far looser than CCD's, so
+    /// a proof of infeasibility must allow that much (at CCD's it would rule
+    /// out configurations the planner itself uses).
+    pub fn reach_tolerance(&self) -> f64 {
+        self.ccd.tolerance.max(self.lmp.goal_tolerance)
+    }
+
     /// The paper's parameters for `scene` with `policy`.
     pub fn paper(scene: &Scene, policy: Policy) -> Self {
         Self::paper_for(scene, scene.robot(), policy)

@@ -147,10 +147,7 @@ pub fn cell_map(
     // The argument needs the base free and strictly inside the workspace
     // (then a link point outside means a joint outside); the planner checks
     // it (`Planner::check_query`), a caller of this function may not have.
-    let b = robot.base;
-    if !(b.x > 0.0 && b.y > 0.0 && b.x < ws.width && b.y < ws.height)
-        || scene.obstacles().contains(b)
-    {
+    if !ws.contains_strictly(robot.base) || scene.obstacles().contains(robot.base) {
         return None;
     }
     // The end effector is within `tolerance` of the targets: their disks.

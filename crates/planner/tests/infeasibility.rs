@@ -282,7 +282,9 @@ fn regression_a_proof_at_the_planners_loosest_tolerance_keeps_its_goal_configura
     q[20] = d.y.atan2(d.x);
     let checker = CollisionChecker::for_robot(&scene, &robot, CollisionOptions::default());
     assert!(!checker.collides(&robot.joint_points(&q)));
-    let loosest = planner::LmpConfig::default_for_robot(&scene, &robot).goal_tolerance;
+    // The tolerance hgpp proves at for this arm.
+    let loosest = planner::PlannerConfig::for_robot(&scene, &robot, planner::PlannerKind::Hgpp)
+        .reach_tolerance();
     assert!((robot.end_effector(&q) - goal).norm() < loosest);
     let query = Query {
         start: robot.end_effector(&q),
