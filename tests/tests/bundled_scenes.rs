@@ -19,8 +19,8 @@ fn narrow_passage_matches_the_issue_specification() {
     let s = Scene::load(scene("narrow-passage")).unwrap();
     assert_eq!((s.workspace().width, s.workspace().height), (67.0, 53.0));
     assert_eq!(s.obstacles().len(), 5);
-    assert_eq!(s.robot().base, pt(24.0, 2.0));
-    assert_eq!(s.robot().links, vec![8.0; 6]);
+    assert_eq!(s.robot().base(), pt(24.0, 2.0));
+    assert_eq!(s.robot().links(), [8.0; 6]);
     // (w + h) / l = 2.5, the paper's goal spacing.
     assert_eq!((67.0 + 53.0) / s.robot().reach(), 2.5);
     let q = s.query().unwrap();
@@ -32,7 +32,7 @@ fn large_obstacle_matches_the_issue_specification() {
     let s = Scene::load(scene("large-obstacle")).unwrap();
     assert_eq!((s.workspace().width, s.workspace().height), (60.0, 40.0));
     assert_eq!(s.obstacles().len(), 3);
-    assert_eq!(s.robot().base, pt(10.0, 4.0));
+    assert_eq!(s.robot().base(), pt(10.0, 4.0));
     let q = s.query().unwrap();
     assert_eq!((q.start, q.goal), (pt(14.0, 26.0), pt(45.0, 20.0)));
 }

@@ -208,7 +208,7 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     let query = query_of(&scene, &args.scene, args.start, args.goal)?;
     let robot = scene
         .robot()
-        .on_base(args.base.unwrap_or(scene.robot().base));
+        .on_base(args.base.unwrap_or(scene.robot().base()));
     let policy = match args.policy {
         PolicyArg::All => Policy::AllClasses,
         PolicyArg::Shortest => Policy::ShortestOnly,
@@ -240,7 +240,9 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     let deadline = args.time_limit.map(|limit| io.work_deadline(limit));
     let plan = match Planner::new_within(&scene, config, deadline) {
         // Out of time before planning could start: an unsolved plan.
-        Err(planner::GppError::TimeLimit) => Ok(Plan::out_of_time(robot.base, query, t0.elapsed())),
+        Err(planner::GppError::TimeLimit) => {
+            Ok(Plan::out_of_time(robot.base(), query, t0.elapsed()))
+        }
         Err(e) => return Err(e.into()),
         Ok(mut planner) => {
             if let Some(deadline) = deadline {

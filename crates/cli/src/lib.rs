@@ -506,8 +506,8 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
     writeln!(
         out,
         "  robot      base ({}, {}), {} links, reach {}",
-        s.robot().base.x,
-        s.robot().base.y,
+        s.robot().base().x,
+        s.robot().base().y,
         s.robot().dof(),
         s.robot().reach()
     )?;
@@ -515,7 +515,7 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
         Some(q) => {
             let reach = s.robot().reach();
             let note = |p: Point| {
-                let d = (p - s.robot().base).norm();
+                let d = (p - s.robot().base()).norm();
                 if d <= reach {
                     format!("{d:.2} from the base")
                 } else {

@@ -49,7 +49,8 @@ pub fn corridor_scene(links: usize) -> Result<Scene, CorridorError> {
     let w = 0.5 * WORLD - g;
     let (h1, h2) = (g, WORLD - g);
     let block = |x0: f64, x1: f64| Polygon::rectangle(x0, h1, x1, h2).map_err(CorridorError::Block);
-    let robot = Robot::new(Point::new(BASE_X, 0.5 * g), vec![1.0 / links as f64; links]);
+    let robot = Robot::new(Point::new(BASE_X, 0.5 * g), vec![1.0 / links as f64; links])
+        .map_err(|e| CorridorError::Scene(e.into()))?;
     let start = robot.end_effector(&straight(links));
     let goal = Point::new((w + g) * 0.95, (4.0 * g).min(0.5));
     Scene::new(
@@ -113,7 +114,7 @@ pub fn run_corridors(
                 rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ ((n as u64) << 32)).random::<u64>();
             let trial = Trial {
                 index: seed as usize,
-                base: scene.robot().base,
+                base: scene.robot().base(),
                 start: query.start,
                 goal: query.goal,
                 plan_seed,

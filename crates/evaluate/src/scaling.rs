@@ -50,7 +50,7 @@ pub fn scaling_scene(n: usize, seed: u64) -> Result<Scene, SceneError> {
     // The cells' gaps leave free corridors along x, y = 14.5 + 12 k (at
     // least 3 wide); the base stands where two cross, the start and the
     // goal two cells up and two cells right of it.
-    let robot = Robot::new(Point::new(14.5, 14.5), vec![8.0; 6]);
+    let robot = Robot::new(Point::new(14.5, 14.5), vec![8.0; 6])?;
     let query = Query {
         start: Point::new(14.5, 38.5),
         goal: Point::new(38.5, 14.5),

@@ -157,7 +157,7 @@ fn random_free_point<R: Rng>(
                 Point::new(c.x + rho * phi.cos(), c.y + rho * phi.sin())
             }
         };
-        if scene.check_free_point(p, "point").is_ok() {
+        if scene.check_free_point(p).is_ok() {
             return Some(p);
         }
     }

@@ -61,7 +61,7 @@ fn trials_are_valid_reproducible_and_independent_of_each_other() {
     assert_ne!(a, protocol.draw(4).unwrap());
     assert_ne!(a, TrialProtocol::new(&planner, 6).draw(3).unwrap());
     for p in [a.base, a.start, a.goal] {
-        assert!(s.check_free_point(p, "p").is_ok());
+        assert!(s.check_free_point(p).is_ok());
     }
     let reach = s.robot().reach();
     assert!((a.start - a.base).norm() <= reach);

@@ -40,7 +40,7 @@ fn bench(c: &mut Criterion) {
 /// grid), from one corner to the opposite one.
 fn bench_cluttered(c: &mut Criterion) {
     let (workspace, obstacles) = fixtures::jittered_grid(25, 3);
-    let robot = planner::Robot::new(planner::Point::new(1.0, 1.0), vec![8.0; 6]);
+    let robot = planner::Robot::new(planner::Point::new(1.0, 1.0), vec![8.0; 6]).unwrap();
     let s = Scene::new("random-25", workspace, obstacles, robot, None).unwrap();
     let gpp = GlobalPlanner::new(&s).unwrap();
     let (start, goal) = (

@@ -27,10 +27,10 @@ use crate::cspace::rrt::{RrtConfig, RrtOutcome, Sampler, rrt_connect};
 use crate::gpp::PathClass;
 use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
 use crate::infeasibility::prove_infeasible;
-use crate::kinematics::wrap;
 use crate::lmp::{self, LmpFailure};
 use crate::plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
-use crate::scene::{Query, Robot};
+use scene::wrap;
+use scene::{Query, Robot};
 
 /// Classes hgpp follows before its fallback.
 const HGPP_CLASSES: usize = 1;
@@ -208,11 +208,12 @@ impl Planner<'_> {
         point: Point,
         near: Option<&[f64]>,
     ) -> Option<Vec<f64>> {
-        let classes: Vec<PathClass> = match self.cached_classes(robot.base, point, robot.reach()) {
+        let classes: Vec<PathClass> = match self.cached_classes(robot.base(), point, robot.reach())
+        {
             Some(classes) => classes.into_iter().take(PATH_IK_CLASSES).collect(),
             None => self
                 .gpp
-                .class_stream(robot.base, point, robot.reach(), &self.config.gpp, None)
+                .class_stream(robot.base(), point, robot.reach(), &self.config.gpp, None)
                 .ok()?
                 .take(PATH_IK_CLASSES)
                 .collect(),
@@ -255,7 +256,7 @@ impl Planner<'_> {
         let deadline = cfg.time_limit.map(|limit| t0 + limit);
         let checker = CollisionChecker::for_robot(self.scene, robot, cfg.lmp.collision);
         let mut rng = streams::certified(seed);
-        let mut plan = Plan::new(robot.base, *query);
+        let mut plan = Plan::new(robot.base(), *query);
         let start_is_a_point = start.is_none();
         // Out of time already (building the global planner took it all).
         if deadline.is_some_and(|d| Instant::now() > d) {

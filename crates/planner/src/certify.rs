@@ -29,8 +29,8 @@ use geometry::tolerance::EPS;
 use geometry::{Point, Segment};
 
 use crate::collision::CollisionChecker;
-use crate::kinematics::wrap;
-use crate::scene::Robot;
+use scene::Robot;
+use scene::wrap;
 
 /// Steps of t below this mean the motion grazes an obstacle: not certified.
 pub const MIN_STEP: f64 = 1e-5;
@@ -293,7 +293,7 @@ impl SpeedBounds {
                     // S_mk = S_(m+1)k + |Δθ_(m+1)| L_(m+1)k.
                     s += rate[m + 1] * length;
                 }
-                length += robot.links[m];
+                length += robot.links()[m];
                 straight += rate[m] * length;
                 growth += rate[m] * s;
                 straight_from[k * n + m] = straight;
@@ -309,7 +309,7 @@ impl SpeedBounds {
             growth_from,
             now_from: vec![0.0; n * n],
             fresh: vec![false; n],
-            lengths: robot.links.clone(),
+            lengths: robot.links().to_vec(),
         }
     }
 
@@ -362,15 +362,15 @@ impl SpeedBounds {
 mod tests {
     use super::*;
     use crate::collision::CollisionOptions;
-    use crate::scene::Scene;
     use geometry::{Polygon, Workspace, pt};
+    use scene::Scene;
 
     fn checker_scene(obstacles: Vec<Polygon>, links: Vec<f64>) -> Scene {
         Scene::new(
             "certify",
             Workspace::new(40.0, 40.0),
             obstacles,
-            Robot::new(pt(20.0, 20.0), links),
+            Robot::new(pt(20.0, 20.0), links).unwrap(),
             None,
         )
         .unwrap()
@@ -399,7 +399,7 @@ mod tests {
         let (mut shaped, mut straight) = (0.0, 0.0);
         for _ in 0..40 {
             let links: Vec<f64> = (0..n).map(|_| rng.random_range(0.02..0.05)).collect();
-            let robot = Robot::new(pt(0.0, 0.0), links);
+            let robot = Robot::new(pt(0.0, 0.0), links).unwrap();
             // Random shapes, and zigzags folded nearly flat (which unfold
             // fastest: their shape bound must grow).
             let a: Vec<f64> = if rng.random_bool(0.5) {
@@ -479,7 +479,7 @@ mod tests {
             "folded",
             Workspace::new(40.0, 40.0),
             vec![],
-            Robot::new(pt(20.0, 20.0), vec![0.5; n]),
+            Robot::new(pt(20.0, 20.0), vec![0.5; n]).unwrap(),
             None,
         )
         .unwrap();
@@ -577,7 +577,7 @@ mod tests {
             "corner",
             Workspace::new(40.0, 40.0),
             vec![square],
-            Robot::new(base, vec![10.0]),
+            Robot::new(base, vec![10.0]).unwrap(),
             None,
         )
         .unwrap();

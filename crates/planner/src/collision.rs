@@ -13,7 +13,7 @@
 
 use geometry::{ObstacleSet, Point, Segment, Workspace};
 
-use crate::scene::{Robot, Scene};
+use scene::{Robot, Scene};
 
 /// Options of the collision model. `Default` is the paper's.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,10 +66,10 @@ impl<'a> CollisionChecker<'a> {
             workspace: scene.workspace(),
             obstacles: scene.obstacles(),
             options: CollisionOptions {
-                self_collision: options.self_collision || robot.self_collision,
+                self_collision: options.self_collision || robot.self_collision(),
                 ..options
             },
-            widths: &robot.thickness,
+            widths: &robot.thickness(),
             thin: options.link_radius == 0.0 && !robot.has_thickness(),
         }
     }
@@ -165,15 +165,15 @@ impl<'a> CollisionChecker<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Robot;
     use geometry::{Polygon, pt};
+    use scene::Robot;
 
     fn scene() -> Scene {
         Scene::new(
             "box",
             Workspace::new(30.0, 30.0),
             vec![Polygon::rectangle(10.0, 10.0, 12.0, 12.0).unwrap()],
-            Robot::new(pt(5.0, 11.0), vec![4.0, 4.0, 4.0]),
+            Robot::new(pt(5.0, 11.0), vec![4.0, 4.0, 4.0]).unwrap(),
             None,
         )
         .unwrap()
@@ -223,18 +223,30 @@ mod tests {
         let s = scene();
         // Link 0 from (5, 9.5) to (9, 9.5), 1.12 from the box's corner;
         // link 1 on to (15, 9.5), passing 0.5 below the box.
-        let robot = Robot::new(pt(5.0, 9.5), vec![4.0, 6.0]);
+        let robot = Robot::new(pt(5.0, 9.5), vec![4.0, 6.0]).unwrap();
         let arm = robot.joint_points(&[0.0, 0.0]);
         let options = CollisionOptions::default();
-        let wide_first = robot.clone().with_thickness(vec![2.0, 0.0]);
+        let wide_first = Robot::builder(robot.base(), robot.links().to_vec())
+            .thickness(vec![2.0, 0.0])
+            .build()
+            .unwrap();
         assert!(!CollisionChecker::for_robot(&s, &wide_first, options).collides(&arm));
-        let wide_second = robot.clone().with_thickness(vec![0.0, 1.2]);
+        let wide_second = Robot::builder(robot.base(), robot.links().to_vec())
+            .thickness(vec![0.0, 1.2])
+            .build()
+            .unwrap();
         assert!(CollisionChecker::for_robot(&s, &wide_second, options).collides(&arm));
-        let slim_second = robot.clone().with_thickness(vec![0.0, 0.8]);
+        let slim_second = Robot::builder(robot.base(), robot.links().to_vec())
+            .thickness(vec![0.0, 0.8])
+            .build()
+            .unwrap();
         assert!(!CollisionChecker::for_robot(&s, &slim_second, options).collides(&arm));
         // The robot's own self-collision flag is honoured.
         let folded = [pt(5.0, 2.0), pt(9.0, 2.0), pt(7.0, 5.0), pt(7.0, 1.0)];
-        let arm3 = Robot::new(pt(5.0, 2.0), vec![4.0, 3.6, 4.0]).with_self_collision(true);
+        let arm3 = Robot::builder(pt(5.0, 2.0), vec![4.0, 3.6, 4.0])
+            .self_collision(true)
+            .build()
+            .unwrap();
         assert!(CollisionChecker::for_robot(&s, &arm3, options).collides(&folded));
     }
 

@@ -7,8 +7,8 @@ use geometry::Point;
 
 use crate::gpp::{ClassSearch, GlobalPlanner};
 use crate::plan::{Plan, Stage};
-use crate::scene::{Robot, Scene};
 use crate::svg::{self, Svg, draw_arm, draw_base, draw_query, palette, scene_canvas};
+use scene::{Robot, Scene};
 
 const PANEL_PX: f64 = 520.0;
 
@@ -173,7 +173,7 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
         s.circle(*p, 1.6, r##"fill="#1d3557""##);
     }
     draw_query(&mut s, plan.query.start, plan.query.goal);
-    draw_base(&mut s, robot.base);
+    draw_base(&mut s, robot.base());
     let status = if plan.solved {
         let by = match (plan.stage, plan.class_index) {
             (Some(Stage::Lmp | Stage::Repair) | None, Some(k)) => {
@@ -252,7 +252,7 @@ pub fn plan_html(scene: &Scene, robot: &Robot, plan: &Plan) -> String {
     }
     draw_trace(&mut s, robot, plan, 1.2, 0.7);
     draw_query(&mut s, plan.query.start, plan.query.goal);
-    draw_base(&mut s, robot.base);
+    draw_base(&mut s, robot.base());
     s.raw(&format!(
         r#"<polyline id="arm" points="" fill="none" stroke="{}" stroke-width="4" stroke-linejoin="round" stroke-linecap="round"/>"#,
         palette::ARM

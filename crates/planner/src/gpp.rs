@@ -33,7 +33,7 @@ use geometry::Point;
 use homotopy::{HomotopyContext, HomotopySignature, PathWord};
 use maklink::{Decomposition, QueryGraph, VisibilityGraph};
 
-use crate::scene::Scene;
+use scene::Scene;
 
 /// How to enumerate the graph's paths.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

@@ -30,7 +30,7 @@ use crate::cspace::rrt::RrtConfig;
 use crate::gpp::{ClassSearch, GlobalPlanner, GppConfig, GppError, PathClass, SearchStop};
 use crate::lmp::{self, IkProblem, LmpConfig, LmpFailure, LmpRun};
 use crate::plan::{ClassAttempt, ClassRun, Motion, Plan, PlanFailure, Stage};
-use crate::scene::{Query, Robot, Scene};
+use scene::{Query, Robot, Scene};
 
 /// Which homotopy classes to try.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -199,12 +199,12 @@ impl PlannerConfig {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum QueryError {
     /// A point (`what`: "base", "start", "goal") is not in free space.
-    #[error("{reason}")]
+    #[error("the {what} {problem}")]
     NotFree {
         /// Which point.
         what: &'static str,
         /// Why.
-        reason: String,
+        problem: scene::PointProblem,
     },
     /// A query point is farther from the base than the arm reaches.
     #[error(
@@ -417,8 +417,8 @@ impl<'a> Planner<'a> {
         let scene = self.scene;
         let ck = |p: Point, what: &'static str| {
             scene
-                .check_free_point(p, &format!("the {what}"))
-                .map_err(|reason| QueryError::NotFree { what, reason })
+                .check_free_point(p)
+                .map_err(|problem| QueryError::NotFree { what, problem })
         };
         // The GA's configuration (mutation rates per joint) is sized for the
         // planner's arm; other link lengths are fine, another joint count not.
@@ -429,13 +429,10 @@ impl<'a> Planner<'a> {
                 self.config.lmp.ga.mutation.rates.len()
             )));
         }
-        if let Some((_, problem)) = robot.problems().into_iter().next() {
-            return Err(QueryError::Robot(problem));
-        }
-        ck(robot.base, "base")?;
+        ck(robot.base(), "base")?;
         for (p, what) in [(query.start, "start"), (query.goal, "goal")] {
             ck(p, what)?;
-            let distance = (p - robot.base).norm();
+            let distance = (p - robot.base()).norm();
             // A relative slack of 1e-9 for rounding: the tip of a straight
             // arm lies at the reach, computed two ways.
             if distance > robot.reach() * (1.0 + 1e-9) {
@@ -601,7 +598,7 @@ impl<'a> Planner<'a> {
         let t0 = Instant::now();
         let deadline = self.config.time_limit.map(|limit| t0 + limit);
         let prepared = self.prepare_within(robot, query, seed, deadline)?;
-        let mut plan = Plan::new(robot.base, *query);
+        let mut plan = Plan::new(robot.base(), *query);
         let start = &prepared.start;
         plan.start_generations = start.generations;
         plan.start_evaluations = start.evaluations;
@@ -863,7 +860,7 @@ mod tests {
         let s = scene();
         let q = s.query().unwrap();
         let alone = Planner::new(&s, PlannerConfig::for_kind(&s, PlannerKind::Hgpp)).unwrap();
-        let base = s.robot().base;
+        let base = s.robot().base();
         let mut shared = alone.with_config(alone.config.clone());
         // Shared for an arm longer than the one planned.
         shared.share_classes(

@@ -24,8 +24,8 @@
 
 use geometry::{GeodesicField, Point, Vector2};
 
-use crate::kinematics::wrap;
-use crate::scene::{Query, Robot, Scene};
+use scene::wrap;
+use scene::{Query, Robot, Scene};
 
 /// Cells per joint of the default grid: a cell is 1.4° wide.
 pub const DEFAULT_GRID: usize = 512;
@@ -147,14 +147,14 @@ pub fn cell_map(
     // The argument needs the base free and strictly inside the workspace
     // (then a link point outside means a joint outside); the planner checks
     // it (`Planner::check_query`), a caller of this function may not have.
-    if !ws.contains_strictly(robot.base) || scene.obstacles().contains(robot.base) {
+    if !ws.contains_strictly(robot.base()) || scene.obstacles().contains(robot.base()) {
         return None;
     }
     // The end effector is within `tolerance` of the targets: their disks.
     let to_goal = GeodesicField::around(polygons, query.goal, tolerance)?;
     let to_start = GeodesicField::around(polygons, query.start, tolerance)?;
-    let (l1, l2) = (robot.links[0], robot.links[1]);
-    let rest: f64 = robot.links[2..].iter().sum::<f64>();
+    let (l1, l2) = (robot.links()[0], robot.links()[1]);
+    let rest: f64 = robot.links()[2..].iter().sum::<f64>();
     let cell = std::f64::consts::TAU / grid as f64;
     let half = 0.5 * cell;
     // How far a point can move within a cell: |Δθ1|, |Δθ2| ≤ half, a point
@@ -195,10 +195,10 @@ pub fn cell_map(
     for i in 0..grid {
         let t1 = centre(i);
         let u1 = Vector2::new(t1.cos(), t1.sin());
-        let p1 = robot.base + u1 * l1;
+        let p1 = robot.base() + u1 * l1;
         let link1_in = SAMPLES
             .iter()
-            .any(|&s| depth(robot.base + u1 * (s * l1)) > far1(s) + 1e-9 * l1);
+            .any(|&s| depth(robot.base() + u1 * (s * l1)) > far1(s) + 1e-9 * l1);
         for j in 0..grid {
             let k = i * grid + j;
             if link1_in {

@@ -68,7 +68,6 @@
 //!   [`cell_map_figure`]: SVG
 //!   and HTML; [`escape_xml`] for callers that draw their own.
 
-mod angles;
 mod certified;
 mod certify;
 mod collision;
@@ -77,11 +76,8 @@ mod figures;
 mod gpp;
 mod hierarchical;
 mod infeasibility;
-mod kinematics;
 mod lmp;
 mod plan;
-mod scene;
-mod source_map;
 mod svg;
 
 pub use geometry::{Point, Polygon, PolygonError, Workspace};
@@ -106,7 +102,7 @@ pub use lmp::{
 };
 pub use plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
 pub use scene::{
-    MAX_COORDINATE, MAX_SCENE_BYTES, Query, Robot, Scene, SceneError, SceneProblem, read_input_text,
+    self, MAX_COORDINATE, MAX_SCENE_BYTES, PointProblem, Position, Query, Robot, RobotError, Scene,
+    SceneError, SceneProblem, SourceMap, read_input_text,
 };
-pub use source_map::{Position, SourceMap};
 pub use svg::{escape as escape_xml, render_scene};

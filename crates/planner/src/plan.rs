@@ -6,7 +6,7 @@ use geometry::Point;
 
 use crate::certify::MotionCertificate;
 use crate::lmp::LmpFailure;
-use crate::scene::Query;
+use scene::Query;
 
 /// Which stage of a planner produced a motion, or solved a plan.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -269,7 +269,7 @@ impl Plan {
     /// (`continuous_valid`, every `step` radians).
     pub(crate) fn measure_motions(
         &mut self,
-        robot: &crate::scene::Robot,
+        robot: &scene::Robot,
         checker: &crate::collision::CollisionChecker<'_>,
         step: f64,
     ) {

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use geometry::Point;
 
-use crate::scene::Scene;
+use scene::Scene;
 
 /// Colours used throughout, so figures look alike.
 pub mod palette {
@@ -254,10 +254,10 @@ pub fn render_scene(scene: &Scene, config: Option<&[f64]>) -> String {
     if let Some(theta) = config {
         // Wrapped first: the fast sine's range reduction holds for moderate
         // angles only (1e300 rad gave `inf` coordinates).
-        let theta: Vec<f64> = theta.iter().map(|&a| crate::kinematics::wrap(a)).collect();
+        let theta: Vec<f64> = theta.iter().map(|&a| scene::wrap(a)).collect();
         draw_arm(&mut svg, &scene.robot().joint_points(&theta), 1.0);
     }
-    draw_base(&mut svg, scene.robot().base);
+    draw_base(&mut svg, scene.robot().base());
     let title = match config {
         Some(_) => format!("{} (configuration shown)", scene.name()),
         None => scene.name().to_string(),

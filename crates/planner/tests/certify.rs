@@ -14,7 +14,7 @@ fn scene() -> Scene {
 fn long_arm_scene(links: usize) -> Scene {
     let s = scene();
     let robot = s.robot();
-    let arm = Robot::new(robot.base, vec![robot.reach() / links as f64; links]);
+    let arm = Robot::new(robot.base(), vec![robot.reach() / links as f64; links]).unwrap();
     Scene::new(
         "long-arm",
         s.workspace(),

@@ -15,7 +15,8 @@ fn narrow_passage_with(links: usize) -> Scene {
     let robot = Robot::new(
         paper.base,
         vec![paper.links.iter().sum::<f64>() / links as f64; links],
-    );
+    )
+    .unwrap();
     Scene::new(
         format!("narrow-passage-{links}"),
         paper.workspace,

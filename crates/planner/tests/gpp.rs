@@ -111,7 +111,7 @@ fn the_cutoff_is_configurable() {
 /// A random scene of `n` disjoint rectangles (on a jittered grid).
 fn random_scene(n: usize, seed: u64) -> Scene {
     let (workspace, obstacles) = fixtures::jittered_grid(n, seed);
-    let robot = Robot::new(pt(1.0, 1.0), vec![8.0; 6]);
+    let robot = Robot::new(pt(1.0, 1.0), vec![8.0; 6]).unwrap();
     Scene::new(
         format!("random-{n}-{seed}"),
         workspace,

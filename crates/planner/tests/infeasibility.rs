@@ -22,7 +22,7 @@ fn slot() -> Scene {
             Polygon::rectangle(10.0, 0.0, 30.0, 13.5).unwrap(),
             Polygon::rectangle(10.0, 16.5, 30.0, 30.0).unwrap(),
         ],
-        Robot::new(pt(20.0, 15.0), vec![5.0, 5.0, 5.0]),
+        Robot::new(pt(20.0, 15.0), vec![5.0, 5.0, 5.0]).unwrap(),
         None,
     )
     .unwrap()
@@ -151,7 +151,7 @@ fn attempts_no_proof_round_a_non_convex_obstacle() {
             ])
             .unwrap(),
         ],
-        Robot::new(pt(20.0, 15.0), vec![5.0, 5.0, 5.0]),
+        Robot::new(pt(20.0, 15.0), vec![5.0, 5.0, 5.0]).unwrap(),
         None,
     )
     .unwrap();
@@ -230,7 +230,7 @@ fn regression_a_goal_within_tolerance_behind_a_thin_wall_is_not_proven_infeasibl
     let (p2, p3, tip) = (pt(17.0, 10.0), pt(48.5, 11.5), pt(49.99995, 50.0));
     let (d3, d4) = (p3 - p2, tip - p3);
     let (h3, h4) = (d3.y.atan2(d3.x), d4.y.atan2(d4.x));
-    let robot = Robot::new(pt(10.0, 10.0), vec![3.5, 3.5, d3.norm(), d4.norm()]);
+    let robot = Robot::new(pt(10.0, 10.0), vec![3.5, 3.5, d3.norm(), d4.norm()]).unwrap();
     let scene = Scene::new(
         "thin",
         Workspace::new(100.0, 100.0),
@@ -266,7 +266,7 @@ fn regression_a_goal_within_tolerance_behind_a_thin_wall_is_not_proven_infeasibl
 #[test]
 fn regression_a_proof_at_the_planners_loosest_tolerance_keeps_its_goal_configurations() {
     let block = Polygon::rectangle(20.0, 10.005, 30.0, 30.0).unwrap();
-    let robot = Robot::new(pt(10.0, 10.0), vec![1.0; 30]);
+    let robot = Robot::new(pt(10.0, 10.0), vec![1.0; 30]).unwrap();
     let scene = Scene::new(
         "long",
         Workspace::new(60.0, 40.0),

@@ -7,7 +7,7 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
 }
 
 fn robot(base: Point, links: Vec<f64>) -> Robot {
-    Robot::new(base, links)
+    Robot::new(base, links).unwrap()
 }
 
 fn messages(e: planner::SceneError) -> Vec<String> {

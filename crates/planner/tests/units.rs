@@ -15,9 +15,10 @@ fn scaled(scene: &Scene, factor: f64) -> Scene {
         .map(|poly| Polygon::new(poly.vertices().iter().map(|&v| p(v)).collect()).unwrap())
         .collect();
     let robot = Robot::new(
-        p(scene.robot().base),
-        scene.robot().links.iter().map(|l| l * factor).collect(),
-    );
+        p(scene.robot().base()),
+        scene.robot().links().iter().map(|l| l * factor).collect(),
+    )
+    .unwrap();
     let query = scene.query().map(|q| Query {
         start: p(q.start),
         goal: p(q.goal),

@@ -105,9 +105,9 @@ pub const MAX_QUERIES: usize = 10_000;
 pub const MAX_COST: f64 = 1e12;
 
 fn read_text(path: &Path) -> Result<String, InputError> {
-    planner::read_input_text(path).map_err(|message| InputError {
+    planner::read_input_text(path).map_err(|e| InputError {
         file: path.to_path_buf(),
-        problems: vec![(None, message)],
+        problems: vec![(None, e.to_string())],
     })
 }
 
@@ -408,8 +408,11 @@ impl Task {
         if let Some(scene) = &scene {
             for (k, q) in queries.iter().enumerate() {
                 for (field, p) in [("start", q.start), ("goal", q.goal)] {
-                    if let Err(m) = scene.check_free_point(p, &format!("query {k}: the {field}")) {
-                        report(&format!("queries[{k}].{field}"), m);
+                    if let Err(m) = scene.check_free_point(p) {
+                        report(
+                            &format!("queries[{k}].{field}"),
+                            format!("query {k}: the {field} {m}"),
+                        );
                     }
                 }
             }

@@ -42,13 +42,21 @@ impl Assembly {
             .collect();
         names.join("-")
     }
-    /// The arm it makes on `base`, with self-collision as `self_collision`.
-    pub fn robot(&self, c: &Catalogue, base: planner::Point, self_collision: bool) -> Robot {
+    /// The arm it makes on `base`, with self-collision as `self_collision`
+    /// (an error only for modules the catalogue's validation would refuse,
+    /// or more than [`planner::scene::MAX_LINKS`] of them).
+    pub fn robot(
+        &self,
+        c: &Catalogue,
+        base: planner::Point,
+        self_collision: bool,
+    ) -> Result<Robot, planner::RobotError> {
         let m = |k: &usize| &c.modules[*k];
-        Robot::new(base, self.modules.iter().map(|k| m(k).length).collect())
-            .with_thickness(self.modules.iter().map(|k| m(k).thickness).collect())
-            .with_joint_limits(self.modules.iter().map(|k| m(k).joint_limit).collect())
-            .with_self_collision(self_collision)
+        Robot::builder(base, self.modules.iter().map(|k| m(k).length).collect())
+            .thickness(self.modules.iter().map(|k| m(k).thickness).collect())
+            .joint_limits(self.modules.iter().map(|k| m(k).joint_limit).collect())
+            .self_collision(self_collision)
+            .build()
     }
 }
 
@@ -306,8 +314,13 @@ impl<'t> PreparedTask<'t> {
             })
             .ok_or("the catalogue describes no assembly")?;
         let longest_reach = longest.reach(catalogue);
-        let base = scene.robot().base;
-        let robot = longest.robot(catalogue, base, scene.robot().self_collision);
+        let base = scene.robot().base();
+        // The longest assembly has the most modules: if it makes a valid
+        // arm, every assembly does (each module is valid, the catalogue
+        // checked that), which `robot_of` relies on.
+        let robot = longest
+            .robot(catalogue, base, scene.robot().self_collision())
+            .map_err(|e| format!("assembly {}: {e}", longest.id))?;
         let config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
         let mut planner = Planner::new(scene, config).map_err(|e| e.to_string())?;
         let mut queries = task.queries.clone();
@@ -323,7 +336,7 @@ impl<'t> PreparedTask<'t> {
                         );
                         let p =
                             planner::Point::new(base.x + rad * phi.cos(), base.y + rad * phi.sin());
-                        if scene.check_free_point(p, "point").is_ok()
+                        if scene.check_free_point(p).is_ok()
                             && planner.solve_start(&robot, p, 1, &mut rng).reached
                         {
                             return Some(p);
@@ -358,7 +371,7 @@ impl<'t> PreparedTask<'t> {
     /// farther from the base than its reach, and no nearer than its longest
     /// link less the rest.
     pub fn in_reach(&self, a: &Assembly) -> Vec<bool> {
-        let base = self.task.scene.robot().base;
+        let base = self.task.scene.robot().base();
         let reach = a.reach(self.catalogue);
         let longest = a
             .modules
@@ -382,7 +395,8 @@ impl<'t> PreparedTask<'t> {
     /// The arm `a` makes on the task's base (self-collision as the scene says).
     fn robot_of(&self, a: &Assembly) -> Robot {
         let base = self.task.scene.robot();
-        a.robot(self.catalogue, base.base, base.self_collision)
+        a.robot(self.catalogue, base.base(), base.self_collision())
+            .expect("every assembly makes a valid arm: checked when the task was prepared")
     }
 
     /// The shared planner, configured for `robot` with the task's time limit,
@@ -430,7 +444,7 @@ impl<'t> PreparedTask<'t> {
         let mut record = AssemblyRecord {
             assembly: a.clone(),
             name: a.name(c),
-            links: robot.links.clone(),
+            links: robot.links().to_vec(),
             cost: a.cost(c),
             outcomes: Vec::new(),
             stop: Stop::Completed,

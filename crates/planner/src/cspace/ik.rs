@@ -12,8 +12,8 @@ use geometry::Point;
 use rand::{Rng, RngExt};
 
 use crate::collision::CollisionChecker;
-use crate::kinematics::wrap;
-use crate::scene::Robot;
+use scene::Robot;
+use scene::wrap;
 
 /// Parameters of the CCD solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -150,7 +150,7 @@ pub fn sampled_ik<R: Rng + ?Sized>(
     if n < 2 {
         return None;
     }
-    let (a, b) = (robot.links[n - 2], robot.links[n - 1]);
+    let (a, b) = (robot.links()[n - 2], robot.links()[n - 1]);
     let (inner, outer) = ((a - b).abs(), a + b);
     let proximal = proximal_arm(robot);
     // The aim lies at least 5% of the annulus's width inside it, so the
@@ -166,7 +166,7 @@ pub fn sampled_ik<R: Rng + ?Sized>(
     // inside.
     let aims: Vec<(f64, f64)> = (0..n - 2)
         .map(|k| {
-            let rest = &robot.links[k + 1..];
+            let rest = &robot.links()[k + 1..];
             let sum: f64 = rest.iter().sum();
             let longest = rest.iter().copied().fold(0.0, f64::max);
             let inner = (2.0 * longest - sum).max(0.0);
@@ -179,9 +179,9 @@ pub fn sampled_ik<R: Rng + ?Sized>(
         // The proximal links one by one, each joint redrawn a few times
         // while its link collides: near a wall or an obstacle most random
         // angles fail, and one bad joint should not waste the others.
-        let (mut p, mut heading) = (robot.base, 0.0_f64);
+        let (mut p, mut heading) = (robot.base(), 0.0_f64);
         let mut wrist_in_annulus = false;
-        for (k, (angle, &length)) in q[..n - 2].iter_mut().zip(&robot.links).enumerate() {
+        for (k, (angle, &length)) in q[..n - 2].iter_mut().zip(robot.links()).enumerate() {
             // Each link is turned so that the rest of the arm can still
             // reach the target from its end (in closed form, where the CCD
             // pull below costs tens of trigonometric calls); the last
@@ -269,9 +269,9 @@ pub fn laid_along(robot: &Robot, path: &[Point], left_first: bool) -> Option<Vec
         }
     };
     let mut points = Vec::with_capacity(n + 1);
-    points.push(robot.base);
+    points.push(robot.base());
     let mut s = 0.0;
-    for (k, &l) in robot.links.iter().enumerate() {
+    for (k, &l) in robot.links().iter().enumerate() {
         s = (s + l * cos_a).min(total);
         let t = tangent(s);
         let normal = geometry::Vector2::new(-t.y, t.x);
@@ -369,8 +369,13 @@ fn close_tail(
     elbow_up: bool,
 ) -> bool {
     let n = q.len();
-    let (a, b) = (robot.links[n - 2], robot.links[n - 1]);
-    let wrist = proximal.end_effector(&q[..n - 2]);
+    let (a, b) = (robot.links()[n - 2], robot.links()[n - 1]);
+    // A two-link arm's wrist is its base (its proximal part has no link).
+    let wrist = if n > 2 {
+        proximal.end_effector(&q[..n - 2])
+    } else {
+        robot.base()
+    };
     let v = target - wrist;
     let d = v.norm();
     if !(d >= (a - b).abs() && d <= a + b) {
@@ -390,16 +395,10 @@ fn close_tail(
 }
 
 /// The arm's first `n − 2` links (with their widths and limits): the part
-/// that [`close_tail`] leaves as it is.
+/// that [`close_tail`] leaves as it is (for a two-link arm, a one-link arm
+/// that is never used: its wrist is the base).
 fn proximal_arm(robot: &Robot) -> Robot {
-    let m = robot.dof() - 2;
-    Robot {
-        base: robot.base,
-        links: robot.links[..m].to_vec(),
-        thickness: robot.thickness.iter().take(m).copied().collect(),
-        joint_limits: robot.joint_limits.iter().take(m).copied().collect(),
-        self_collision: robot.self_collision,
-    }
+    robot.first_links(robot.dof() - 2)
 }
 
 /// Fills `q` with a uniformly random configuration of the arm's joint space.
@@ -472,8 +471,8 @@ pub fn random_angle<R: Rng + ?Sized>(rng: &mut R) -> f64 {
 mod tests {
     use super::*;
     use crate::collision::CollisionOptions;
-    use crate::scene::Scene;
     use rand::SeedableRng;
+    use scene::Scene;
 
     #[test]
     fn ccd_reaches_points_inside_the_reach_of_a_redundant_arm() {
@@ -574,7 +573,7 @@ mod tests {
                 geometry::Polygon::rectangle(0.0, gap, w, 1.25 - gap).unwrap(),
                 geometry::Polygon::rectangle(w + gap, gap, 1.25, 1.25 - gap).unwrap(),
             ],
-            Robot::new(Point::new(1e-3, gap / 2.0), vec![1.0 / n as f64; n]),
+            Robot::new(Point::new(1e-3, gap / 2.0), vec![1.0 / n as f64; n]).unwrap(),
             None,
         )
         .unwrap();
@@ -586,7 +585,7 @@ mod tests {
         let goal = Point::new((w + gap) * 0.95, (4.0 * gap).min(0.5));
         // Along the channel's middle, round the corner into the slot's.
         let path = [
-            s.robot().base,
+            s.robot().base(),
             Point::new(w + gap / 2.0, gap / 2.0),
             Point::new(w + gap / 2.0, gap),
             goal,

@@ -2,8 +2,8 @@
 //! way [`Robot::joint_step`] makes it (the shorter way round for a free
 //! joint, the direct way for a limited one), summed over the joints.
 
-use crate::kinematics::angle_difference;
-use crate::scene::Robot;
+use scene::Robot;
+use scene::angle_difference;
 
 /// The joint-space metric of `robot`: the sum of the joints' motions, each
 /// the way [`Robot::joint_step`] moves it (the shorter way round for a free

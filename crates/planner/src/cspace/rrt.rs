@@ -22,8 +22,8 @@ use super::metric::{distance, step};
 use super::path::{cumulative_lengths, point_at};
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
-use crate::kinematics::wrap;
-use crate::scene::Robot;
+use scene::Robot;
+use scene::wrap;
 
 const RANGE_FACTOR: f64 = 0.1;
 /// Goal samples to try while the goal tree is still empty.

@@ -10,7 +10,7 @@ use super::LmpConfig;
 use super::ik::{IkProblem, IkSolution, solve_ik};
 use super::motion::motion_is_free;
 use crate::collision::CollisionChecker;
-use crate::scene::{Robot, Scene};
+use scene::{Robot, Scene};
 
 /// Points spaced equally along `path`, at most `spacing` apart, ending at the
 /// path's last point; the first point (the start) is not included.

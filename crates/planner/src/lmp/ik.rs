@@ -7,7 +7,7 @@ use rand::Rng;
 
 use super::{LmpConfig, PAPER_GOAL_TOLERANCE};
 use crate::collision::CollisionChecker;
-use crate::scene::Robot;
+use scene::Robot;
 
 /// The inverse-kinematics objective for one goal: `F = f_collision · D_s`,
 /// with `f_collision` 1 for a free configuration and `V_max` otherwise, and
@@ -118,7 +118,7 @@ impl Problem for IkProblem<'_> {
             }
             return;
         }
-        let base = self.robot.base;
+        let base = self.robot.base();
         let mut xs = [[0.0f64; BLOCK]; STACK_JOINTS];
         let mut ys = [[0.0f64; BLOCK]; STACK_JOINTS];
         let mut pts = [Point::origin(); STACK_JOINTS];
@@ -140,10 +140,10 @@ impl Problem for IkProblem<'_> {
             let mut heading = [0.0f64; BLOCK];
             let mut x = [base.x; BLOCK];
             let mut y = [base.y; BLOCK];
-            for (j, &len) in self.robot.links.iter().enumerate() {
+            for (j, &len) in self.robot.links().iter().enumerate() {
                 for i in 0..BLOCK {
                     heading[i] += theta[j][i];
-                    let (s, c) = crate::kinematics::sin_cos_fast(heading[i]);
+                    let (s, c) = scene::sin_cos_fast(heading[i]);
                     x[i] += len * c;
                     y[i] += len * s;
                 }
@@ -217,9 +217,9 @@ mod fitness_tests {
     use super::*;
     use crate::collision::CollisionOptions;
     use crate::lmp::PAPER_V_MAX;
-    use crate::scene::Scene;
     use geometry::{Polygon, Workspace, pt};
     use rand::SeedableRng;
+    use scene::Scene;
 
     /// Pins the bug where a colliding arm within 1e-4 of the goal scored
     /// below the GA's target (1000 · D_s < 0.1) and `solve_ik` restarted the
@@ -230,7 +230,7 @@ mod fitness_tests {
             "wall",
             Workspace::new(20.0, 20.0),
             vec![Polygon::rectangle(9.0, 0.0, 11.0, 8.0).unwrap()],
-            Robot::new(pt(5.0, 2.0), vec![6.0, 6.0]),
+            Robot::new(pt(5.0, 2.0), vec![6.0, 6.0]).unwrap(),
             None,
         )
         .unwrap();
@@ -259,7 +259,7 @@ mod fitness_tests {
             "wall",
             Workspace::new(40.0, 40.0),
             vec![Polygon::rectangle(10.0, 0.0, 12.0, 39.0).unwrap()],
-            Robot::new(pt(5.0, 5.0), vec![4.0, 4.0]),
+            Robot::new(pt(5.0, 5.0), vec![4.0, 4.0]).unwrap(),
             None,
         )
         .unwrap();

@@ -31,7 +31,7 @@ pub(crate) use motion::{continuous_valid, mean_joint_variation};
 use ga::GaConfig;
 
 use crate::collision::CollisionOptions;
-use crate::scene::{Robot, Scene};
+use scene::{Robot, Scene};
 
 /// The paper's collision penalty `V_max`.
 pub const PAPER_V_MAX: f64 = 1000.0;

@@ -3,8 +3,8 @@
 //! way ([`Robot::joint_step`]), and its sampled collision check.
 
 use crate::collision::CollisionChecker;
-use crate::kinematics::angle_difference;
-use crate::scene::Robot;
+use scene::Robot;
+use scene::angle_difference;
 
 /// Whether the straight joint-space motion from `a` to `b` (each joint as
 /// [`Robot::joint_step`] moves it) stays within the joint limits and is collision-free when checked at steps of at most

@@ -5,8 +5,8 @@
 
 use geometry::Point;
 
-pub use crate::angles::{angle_difference, wrap};
-use crate::scene::Robot;
+use crate::angles::angle_difference;
+use crate::robot::Robot;
 
 impl Robot {
     /// Number of joints (= number of links).
@@ -94,7 +94,7 @@ impl Robot {
 
     /// A uniformly random angle for joint `k`: in `[-limit, limit]`, or
     /// `[-π, π)` for a free joint.
-    pub(crate) fn random_joint_angle<R: rand::Rng + ?Sized>(&self, k: usize, rng: &mut R) -> f64 {
+    pub fn random_joint_angle<R: rand::Rng + ?Sized>(&self, k: usize, rng: &mut R) -> f64 {
         use rand::RngExt;
         let l = self.joint_limit(k);
         if l.is_finite() {
@@ -126,7 +126,7 @@ mod tests {
 
     #[test]
     fn relative_angles_accumulate_along_the_chain() {
-        let r = Robot::new(Point::new(1.0, 2.0), vec![2.0, 3.0]);
+        let r = Robot::new(Point::new(1.0, 2.0), vec![2.0, 3.0]).unwrap();
         // θ1 = 90° points up; θ2 = -90° turns back to +x.
         let pts = r.joint_points(&[FRAC_PI_2, -FRAC_PI_2]);
         assert!((pts[1] - Point::new(1.0, 4.0)).norm() < 1e-12);

@@ -1,0 +1,618 @@
+//! Scene files: the RON format (serde stays in this module), reading input
+//! files within a size cap, and the one validation that [`Scene::new`] and
+//! the loaders share. Every problem is reported with the file, the line and
+//! column of the offending value, and what is wrong.
+
+use std::path::{Path, PathBuf};
+
+use geometry::{ObstacleSet, Point, Polygon, PolygonError, Workspace, polygons_overlap};
+use serde::Deserialize;
+
+use crate::angles::wrap;
+use crate::format::{fmt_num, fmt_point};
+use crate::model::{MAX_COORDINATE, Query, Scene, free_point_problem};
+use crate::robot::{Robot, RobotError};
+use crate::source_map::{Position, SourceMap};
+
+/// One problem found in a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneProblem {
+    /// Where in the file, when known (never for [`Scene::new`]).
+    pub position: Option<Position>,
+    /// What is wrong, naming the value (e.g. "obstacle 2, vertex 1: ...").
+    pub message: String,
+}
+
+/// A scene that could not be loaded or built: the file and every problem found.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{}", render_problems(self.file.as_deref(), &self.problems))]
+pub struct SceneError {
+    /// The file (`<string>` for text given directly), or `None` for a scene
+    /// built with [`Scene::new`].
+    pub file: Option<PathBuf>,
+    /// Problems, in file order where possible. Never empty.
+    pub problems: Vec<SceneProblem>,
+}
+
+/// One line per problem: `file:line:col: message`, as compilers write them.
+fn render_problems(file: Option<&Path>, problems: &[SceneProblem]) -> String {
+    let mut out = String::new();
+    for (k, p) in problems.iter().enumerate() {
+        if k > 0 {
+            out.push('\n');
+        }
+        let at = match (file, p.position) {
+            (Some(f), Some(pos)) => format!("{}:{}:{}: ", f.display(), pos.line, pos.col),
+            (Some(f), None) => format!("{}: ", f.display()),
+            (None, _) => String::new(),
+        };
+        out.push_str(&at);
+        out.push_str(&p.message);
+    }
+    out
+}
+
+impl From<RobotError> for SceneError {
+    /// A robot's problems as a scene's, without a file or positions.
+    fn from(e: RobotError) -> Self {
+        SceneError {
+            file: None,
+            problems: e
+                .problems
+                .into_iter()
+                .map(|p| SceneProblem {
+                    position: None,
+                    message: p.to_string(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Why an input file could not be read. Its message does not name the file:
+/// the caller does.
+#[derive(Debug, thiserror::Error)]
+pub enum InputError {
+    /// The file could not be opened or read.
+    #[error("cannot read the file: {0}")]
+    Io(#[source] std::io::Error),
+    /// The file is larger than [`MAX_SCENE_BYTES`].
+    #[error("the file is larger than {} MiB, the most an input file may be", MAX_SCENE_BYTES >> 20)]
+    TooLarge,
+    /// The file is not UTF-8 text.
+    #[error("the file is not UTF-8 text (byte {byte} is invalid)")]
+    NotUtf8 {
+        /// The offset of the first invalid byte.
+        byte: usize,
+    },
+}
+
+/// Reads the text of an input file (a scene, or another RON file validated
+/// the same way): at most [`MAX_SCENE_BYTES`], and UTF-8.
+pub fn read_input_text(path: &Path) -> Result<String, InputError> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(InputError::Io)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SCENE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(InputError::Io)?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(InputError::TooLarge);
+    }
+    String::from_utf8(bytes).map_err(|e| InputError::NotUtf8 {
+        byte: e.utf8_error().valid_up_to(),
+    })
+}
+
+/// The largest scene file [`Scene::load`] reads, in bytes (16 MiB: a
+/// thousand-obstacle scene is well under 1 MiB).
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+
+/// The longest scene name, in characters.
+pub const MAX_NAME_CHARS: usize = 200;
+
+/// A RON error's message in the file's own terms: ron names the Rust type
+/// of the struct a field is missing from or unknown in (`SceneFile`); that
+/// name means nothing to the file's author, so it is replaced by
+/// `names`' reading of it (`("SceneFile", "the scene")`), or left out.
+pub fn ron_message(error: &ron::Error, names: &[(&str, &str)]) -> String {
+    use ron::Error as E;
+    let readable = |outer: &Option<String>| {
+        outer.as_deref().and_then(|o| {
+            names
+                .iter()
+                .find(|(rust, _)| *rust == o)
+                .map(|(_, text)| (*text).to_string())
+        })
+    };
+    let (plain, outer) = match error {
+        E::NoSuchStructField {
+            expected,
+            found,
+            outer,
+        } => (
+            E::NoSuchStructField {
+                expected,
+                found: found.clone(),
+                outer: None,
+            },
+            readable(outer),
+        ),
+        E::MissingStructField { field, outer } => (
+            E::MissingStructField { field, outer: None },
+            readable(outer),
+        ),
+        E::DuplicateStructField { field, outer } => (
+            E::DuplicateStructField { field, outer: None },
+            readable(outer),
+        ),
+        E::NoSuchEnumVariant {
+            expected,
+            found,
+            outer,
+        } => (
+            E::NoSuchEnumVariant {
+                expected,
+                found: found.clone(),
+                outer: None,
+            },
+            readable(outer),
+        ),
+        other => return other.to_string(),
+    };
+    match outer {
+        Some(o) => format!("{plain} (in {o})"),
+        None => plain.to_string(),
+    }
+}
+
+/// The serde names of the scene file's structs, as a person reads them.
+const SCENE_FILE_NAMES: &[(&str, &str)] = &[
+    ("SceneFile", "the scene"),
+    ("WorkspaceFile", "the workspace"),
+    ("RobotFile", "the robot"),
+    ("QueryFile", "the query"),
+];
+
+// ---- The file format (serde) ------------------------------------------------
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    name: String,
+    workspace: WorkspaceFile,
+    #[serde(default)]
+    obstacles: Vec<Vec<(f64, f64)>>,
+    robot: RobotFile,
+    #[serde(default)]
+    query: Option<QueryFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WorkspaceFile {
+    width: f64,
+    height: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotFile {
+    base: (f64, f64),
+    links: Vec<f64>,
+    #[serde(default)]
+    thickness: Option<Vec<f64>>,
+    #[serde(default)]
+    joint_limits: Option<Vec<f64>>,
+    #[serde(default)]
+    self_collision: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct QueryFile {
+    /// Optional when `start_config` is given (NaN marks it absent).
+    #[serde(default = "absent_point")]
+    start: (f64, f64),
+    goal: (f64, f64),
+    #[serde(default)]
+    start_config: Option<Vec<f64>>,
+}
+
+fn absent_point() -> (f64, f64) {
+    (f64::NAN, f64::NAN)
+}
+
+// ---- Loading and validation --------------------------------------------------
+
+impl Scene {
+    /// Builds a scene from its parts, with the validation of the loader (see
+    /// [`Scene`]); problems are reported without positions.
+    pub fn new(
+        name: impl Into<String>,
+        workspace: Workspace,
+        obstacles: Vec<Polygon>,
+        robot: Robot,
+        query: Option<Query>,
+    ) -> Result<Scene, SceneError> {
+        let parts = SceneParts {
+            name: name.into(),
+            width: workspace.width,
+            height: workspace.height,
+            obstacles: obstacles
+                .into_iter()
+                .map(|p| ObstacleInput {
+                    vertices: p.vertices().to_vec(),
+                    polygon: Ok(p),
+                })
+                .collect(),
+            links: robot.links().len(),
+            base: robot.base(),
+            robot: Ok(robot),
+            query,
+            start_config: None,
+        };
+        let mut problems = Vec::new();
+        let scene = validate(parts, &mut |_: &str, message| {
+            problems.push(SceneProblem {
+                position: None,
+                message,
+            })
+        });
+        match scene {
+            Some(scene) if problems.is_empty() => Ok(scene),
+            _ => Err(SceneError {
+                file: None,
+                problems,
+            }),
+        }
+    }
+
+    /// Reads and validates the scene file at `path`.
+    ///
+    /// At most [`MAX_SCENE_BYTES`] are read: a longer file (or a device
+    /// such as `/dev/zero`) is an error, not a read until memory runs out.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        let path = path.as_ref();
+        let text = read_input_text(path).map_err(|e| SceneError {
+            file: Some(path.to_path_buf()),
+            problems: vec![SceneProblem {
+                position: None,
+                message: e.to_string(),
+            }],
+        })?;
+        Scene::parse(&text, path)
+    }
+
+    /// Parses and validates scene text; `file` names it in errors.
+    pub fn parse(text: &str, file: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        let file = file.as_ref().to_path_buf();
+        let raw: SceneFile = ron::from_str(text).map_err(|e| SceneError {
+            file: Some(file.clone()),
+            problems: vec![SceneProblem {
+                position: Some(Position {
+                    line: e.span.start.line,
+                    col: e.span.start.col,
+                }),
+                message: ron_message(&e.code, SCENE_FILE_NAMES),
+            }],
+        })?;
+        let map = SourceMap::build(text);
+        let mut problems = Vec::new();
+        let mut report = |path: &str, message: String| {
+            problems.push(SceneProblem {
+                position: map.find(path),
+                message,
+            });
+        };
+        let scene = validate(raw.into_parts(), &mut report);
+        match scene {
+            Some(scene) if problems.is_empty() => Ok(scene),
+            _ => Err(SceneError {
+                file: Some(file),
+                problems,
+            }),
+        }
+    }
+}
+
+/// A scene before validation, whether read from a file or given in code.
+struct SceneParts {
+    name: String,
+    width: f64,
+    height: f64,
+    obstacles: Vec<ObstacleInput>,
+    /// The robot, or why its parameters are invalid.
+    robot: Result<Robot, RobotError>,
+    /// Its base and link count as given (checked even when the robot is not valid).
+    base: Point,
+    links: usize,
+    query: Option<Query>,
+    /// A start configuration, and the start point the file gave beside it.
+    start_config: Option<(Vec<f64>, Option<Point>)>,
+}
+
+/// One obstacle as given: its vertices in the given order (for error
+/// positions) and the polygon built from them, or why none could be.
+struct ObstacleInput {
+    vertices: Vec<Point>,
+    polygon: Result<Polygon, PolygonError>,
+}
+
+impl SceneFile {
+    fn into_parts(self) -> SceneParts {
+        let pt = |(x, y): (f64, f64)| Point::new(x, y);
+        SceneParts {
+            name: self.name,
+            width: self.workspace.width,
+            height: self.workspace.height,
+            obstacles: self
+                .obstacles
+                .into_iter()
+                .map(|verts| {
+                    let vertices: Vec<Point> = verts.into_iter().map(pt).collect();
+                    ObstacleInput {
+                        polygon: Polygon::new(vertices.clone()),
+                        vertices,
+                    }
+                })
+                .collect(),
+            base: pt(self.robot.base),
+            links: self.robot.links.len(),
+            robot: Robot::builder(pt(self.robot.base), self.robot.links)
+                .thickness(self.robot.thickness.unwrap_or_default())
+                .joint_limits(self.robot.joint_limits.unwrap_or_default())
+                .self_collision(self.robot.self_collision)
+                .build(),
+            start_config: self.query.as_ref().and_then(|q| {
+                let given = (!q.start.0.is_nan()).then(|| pt(q.start));
+                q.start_config.clone().map(|c| (c, given))
+            }),
+            query: self.query.map(|q| Query {
+                // Without a start point, the start configuration's end
+                // effector is the start (filled in by the validation).
+                start: pt(q.start),
+                goal: pt(q.goal),
+            }),
+        }
+    }
+}
+
+fn polygon_problem(e: &PolygonError) -> (Option<usize>, String) {
+    let vertex = match e {
+        PolygonError::NonFinite { vertex } | PolygonError::RepeatedVertex { vertex } => {
+            Some(*vertex)
+        }
+        PolygonError::SelfIntersection { edge_b, .. } => Some(*edge_b),
+        _ => None,
+    };
+    (vertex, e.to_string())
+}
+
+/// Validates a scene; reports every problem through `report(path, msg)`.
+/// Returns a scene only if the parts it is built from are valid. An invalid
+/// workspace does not hide the file's other problems: the checks that need
+/// it are skipped, the others still run.
+fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Scene> {
+    let mut ok = check_name(&raw.name, report);
+    let ws = check_workspace(raw.width, raw.height, report);
+    ok &= ws.is_some();
+    let polygons = check_obstacles(raw.obstacles, ws, &mut ok, report);
+    let robot = match raw.robot {
+        Ok(robot) => Some(robot),
+        Err(e) => {
+            for problem in e.problems {
+                report(&problem.field(), problem.to_string());
+            }
+            ok = false;
+            None
+        }
+    };
+    // Obstacle checks for points are meaningful only on valid obstacles.
+    let indexed = || polygons.iter().map(|(k, p)| (*k, p));
+    if let Some(m) = ws.and_then(|ws| free_point_problem(&ws, indexed(), raw.base)) {
+        report("robot.base", format!("the robot base {m}"));
+        ok = false;
+    }
+    let mut query = raw.query;
+    let mut start_config = None;
+    if let (Some((angles, given)), Some(q)) = (raw.start_config, query.as_mut()) {
+        match check_start_config(angles, given, raw.links, robot.as_ref(), ok, report) {
+            Some((angles, tip)) => {
+                q.start = tip;
+                start_config = Some(angles);
+            }
+            None => ok = false,
+        }
+    } else if query.as_ref().is_some_and(|q| q.start.x.is_nan()) {
+        report(
+            "query",
+            "the query needs a start point or a start configuration".into(),
+        );
+        ok = false;
+    }
+    if let Some(q) = query.as_ref().filter(|q| !q.start.x.is_nan()) {
+        for (field, p) in [("start", q.start), ("goal", q.goal)] {
+            if let Some(m) = ws.and_then(|ws| free_point_problem(&ws, indexed(), p)) {
+                report(&format!("query.{field}"), format!("the query {field} {m}"));
+                ok = false;
+            }
+        }
+    }
+    let ws = ws.filter(|_| ok)?;
+    Some(Scene {
+        start_config,
+        name: raw.name,
+        workspace: ws,
+        obstacles: ObstacleSet::new(polygons.into_iter().map(|(_, p)| p).collect()),
+        robot: robot?,
+        query,
+    })
+}
+
+/// The name goes into terminals, SVG and JSON: no control characters (they
+/// would reach the terminal raw and make the SVG ill-formed XML), and not
+/// too long. Whether it is valid.
+fn check_name(name: &str, report: &mut impl FnMut(&str, String)) -> bool {
+    let mut ok = true;
+    if let Some((k, c)) = name.chars().enumerate().find(|(_, c)| c.is_control()) {
+        report(
+            "name",
+            format!(
+                "the scene name has a control character, U+{:04X}, at character {k}",
+                c as u32
+            ),
+        );
+        ok = false;
+    }
+    if name.chars().count() > MAX_NAME_CHARS {
+        report(
+            "name",
+            format!("the scene name is longer than {MAX_NAME_CHARS} characters"),
+        );
+        ok = false;
+    }
+    ok
+}
+
+/// The workspace, if its sides are positive, finite and at most
+/// [`MAX_COORDINATE`] (the geometry's tolerances are sound up to 1e4).
+fn check_workspace(w: f64, h: f64, report: &mut impl FnMut(&str, String)) -> Option<Workspace> {
+    let mut ok = true;
+    for (field, v) in [("width", w), ("height", h)] {
+        if !(v.is_finite() && v > 0.0) {
+            report(
+                &format!("workspace.{field}"),
+                format!(
+                    "the workspace {field} must be positive and finite, found {}",
+                    fmt_num(v)
+                ),
+            );
+            ok = false;
+        } else if v > MAX_COORDINATE {
+            report(
+                &format!("workspace.{field}"),
+                format!(
+                    "the workspace {field} is {}; hgpp's geometric tolerances hold for sizes up to {MAX_COORDINATE}: rescale the scene",
+                    fmt_num(v)
+                ),
+            );
+            ok = false;
+        }
+    }
+    ok.then(|| Workspace::new(w, h))
+}
+
+/// The valid obstacles with their index in the file; clears `ok` for any
+/// that is invalid, outside the workspace or overlapping another.
+fn check_obstacles(
+    obstacles: Vec<ObstacleInput>,
+    ws: Option<Workspace>,
+    ok: &mut bool,
+    report: &mut impl FnMut(&str, String),
+) -> Vec<(usize, Polygon)> {
+    let mut polygons = Vec::with_capacity(obstacles.len());
+    for (k, ObstacleInput { vertices, polygon }) in obstacles.into_iter().enumerate() {
+        // A vertex outside the workspace is the problem to name, whatever
+        // else is wrong (huge coordinates also break the polygon's area).
+        let outside = ws.and_then(|ws| {
+            vertices
+                .iter()
+                .position(|p| p.x.is_finite() && p.y.is_finite() && !ws.contains(*p))
+        });
+        if let (Some(v), Some(ws)) = (outside, ws) {
+            report(
+                &format!("obstacles[{k}][{v}]"),
+                format!(
+                    "obstacle {k}, vertex {v}: {} is outside the workspace [0, {}] × [0, {}]",
+                    fmt_point(vertices[v]),
+                    fmt_num(ws.width),
+                    fmt_num(ws.height)
+                ),
+            );
+            *ok = false;
+            continue;
+        }
+        match polygon {
+            Err(e) => {
+                let (vertex, msg) = polygon_problem(&e);
+                let (path, place) = match vertex {
+                    Some(v) => (
+                        format!("obstacles[{k}][{v}]"),
+                        format!("obstacle {k}, vertex {v}"),
+                    ),
+                    None => (format!("obstacles[{k}]"), format!("obstacle {k}")),
+                };
+                report(&path, format!("{place}: invalid polygon: {msg}"));
+                *ok = false;
+            }
+            Ok(poly) => polygons.push((k, poly)),
+        }
+    }
+    for (a, (i, p)) in polygons.iter().enumerate() {
+        for (j, q) in polygons.iter().skip(a + 1) {
+            if polygons_overlap(p, q) {
+                report(
+                    &format!("obstacles[{j}]"),
+                    format!("obstacle {j} overlaps obstacle {i} (their interiors intersect)"),
+                );
+                *ok = false;
+            }
+        }
+    }
+    polygons
+}
+
+/// Checks a start configuration against the robot (`links` as given; the
+/// robot itself when valid) and the start point given beside it. With
+/// everything else valid (`ok`), gives the configuration and its end
+/// effector, the query's start.
+fn check_start_config(
+    angles: Vec<f64>,
+    given: Option<Point>,
+    links: usize,
+    robot: Option<&Robot>,
+    ok: bool,
+    report: &mut impl FnMut(&str, String),
+) -> Option<(Vec<f64>, Point)> {
+    if angles.len() != links || angles.iter().any(|a| !a.is_finite()) {
+        report(
+            "query.start_config",
+            format!(
+                "the start configuration needs {links} finite angles (one per link), found {}",
+                angles.len()
+            ),
+        );
+        return None;
+    }
+    let robot = robot?;
+    if let Some(k) = (0..angles.len()).find(|&k| wrap(angles[k]).abs() > robot.joint_limit(k)) {
+        report(
+            "query.start_config",
+            format!(
+                "the start configuration turns joint {k} to {}, beyond its limit ±{}",
+                fmt_num(angles[k]),
+                fmt_num(robot.joint_limit(k))
+            ),
+        );
+        return None;
+    }
+    if !ok {
+        return None;
+    }
+    let tip = robot.end_effector(&angles);
+    match given {
+        Some(p) if (p - tip).norm() > 1e-6 => {
+            report(
+                "query.start",
+                format!(
+                    "the query start {} is not where the start configuration puts the end effector, {}",
+                    fmt_point(p),
+                    fmt_point(tip)
+                ),
+            );
+            None
+        }
+        _ => Some((angles, tip)),
+    }
+}
