@@ -3,14 +3,16 @@
 //! Run through the alias in `.cargo/config.toml` (`cargo xtask <task>`), which
 //! builds this crate in release mode. With no task it lists the tasks. The
 //! tasks rerun the paper's experiments (§III) and regenerate every figure in
-//! docs/.
+//! docs/; `slurm-test` runs the Slurm deployment's own test crate,
+//! deploy/slurm/test/.
 
 mod corridors;
 mod experiments;
 mod files;
 mod robustness;
 mod scaling;
-mod slurm;
+
+use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -41,10 +43,10 @@ enum Task {
     /// Write every scene in scenes/ as SVG into docs/scenes/.
     RenderScenes,
     /// deploy/slurm/ end to end on a throw-away single-node Slurm cluster (installs slurm-wlm, munge if missing).
-    SlurmTest(slurm::SlurmTestArgs),
+    SlurmTest(SlurmTestArgs),
 }
 
-fn main() -> std::process::ExitCode {
+fn main() -> ExitCode {
     let args = Args::parse();
     let result = match args.task {
         None => {
@@ -58,13 +60,43 @@ fn main() -> std::process::ExitCode {
         Some(Task::Scaling(a)) => scaling::run(&a),
         Some(Task::Figures) => figures(),
         Some(Task::RenderScenes) => render_scenes(),
-        Some(Task::SlurmTest(a)) => slurm::run(&a),
+        Some(Task::SlurmTest(a)) => return slurm_test(&a.args),
     };
     match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
+        Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            std::process::ExitCode::FAILURE
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The arguments of `slurm-test`, passed on to hgpp-slurm-test.
+#[derive(clap::Args, Debug)]
+#[command(disable_help_flag = true)]
+struct SlurmTestArgs {
+    /// hgpp-slurm-test's arguments (`cargo xtask slurm-test --help` lists them).
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+    args: Vec<String>,
+}
+
+/// `cargo run --release -p hgpp-slurm-test -- ARGS` (deploy/slurm/test/),
+/// exiting as it does.
+fn slurm_test(args: &[String]) -> ExitCode {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let status = std::process::Command::new(cargo)
+        .args(["run", "--release", "-p", "hgpp-slurm-test", "--"])
+        .args(args)
+        .current_dir(root())
+        .status();
+    match status {
+        Ok(s) => s
+            .code()
+            .and_then(|c| u8::try_from(c).ok())
+            .map_or(ExitCode::FAILURE, ExitCode::from),
+        Err(e) => {
+            eprintln!("error: cannot run cargo: {e}");
+            ExitCode::FAILURE
         }
     }
 }
