@@ -6,9 +6,10 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
+use drawing::plan_figure;
 use evaluate::corridors::{corridor_scene, run_corridors, straight};
 use evaluate::summary::Summary;
-use planner::{Planner, PlannerConfig, PlannerKind, Policy, plan_figure};
+use planner::{Planner, PlannerConfig, PlannerKind, Policy};
 use serde_json::json;
 
 use crate::files::{root, write};

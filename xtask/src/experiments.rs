@@ -8,13 +8,13 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
+use drawing::{BarGroup, bar_chart, heat_map};
 use evaluate::TrialProtocol;
 use evaluate::experiments::{ReuseComparison, SweepCell, prepare_trials, rank_cells};
 use planner::{MutationKind, Planner, PlannerConfig, Policy};
 use serde_json::json;
 
 use crate::files::{load, root, write};
-use evaluate::charts::{BarGroup, bar_chart, heat_map};
 
 fn default_scene() -> PathBuf {
     root().join("scenes/narrow-passage.ron")

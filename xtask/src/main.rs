@@ -98,7 +98,7 @@ fn render_scenes() -> Result<()> {
         let out = root()
             .join("docs/scenes")
             .join(format!("{}.svg", scene.name()));
-        write(&out, &planner::render_scene(&scene, None))?;
+        write(&out, &drawing::render_scene(&scene, None))?;
     }
     Ok(())
 }
@@ -117,7 +117,7 @@ fn figures() -> Result<()> {
             )),
             None => None,
         };
-        let figure = planner::graph_figure(
+        let figure = drawing::graph_figure(
             &scene,
             &gpp,
             search.as_ref().map(|(q, s)| (q.start, q.goal, s)),
@@ -132,11 +132,11 @@ fn figures() -> Result<()> {
             let plan = planner::Planner::new(&scene, config)?.plan(scene.robot(), &q, 1)?;
             write(
                 &root().join(format!("docs/figures/{name}-plan.svg")),
-                &planner::plan_figure(&scene, scene.robot(), &plan, 3),
+                &drawing::plan_figure(&scene, scene.robot(), &plan, 3),
             )?;
             write(
                 &root().join(format!("docs/figures/{name}-plan.html")),
-                &planner::plan_html(&scene, scene.robot(), &plan),
+                &drawing::plan_html(&scene, scene.robot(), &plan),
             )?;
         }
     }

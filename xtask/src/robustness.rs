@@ -7,6 +7,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use drawing::{BarGroup, bar_chart};
 use evaluate::summary::Summary;
 use evaluate::{
     CertifiedContender, Contender, Contenders, HierarchicalContender, Record, Trial, TrialProtocol,
@@ -20,7 +21,6 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::files::{load, root, scene_files, write};
-use evaluate::charts::{BarGroup, bar_chart};
 
 /// Arguments of the robustness task.
 #[derive(clap::Args, Debug)]
@@ -290,7 +290,7 @@ fn rerun_unsolved(
                 scene.name(),
                 t.index
             );
-            let svg = planner::cell_map_figure(&map, &title);
+            let svg = drawing::cell_map_figure(&map, &title);
             let name = format!("proof-{}-{}.svg", scene.name(), t.index);
             write(&out.join(&name), &svg)?;
             if docs {
@@ -334,7 +334,7 @@ fn rerun_unsolved(
         // hgpp with the run's own budget: the start configuration drawn is
         // the same for any budget (the seed fixes it).
         let plan = figure_planner.plan(&robot, &o.trial.query(), o.trial.plan_seed)?;
-        let svg = planner::plan_figure(scene, &robot, &plan, 1);
+        let svg = drawing::plan_figure(scene, &robot, &plan, 1);
         let name = format!("unsolved-{}-{}.svg", scene.name(), o.trial.index);
         write(&out.join(&name), &svg)?;
         if docs {

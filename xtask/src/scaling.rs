@@ -6,7 +6,7 @@ use std::process::Command;
 use std::time::Duration;
 
 use anyhow::{Context, Result, bail};
-use evaluate::charts::{BarGroup, bar_chart_log};
+use drawing::{BarGroup, bar_chart_log};
 use evaluate::scaling::{Step, measure};
 use serde_json::{Value, json};
 

@@ -123,7 +123,7 @@ pub(crate) fn graph(
         ));
     }
     if let Some(out) = output {
-        let figure = planner::graph_figure(
+        let figure = drawing::graph_figure(
             &scene,
             &gpp,
             query
@@ -269,11 +269,11 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     if let Some(path) = &args.svg {
         write_file(
             path,
-            &planner::plan_figure(&scene, &robot, &plan, args.every),
+            &drawing::plan_figure(&scene, &robot, &plan, args.every),
         )?;
     }
     if let Some(path) = &args.html {
-        write_file(path, &planner::plan_html(&scene, &robot, &plan))?;
+        write_file(path, &drawing::plan_html(&scene, &robot, &plan))?;
     }
     if args.json {
         writeln!(

@@ -1,6 +1,7 @@
 //! The `hgpp` command line: check, draw and plan scenes for redundant planar arms.
 //!
-//! A thin layer over the `planner` crate: argument parsing (clap), file I/O and
+//! A thin layer over the `planner` crate (and `drawing` for its pictures,
+//! `evaluate` for the assembly search): argument parsing (clap), file I/O and
 //! error reporting. It lives in a library so that the end-to-end tests can
 //! drive the exact code path of the binary in process ([`run`]); `main.rs`
 //! only forwards the process's arguments and streams. Every failure prints the
@@ -553,7 +554,7 @@ fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>) -> Result<()
             bail!("--config angle {} is not finite", k + 1);
         }
     }
-    let svg = planner::render_scene(&scene, config);
+    let svg = drawing::render_scene(&scene, config);
     write_file(output, &svg)
 }
 

@@ -17,13 +17,14 @@
 //!   obstacles: building the global planner, the first class, a plan.
 //! - [`assembly`]: the assembly search: rank module assemblies for a task
 //!   by success and cost, in parallel and in shards, resumable.
-//! - [`charts`]: SVG bar charts and heat maps of results.
 //! - the function [`benchmark_log`]: records as an OMPL benchmark log (through the
 //!   `ompl-log` crate), for Planner Arena.
 //!
-//! It uses only the planner's public API, and knows nothing of command lines
-//! or terminals: callers pass progress callbacks. JSON values (`serde_json`)
-//! are its output format. Only the assembly search touches files: its task
+//! It uses only the public APIs of the planner and of the `drawing` crate
+//! (the assembly search's pictures of its best motions; the bar charts and
+//! heat maps of results are `drawing`'s), and knows nothing of command
+//! lines or terminals: callers pass progress callbacks. JSON values
+//! (`serde_json`) are its output format. Only the assembly search touches files: its task
 //! and catalogue, and its output folder, which a resumed or merged run must
 //! read back.
 //!
@@ -43,7 +44,6 @@
 //! ```
 
 pub mod assembly;
-pub mod charts;
 pub mod corridors;
 pub mod experiments;
 mod ompl;

@@ -10,8 +10,9 @@
 //! and use only the surface listed below.
 //!
 //! This crate depends on `geometry`, `maklink`, `homotopy` and `ga`; nothing of
-//! ours depends on it except the evaluation library, the binary, the xtask and
-//! the tests.
+//! ours depends on it except the drawing crate, the evaluation library, the
+//! binary, the xtask and the tests. It draws nothing: its pictures are the
+//! `drawing` crate's.
 //!
 //! ```
 //! use planner::{Planner, PlannerConfig, Policy, Scene};
@@ -63,17 +64,17 @@
 //!   objective and the collision model (public for benchmarks and tests of
 //!   the hot loop).
 //!
-//! Pictures
-//! - [`render_scene`], [`graph_figure`], [`plan_figure`], [`plan_html`],
-//!   [`cell_map_figure`]: SVG
-//!   and HTML; [`escape_xml`] for callers that draw their own.
+//! Angles
+//! - [`wrap`]: an angle wrapped into `[-π, π)`. Callers that take angles
+//!   from outside (a drawing of the arm in a given configuration) wrap them
+//!   before the forward kinematics, whose fast sine holds for moderate
+//!   angles only.
 
 mod angles;
 mod certified;
 mod certify;
 mod collision;
 mod cspace;
-mod figures;
 mod gpp;
 mod hierarchical;
 mod infeasibility;
@@ -82,15 +83,14 @@ mod lmp;
 mod plan;
 mod scene;
 mod source_map;
-mod svg;
 
 pub use geometry::{Point, Polygon, PolygonError, Workspace};
 
+pub use angles::wrap;
 pub use certify::{MotionCertificate, certify_motion};
 pub use collision::{CollisionChecker, CollisionOptions};
 pub use cspace::ik::CcdConfig;
 pub use cspace::rrt::RrtConfig;
-pub use figures::{cell_map_figure, graph_figure, plan_figure, plan_html};
 pub use gpp::{
     ClassSearch, ClassStream, GlobalPlanner, GppConfig, GppError, PathClass, Search, SearchStop,
 };
@@ -109,4 +109,3 @@ pub use scene::{
     MAX_COORDINATE, MAX_SCENE_BYTES, Query, Robot, Scene, SceneError, SceneProblem, read_input_text,
 };
 pub use source_map::{Position, SourceMap};
-pub use svg::{escape as escape_xml, render_scene};

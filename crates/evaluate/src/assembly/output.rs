@@ -8,7 +8,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use planner::escape_xml as escape;
+use drawing::escape_xml as escape;
 use serde_json::{Value, json};
 
 use super::inputs::{Catalogue, Task};
@@ -371,11 +371,11 @@ fn write_outputs(
                 let scene = &prepared.task.scene;
                 std::fs::write(
                     dir.join(format!("best-query-{k}.svg")),
-                    planner::plan_figure(scene, &robot, &plan, 1),
+                    drawing::plan_figure(scene, &robot, &plan, 1),
                 )?;
                 std::fs::write(
                     dir.join(format!("best-query-{k}.html")),
-                    planner::plan_html(scene, &robot, &plan),
+                    drawing::plan_html(scene, &robot, &plan),
                 )?;
             }
         }

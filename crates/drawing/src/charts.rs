@@ -1,10 +1,10 @@
-//! SVG charts of evaluation results: grouped bars and heat maps. They live
-//! in the library, not in `xtask`, because every tool that evaluates (the
-//! experiments, and `hgpp assemble` with its Pareto chart) draws them.
+//! SVG charts of results: grouped bars (on a linear or a logarithmic axis)
+//! and heat maps. They know no evaluation type: callers pass titles,
+//! series and numbers (the `xtask` experiments draw theirs with them).
 
 use std::fmt::Write as _;
 
-use planner::escape_xml as escape;
+use crate::svg::escape;
 
 /// One group of bars (e.g. a scene), with one value per series.
 #[derive(Debug, Clone)]
@@ -345,4 +345,36 @@ fn viridis(t: f64) -> String {
         mix(a.1, b.1),
         mix(a.2, b.2)
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bar_chart_escapes_its_text_and_skips_missing_values() {
+        let groups = [BarGroup {
+            label: "a & b".into(),
+            values: vec![Some(2.0), None],
+        }];
+        let svg = bar_chart(
+            "<t>",
+            "y",
+            &[("one", "#000", false), ("two", "#111", true)],
+            &groups,
+            None,
+        );
+        assert!(svg.contains("&lt;t&gt;") && svg.contains("a &amp; b"));
+        assert!(!svg.contains("<t>"));
+        // One bar (and the legend's two swatches).
+        assert_eq!(svg.matches("<rect x=").count(), 3);
+    }
+
+    #[test]
+    fn log_scale_spans_whole_decades() {
+        let scale = Scale::Log { lo: -3, hi: 1 };
+        assert_eq!(scale.ticks().len(), 5);
+        assert!((scale.position(0.1) - 0.5).abs() < 1e-12);
+        assert_eq!(scale.position(0.0), 0.0);
+    }
 }

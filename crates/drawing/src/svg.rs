@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use geometry::Point;
 
-use crate::scene::Scene;
+use planner::Scene;
 
 /// Colours used throughout, so figures look alike.
 pub mod palette {
@@ -254,7 +254,7 @@ pub fn render_scene(scene: &Scene, config: Option<&[f64]>) -> String {
     if let Some(theta) = config {
         // Wrapped first: the fast sine's range reduction holds for moderate
         // angles only (1e300 rad gave `inf` coordinates).
-        let theta: Vec<f64> = theta.iter().map(|&a| crate::kinematics::wrap(a)).collect();
+        let theta: Vec<f64> = theta.iter().map(|&a| planner::wrap(a)).collect();
         draw_arm(&mut svg, &scene.robot().joint_points(&theta), 1.0);
     }
     draw_base(&mut svg, scene.robot().base);
@@ -318,4 +318,27 @@ pub fn caption_line(svg: &mut Svg, line: usize, text: &str) {
     let h = svg.drawing_height_px();
     svg.reserve_bottom(24.0 + 18.0 * line as f64);
     svg.text_px(12.0, h + 10.0 + 18.0 * line as f64, 13.0, text);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escape_makes_text_safe_for_xml() {
+        assert_eq!(
+            escape(r#"a<b>&"c"'d'"#),
+            "a&lt;b&gt;&amp;&quot;c&quot;&apos;d&apos;"
+        );
+        // Control characters XML 1.0 forbids are replaced; tab and newlines stay.
+        assert_eq!(escape("x\u{0}y\tz\n"), "x\u{FFFD}y\tz\n");
+    }
+
+    #[test]
+    fn world_y_points_up() {
+        let svg = Svg::new(10.0, 5.0, 2.0);
+        // The margin is 12 px; y = 5 (the top) is the top of the drawing.
+        assert_eq!(svg.to_px(Point::new(0.0, 5.0)), (12.0, 12.0));
+        assert_eq!(svg.to_px(Point::new(10.0, 0.0)), (32.0, 22.0));
+    }
 }

@@ -4,10 +4,8 @@
 use std::fmt::Write as _;
 
 use geometry::Point;
+use planner::{CellMap, ClassSearch, GlobalPlanner, Plan, Robot, Scene, Stage};
 
-use crate::gpp::{ClassSearch, GlobalPlanner};
-use crate::plan::{Plan, Stage};
-use crate::scene::{Robot, Scene};
 use crate::svg::{self, Svg, draw_arm, draw_base, draw_query, palette, scene_canvas};
 
 const PANEL_PX: f64 = 520.0;
@@ -314,8 +312,8 @@ show(0);
 /// cells that may hold the start in blue and those that may hold a goal in
 /// green. The proof is that no set holds both colours. Rows are drawn as
 /// runs of equal cells, so a fine grid stays a small file.
-pub fn cell_map_figure(map: &crate::infeasibility::CellMap, title: &str) -> String {
-    use crate::infeasibility::Cell;
+pub fn cell_map_figure(map: &CellMap, title: &str) -> String {
+    use planner::Cell;
     let tau = std::f64::consts::TAU;
     let mut s = Svg::new(tau, tau, PANEL_PX / tau);
     let n = map.grid;
