@@ -10,8 +10,9 @@
 //! and use only the surface listed below.
 //!
 //! This crate depends on `geometry`, `maklink`, `homotopy` and `ga`; nothing of
-//! ours depends on it except the evaluation library, the binary, the xtask and
-//! the tests.
+//! ours depends on it except the drawing crate, the evaluation library, the
+//! binary, the xtask and the tests. It draws nothing: its pictures are the
+//! `drawing` crate's.
 //!
 //! ```
 //! use planner::{Planner, PlannerConfig, Policy, Scene};
@@ -63,22 +64,21 @@
 //!   objective and the collision model (public for benchmarks and tests of
 //!   the hot loop).
 //!
-//! Pictures
-//! - [`render_scene`], [`graph_figure`], [`plan_figure`], [`plan_html`],
-//!   [`cell_map_figure`]: SVG
-//!   and HTML; [`escape_xml`] for callers that draw their own.
+//! Angles
+//! - [`wrap`]: an angle wrapped into `[-π, π)`. Callers that take angles
+//!   from outside (a drawing of the arm in a given configuration) wrap them
+//!   before the forward kinematics, whose fast sine holds for moderate
+//!   angles only.
 
 mod certified;
 mod certify;
 mod collision;
 mod cspace;
-mod figures;
 mod gpp;
 mod hierarchical;
 mod infeasibility;
 mod lmp;
 mod plan;
-mod svg;
 
 pub use geometry::{Point, Polygon, PolygonError, Workspace};
 
@@ -86,7 +86,6 @@ pub use certify::{MotionCertificate, certify_motion};
 pub use collision::{CollisionChecker, CollisionOptions};
 pub use cspace::ik::CcdConfig;
 pub use cspace::rrt::RrtConfig;
-pub use figures::{cell_map_figure, graph_figure, plan_figure, plan_html};
 pub use gpp::{
     ClassSearch, ClassStream, GlobalPlanner, GppConfig, GppError, PathClass, Search, SearchStop,
 };
@@ -105,4 +104,3 @@ pub use scene::{
     self, MAX_COORDINATE, MAX_SCENE_BYTES, PointProblem, Position, Query, Robot, RobotError, Scene,
     SceneError, SceneProblem, SourceMap, read_input_text,
 };
-pub use svg::{escape as escape_xml, render_scene};
