@@ -5,13 +5,14 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use planner::Point;
 use planner::{
-    GlobalPlanner, GppConfig, LmpConfig, MutationKind, Plan, Planner, PlannerConfig, PlannerKind,
+    GlobalPlanner, GppConfig, LmpConfig, MutationKind, Plan, PlannerOptions, PlanningContext,
+    Problem, Stop,
     Policy, Query, Scene, Search,
 };
 use serde_json::{Value, json};
 
 use crate::{
-    EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PlannerArg, PolicyArg, SearchArg, load, write_file,
+    EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PolicyArg, SearchArg, load, write_file,
 };
 
 fn xy(p: Point) -> Value {
@@ -213,13 +214,7 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         PolicyArg::All => Policy::AllClasses,
         PolicyArg::Shortest => Policy::ShortestOnly,
     };
-    let kind = match args.planner {
-        PlannerArg::Hgpp => PlannerKind::Hgpp,
-        PlannerArg::Paper => PlannerKind::Paper,
-        PlannerArg::RrtConnect => PlannerKind::RrtConnect,
-    };
-    let mut config = PlannerConfig::paper(&scene, policy);
-    config.kind = kind;
+    let entry = args.planner;
     let mutation = match args.mutation {
         MutationArg::Gaussian => MutationKind::default(),
         MutationArg::Reset => MutationKind::UniformReset,
@@ -228,43 +223,41 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         planner::DEFAULT_BASE_MUTATION,
         planner::DEFAULT_DISTAL_MUTATION,
     ));
-    config.lmp = LmpConfig::paper(&scene, b, d, mutation);
-    config.lmp.reuse_population = !args.random_population;
-    config.lmp.continuous_motion = args.continuous;
-    config.class_attempts = args.class_attempts as usize;
-    config.max_classes = args.max_classes.map(|m| m as usize);
-    config.time_limit = args.time_limit;
-    if let Some(n) = args.iterations {
-        config.rrt.max_iterations = n as usize;
-    }
+    let mut lmp = LmpConfig::paper(&scene, b, d, mutation);
+    lmp.reuse_population = !args.random_population;
+    lmp.continuous_motion = args.continuous;
+    let options = PlannerOptions {
+        policy: Some(policy),
+        lmp: Some(lmp),
+        class_attempts: Some(args.class_attempts as usize),
+        max_classes: args.max_classes.map(|m| m as usize),
+        rrt_iterations: args.iterations.map(|n| n as usize),
+        ..PlannerOptions::default()
+    };
     let deadline = args.time_limit.map(|limit| io.work_deadline(limit));
-    let plan = match Planner::new_within(&scene, config, deadline) {
+    let plan = match PlanningContext::new_within(scene.clone(), deadline) {
         // Out of time before planning could start: an unsolved plan.
         Err(planner::GppError::TimeLimit) => {
             Ok(Plan::out_of_time(robot.base(), query, t0.elapsed()))
         }
         Err(e) => return Err(e.into()),
-        Ok(mut planner) => {
-            if let Some(deadline) = deadline {
-                let left = deadline
-                    .saturating_duration_since(std::time::Instant::now())
-                    .max(std::time::Duration::from_nanos(1));
-                let mut config = planner.config().clone();
-                config.time_limit = Some(left);
-                planner.set_config(config);
-            }
+        Ok(ctx) => {
+            let planner = (entry.make)(&ctx, &robot, &options);
             // A start configuration: the command line's, else the scene's
-            // when the start is the scene's too (the paper's planner takes
-            // its point).
-            let start_config = match (&args.start_config, args.start, kind) {
-                (Some(q), _, _) => Some(q.0.as_slice()),
-                (None, None, PlannerKind::Hgpp | PlannerKind::RrtConnect) => scene.start_config(),
+            // when the start is the scene's too (a planner that takes only
+            // a start point gets the scene's point).
+            let start_config = match (&args.start_config, args.start) {
+                (Some(q), _) => Some(q.0.clone()),
+                (None, None) if entry.specs.accepts_start_configuration => {
+                    scene.start_config().map(<[f64]>::to_vec)
+                }
                 _ => None,
             };
-            match start_config {
-                Some(q) => planner.plan_from(&robot, q, query.goal, args.seed),
-                None => planner.plan(&robot, &query, args.seed),
-            }
+            let problem = match start_config {
+                Some(q) => Problem::from_configuration(robot.clone(), q, query.goal),
+                None => Problem::from_query(robot.clone(), query),
+            };
+            planner.plan(&problem, &Stop::at_optional(deadline), args.seed)
         }
     };
     let plan = plan.with_context(|| format!("cannot plan in {}", args.scene.display()))?;
@@ -281,12 +274,12 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         writeln!(
             io.out,
             "{}",
-            plan_json(&scene, &plan, args.seed, kind, policy)
+            plan_json(&scene, &plan, args.seed, entry.name, policy)
         )?;
     } else {
         print_plan(&plan, io)?;
     }
-    Ok(if plan.solved { 0 } else { EXIT_NOT_SOLVED })
+    Ok(if plan.solved() { 0 } else { EXIT_NOT_SOLVED })
 }
 
 /// The plan as one JSON object (see the README for the fields).
@@ -294,17 +287,17 @@ pub(crate) fn plan_json(
     scene: &Scene,
     plan: &Plan,
     seed: u64,
-    kind: PlannerKind,
+    planner: &str,
     policy: Policy,
 ) -> Value {
     json!({
         "scene": scene.name(),
         "seed": seed,
-        "planner": kind.name(),
+        "planner": planner,
         "policy": policy.name(),
-        "solved": plan.solved,
-        "stage": plan.stage.map(|s| s.name()),
-        "certified": plan.certified,
+        "solved": plan.solved(),
+        "stage": plan.stage().map(|s| s.name()),
+        "certified": plan.certified(),
         "interpolation": "straight in joint space, each joint the shorter way round",
         "motions": plan.motions.iter().map(|m| json!({
             "certified": m.certificate.certified,
@@ -332,8 +325,8 @@ pub(crate) fn plan_json(
             "failure_kind": a.failure.as_ref().map(|f| f.kind()),
             "finished_after_ms": a.finished_after.as_secs_f64() * 1e3,
         })).collect::<Vec<_>>(),
-        "failure": plan.failure.as_ref().map(|f| f.to_string()),
-        "failure_kind": plan.failure.as_ref().map(|f| f.kind()),
+        "failure": plan.failure().as_ref().map(|f| f.to_string()),
+        "failure_kind": plan.failure().as_ref().map(|f| f.kind()),
         "time_ms": plan.time.as_secs_f64() * 1e3,
         "generations": plan.total_generations(),
         "generations_per_goal": plan.generations_per_goal,
@@ -345,8 +338,8 @@ pub(crate) fn plan_json(
 
 fn print_plan(plan: &Plan, io: &mut Io<'_>) -> Result<()> {
     let o = &mut io.out;
-    if plan.solved {
-        let by = match (plan.stage, plan.class_index) {
+    if plan.solved() {
+        let by = match (plan.stage(), plan.class_index) {
             (Some(stage), Some(k)) => format!(
                 "by the {} along class {k} of {} found",
                 stage.name(),
@@ -359,7 +352,7 @@ fn print_plan(plan: &Plan, io: &mut Io<'_>) -> Result<()> {
             o,
             "solved {by}: {} configurations, {}, {:.1} ms",
             plan.configurations.len(),
-            if plan.certified {
+            if plan.certified() {
                 "every motion certified"
             } else {
                 "not every motion certified"
@@ -370,7 +363,7 @@ fn print_plan(plan: &Plan, io: &mut Io<'_>) -> Result<()> {
         writeln!(
             o,
             "not solved: {} ({:.1} ms)",
-            plan.failure
+            plan.failure()
                 .as_ref()
                 .map(|f| f.to_string())
                 .unwrap_or_default(),

@@ -142,8 +142,8 @@ pub(crate) struct PlanArgs {
     /// Which planner: hgpp (certified, GPP-guided, with repair and a c-space
     /// fallback), paper (the paper's GA pipeline, faithfully) or rrt-connect
     /// (the joint-space baseline).
-    #[arg(long, value_enum, default_value_t = PlannerArg::Hgpp)]
-    pub(crate) planner: PlannerArg,
+    #[arg(long, default_value = "hgpp", value_parser = planner::parse_planner_name)]
+    pub(crate) planner: &'static planner::PlannerEntry,
     /// Start from this joint configuration `θ1,…,θn` (radians) instead of a
     /// start point (not with `--planner paper`).
     #[arg(long, value_parser = parse_angles, allow_hyphen_values = true)]
@@ -203,16 +203,6 @@ pub(crate) enum PolicyArg {
 pub(crate) enum SearchArg {
     BestFirst,
     DepthFirst,
-}
-
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum PlannerArg {
-    /// Certified motions along the GPP's classes, repair, c-space fallback.
-    Hgpp,
-    /// The paper's pipeline: GA LMP, swept-region check, no repair.
-    Paper,
-    /// Bidirectional RRT-Connect in joint space.
-    RrtConnect,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

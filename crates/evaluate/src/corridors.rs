@@ -18,7 +18,7 @@
 use std::ops::Range;
 
 use planner::{
-    CollisionOptions, GppError, Planner, PlannerConfig, PlannerKind, Point, Polygon, Query, Robot,
+    CollisionOptions, GppError, PlannerEntry, PlannerOptions, PlanningContext, Point, Problem, Stop, Polygon, Query, Robot,
     Scene, SceneError, Workspace,
 };
 use rand::{RngExt, SeedableRng};
@@ -78,13 +78,15 @@ pub fn collision() -> CollisionOptions {
 }
 
 /// Plans the corridor of every arm in `links` with every planner in
-/// `kinds`, once per seed in `seeds`; `config` gives the parameters for
-/// each arm's scene (their kind and collision model are replaced). One record per run, in the order
-/// arm, seed, planner, the same for any number of threads; the record's
-/// trial index is the seed's, its planner `"<kind>"`.
+/// `planners`, made with `options` (their collision model replaced by the
+/// corridor's), each plan held to `time_limit`, once per seed in `seeds`.
+/// One record per run, in the order arm, seed, planner, the same for any
+/// number of threads; the record's trial index is the seed's, its planner
+/// the planner's name.
 pub fn run_corridors(
-    config: &(dyn Fn(&Scene) -> PlannerConfig + Sync),
-    kinds: &[PlannerKind],
+    planners: &[&'static PlannerEntry],
+    options: &PlannerOptions,
+    time_limit: Option<std::time::Duration>,
     links: &[usize],
     seeds: Range<u64>,
 ) -> Result<Vec<(usize, Record)>, CorridorError> {
@@ -95,19 +97,19 @@ pub fn run_corridors(
     let mut runs = Vec::new();
     for (n, scene) in &scenes {
         for seed in seeds.clone() {
-            for &kind in kinds {
-                runs.push((*n, scene, seed, kind));
+            for &entry in planners {
+                runs.push((*n, scene, seed, entry));
             }
         }
     }
     runs.into_par_iter()
-        .map(|(n, scene, seed, kind)| {
-            let mut cfg = PlannerConfig {
-                kind,
-                ..config(scene)
+        .map(|(n, scene, seed, entry)| {
+            let options = PlannerOptions {
+                collision: Some(collision()),
+                ..options.clone()
             };
-            cfg.lmp.collision = collision();
-            let planner = Planner::new(scene, cfg).map_err(CorridorError::Planner)?;
+            let ctx = PlanningContext::new(scene.clone()).map_err(CorridorError::Planner)?;
+            let planner = (entry.make)(&ctx, scene.robot(), &options);
             let query = scene.query().expect("the corridor has a query");
             // A seed per arm and run, the same for every planner.
             let plan_seed =
@@ -119,8 +121,10 @@ pub fn run_corridors(
                 goal: query.goal,
                 plan_seed,
             };
-            let plan = planner.plan_from(scene.robot(), &straight(n), query.goal, plan_seed);
-            Ok((n, Record::of_plan(&trial, kind.name(), plan)))
+            let problem = Problem::from_configuration(scene.robot().clone(), straight(n), query.goal);
+            let stop = time_limit.map_or_else(Stop::never, Stop::after);
+            let plan = planner.plan(&problem, &stop, plan_seed);
+            Ok((n, Record::of_plan(&trial, entry.name, plan)))
         })
         .collect()
 }

@@ -10,7 +10,7 @@
 //! attempted: early failure and the swept-region check are off, because the
 //! criteria are measured per goal.
 
-use planner::{LmpConfig, MutationKind, Planner, PreparedQuery};
+use planner::{LmpConfig, MutationKind, Paper, PreparedQuery};
 use rayon::prelude::*;
 
 use crate::trials::{Trial, TrialError, TrialProtocol};
@@ -64,7 +64,7 @@ pub struct LmpMetrics {
 
 /// Follows `trial`'s shortest class with `lmp`, attempting every goal.
 pub fn follow_shortest(
-    planner: &Planner<'_>,
+    planner: &Paper,
     trial: &PreparedTrial,
     lmp: &LmpConfig,
 ) -> LmpMetrics {
@@ -103,7 +103,7 @@ impl SweepCell {
     /// Measures the rates (`base`, `distal`) with mutation `kind` on every
     /// prepared trial, in parallel.
     pub fn measure(
-        planner: &Planner<'_>,
+        planner: &Paper,
         trials: &[PreparedTrial],
         (base, distal): (f64, f64),
         kind: MutationKind,
@@ -182,7 +182,7 @@ pub struct ReuseComparison {
 impl ReuseComparison {
     /// Follows every prepared trial with the paper's LMP configuration for the scene,
     /// once with population reuse and once without, in parallel.
-    pub fn measure(planner: &Planner<'_>, trials: &[PreparedTrial]) -> ReuseComparison {
+    pub fn measure(planner: &Paper, trials: &[PreparedTrial]) -> ReuseComparison {
         let reuse = LmpConfig::default_for(planner.scene());
         let mut random = reuse.clone();
         random.reuse_population = false;

@@ -54,7 +54,7 @@ pub mod trials;
 
 pub use ompl::benchmark_log;
 pub use run::{
-    CertifiedContender, Contender, Contenders, HierarchicalContender, Record, TrialOutcome,
+    PlannerContender, Contender, Contenders, HierarchicalContender, Record, TrialOutcome,
     rerun_trials, run_trials,
 };
 pub use trials::{Trial, TrialError, TrialProtocol};

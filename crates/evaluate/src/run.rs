@@ -3,7 +3,11 @@
 
 use std::ops::Range;
 
-use planner::{Plan, PlanFailure, Planner, PlannerKind, Point, Policy, QueryError};
+use std::time::Duration;
+
+use planner::{
+    Paper, PaperConfig, Plan, PlanFailure, Planner, Point, Policy, Problem, QueryError, Stop,
+};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
@@ -20,28 +24,32 @@ pub trait Contender: Sync {
     fn run(&self, trial: &Trial) -> Vec<Record>;
 }
 
-/// hgpp's hierarchical planner under both policies, `shortest` and `all`.
-/// Each trial is planned once, with [`Policy::AllClasses`]; the `shortest`
+/// The paper's planner under both policies, `shortest` and `all`. Each
+/// trial is planned once, with [`Policy::AllClasses`]; the `shortest`
 /// record is read off that plan ([`Plan::shortest_only`]), which is exactly
 /// what a separate [`Policy::ShortestOnly`] run gives, at a fifth less work.
 #[derive(Debug)]
-pub struct HierarchicalContender<'p> {
-    planner: Planner<'p>,
+pub struct HierarchicalContender {
+    planner: Paper,
+    time_limit: Option<Duration>,
 }
 
-impl<'p> HierarchicalContender<'p> {
-    /// The contender of `planner`'s scene and configuration (its policy is
-    /// replaced by [`Policy::AllClasses`]).
-    pub fn new(planner: &Planner<'p>) -> Self {
-        let mut planner = planner.clone();
-        let mut config = planner.config().clone();
-        config.policy = Policy::AllClasses;
-        planner.set_config(config);
-        HierarchicalContender { planner }
+impl HierarchicalContender {
+    /// The contender of `planner`'s context and configuration (its policy
+    /// is replaced by [`Policy::AllClasses`]), each plan held to `time_limit`.
+    pub fn new(planner: &Paper, time_limit: Option<Duration>) -> Self {
+        let config = PaperConfig {
+            policy: Policy::AllClasses,
+            ..planner.config().clone()
+        };
+        HierarchicalContender {
+            planner: Paper::new(planner.context().clone(), config),
+            time_limit,
+        }
     }
 }
 
-impl Contender for HierarchicalContender<'_> {
+impl Contender for HierarchicalContender {
     fn planners(&self) -> Vec<String> {
         vec![
             Policy::ShortestOnly.name().to_string(),
@@ -51,7 +59,10 @@ impl Contender for HierarchicalContender<'_> {
 
     fn run(&self, trial: &Trial) -> Vec<Record> {
         let robot = trial.robot(self.planner.scene().robot());
-        let all = self.planner.plan(&robot, &trial.query(), trial.plan_seed);
+        let problem = Problem::from_query(robot, trial.query());
+        let all = self
+            .planner
+            .plan(&problem, &stop_after(self.time_limit), trial.plan_seed);
         let shortest = all.as_ref().map(Plan::shortest_only).map_err(Clone::clone);
         vec![
             Record::of_plan(trial, Policy::ShortestOnly.name(), shortest),
@@ -60,37 +71,40 @@ impl Contender for HierarchicalContender<'_> {
     }
 }
 
-/// One of the certified planners ([`PlannerKind::Hgpp`] or
-/// [`PlannerKind::RrtConnect`]), named by its kind.
-#[derive(Debug)]
-pub struct CertifiedContender<'p> {
-    planner: Planner<'p>,
+/// The stop condition of one plan held to `limit` from now.
+fn stop_after(limit: Option<Duration>) -> Stop {
+    limit.map_or_else(Stop::never, Stop::after)
 }
 
-impl<'p> CertifiedContender<'p> {
-    /// The contender of `planner`'s scene with its configuration, run as `kind`.
-    pub fn new(planner: &Planner<'p>, kind: PlannerKind) -> Self {
-        let mut planner = planner.clone();
-        let mut config = planner.config().clone();
-        config.kind = kind;
-        planner.set_config(config);
-        CertifiedContender { planner }
+/// Any planner through the [`Planner`] trait, named by its registry name.
+#[derive(Debug)]
+pub struct PlannerContender {
+    planner: Box<dyn Planner>,
+    time_limit: Option<Duration>,
+}
+
+impl PlannerContender {
+    /// The contender of `planner`, each plan held to `time_limit`.
+    pub fn new(planner: Box<dyn Planner>, time_limit: Option<Duration>) -> Self {
+        PlannerContender {
+            planner,
+            time_limit,
+        }
     }
 }
 
-impl Contender for CertifiedContender<'_> {
+impl Contender for PlannerContender {
     fn planners(&self) -> Vec<String> {
-        vec![self.planner.config().kind.name().to_string()]
+        vec![self.planner.name().to_string()]
     }
 
     fn run(&self, trial: &Trial) -> Vec<Record> {
-        let robot = trial.robot(self.planner.scene().robot());
-        let plan = self.planner.plan(&robot, &trial.query(), trial.plan_seed);
-        vec![Record::of_plan(
-            trial,
-            self.planner.config().kind.name(),
-            plan,
-        )]
+        let robot = trial.robot(self.planner.context().scene().robot());
+        let problem = Problem::from_query(robot, trial.query());
+        let plan = self
+            .planner
+            .plan(&problem, &stop_after(self.time_limit), trial.plan_seed);
+        vec![Record::of_plan(trial, self.planner.name(), plan)]
     }
 }
 
@@ -219,9 +233,9 @@ impl Record {
             Ok(plan) => plan,
             Err(e) => return Record::refused(trial, planner, &e),
         };
-        let failure_kind = plan.failure.as_ref().map(|f| f.kind().to_string());
+        let failure_kind = plan.failure().as_ref().map(|f| f.kind().to_string());
         // "All classes failed" hides why; name the last class's reason.
-        let failure = match (&plan.failure, plan.attempts.last()) {
+        let failure = match (&plan.failure(), plan.attempts.last()) {
             (Some(PlanFailure::AllClassesFailed), Some(a)) => a
                 .failure
                 .as_ref()
@@ -232,9 +246,9 @@ impl Record {
         Record {
             trial: trial.clone(),
             planner: planner.to_string(),
-            solved: plan.solved,
+            solved: plan.solved(),
             failure,
-            failure_text: plan.failure.as_ref().map(|f| f.to_string()),
+            failure_text: plan.failure().as_ref().map(|f| f.to_string()),
             time_s: plan.time.as_secs_f64(),
             class_index: plan.class_index,
             classes_found: plan.classes_found,
@@ -242,8 +256,8 @@ impl Record {
             generations: plan.total_generations(),
             evaluations: plan.evaluations,
             continuous_valid: plan.continuous_valid,
-            certified: plan.certified,
-            stage: plan.stage.map(|s| s.name()),
+            certified: plan.certified(),
+            stage: plan.stage().map(|s| s.name()),
             path_length: plan.attempts.last().map_or(0.0, |a| a.length),
             configurations: plan.configurations.len(),
             joint_variation: plan.joint_variation,

@@ -10,7 +10,7 @@
 use std::time::{Duration, Instant};
 
 use planner::{
-    GlobalPlanner, GppConfig, GppError, Planner, PlannerConfig, PlannerKind, Point, Query,
+    GlobalPlanner, GppConfig, GppError, Hgpp, HgppConfig, Planner, PlanningContext, Point, Problem, Stop, Query,
     QueryError, Robot, Scene, SceneError,
 };
 
@@ -132,17 +132,22 @@ pub fn measure(
             })
         }
         Step::Plan => {
-            let mut config = PlannerConfig::for_kind(&scene, PlannerKind::Hgpp);
-            config.time_limit = Some(time_limit);
-            let planner = Planner::new(&scene, config).map_err(ScalingError::Gpp)?;
+            let robot = scene.robot().clone();
+            let config = HgppConfig::for_robot(&scene, &robot);
+            let ctx = PlanningContext::new(scene).map_err(ScalingError::Gpp)?;
+            let planner = Hgpp::new(ctx, config);
             let plan = planner
-                .plan(scene.robot(), &q, seed)
+                .plan(
+                    &Problem::from_query(robot, q),
+                    &Stop::after(time_limit),
+                    seed,
+                )
                 .map_err(ScalingError::Query)?;
             Ok(StepTime {
                 time: t0.elapsed(),
                 inner: Some(plan.time),
-                solved: Some(plan.solved),
-                failure: plan.failure.map(|f| f.to_string()),
+                solved: Some(plan.solved()),
+                failure: plan.failure().map(|f| f.to_string()),
             })
         }
     }

@@ -7,7 +7,7 @@
 //! randomness from stream `i` of a ChaCha8 generator seeded with `s`, so a
 //! trial depends neither on which thread draws it nor on any other trial.
 
-use planner::{Planner, Point, Robot, Scene};
+use planner::{Paper, Point, Robot, Scene};
 use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -78,13 +78,13 @@ const FREE_POINT_DRAWS: usize = 1000;
 /// planner (its start-IK settings), for one seed.
 #[derive(Clone, Copy, Debug)]
 pub struct TrialProtocol<'p> {
-    planner: &'p Planner<'p>,
+    planner: &'p Paper,
     seed: u64,
 }
 
 impl<'p> TrialProtocol<'p> {
     /// Trials of `planner`'s scene for `seed`.
-    pub fn new(planner: &'p Planner<'p>, seed: u64) -> Self {
+    pub fn new(planner: &'p Paper, seed: u64) -> Self {
         TrialProtocol { planner, seed }
     }
 
@@ -94,7 +94,7 @@ impl<'p> TrialProtocol<'p> {
     }
 
     /// The planner whose reachability test the protocol uses.
-    pub fn planner(&self) -> &'p Planner<'p> {
+    pub fn planner(&self) -> &'p Paper {
         self.planner
     }
 

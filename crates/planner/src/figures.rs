@@ -174,8 +174,8 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
     }
     draw_query(&mut s, plan.query.start, plan.query.goal);
     draw_base(&mut s, robot.base());
-    let status = if plan.solved {
-        let by = match (plan.stage, plan.class_index) {
+    let status = if plan.solved() {
+        let by = match (plan.stage(), plan.class_index) {
             (Some(Stage::Lmp | Stage::Repair) | None, Some(k)) => {
                 format!("with class {k} of {}", plan.classes_found)
             }
@@ -184,13 +184,13 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
         };
         format!(
             "solved {by} ({n} configurations{}, {:.0} ms)",
-            if plan.certified { ", certified" } else { "" },
+            if plan.certified() { ", certified" } else { "" },
             plan.time.as_secs_f64() * 1e3
         )
     } else {
         format!(
             "not solved: {}",
-            plan.failure
+            plan.failure()
                 .as_ref()
                 .map(|f| f.to_string())
                 .unwrap_or_default()

@@ -68,31 +68,42 @@
 //!   [`cell_map_figure`]: SVG
 //!   and HTML; [`escape_xml`] for callers that draw their own.
 
-mod certified;
-mod certify;
-mod collision;
+mod certified_frame;
+mod context;
 mod cspace;
+mod engine;
 mod figures;
 mod gpp;
-mod hierarchical;
+mod hgpp;
 mod infeasibility;
 mod lmp;
+mod paper;
 mod plan;
+mod planners;
+mod rrt_connect;
 mod svg;
 
 pub use geometry::{Point, Polygon, PolygonError, Workspace};
 
-pub use certify::{MotionCertificate, certify_motion};
-pub use collision::{CollisionChecker, CollisionOptions};
+pub use validity::{
+    self, Collision, CollisionChecker, CollisionOptions, MotionCertificate, MotionValidator,
+    certify_motion,
+};
 pub use cspace::ik::CcdConfig;
 pub use cspace::rrt::RrtConfig;
 pub use figures::{cell_map_figure, graph_figure, plan_figure, plan_html};
 pub use gpp::{
     ClassSearch, ClassStream, GlobalPlanner, GppConfig, GppError, PathClass, Search, SearchStop,
 };
-pub use hierarchical::{
-    Planner, PlannerConfig, PlannerKind, Policy, PreparedQuery, QueryError, StartIk,
+pub use context::PlanningContext;
+pub use engine::{PreparedQuery, StartIk};
+pub use hgpp::{Hgpp, HgppConfig};
+pub use paper::{Paper, PaperConfig, Policy};
+pub use planners::{
+    Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, REGISTRY, Start,
+    Stop, UnknownPlanner, parse_planner_name, planner_entry, registry,
 };
+pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use infeasibility::{
     Cell, CellMap, DEFAULT_GRID, InfeasibilityProof, cell_map, prove_infeasible,
 };
@@ -100,7 +111,7 @@ pub use lmp::{
     DEFAULT_BASE_MUTATION, DEFAULT_DISTAL_MUTATION, DEFAULT_MUTATION_SIGMA, IkProblem, LmpConfig,
     LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,
 };
-pub use plan::{ClassAttempt, Motion, Plan, PlanFailure, Stage};
+pub use plan::{ClassAttempt, Motion, Outcome, Plan, PlanFailure, Stage};
 pub use scene::{
     self, MAX_COORDINATE, MAX_SCENE_BYTES, PointProblem, Position, Query, Robot, RobotError, Scene,
     SceneError, SceneProblem, SourceMap, read_input_text,

@@ -4,7 +4,7 @@ use std::time::Duration;
 
 use geometry::Point;
 
-use crate::certify::MotionCertificate;
+use validity::MotionCertificate;
 use crate::lmp::LmpFailure;
 use scene::Query;
 
@@ -122,13 +122,29 @@ pub struct ClassAttempt {
     pub finished_after: Duration,
 }
 
+/// How a query ended: one value, so that being solved, the stage that
+/// solved it, its certificate and the reason for a failure never disagree.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// The end effector was brought to the goal.
+    Solved {
+        /// The stage that solved it.
+        stage: Stage,
+        /// Whether every motion carries a certificate (always, for the
+        /// certified planners; the paper's plans often do not).
+        certified: bool,
+    },
+    /// Not solved, and why: a failure of the search, or
+    /// [`PlanFailure::Infeasible`] with the summary of a proof that no
+    /// motion exists.
+    Unsolved(PlanFailure),
+}
+
 /// The outcome of one query.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
-    /// Whether the end effector was brought to the goal.
-    pub solved: bool,
-    /// Why not, when not solved.
-    pub failure: Option<PlanFailure>,
+    /// Solved (by which stage, whether certified) or not (why not).
+    pub outcome: Outcome,
     /// The base used.
     pub base: Point,
     /// The query.
@@ -167,13 +183,9 @@ pub struct Plan {
     /// plan (not the sampled re-check behind `continuous_valid`, a figure
     /// for the report).
     pub time: Duration,
-    /// The stage that solved it (`None` when not solved).
-    pub stage: Option<Stage>,
     /// One entry per pair of consecutive configurations: its certificate
     /// and the stage that made it.
     pub motions: Vec<Motion>,
-    /// Whether the plan is solved and every motion certified.
-    pub certified: bool,
     /// What [`Plan::shortest_only`] needs beyond the public fields.
     pub(crate) shortest: ShortestMemo,
 }
@@ -210,17 +222,17 @@ impl Plan {
     /// [`PlanFailure::TimeLimit`], nothing tried.
     pub fn out_of_time(base: Point, query: Query, time: Duration) -> Plan {
         Plan {
-            failure: Some(PlanFailure::TimeLimit),
+            outcome: Outcome::Unsolved(PlanFailure::TimeLimit),
             time,
             ..Plan::new(base, query)
         }
     }
 
-    /// An empty, unsolved plan of `query` from `base`.
+    /// An empty plan of `query` from `base`, unsolved until a planner says
+    /// otherwise (its failure, a placeholder, is replaced before it returns).
     pub(crate) fn new(base: Point, query: Query) -> Plan {
         Plan {
-            solved: false,
-            failure: None,
+            outcome: Outcome::Unsolved(PlanFailure::AllClassesFailed),
             base,
             query,
             configurations: Vec::new(),
@@ -238,9 +250,7 @@ impl Plan {
             continuous_valid: false,
             gpp_expansions: 0,
             time: Duration::ZERO,
-            stage: None,
             motions: Vec::new(),
-            certified: false,
             shortest: ShortestMemo::default(),
         }
     }
@@ -250,6 +260,51 @@ impl Plan {
         self.evaluations += attempt.evaluations;
         self.attempt_generations += attempt.generations;
         self.attempts.push(attempt);
+    }
+
+    /// Whether the end effector was brought to the goal.
+    pub fn solved(&self) -> bool {
+        matches!(self.outcome, Outcome::Solved { .. })
+    }
+
+    /// Whether the plan is solved and every motion certified.
+    pub fn certified(&self) -> bool {
+        matches!(
+            self.outcome,
+            Outcome::Solved {
+                certified: true,
+                ..
+            }
+        )
+    }
+
+    /// The stage that solved it (`None` when not solved).
+    pub fn stage(&self) -> Option<Stage> {
+        match self.outcome {
+            Outcome::Solved { stage, .. } => Some(stage),
+            Outcome::Unsolved(_) => None,
+        }
+    }
+
+    /// Why not, when not solved.
+    pub fn failure(&self) -> Option<&PlanFailure> {
+        match &self.outcome {
+            Outcome::Solved { .. } => None,
+            Outcome::Unsolved(f) => Some(f),
+        }
+    }
+
+    /// Marks the plan unsolved, for `failure`.
+    pub(crate) fn fail(&mut self, failure: PlanFailure) {
+        self.outcome = Outcome::Unsolved(failure);
+    }
+
+    /// Marks the plan solved by `stage`, certified if every motion is.
+    pub(crate) fn solve(&mut self, stage: Stage) {
+        self.outcome = Outcome::Solved {
+            stage,
+            certified: self.motions.iter().all(|m| m.certificate.certified),
+        };
     }
 
     /// How many distinct classes were tried.
@@ -270,12 +325,12 @@ impl Plan {
     pub(crate) fn measure_motions(
         &mut self,
         robot: &scene::Robot,
-        checker: &crate::collision::CollisionChecker<'_>,
+        checker: &validity::CollisionChecker<'_>,
         step: f64,
     ) {
         self.joint_variation = crate::lmp::mean_joint_variation(&self.configurations);
         self.continuous_valid =
-            self.solved && crate::lmp::continuous_valid(robot, checker, &self.configurations, step);
+            self.solved() && crate::lmp::continuous_valid(robot, checker, &self.configurations, step);
     }
 
     /// Takes the configurations, trace and path of a run as the plan's own.
@@ -303,15 +358,15 @@ impl Plan {
             // outcome is the same for both policies.
             let mut plan = self.clone();
             plan.shortest.run = None;
-            if self.failure == Some(PlanFailure::TimeLimit) && self.shortest.done {
+            if self.failure() == Some(&PlanFailure::TimeLimit) && self.shortest.done {
                 // The limit struck before class 1, which ShortestOnly never
                 // reaches: it reports that its one class failed.
-                plan.failure = Some(PlanFailure::AllClassesFailed);
+                plan.fail(PlanFailure::AllClassesFailed);
             }
             return plan;
         }
         let mut plan = Plan::new(self.base, self.query);
-        plan.failure = Some(PlanFailure::AllClassesFailed);
+        plan.fail(PlanFailure::AllClassesFailed);
         plan.shortest.done = true;
         plan.classes_found = self.classes_found;
         plan.gpp_expansions = self.gpp_expansions;

@@ -48,7 +48,7 @@ fn every_problem_of_a_bad_scene_is_reported_without_positions() {
             rect(6.0, 6.0, 10.0, 10.0),
             rect(15.0, 15.0, 25.0, 18.0),
         ],
-        robot(Point::new(3.0, 3.0), vec![4.0, -1.0, f64::NAN]),
+        robot(Point::new(3.0, 3.0), vec![4.0, 1.0, 1.0]),
         Some(Query {
             start: Point::new(30.0, 1.0),
             goal: Point::new(1.0, 1.0),
@@ -60,8 +60,6 @@ fn every_problem_of_a_bad_scene_is_reported_without_positions() {
         "obstacle 2, vertex",
         "outside the workspace",
         "obstacle 1 overlaps obstacle 0",
-        "link 1: the length must be positive and finite, found -1",
-        "link 2: the length must be positive and finite, found NaN",
         "the robot base (3, 3) is inside obstacle 0",
         "the query start (30, 1) is outside the workspace",
     ] {
@@ -70,15 +68,23 @@ fn every_problem_of_a_bad_scene_is_reported_without_positions() {
 }
 
 #[test]
-fn a_workspace_out_of_range_or_an_empty_arm_is_refused() {
-    let no_links = Scene::new(
-        "x",
-        Workspace::new(10.0, 10.0),
-        vec![],
-        robot(Point::new(5.0, 5.0), vec![]),
-        None,
-    );
-    assert!(messages(no_links.unwrap_err())[0].contains("at least one link"));
+fn every_problem_of_a_bad_robot_is_reported_when_it_is_built() {
+    let e = Robot::new(Point::new(3.0, 3.0), vec![4.0, -1.0, f64::NAN]).unwrap_err();
+    let m = e.to_string();
+    for needle in [
+        "link 1: the length must be positive and finite, found -1",
+        "link 2: the length must be positive and finite, found NaN",
+    ] {
+        assert!(m.contains(needle), "missing {needle:?} in\n{m}");
+    }
+    let no_links = Robot::new(Point::new(5.0, 5.0), vec![]).unwrap_err();
+    assert!(no_links.to_string().contains("at least one link"));
+    // As a scene's problems, they keep their messages.
+    assert!(messages(no_links.into())[0].contains("at least one link"));
+}
+
+#[test]
+fn a_workspace_out_of_range_is_refused() {
     for (w, h) in [(0.0, 10.0), (f64::INFINITY, 10.0), (2e4, 10.0)] {
         let e = Scene::new(
             "x",

@@ -3,7 +3,10 @@
 
 use std::time::Instant;
 
-use planner::{Plan, Planner, PlannerConfig, PlannerKind, Query, Robot, Scene};
+use planner::{
+    Hgpp, HgppConfig, Paper, PaperConfig, Plan, Planner, PlanningContext, Policy, Problem, Query,
+    Robot, Scene,
+};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -274,8 +277,8 @@ pub struct PreparedTask<'t> {
     pub catalogue: &'t Catalogue,
     /// Every query: the file's, then the random ones.
     pub queries: Vec<Query>,
-    /// The shared planner (its own configuration is the longest arm's).
-    planner: Planner<'t>,
+    /// The shared context: the global planner, each query's classes.
+    ctx: PlanningContext,
     /// The longest reach of any assembly.
     pub longest_reach: f64,
 }
@@ -321,8 +324,12 @@ impl<'t> PreparedTask<'t> {
         let robot = longest
             .robot(catalogue, base, scene.robot().self_collision())
             .map_err(|e| format!("assembly {}: {e}", longest.id))?;
-        let config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
-        let mut planner = Planner::new(scene, config).map_err(|e| e.to_string())?;
+        let mut ctx = PlanningContext::new(scene.clone()).map_err(|e| e.to_string())?;
+        // The start IK of the longest arm decides which random queries count.
+        let planner = Paper::new(
+            ctx.clone(),
+            PaperConfig::for_robot(scene, &robot, Policy::AllClasses),
+        );
         let mut queries = task.queries.clone();
         if let Some(r) = task.random_queries {
             let mut rng = ChaCha8Rng::seed_from_u64(r.seed);
@@ -357,12 +364,16 @@ impl<'t> PreparedTask<'t> {
             .iter()
             .flat_map(|q| [(q.start, q.goal), (base, q.start), (base, q.goal)])
             .collect();
-        planner.share_classes(longest_reach, &pairs);
+        ctx.share_classes(
+            &HgppConfig::for_robot(scene, &robot).gpp,
+            longest_reach,
+            &pairs,
+        );
         Ok(PreparedTask {
             task,
             catalogue,
             queries,
-            planner,
+            ctx,
             longest_reach,
         })
     }
@@ -401,13 +412,12 @@ impl<'t> PreparedTask<'t> {
 
     /// The shared planner, configured for `robot` with the task's time limit,
     /// proving infeasibility before its fallback.
-    fn planner_for(&self, robot: &Robot) -> Planner<'t> {
-        let mut config = PlannerConfig::for_robot(&self.task.scene, robot, PlannerKind::Hgpp);
-        config.time_limit = Some(std::time::Duration::from_secs_f64(self.task.time_limit));
+    fn planner_for(&self, robot: &Robot) -> Hgpp {
+        let mut config = HgppConfig::for_robot(&self.task.scene, robot);
         // Most of a search's time goes to queries an arm fails: a proof that
         // no motion exists spares the fallback's whole budget for them.
         config.prove_before_fallback = true;
-        self.planner.with_config(config)
+        Hgpp::new(self.ctx.clone(), config)
     }
 
     /// Plans query `k` for `a`.
@@ -415,12 +425,14 @@ impl<'t> PreparedTask<'t> {
         &self,
         a: &Assembly,
         robot: &Robot,
-        planner: &Planner<'_>,
+        planner: &Hgpp,
         k: usize,
         seed: u64,
     ) -> QueryOutcome {
         let t0 = Instant::now();
-        let result = planner.plan(robot, &self.queries[k], plan_seed(seed, a.id, k));
+        let problem = Problem::from_query(robot.clone(), self.queries[k]);
+        let stop = planner::Stop::after(std::time::Duration::from_secs_f64(self.task.time_limit));
+        let result = planner.plan(&problem, &stop, plan_seed(seed, a.id, k));
         let time_ms = t0.elapsed().as_secs_f64() * 1e3;
         match result {
             Ok(plan) => outcome_of(robot, &plan, time_ms),
@@ -585,12 +597,10 @@ impl<'t> PreparedTask<'t> {
     pub fn replan(&self, record: &AssemblyRecord, k: usize, seed: u64) -> Option<(Robot, Plan)> {
         let robot = self.robot_of(&record.assembly);
         let planner = self.planner_for(&robot);
+        let problem = Problem::from_query(robot.clone(), self.queries[k]);
+        let stop = planner::Stop::after(std::time::Duration::from_secs_f64(self.task.time_limit));
         let plan = planner
-            .plan(
-                &robot,
-                &self.queries[k],
-                plan_seed(seed, record.assembly.id, k),
-            )
+            .plan(&problem, &stop, plan_seed(seed, record.assembly.id, k))
             .ok()?;
         Some((robot, plan))
     }
@@ -630,10 +640,10 @@ fn outcome_of(robot: &Robot, plan: &Plan, time_ms: f64) -> QueryOutcome {
         })
         .sum();
     QueryOutcome {
-        solved: plan.solved && plan.certified,
-        certified: plan.certified,
-        failure: plan.failure.as_ref().map(|f| f.kind().to_owned()),
-        stage: plan.stage.map(|s| s.name().to_owned()),
+        solved: plan.solved() && plan.certified(),
+        certified: plan.certified(),
+        failure: plan.failure().as_ref().map(|f| f.kind().to_owned()),
+        stage: plan.stage().map(|s| s.name().to_owned()),
         joint_travel,
         time_ms,
     }

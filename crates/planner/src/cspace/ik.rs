@@ -11,7 +11,7 @@
 use geometry::Point;
 use rand::{Rng, RngExt};
 
-use crate::collision::CollisionChecker;
+use validity::CollisionChecker;
 use scene::Robot;
 use scene::wrap;
 
@@ -470,7 +470,7 @@ pub fn random_angle<R: Rng + ?Sized>(rng: &mut R) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::CollisionOptions;
+    use validity::CollisionOptions;
     use rand::SeedableRng;
     use scene::Scene;
 

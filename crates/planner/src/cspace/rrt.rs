@@ -20,8 +20,8 @@ use rand::{Rng, RngExt};
 use super::ik::{CcdConfig, ccd, random_configuration};
 use super::metric::{distance, step};
 use super::path::{cumulative_lengths, point_at};
-use crate::certify::{MotionCertificate, certify_motion};
-use crate::collision::CollisionChecker;
+use validity::{MotionCertificate, certify_motion};
+use validity::CollisionChecker;
 use scene::Robot;
 use scene::wrap;
 

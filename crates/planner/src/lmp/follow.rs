@@ -8,8 +8,8 @@ use rand::Rng;
 
 use super::LmpConfig;
 use super::ik::{IkProblem, IkSolution, solve_ik};
-use super::motion::motion_is_free;
-use crate::collision::CollisionChecker;
+use validity::motion_is_free;
+use validity::CollisionChecker;
 use scene::{Robot, Scene};
 
 /// Points spaced equally along `path`, at most `spacing` apart, ending at the
@@ -133,7 +133,7 @@ impl LmpRun {
     /// The mean absolute change of each joint per goal (the paper's joint
     /// variation, Fig. 11); empty for fewer than two configurations.
     pub fn joint_variation(&self) -> Vec<f64> {
-        super::motion::mean_joint_variation(&self.configurations)
+        validity::mean_joint_variation(&self.configurations)
     }
 }
 

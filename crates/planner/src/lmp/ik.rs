@@ -6,7 +6,7 @@ use geometry::Point;
 use rand::Rng;
 
 use super::{LmpConfig, PAPER_GOAL_TOLERANCE};
-use crate::collision::CollisionChecker;
+use validity::CollisionChecker;
 use scene::Robot;
 
 /// The inverse-kinematics objective for one goal: `F = f_collision · D_s`,
@@ -215,7 +215,7 @@ pub fn solve_ik<R: Rng + ?Sized>(
 #[cfg(test)]
 mod fitness_tests {
     use super::*;
-    use crate::collision::CollisionOptions;
+    use validity::CollisionOptions;
     use crate::lmp::PAPER_V_MAX;
     use geometry::{Polygon, Workspace, pt};
     use rand::SeedableRng;

@@ -17,7 +17,6 @@
 
 mod follow;
 mod ik;
-mod motion;
 
 pub use follow::{LmpFailure, LmpRun};
 pub use ik::IkProblem;
@@ -25,12 +24,12 @@ pub use ik::IkProblem;
 pub(crate) use follow::{follow_path, intermediate_goals};
 pub(crate) use ik::solve_ik;
 #[cfg(test)]
-pub(crate) use motion::motion_is_free;
-pub(crate) use motion::{continuous_valid, mean_joint_variation};
+pub(crate) use validity::motion_is_free;
+pub(crate) use validity::{continuous_valid, mean_joint_variation};
 
 use ga::GaConfig;
 
-use crate::collision::CollisionOptions;
+use validity::CollisionOptions;
 use scene::{Robot, Scene};
 
 /// The paper's collision penalty `V_max`.

@@ -33,6 +33,38 @@ impl Default for CollisionOptions {
     }
 }
 
+/// What a configuration collides with ([`CollisionChecker::explain`]).
+/// Links and obstacles are numbered from 0, links from the base out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum Collision {
+    /// A link reaches a workspace wall.
+    #[error("link {link} reaches a workspace wall")]
+    Wall {
+        /// The link.
+        link: usize,
+    },
+    /// A link touches an obstacle.
+    #[error("link {link} touches obstacle {obstacle}")]
+    Obstacle {
+        /// The link.
+        link: usize,
+        /// The obstacle's index in the scene.
+        obstacle: usize,
+    },
+    /// Two non-adjacent links touch (self-collision).
+    #[error("link {first} touches link {second}")]
+    Links {
+        /// The lower link.
+        first: usize,
+        /// The upper link.
+        second: usize,
+    },
+    /// A collision at the tolerance's edge that the per-obstacle account
+    /// does not find again.
+    #[error("the arm touches an obstacle or a wall at the tolerance's edge")]
+    Unexplained,
+}
+
 /// The collision model of one scene, for one arm.
 #[derive(Clone, Copy, Debug)]
 pub struct CollisionChecker<'a> {
@@ -69,7 +101,7 @@ impl<'a> CollisionChecker<'a> {
                 self_collision: options.self_collision || robot.self_collision(),
                 ..options
             },
-            widths: &robot.thickness(),
+            widths: robot.thickness(),
             thin: options.link_radius == 0.0 && !robot.has_thickness(),
         }
     }
@@ -86,12 +118,12 @@ impl<'a> CollisionChecker<'a> {
     }
 
     /// The workspace whose walls the arm must not reach.
-    pub(crate) fn workspace(&self) -> Workspace {
+    pub fn workspace(&self) -> Workspace {
         self.workspace
     }
 
     /// The obstacles.
-    pub(crate) fn obstacles(&self) -> &'a ObstacleSet {
+    pub fn obstacles(&self) -> &'a ObstacleSet {
         self.obstacles
     }
 
@@ -124,7 +156,7 @@ impl<'a> CollisionChecker<'a> {
     /// or a wall: the test [`Self::collides`] makes of each link, for
     /// building an arm link by link (self-collision aside).
     #[inline]
-    pub(crate) fn link_collides(&self, k: usize, a: Point, b: Point) -> bool {
+    pub fn link_collides(&self, k: usize, a: Point, b: Point) -> bool {
         let r = self.link_radius(k);
         if self.near_wall(b, r) || (!self.thin && self.near_wall(a, r)) {
             return true;
@@ -135,6 +167,53 @@ impl<'a> CollisionChecker<'a> {
         } else {
             self.obstacles.capsule_hits(&link, r)
         }
+    }
+
+    /// What the arm through `points` collides with first, naming the link and
+    /// the obstacle or wall: links from the base out, walls before
+    /// obstacles, then other links. `None` when [`Self::collides`] is false.
+    /// For messages, not the hot loop: it tests obstacles one at a time.
+    pub fn explain(&self, points: &[Point]) -> Option<Collision> {
+        if !self.collides(points) {
+            return None;
+        }
+        for (link, w) in points.windows(2).enumerate() {
+            let r = if self.thin { 0.0 } else { self.link_radius(link) };
+            let ends = if self.thin { &w[1..] } else { w };
+            if ends.iter().any(|p| self.near_wall(*p, r)) {
+                return Some(Collision::Wall { link });
+            }
+            let segment = Segment::new(w[0], w[1]);
+            let hit = self.obstacles.polygons().iter().position(|o| {
+                let one = ObstacleSet::new(vec![o.clone()]);
+                if r == 0.0 {
+                    one.segment_hits(&segment) || one.contains(w[0])
+                } else {
+                    one.capsule_hits(&segment, r)
+                }
+            });
+            if let Some(obstacle) = hit {
+                return Some(Collision::Obstacle { link, obstacle });
+            }
+        }
+        let n = points.len().saturating_sub(1);
+        for i in 0..n {
+            let a = Segment::new(points[i], points[i + 1]);
+            for j in i + 2..n {
+                let b = Segment::new(points[j], points[j + 1]);
+                let touch = if self.thin {
+                    a.intersects(&b)
+                } else {
+                    geometry::segment_distance(&a, &b) <= self.link_radius(i) + self.link_radius(j)
+                };
+                if touch {
+                    return Some(Collision::Links { first: i, second: j });
+                }
+            }
+        }
+        // The collision test and this account of it disagree only where the
+        // thin-link chain test and the per-obstacle one round differently.
+        Some(Collision::Unexplained)
     }
 
     /// Whether `p` lies within `r` (and EPS) of a workspace wall.

@@ -522,7 +522,7 @@ mod tests {
         let c = CollisionChecker::new(&s, CollisionOptions::default());
         let (a, b) = ([0.0], [10.0_f64.to_radians()]);
         let sampled = |step_deg: f64| {
-            crate::lmp::motion_is_free(s.robot(), &c, &a, &b, step_deg.to_radians())
+            crate::motion::motion_is_free(s.robot(), &c, &a, &b, step_deg.to_radians())
         };
         assert!(
             sampled(1.0) && sampled(0.5),

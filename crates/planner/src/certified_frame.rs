@@ -1,0 +1,443 @@
+//! The frame both certified planners ([`crate::Hgpp`], [`crate::RrtConnect`])
+//! plan in: the start configuration checked or found by inverse
+//! kinematics, goal and further start configurations sampled on demand, the
+//! planner's own search, then a plan whose every motion carries a
+//! certificate ([`validity::certify_motion`]), or the failure with its kind
+//! (with a proof of infeasibility where the planner tries one).
+
+use std::cell::OnceCell;
+use std::time::Instant;
+
+use geometry::Point;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use scene::{Query, Robot, wrap};
+use validity::{CollisionChecker, MotionCertificate};
+
+use crate::cspace::ik::{CcdConfig, ccd, finish_laid, free_ik, laid_along, sampled_ik};
+use crate::cspace::rrt::{RrtOutcome, Sampler};
+use crate::engine::{Engine, streams};
+use crate::gpp::PathClass;
+use crate::infeasibility::{InfeasibilityProof, prove_infeasible};
+use crate::plan::{Motion, Plan, PlanFailure, Stage};
+use crate::planners::{Problem, QueryError, Start};
+
+/// Classes hgpp follows before its fallback.
+pub(crate) const HGPP_CLASSES: usize = 1;
+/// The spacing of hgpp's intermediate goals, in mean link lengths (0.3 of a
+/// link is 2.4 on narrow-passage, near the paper's 2.5).
+pub(crate) const TRACK_SPACING: f64 = 0.3;
+/// Random restarts of the CCD inverse kinematics per goal sample.
+const GOAL_SAMPLE_RESTARTS: usize = 100;
+/// Arms of this many links or more track a class by laying the arm along
+/// the free space from the base (`laid_along`) first.
+pub(crate) const LONG_ARM_LINKS: usize = 10;
+/// GPP classes from the base along which a thorough IK lays the arm.
+const PATH_IK_CLASSES: usize = 3;
+/// Attempts of the sampled (analytic-tail) IK in a thorough search.
+const SAMPLED_IK_ATTEMPTS: usize = 3000;
+/// Attempts of the sampled IK for a further goal or start root, once the
+/// search has one: another root helps, but is not worth milliseconds.
+const QUICK_IK_ATTEMPTS: usize = 300;
+
+/// How hard `Engine::thorough_ik` tries.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum IkEffort {
+    /// The sampled IK, briefly.
+    Quick,
+    /// The sampled IK, CCD restarts, then GA runs.
+    Thorough { ga_runs: usize },
+}
+/// GA runs behind CCD for the start configuration: a start the trial
+/// protocol found reachable with one GA run should not be given up on.
+const START_GA_RUNS: usize = 12;
+/// Cells per joint of the infeasibility proof hgpp tries when its search
+/// fails: about 5 ms on a paper scene. (Tried before the fallback instead,
+/// it cost every fallback those 5 ms: the narrow-passage median went from
+/// 0.72 to 2.2 ms.)
+pub(crate) const PROOF_GRID: usize = 256;
+/// Iterations of the c-space search that bridges one motion in a repair.
+pub(crate) const REPAIR_ITERATIONS: usize = 150;
+
+/// A chain of configurations, each motion certified, with the stage that
+/// made it.
+pub(crate) struct Chain {
+    pub(crate) configurations: Vec<Vec<f64>>,
+    pub(crate) motions: Vec<Motion>,
+}
+
+impl Chain {
+    pub(crate) fn new(start: Vec<f64>) -> Self {
+        Chain {
+            configurations: vec![start],
+            motions: Vec::new(),
+        }
+    }
+    pub(crate) fn last(&self) -> &[f64] {
+        self.configurations.last().expect("a chain has a start")
+    }
+    pub(crate) fn push(&mut self, q: Vec<f64>, certificate: MotionCertificate, stage: Stage) {
+        self.configurations.push(q);
+        self.motions.push(Motion { certificate, stage });
+    }
+}
+
+
+/// What a certified planner's search is given: the checked query, its start
+/// configuration, samplers of goal and further start configurations, the
+/// proof slot, the random stream.
+pub(crate) struct Search<'s, 'r> {
+    pub(crate) robot: &'s Robot,
+    pub(crate) checker: &'s CollisionChecker<'s>,
+    pub(crate) query: &'s Query,
+    pub(crate) start: &'s Vec<f64>,
+    pub(crate) start_is_a_point: bool,
+    pub(crate) deadline: Option<Instant>,
+    pub(crate) t0: Instant,
+    pub(crate) other_starts: Option<Sampler<'r, ChaCha8Rng>>,
+    pub(crate) sample_goal: Sampler<'r, ChaCha8Rng>,
+    pub(crate) proof: &'s OnceCell<Option<InfeasibilityProof>>,
+    pub(crate) rng: &'s mut ChaCha8Rng,
+}
+
+/// What a search found: the chain (none if it failed), the stage credited
+/// with the plan, the workspace path it followed (if any).
+pub(crate) struct Found {
+    pub(crate) chain: Option<Chain>,
+    pub(crate) stage: Stage,
+    pub(crate) path: Vec<Point>,
+}
+
+/// A certified planner, as the frame sees it: its search, and whether an
+/// unsolved plan gets a proof of infeasibility when one exists.
+#[derive(Clone, Copy)]
+pub(crate) struct CertifiedPlanner {
+    pub(crate) search: fn(&Engine<'_>, Search<'_, '_>, &mut Plan) -> Result<Found, QueryError>,
+    pub(crate) proves_infeasibility: bool,
+}
+
+impl Engine<'_> {
+    /// Plans `problem` with a certified planner: checks it (a start point's
+    /// query, or a start configuration), then [`Self::plan_certified`].
+    pub(crate) fn plan_certified_problem(
+        &self,
+        problem: &Problem,
+        seed: u64,
+        planner: CertifiedPlanner,
+    ) -> Result<Plan, QueryError> {
+        let robot = &problem.robot;
+        match &problem.start {
+            Start::Point(p) => {
+                let query = Query {
+                    start: *p,
+                    goal: problem.goal,
+                };
+                self.check_query(robot, &query)?;
+                self.plan_certified(robot, &query, None, seed, planner)
+            }
+            Start::Configuration(q) => {
+                let (query, start) = self.check_start_configuration(robot, q, problem.goal)?;
+                self.plan_certified(robot, &query, Some(&start), seed, planner)
+            }
+        }
+    }
+
+    /// Checks a start configuration: the joint count, finite angles, no
+    /// collision; gives the query from its end effector to `goal`, and the
+    /// configuration wrapped into one turn per joint, as the planner uses it.
+    pub(crate) fn check_start_configuration(
+        &self,
+        robot: &Robot,
+        start: &[f64],
+        goal: Point,
+    ) -> Result<(Query, Vec<f64>), QueryError> {
+        if start.len() != robot.dof() {
+            return Err(QueryError::StartAngles {
+                angles: start.len(),
+                joints: robot.dof(),
+            });
+        }
+        if let Some(k) = start.iter().position(|a| !a.is_finite()) {
+            return Err(QueryError::StartNotFinite { joint: k });
+        }
+        // One turn per joint: the same configuration, and the forward
+        // kinematics' range reduction holds for moderate angles only.
+        let start: Vec<f64> = start.iter().map(|&a| wrap(a)).collect();
+        if let Some(k) = (0..start.len()).find(|&k| start[k].abs() > robot.joint_limit(k)) {
+            return Err(QueryError::StartBeyondLimit {
+                joint: k,
+                angle: start[k],
+                limit: robot.joint_limit(k),
+            });
+        }
+        let query = Query {
+            start: robot.end_effector(&start),
+            goal,
+        };
+        self.check_query(robot, &query)?;
+        let checker = CollisionChecker::for_robot(self.scene, robot, self.config.lmp.collision);
+        if let Some(collision) = checker.explain(&robot.joint_points(&start)) {
+            return Err(QueryError::StartCollides(collision));
+        }
+        Ok((query, start))
+    }
+
+    /// A collision-free configuration reaching `point`. The sampled
+    /// (analytic-tail) IK first, about a microsecond an attempt; with
+    /// [`IkEffort::Thorough`], then CCD from random restarts and up to
+    /// `ga_runs` runs of the GA start IK, which searches around obstacles
+    /// where the others' solutions collide; a GA solution is refined by CCD
+    /// when that stays free. The error is the best distance the GA reached
+    /// (infinite when it did not run).
+    pub(crate) fn thorough_ik<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        point: Point,
+        effort: IkEffort,
+        rng: &mut R,
+    ) -> Result<Vec<f64>, f64> {
+        let tolerance = self.config.ccd.tolerance;
+        let ga_runs = match effort {
+            IkEffort::Quick => {
+                return sampled_ik(robot, checker, point, QUICK_IK_ATTEMPTS, tolerance, rng)
+                    .ok_or(f64::INFINITY);
+            }
+            IkEffort::Thorough { ga_runs } => ga_runs,
+        };
+        let quick = CcdConfig {
+            restarts: GOAL_SAMPLE_RESTARTS,
+            ..self.config.ccd
+        };
+        if let Some(q) = sampled_ik(robot, checker, point, SAMPLED_IK_ATTEMPTS, tolerance, rng) {
+            return Ok(q);
+        }
+        if let Some(q) = self.laid_along_path(robot, checker, point, None) {
+            return Ok(q);
+        }
+        if let Some(q) = free_ik(robot, checker, point, None, &quick, rng) {
+            return Ok(q);
+        }
+        let mut best = f64::INFINITY;
+        for _ in 0..ga_runs.max(1) {
+            let s = self.solve_start(robot, point, 1, rng);
+            // The GA's best arm, reached or only near: CCD finishes the
+            // reach from there when that stays free (the GA searches around
+            // obstacles, CCD converges; near means within a link or so).
+            let mut q = s.angles.clone();
+            let refined = ccd(robot, point, &mut q, &self.config.ccd) < self.config.ccd.tolerance
+                && !checker.collides(&robot.joint_points(&q));
+            if refined {
+                return Ok(q);
+            }
+            if s.reached {
+                return Ok(s.angles);
+            }
+            best = best.min(s.distance);
+        }
+        Err(best)
+    }
+
+    /// The arm laid along one of the GPP's shortest paths from its base to
+    /// `point` ([`laid_along`]), the first of [`PATH_IK_CLASSES`] that is free:
+    /// where the solutions are a thin set along a passage (a long arm's goal
+    /// in a corridor), which random sampling does not find.
+    ///
+    /// With `near`, the free one whose layout is nearest `near` in joint
+    /// space (each path, both zigzag phases): tracking then moves little.
+    pub(crate) fn laid_along_path(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        point: Point,
+        near: Option<&[f64]>,
+    ) -> Option<Vec<f64>> {
+        let classes: Vec<PathClass> = match self.cached_classes(robot.base(), point, robot.reach())
+        {
+            Some(classes) => classes.into_iter().take(PATH_IK_CLASSES).collect(),
+            None => self
+                .gpp
+                .class_stream(robot.base(), point, robot.reach(), &self.config.gpp, None)
+                .ok()?
+                .take(PATH_IK_CLASSES)
+                .collect(),
+        };
+        // Every path, both zigzag phases; with `near`, nearest first. The
+        // layouts are ranked before CCD closes them (CCD moves a laid arm
+        // little, and closing all of them was half of a 10-link tracking's
+        // time), and the first that closes and is free is taken.
+        let mut layouts: Vec<Vec<f64>> = classes
+            .iter()
+            .flat_map(|class| [true, false].map(|left| laid_along(robot, &class.path, left)))
+            .flatten()
+            .collect();
+        if let Some(near) = near {
+            // Each distance once (a sort's comparator would take them again).
+            let mut ranked: Vec<(f64, Vec<f64>)> = layouts
+                .into_iter()
+                .map(|q| (crate::cspace::metric::distance(robot, near, &q), q))
+                .collect();
+            ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+            layouts = ranked.into_iter().map(|(_, q)| q).collect();
+        }
+        layouts
+            .into_iter()
+            .find_map(|q| finish_laid(robot, checker, q, point, &self.config.ccd))
+    }
+
+    pub(crate) fn plan_certified(
+        &self,
+        robot: &Robot,
+        query: &Query,
+        start: Option<&[f64]>,
+        seed: u64,
+        planner: CertifiedPlanner,
+    ) -> Result<Plan, QueryError> {
+        let t0 = Instant::now();
+        let cfg = &self.config;
+        let deadline = cfg.deadline;
+        let checker = CollisionChecker::for_robot(self.scene, robot, cfg.lmp.collision);
+        let mut rng = streams::certified(seed);
+        let mut plan = Plan::new(robot.base(), *query);
+        let start_is_a_point = start.is_none();
+        // Out of time already (building the global planner took it all).
+        if deadline.is_some_and(|d| Instant::now() > d) {
+            plan.fail(PlanFailure::TimeLimit);
+            plan.time = t0.elapsed();
+            return Ok(plan);
+        }
+        let start = match start {
+            Some(q) => q.to_vec(),
+            None => match self.thorough_ik(
+                robot,
+                &checker,
+                query.start,
+                IkEffort::Thorough {
+                    ga_runs: START_GA_RUNS,
+                },
+                &mut rng,
+            ) {
+                Ok(q) => q,
+                Err(distance) => {
+                    plan.fail(PlanFailure::UnreachableStart { distance });
+                    plan.time = t0.elapsed();
+                    return Ok(plan);
+                }
+            },
+        };
+        // The first goal configuration thoroughly, further ones quickly.
+        let mut goals_found = 0;
+        let mut sample_goal = |rng: &mut rand_chacha::ChaCha8Rng| {
+            let effort = match goals_found {
+                0 => IkEffort::Thorough { ga_runs: 1 },
+                _ => IkEffort::Quick,
+            };
+            let q = self
+                .thorough_ik(robot, &checker, query.goal, effort, rng)
+                .ok();
+            goals_found += usize::from(q.is_some());
+            q
+        };
+        // Other start configurations, when the start is a point.
+        let mut sample_start = |rng: &mut rand_chacha::ChaCha8Rng| {
+            self.thorough_ik(robot, &checker, query.start, IkEffort::Quick, rng)
+                .ok()
+        };
+        let other_starts: Option<Sampler<'_, rand_chacha::ChaCha8Rng>> =
+            start_is_a_point.then_some(&mut sample_start);
+        // hgpp's proof of infeasibility, when it tries one (before its
+        // fallback, or after the fallback failed): tried at most once.
+        let proof = std::cell::OnceCell::new();
+        let found = (planner.search)(
+            self,
+            Search {
+                robot,
+                checker: &checker,
+                query,
+                start: &start,
+                start_is_a_point,
+                deadline,
+                t0,
+                other_starts,
+                sample_goal: &mut sample_goal,
+                proof: &proof,
+                rng: &mut rng,
+            },
+            &mut plan,
+        )?;
+        let (chain, stage, class_path) = (found.chain, found.stage, found.path);
+        match chain {
+            Some(chain) => {
+                plan.end_effector = chain
+                    .configurations
+                    .iter()
+                    .map(|q| robot.end_effector(q))
+                    .collect();
+                plan.configurations = chain.configurations;
+                plan.motions = chain.motions;
+                plan.solve(stage);
+            }
+            None => {
+                plan.fail(if deadline.is_some_and(|d| Instant::now() > d) {
+                    PlanFailure::TimeLimit
+                } else if let Some(proof) = planner
+                    .proves_infeasibility
+                    .then(|| {
+                        // Why the search failed: where no motion exists, the
+                        // failure says so, with its proof (milliseconds,
+                        // against the search's tens; tried once per plan).
+                        proof.get_or_init(|| self.proof(robot, query, &start, start_is_a_point))
+                    })
+                    .and_then(Option::as_ref)
+                {
+                    PlanFailure::Infeasible {
+                        grid: proof.grid,
+                        components: proof.components,
+                    }
+                } else {
+                    PlanFailure::SearchFailed
+                });
+                plan.configurations = vec![start.clone()];
+                plan.end_effector = vec![robot.end_effector(&start)];
+            }
+        }
+        plan.path = class_path;
+        // The planning time, without the sampled re-check below: that is a
+        // figure for the report (an oracle independent of the planner), which
+        // a benchmark harness would not time either.
+        plan.time = t0.elapsed();
+        plan.measure_motions(robot, &checker, cfg.lmp.continuous_step);
+        Ok(plan)
+    }
+
+    /// hgpp's proof that `query` has no motion, from `start` when the query
+    /// started from a configuration, else from any start configuration.
+    pub(crate) fn proof(
+        &self,
+        robot: &Robot,
+        query: &Query,
+        start: &[f64],
+        start_is_a_point: bool,
+    ) -> Option<crate::infeasibility::InfeasibilityProof> {
+        prove_infeasible(
+            self.scene,
+            robot,
+            query,
+            (!start_is_a_point).then_some(start),
+            PROOF_GRID,
+            self.config.reach_tolerance(),
+        )
+    }
+
+}
+
+/// The path a search found, with the certificates it proved for its edges,
+/// as a chain, each motion credited to `stage`.
+pub(crate) fn certified_chain(out: RrtOutcome, stage: Stage) -> Option<Chain> {
+    let mut path = out.path?.into_iter();
+    let mut chain = Chain::new(path.next()?);
+    for (q, certificate) in path.zip(out.certificates) {
+        chain.push(q, certificate, stage);
+    }
+    Some(chain)
+}

@@ -1,0 +1,495 @@
+//! hgpp's default planner: certified motions along the global planner's
+//! classes.
+//!
+//! It follows the GPP's classes, shortest first, like the paper, but tracks
+//! the intermediate goals with CCD inverse kinematics from the previous
+//! configuration (small joint motions, microseconds per goal) and accepts a
+//! motion only when it certifies. A motion that does not is repaired:
+//! halved at the midpoint of its end-effector positions, up to
+//! [`HgppConfig::repair_depth`] times, then bridged by a short c-space
+//! search between its two configurations. When every class tried fails, the
+//! fallback searches c-space with RRT-Connect from the start and every
+//! configuration the classes reached, toward goal configurations sampled by
+//! IK, with samples pulled along the shortest class's workspace path.
+
+use std::time::Instant;
+
+use rand::Rng;
+use scene::{Robot, Scene};
+use validity::{CollisionChecker, certify_motion};
+
+use crate::certified_frame::{
+    CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, REPAIR_ITERATIONS, Search,
+    TRACK_SPACING, certified_chain,
+};
+use crate::context::PlanningContext;
+use crate::cspace::ik::{CcdConfig, ccd, near_ik};
+use crate::cspace::rrt::{RrtConfig, rrt_connect};
+use crate::engine::{Engine, Settings};
+use crate::gpp::{GppConfig, PathClass};
+use crate::lmp::{self, LmpConfig, LmpFailure};
+use crate::paper::Policy;
+use crate::plan::{ClassAttempt, Plan, Stage};
+use crate::planners::{
+    Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, Stop,
+};
+
+/// hgpp's parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HgppConfig {
+    /// The global planner's parameters.
+    pub gpp: GppConfig,
+    /// The GA inverse kinematics behind CCD (its collision options, goal
+    /// tolerance and mutation), and the sampled re-check's step.
+    pub lmp: LmpConfig,
+    /// The GA start IK's mutation step (see [`crate::PaperConfig::start_sigma`]).
+    pub start_sigma: f64,
+    /// The CCD inverse kinematics.
+    pub ccd: CcdConfig,
+    /// The c-space search of repairs and the fallback.
+    pub rrt: RrtConfig,
+    /// Try at most this many classes (`None`: as many as hgpp follows).
+    pub max_classes: Option<usize>,
+    /// How many times hgpp halves a motion it cannot certify before it
+    /// searches c-space between the two configurations.
+    pub repair_depth: usize,
+    /// Whether hgpp tries its proof of infeasibility before its fallback
+    /// instead of after it fails. A proof costs about 5 ms on a paper scene:
+    /// before, every fallback pays it (the robustness median on
+    /// narrow-passage went from 0.72 to 2.2 ms); after, only the failures
+    /// do. Worth it where failures dominate, as in an assembly search, whose
+    /// failing queries cost a fallback's whole budget (off by default).
+    pub prove_before_fallback: bool,
+}
+
+impl HgppConfig {
+    /// hgpp's defaults for `robot` (its joint count and length) in `scene`'s
+    /// workspace: the paper's GPP and scale, hgpp's own search settings.
+    pub fn for_robot(scene: &Scene, robot: &Robot) -> Self {
+        let s = Settings::paper_for(scene, robot, Policy::AllClasses);
+        HgppConfig {
+            gpp: s.gpp,
+            lmp: s.lmp,
+            start_sigma: s.start_sigma,
+            ccd: s.ccd,
+            rrt: s.rrt,
+            max_classes: s.max_classes,
+            repair_depth: s.repair_depth,
+            prove_before_fallback: s.prove_before_fallback,
+        }
+    }
+
+    /// The configuration with `options` applied.
+    pub fn with_options(mut self, options: &PlannerOptions) -> Self {
+        if let Some(l) = &options.lmp {
+            self.lmp = l.clone();
+        }
+        if let Some(c) = options.collision {
+            self.lmp.collision = c;
+        }
+        if options.max_classes.is_some() {
+            self.max_classes = options.max_classes;
+        }
+        if let Some(n) = options.rrt_iterations {
+            self.rrt.max_iterations = n;
+        }
+        if let Some(p) = options.prove_before_fallback {
+            self.prove_before_fallback = p;
+        }
+        self
+    }
+
+    /// How close to a point the end effector must come to count as there:
+    /// the loosest tolerance hgpp accepts (its GA IK's, not CCD's), at which
+    /// a proof of infeasibility must be made.
+    pub fn reach_tolerance(&self) -> f64 {
+        self.ccd.tolerance.max(self.lmp.goal_tolerance)
+    }
+
+    fn settings(&self, scene: &Scene, robot: &Robot, deadline: Option<Instant>) -> Settings {
+        Settings {
+            gpp: self.gpp,
+            lmp: self.lmp.clone(),
+            start_sigma: self.start_sigma,
+            ccd: self.ccd,
+            rrt: self.rrt.clone(),
+            max_classes: self.max_classes,
+            repair_depth: self.repair_depth,
+            prove_before_fallback: self.prove_before_fallback,
+            deadline,
+            ..Settings::paper_for(scene, robot, Policy::AllClasses)
+        }
+    }
+}
+
+/// hgpp's planner on one context.
+#[derive(Clone, Debug)]
+pub struct Hgpp {
+    ctx: PlanningContext,
+    config: HgppConfig,
+}
+
+/// hgpp's registry entry.
+pub(crate) const ENTRY: PlannerEntry = PlannerEntry {
+    name: "hgpp",
+    summary: "certified, GPP-guided: CCD tracking of the shortest class, repair, a c-space fallback, proofs of infeasibility",
+    specs: PlannerSpecs {
+        certified: true,
+        proves_infeasibility: true,
+        accepts_start_configuration: true,
+        uses_policy: false,
+        workspace_guided: true,
+    },
+    make: |ctx, robot, options| {
+        let config = HgppConfig::for_robot(ctx.scene(), robot).with_options(options);
+        Box::new(Hgpp::new(ctx.clone(), config))
+    },
+};
+
+/// hgpp's search, for the certified frame.
+const HGPP: CertifiedPlanner = CertifiedPlanner {
+    search: |engine, search, plan| engine.hgpp_search(search, plan),
+    proves_infeasibility: true,
+};
+
+impl Hgpp {
+    /// hgpp on `ctx` with `config`.
+    pub fn new(ctx: PlanningContext, config: HgppConfig) -> Self {
+        Hgpp { ctx, config }
+    }
+
+    /// Its configuration.
+    pub fn config(&self) -> &HgppConfig {
+        &self.config
+    }
+
+}
+
+impl Planner for Hgpp {
+    fn name(&self) -> &'static str {
+        ENTRY.name
+    }
+
+    fn specs(&self) -> PlannerSpecs {
+        ENTRY.specs
+    }
+
+    fn context(&self) -> &PlanningContext {
+        &self.ctx
+    }
+
+    fn plan(&self, problem: &Problem, stop: &Stop, seed: u64) -> Result<Plan, QueryError> {
+        let robot = &problem.robot;
+        let engine = Engine::new(
+            &self.ctx,
+            self.config.settings(self.ctx.scene(), robot, stop.deadline()),
+        );
+        engine.plan_certified_problem(problem, seed, HGPP)
+    }
+}
+
+impl Engine<'_> {
+    /// hgpp's search: the classes, then the fallback.
+    fn hgpp_search(&self, s: Search<'_, '_>, plan: &mut Plan) -> Result<Found, QueryError> {
+        let Search {
+            robot,
+            checker,
+            query,
+            start,
+            start_is_a_point,
+            deadline,
+            t0,
+            mut other_starts,
+            sample_goal,
+            proof,
+            rng,
+        } = s;
+        let cfg = &self.config;
+        let mut class_path = Vec::new();
+        let (chain, stage) = {
+        // Classes on demand: the next only when the previous failed.
+        // From the shared cache when there is one (the assembly
+        // search), else searched for this arm alone.
+        let mut cached = self
+            .cached_classes(query.start, query.goal, robot.reach())
+            .map(|c| c.into_iter());
+        let mut stream = match cached {
+            Some(_) => None,
+            None => Some(
+                self.gpp
+                    .class_stream(
+                        query.start,
+                        query.goal,
+                        robot.reach(),
+                        &cfg.gpp,
+                        deadline,
+                    )
+                    .map_err(QueryError::Gpp)?,
+            ),
+        };
+        let tries = HGPP_CLASSES.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
+        let mut best = Chain::new(start.clone());
+        let mut solved = None;
+        let mut classes: Vec<PathClass> = Vec::new();
+        for k in 0..tries {
+            if deadline.is_some_and(|d| Instant::now() > d) {
+                break;
+            }
+            let next = match (&mut cached, &mut stream) {
+                (Some(c), _) => c.next(),
+                (None, Some(s)) => s.next(),
+                (None, None) => None,
+            };
+            let Some(class) = next else { break };
+            classes.push(class);
+            let class = &classes[k];
+            let (chain, attempt) =
+                self.follow_certified(robot, &checker, &start, k, class, &mut *rng);
+            plan.attempts.push(ClassAttempt {
+                finished_after: t0.elapsed(),
+                ..attempt
+            });
+            if plan.attempts.last().is_some_and(|a| a.failure.is_none()) {
+                solved = Some(chain);
+                break;
+            }
+            if chain.configurations.len() > best.configurations.len() {
+                best = chain;
+            }
+        }
+        plan.classes_found = classes.len();
+        plan.gpp_expansions = stream.as_ref().map_or(0, |s| s.expansions());
+        match solved {
+            Some(chain) => {
+                let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
+                    Stage::Repair
+                } else {
+                    Stage::Lmp
+                };
+                plan.class_index = plan.attempts.last().map(|a| a.class_index);
+                if let Some(k) = plan.class_index {
+                    class_path = classes[k].path.clone();
+                }
+                (Some(chain), stage)
+            }
+            None if cfg.prove_before_fallback
+                && proof
+                    .get_or_init(|| self.proof(robot, query, &start, start_is_a_point))
+                    .is_some() =>
+            {
+                // No motion exists: the fallback would spend its
+                // whole budget for nothing.
+                (None, Stage::Fallback)
+            }
+            None => {
+                // The fallback grows from every configuration reached.
+                // Guided by the first class's path, except for long
+                // arms: on the 30-link corridor (10 s, seeds 5 to
+                // 14) the guided search solved 2 of 10 seeds, the
+                // unguided one 9 (docs/performance.md).
+                let guide = classes
+                    .first()
+                    .filter(|_| robot.dof() < LONG_ARM_LINKS)
+                    .map(|c| c.path.as_slice());
+                let out = rrt_connect(
+                    robot,
+                    &checker,
+                    &best.configurations,
+                    &best
+                        .motions
+                        .iter()
+                        .map(|m| m.certificate)
+                        .collect::<Vec<_>>(),
+                    other_starts.take(),
+                    &mut *sample_goal,
+                    guide,
+                    &cfg.rrt,
+                    deadline,
+                    &mut *rng,
+                );
+                let chain = certified_chain(out, Stage::Fallback).map(|mut chain| {
+                    // Motions kept from the classes keep their stage.
+                    for (m, w) in chain
+                        .motions
+                        .iter_mut()
+                        .zip(chain.configurations.windows(2))
+                    {
+                        let kept = best
+                            .configurations
+                            .iter()
+                            .position(|q| *q == w[0])
+                            .filter(|&i| best.configurations.get(i + 1) == Some(&w[1]));
+                        if let Some(i) = kept {
+                            m.stage = best.motions[i].stage;
+                        }
+                    }
+                    chain
+                });
+                (chain, Stage::Fallback)
+            }
+        }
+    
+        };
+        Ok(Found {
+            chain,
+            stage,
+            path: class_path,
+        })
+    }
+
+    /// Follows class `k` from `start` with CCD tracking and certified,
+    /// repaired motions; the chain as far as it got, and the attempt.
+    fn follow_certified<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        start: &[f64],
+        k: usize,
+        class: &PathClass,
+        rng: &mut R,
+    ) -> (Chain, ClassAttempt) {
+        let cfg = &self.config;
+        // Goals a fraction of a link apart, whatever the scene's units (the
+        // paper's spacing, (w + h) / l, is not a length).
+        let spacing = TRACK_SPACING * robot.reach() / robot.dof() as f64;
+        let goals = lmp::intermediate_goals(&class.path, spacing);
+        let mut chain = Chain::new(start.to_vec());
+        let mut attempt = ClassAttempt {
+            class_index: k,
+            attempt: 0,
+            length: class.length,
+            signature: class.signature.to_string(),
+            goals: goals.len(),
+            goals_reached: 0,
+            failure: None,
+            configurations: 0,
+            generations: 0,
+            evaluations: 0,
+            finished_after: std::time::Duration::ZERO,
+        };
+        for (g, &goal) in goals.iter().enumerate() {
+            let previous = chain.last().to_vec();
+            // Long arms track the arm laid along the free space from the
+            // base (a family of shapes that changes little from goal to
+            // goal); short ones by CCD from the previous configuration.
+            let laid = (robot.dof() >= LONG_ARM_LINKS)
+                .then(|| self.laid_along_path(robot, checker, goal, Some(&previous)))
+                .flatten();
+            let mut q = previous.clone();
+            let reached = laid.is_none()
+                && ccd(robot, goal, &mut q, &cfg.ccd) < cfg.ccd.tolerance
+                && !checker.collides(&robot.joint_points(&q));
+            let q = if let Some(laid) = laid {
+                laid
+            } else if reached {
+                q
+            } else {
+                // Near the previous configuration (small motions). Where
+                // that finds nothing free, the fallback's search does better
+                // than CCD from random restarts: on narrow-passage those
+                // solved no more trials, and without them 21 more of 1000
+                // finish within 1 ms (docs/performance.md).
+                match near_ik(robot, checker, goal, &previous, cfg.ccd.tolerance, rng) {
+                    Some(q) => q,
+                    None => {
+                        attempt.failure = Some(LmpFailure::NoFreeConfiguration { goal: g });
+                        break;
+                    }
+                }
+            };
+            if !self.connect(robot, checker, &mut chain, q, cfg.repair_depth, rng) {
+                attempt.failure = Some(LmpFailure::BlockedMotion { goal: g });
+                break;
+            }
+            attempt.goals_reached += 1;
+        }
+        attempt.configurations = chain.configurations.len();
+        (chain, attempt)
+    }
+
+    /// Appends a certified way from the chain's last configuration to `q`:
+    /// the straight motion, or halves of it (depth permitting), or a short
+    /// c-space search. `false` if none was found.
+    fn connect<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        chain: &mut Chain,
+        q: Vec<f64>,
+        depth: usize,
+        rng: &mut R,
+    ) -> bool {
+        let from = chain.last().to_vec();
+        let certificate = certify_motion(robot, checker, &from, &q);
+        if certificate.certified {
+            let stage = if depth == self.config.repair_depth {
+                Stage::Lmp
+            } else {
+                Stage::Repair
+            };
+            chain.push(q, certificate, stage);
+            return true;
+        }
+        let top = depth == self.config.repair_depth;
+        if depth > 0 {
+            // Subdivision: a goal halfway between the two end-effector
+            // positions, solved by CCD from the first configuration.
+            let mid = robot.end_effector(&from)
+                + (robot.end_effector(&q) - robot.end_effector(&from)) * 0.5;
+            let mut m = from.clone();
+            let ok = match (robot.dof() >= LONG_ARM_LINKS)
+                .then(|| self.laid_along_path(robot, checker, mid, Some(&from)))
+                .flatten()
+            {
+                Some(laid) => {
+                    m = laid;
+                    true
+                }
+                None => {
+                    ccd(robot, mid, &mut m, &self.config.ccd) < self.config.ccd.tolerance
+                        && !checker.collides(&robot.joint_points(&m))
+                }
+            };
+            if ok {
+                let saved = chain.configurations.len();
+                if self.connect(robot, checker, chain, m, depth - 1, rng)
+                    && self.connect(robot, checker, chain, q.clone(), depth - 1, rng)
+                {
+                    return true;
+                }
+                chain.configurations.truncate(saved);
+                chain.motions.truncate(saved - 1);
+            }
+        }
+        if !top {
+            return false;
+        }
+        // A short bidirectional search between the two configurations.
+        let mut target = Some(q);
+        let mut goal = |_: &mut R| target.take();
+        let bridge = RrtConfig {
+            max_iterations: REPAIR_ITERATIONS,
+            max_goals: 1,
+            ..self.config.rrt.clone()
+        };
+        let out = rrt_connect(
+            robot,
+            checker,
+            &[from],
+            &[],
+            None,
+            &mut goal,
+            None,
+            &bridge,
+            None,
+            rng,
+        );
+        let Some(path) = out.path else {
+            return false;
+        };
+        for (q, certificate) in path.into_iter().skip(1).zip(out.certificates) {
+            chain.push(q, certificate, Stage::Repair);
+        }
+        true
+    }
+}

@@ -1,0 +1,165 @@
+//! The RRT-Connect baseline: bidirectional RRT-Connect in joint space from
+//! the start configuration to IK-sampled goal configurations, with certified
+//! edges and shortcutting, unguided by the workspace.
+
+use std::time::Instant;
+
+use scene::{Robot, Scene};
+
+use crate::certified_frame::{CertifiedPlanner, Found, Search, certified_chain};
+use crate::context::PlanningContext;
+use crate::cspace::ik::CcdConfig;
+use crate::cspace::rrt::{RrtConfig, rrt_connect};
+use crate::engine::{Engine, Settings};
+use crate::gpp::GppConfig;
+use crate::lmp::LmpConfig;
+use crate::paper::Policy;
+use crate::plan::{Plan, Stage};
+use crate::planners::{Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, Stop};
+
+/// RRT-Connect's parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RrtConnectConfig {
+    /// The global planner's parameters (for the goal IK's arm laid along a
+    /// free path, where sampling finds no goal configuration).
+    pub gpp: GppConfig,
+    /// The GA inverse kinematics behind CCD, and the collision options.
+    pub lmp: LmpConfig,
+    /// The GA start IK's mutation step.
+    pub start_sigma: f64,
+    /// The CCD inverse kinematics.
+    pub ccd: CcdConfig,
+    /// The search.
+    pub rrt: RrtConfig,
+}
+
+impl RrtConnectConfig {
+    /// The defaults for `robot` in `scene`'s workspace.
+    pub fn for_robot(scene: &Scene, robot: &Robot) -> Self {
+        let s = Settings::paper_for(scene, robot, Policy::AllClasses);
+        RrtConnectConfig {
+            gpp: s.gpp,
+            lmp: s.lmp,
+            start_sigma: s.start_sigma,
+            ccd: s.ccd,
+            rrt: s.rrt,
+        }
+    }
+
+    /// The configuration with `options` applied.
+    pub fn with_options(mut self, options: &PlannerOptions) -> Self {
+        if let Some(l) = &options.lmp {
+            self.lmp = l.clone();
+        }
+        if let Some(c) = options.collision {
+            self.lmp.collision = c;
+        }
+        if let Some(n) = options.rrt_iterations {
+            self.rrt.max_iterations = n;
+        }
+        self
+    }
+
+    fn settings(&self, scene: &Scene, robot: &Robot, deadline: Option<Instant>) -> Settings {
+        Settings {
+            gpp: self.gpp,
+            lmp: self.lmp.clone(),
+            start_sigma: self.start_sigma,
+            ccd: self.ccd,
+            rrt: self.rrt.clone(),
+            deadline,
+            ..Settings::paper_for(scene, robot, Policy::AllClasses)
+        }
+    }
+}
+
+/// The RRT-Connect baseline on one context.
+#[derive(Clone, Debug)]
+pub struct RrtConnect {
+    ctx: PlanningContext,
+    config: RrtConnectConfig,
+}
+
+/// RRT-Connect's registry entry.
+pub(crate) const ENTRY: PlannerEntry = PlannerEntry {
+    name: "rrt-connect",
+    summary: "the baseline: bidirectional RRT-Connect in joint space with certified edges",
+    specs: PlannerSpecs {
+        certified: true,
+        proves_infeasibility: false,
+        accepts_start_configuration: true,
+        uses_policy: false,
+        workspace_guided: false,
+    },
+    make: |ctx, robot, options| {
+        let config = RrtConnectConfig::for_robot(ctx.scene(), robot).with_options(options);
+        Box::new(RrtConnect::new(ctx.clone(), config))
+    },
+};
+
+/// RRT-Connect's search, for the certified frame.
+const RRT_CONNECT: CertifiedPlanner = CertifiedPlanner {
+    search: rrt_connect_search,
+    proves_infeasibility: false,
+};
+
+impl RrtConnect {
+    /// RRT-Connect on `ctx` with `config`.
+    pub fn new(ctx: PlanningContext, config: RrtConnectConfig) -> Self {
+        RrtConnect { ctx, config }
+    }
+
+    /// Its configuration.
+    pub fn config(&self) -> &RrtConnectConfig {
+        &self.config
+    }
+}
+
+impl Planner for RrtConnect {
+    fn name(&self) -> &'static str {
+        ENTRY.name
+    }
+
+    fn specs(&self) -> PlannerSpecs {
+        ENTRY.specs
+    }
+
+    fn context(&self) -> &PlanningContext {
+        &self.ctx
+    }
+
+    fn plan(&self, problem: &Problem, stop: &Stop, seed: u64) -> Result<Plan, QueryError> {
+        let engine = Engine::new(
+            &self.ctx,
+            self.config
+                .settings(self.ctx.scene(), &problem.robot, stop.deadline()),
+        );
+        engine.plan_certified_problem(problem, seed, RRT_CONNECT)
+    }
+}
+
+/// One search from the start configuration (and, for a start point, further
+/// start configurations) to sampled goal configurations.
+fn rrt_connect_search(
+    engine: &Engine<'_>,
+    s: Search<'_, '_>,
+    _plan: &mut Plan,
+) -> Result<Found, QueryError> {
+    let out = rrt_connect(
+        s.robot,
+        s.checker,
+        std::slice::from_ref(s.start),
+        &[],
+        s.other_starts,
+        s.sample_goal,
+        None,
+        &engine.config.rrt,
+        s.deadline,
+        s.rng,
+    );
+    Ok(Found {
+        chain: certified_chain(out, Stage::RrtConnect),
+        stage: Stage::RrtConnect,
+        path: Vec::new(),
+    })
+}

@@ -1,0 +1,36 @@
+//! Validity of arm configurations and joint-space motions: the one collision
+//! model of hgpp, and the motion validators every planner checks its
+//! motions with (OMPL's StateValidityChecker and MotionValidator).
+//!
+//! A configuration is valid when no link touches an obstacle, no joint
+//! reaches a wall and, where the arm asks, no two non-adjacent links touch
+//! ([`CollisionChecker`]; [`CollisionChecker::explain`] names the link and
+//! what it touches). A motion is the straight joint-space interpolation
+//! between two configurations, each free joint the shorter way round and
+//! each limited one the direct way ([`scene::Robot::joint_step`]). Three
+//! [`MotionValidator`]s judge one: [`Certificate`], a proof by conservative
+//! advancement that it is free for every t; [`Sampled`], a check at fixed
+//! joint steps; and [`SweptRegion`], the paper's criterion, no obstacle
+//! vertex inside the region the links sweep.
+//!
+//! Depends on `geometry` and `scene` only, of our crates.
+//!
+//! # The public surface
+//! - [`CollisionChecker`], [`CollisionOptions`], [`Collision`].
+//! - [`MotionValidator`], [`MotionCheck`], [`Certificate`], [`Sampled`],
+//!   [`SweptRegion`].
+//! - [`certify_motion`], [`MotionCertificate`], [`MIN_STEP`], [`MAX_STEPS`]:
+//!   the certificate as a function.
+//! - [`motion_is_free`], [`continuous_valid`], [`mean_joint_variation`]:
+//!   the sampled check of one motion and of a path, and the paper's joint
+//!   variation.
+
+mod certify;
+mod collision;
+mod motion;
+mod validator;
+
+pub use certify::{MAX_STEPS, MIN_STEP, MotionCertificate, certify_motion};
+pub use collision::{Collision, CollisionChecker, CollisionOptions};
+pub use motion::{continuous_valid, mean_joint_variation, motion_is_free};
+pub use validator::{Certificate, MotionCheck, MotionValidator, Sampled, SweptRegion, swept_vertex};
