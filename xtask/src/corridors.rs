@@ -9,7 +9,7 @@ use anyhow::{Context, Result};
 use drawing::plan_figure;
 use evaluate::corridors::{corridor_scene, run_corridors, straight};
 use evaluate::summary::Summary;
-use planner::{Planner, PlannerConfig, PlannerKind, Policy};
+use planner::{Hgpp, HgppConfig, Planner, PlannerOptions, PlanningContext, Problem, Stop};
 use serde_json::json;
 
 use crate::files::{root, write};
@@ -52,19 +52,20 @@ pub fn run(args: &CorridorArgs) -> Result<()> {
     );
     let (threads, pool) = crate::worker_pool(args.threads)?;
     let links: Vec<usize> = args.links.iter().map(|&n| n as usize).collect();
-    let kinds = [PlannerKind::Hgpp, PlannerKind::RrtConnect];
-    let config = |scene: &planner::Scene| {
-        let mut c = PlannerConfig::for_kind(scene, PlannerKind::Hgpp);
-        c.time_limit = Some(Duration::from_secs_f64(args.time_limit));
-        c.rrt.max_iterations = args.iterations;
-        c
+    let planners = ["hgpp", "rrt-connect"]
+        .map(|name| planner::planner_entry(name).expect("hgpp and rrt-connect are registered"));
+    let options = PlannerOptions {
+        rrt_iterations: Some(args.iterations),
+        ..PlannerOptions::default()
     };
+    let time_limit = Duration::from_secs_f64(args.time_limit);
     println!(
         "corridors: arms of {:?} links, {} seeds, {} s limit, {} threads",
         links, args.seeds, args.time_limit, threads
     );
     let t0 = Instant::now();
-    let records = pool.install(|| run_corridors(&config, &kinds, &links, 0..args.seeds))?;
+    let records = pool
+        .install(|| run_corridors(&planners, &options, Some(time_limit), &links, 0..args.seeds))?;
     let wall = t0.elapsed().as_secs_f64();
     let out = args
         .out
@@ -78,9 +79,9 @@ pub fn run(args: &CorridorArgs) -> Result<()> {
             .filter(|(m, _)| *m == n)
             .map(|(_, r)| r)
             .collect();
-        let summaries: Vec<Summary> = kinds
+        let summaries: Vec<Summary> = planners
             .iter()
-            .map(|k| Summary::of(k.name(), &of_arm))
+            .map(|k| Summary::of(k.name, &of_arm))
             .collect();
         println!("\ncorridor, {n} links:");
         print_rows(&summaries);
@@ -120,20 +121,18 @@ pub fn run(args: &CorridorArgs) -> Result<()> {
         // One hgpp plan per arm, seed 0, drawn.
         for &n in &links {
             let scene = corridor_scene(n)?;
-            let mut c = config(&scene);
-            c.lmp.collision = evaluate::corridors::collision();
-            let planner = Planner::new(
-                &scene,
-                PlannerConfig {
-                    policy: Policy::AllClasses,
-                    ..c
-                },
-            )?;
+            let options = PlannerOptions {
+                collision: Some(evaluate::corridors::collision()),
+                ..options.clone()
+            };
+            let config = HgppConfig::for_robot(&scene, scene.robot()).with_options(&options);
+            let planner = Hgpp::new(PlanningContext::new(scene.clone())?, config);
             let goal = scene
                 .query()
                 .map(|q| q.goal)
                 .context("the corridor has a query")?;
-            let plan = planner.plan_from(scene.robot(), &straight(n), goal, 0)?;
+            let problem = Problem::from_configuration(scene.robot().clone(), straight(n), goal);
+            let plan = planner.plan(&problem, &Stop::after(time_limit), 0)?;
             let every = (plan.configurations.len() / 12).max(1);
             write(
                 &root().join(format!("docs/figures/corridor-{n}.svg")),

@@ -11,7 +11,7 @@ use anyhow::{Context, Result};
 use drawing::{BarGroup, bar_chart, heat_map};
 use evaluate::TrialProtocol;
 use evaluate::experiments::{ReuseComparison, SweepCell, prepare_trials, rank_cells};
-use planner::{MutationKind, Planner, PlannerConfig, Policy};
+use planner::{MutationKind, Paper, PaperConfig, PlanningContext, Policy};
 use serde_json::json;
 
 use crate::files::{load, root, write};
@@ -55,7 +55,10 @@ pub fn mutation_sweep(args: &SweepArgs) -> Result<()> {
     let file = args.scene.clone().unwrap_or_else(default_scene);
     let scene = load(&file)?;
     let kind = mutation_kind(&args.mutation)?;
-    let planner = Planner::new(&scene, PlannerConfig::paper(&scene, Policy::AllClasses))?;
+    let planner = Paper::new(
+        PlanningContext::new(scene.clone())?,
+        PaperConfig::for_robot(&scene, scene.robot(), Policy::AllClasses),
+    );
     let t0 = std::time::Instant::now();
     let prepared = prepare_trials(&TrialProtocol::new(&planner, args.seed), args.runs)?;
     println!(
@@ -207,7 +210,10 @@ pub struct JointVariationArgs {
 pub fn joint_variation(args: &JointVariationArgs) -> Result<()> {
     let file = args.scene.clone().unwrap_or_else(default_scene);
     let scene = load(&file)?;
-    let planner = Planner::new(&scene, PlannerConfig::paper(&scene, Policy::AllClasses))?;
+    let planner = Paper::new(
+        PlanningContext::new(scene.clone())?,
+        PaperConfig::for_robot(&scene, scene.robot(), Policy::AllClasses),
+    );
     let t0 = std::time::Instant::now();
     let prepared = prepare_trials(&TrialProtocol::new(&planner, args.seed), args.trials)?;
     let c = ReuseComparison::measure(&planner, &prepared);

@@ -160,8 +160,12 @@ fn figures() -> Result<()> {
             &figure,
         )?;
         if let Some(q) = scene.query() {
-            let config = planner::PlannerConfig::paper(&scene, planner::Policy::AllClasses);
-            let plan = planner::Planner::new(&scene, config)?.plan(scene.robot(), &q, 1)?;
+            use planner::Planner as _;
+            let config =
+                planner::PaperConfig::for_robot(&scene, scene.robot(), planner::Policy::AllClasses);
+            let paper = planner::Paper::new(planner::PlanningContext::new(scene.clone())?, config);
+            let problem = planner::Problem::from_query(scene.robot().clone(), q);
+            let plan = paper.plan(&problem, &planner::Stop::never(), 1)?;
             write(
                 &root().join(format!("docs/figures/{name}-plan.svg")),
                 &drawing::plan_figure(&scene, scene.robot(), &plan, 3),

@@ -10,12 +10,13 @@ use anyhow::{Context, Result};
 use drawing::{BarGroup, bar_chart};
 use evaluate::summary::Summary;
 use evaluate::{
-    CertifiedContender, Contender, Contenders, HierarchicalContender, Record, Trial, TrialProtocol,
+    Contender, Contenders, HierarchicalContender, PlannerContender, Record, Trial, TrialProtocol,
     rerun_trials, run_trials,
 };
 use planner::{
-    DEFAULT_GRID, InfeasibilityProof, LmpConfig, Planner, PlannerConfig, PlannerKind, Policy,
-    Scene, cell_map, prove_infeasible,
+    DEFAULT_GRID, Hgpp, HgppConfig, InfeasibilityProof, LmpConfig, Paper, PaperConfig, Planner,
+    PlannerEntry, PlannerOptions, PlanningContext, Policy, Problem, Scene, Stop, cell_map,
+    prove_infeasible,
 };
 use rayon::prelude::*;
 use serde_json::{Value, json};
@@ -54,8 +55,8 @@ pub struct RobustnessArgs {
     mutation: String,
     /// Planners to run side by side on the same trials: hgpp, paper (both
     /// policies, the reproduction), rrt-connect.
-    #[arg(long, value_delimiter = ',', default_value = "hgpp,paper,rrt-connect")]
-    planners: Vec<PlannerArg>,
+    #[arg(long, value_delimiter = ',', default_value = "hgpp,paper,rrt-connect", value_parser = planner::parse_planner_name)]
+    planners: Vec<&'static PlannerEntry>,
     /// Time limit per query of the certified planners, seconds.
     #[arg(long, default_value_t = 2.0)]
     time_limit: f64,
@@ -67,17 +68,6 @@ pub struct RobustnessArgs {
     /// marked probably infeasible (and the first few drawn).
     #[arg(long)]
     rerun_unsolved: Option<f64>,
-}
-
-/// A planner of the side-by-side run.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PlannerArg {
-    /// hgpp's default planner.
-    Hgpp,
-    /// The paper's pipeline, both policies.
-    Paper,
-    /// The RRT-Connect baseline.
-    RrtConnect,
 }
 
 /// The paper's numbers for a scene: (shortest solved, all solved, mean time s).
@@ -101,16 +91,20 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     let mut docs_long = Vec::new();
     for file in &scenes {
         let scene = load(file)?;
-        let mut config = PlannerConfig::paper(&scene, Policy::AllClasses);
-        config.class_attempts = args.class_attempts as usize;
         let kind = crate::experiments::mutation_kind(&args.mutation)?;
-        config.lmp = LmpConfig::paper(
+        let mut lmp = LmpConfig::paper(
             &scene,
             planner::DEFAULT_BASE_MUTATION,
             planner::DEFAULT_DISTAL_MUTATION,
             kind,
         );
-        config.lmp.continuous_motion = args.continuous;
+        lmp.continuous_motion = args.continuous;
+        let options = PlannerOptions {
+            policy: Some(Policy::AllClasses),
+            lmp: Some(lmp),
+            class_attempts: Some(args.class_attempts as usize),
+            ..PlannerOptions::default()
+        };
         println!(
             "\n{}: {} trials, seed {}, {} threads",
             scene.name(),
@@ -132,28 +126,27 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
                 None => {}
             }
         };
-        config.time_limit = Some(
-            std::time::Duration::try_from_secs_f64(args.time_limit)
-                .ok()
-                .filter(|d| !d.is_zero())
-                .context("--time-limit must be a positive number of seconds")?,
-        );
-        let planner = Planner::new(&scene, config.clone())?;
-        let protocol = TrialProtocol::new(&planner, args.seed);
+        let time_limit = std::time::Duration::try_from_secs_f64(args.time_limit)
+            .ok()
+            .filter(|d| !d.is_zero())
+            .context("--time-limit must be a positive number of seconds")?;
+        let ctx = PlanningContext::new(scene.clone())?;
+        let config = PaperConfig::for_robot(&scene, scene.robot(), Policy::AllClasses)
+            .with_options(&options);
+        // The paper's planner as the paper runs it (no time limit), whose
+        // start IK is also the trial protocol's reachability test.
+        let paper = Paper::new(ctx.clone(), config.clone());
+        let protocol = TrialProtocol::new(&paper, args.seed);
         let mut contender = Contenders::new();
-        for p in &args.planners {
-            contender = match p {
-                PlannerArg::Hgpp => {
-                    contender.with(CertifiedContender::new(&planner, PlannerKind::Hgpp))
-                }
-                PlannerArg::Paper => {
-                    contender.with(HierarchicalContender::new(&paper_planner(&planner)))
-                }
-                PlannerArg::RrtConnect => {
-                    contender.with(CertifiedContender::new(&planner, PlannerKind::RrtConnect))
-                }
+        for entry in &args.planners {
+            contender = if entry.name == "paper" {
+                contender.with(HierarchicalContender::new(&paper, None))
+            } else {
+                let planner = (entry.make)(&ctx, scene.robot(), &options);
+                contender.with(PlannerContender::new(planner, Some(time_limit)))
             };
         }
+        let hgpp_config = HgppConfig::for_robot(&scene, scene.robot()).with_options(&options);
         let outcomes =
             pool.install(|| run_trials(&protocol, &contender, 0..args.trials, &progress))?;
         if let Some(b) = &bar {
@@ -191,10 +184,11 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         if let Some(limit) = args.rerun_unsolved {
             let unsolved: Vec<Trial> = records
                 .iter()
-                .filter(|r| r.planner == PlannerKind::Hgpp.name() && !r.solved)
+                .filter(|r| r.planner == "hgpp" && !r.solved)
                 .map(|r| r.trial.clone())
                 .collect();
-            let long = rerun_unsolved(&planner, &scene, &unsolved, limit, &pool, &out, args.docs)?;
+            let hgpp = Hgpp::new(ctx.clone(), hgpp_config.clone());
+            let long = rerun_unsolved(&hgpp, time_limit, &unsolved, limit, &pool, &out, args.docs)?;
             docs_long.push(json!({ "scene": scene.name(), "rerun": long }));
         }
         docs_summary.push(json!({
@@ -229,8 +223,8 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
 /// cap; prints how many a long run solves, and draws the first three it
 /// does not (probably infeasible) into `out` (and docs/figures/ with `docs`).
 fn rerun_unsolved(
-    planner: &Planner<'_>,
-    scene: &Scene,
+    planner: &Hgpp,
+    time_limit: std::time::Duration,
     unsolved: &[Trial],
     limit: f64,
     pool: &rayon::ThreadPool,
@@ -241,13 +235,15 @@ fn rerun_unsolved(
         limit.is_finite() && limit > 0.0 && limit <= 3600.0,
         "--rerun-unsolved must be a number of seconds in (0, 3600], not {limit}"
     );
-    let mut long = planner.clone();
+    let scene = planner.context().scene();
     let mut config = planner.config().clone();
-    config.time_limit = Some(std::time::Duration::from_secs_f64(limit));
     config.rrt.max_iterations = usize::MAX;
     config.rrt.max_goals = 64;
-    long.set_config(config);
-    let contender = CertifiedContender::new(&long, PlannerKind::Hgpp);
+    let long = Hgpp::new(planner.context().clone(), config);
+    let contender = PlannerContender::new(
+        Box::new(long),
+        Some(std::time::Duration::from_secs_f64(limit)),
+    );
     // First the proofs (milliseconds each): a trial proven infeasible needs
     // no long run.
     let t0 = Instant::now();
@@ -325,15 +321,15 @@ fn rerun_unsolved(
         infeasible.len(),
         t0.elapsed().as_secs_f64()
     );
-    let mut figure_planner = planner.clone();
-    let mut config = planner.config().clone();
-    config.kind = PlannerKind::Hgpp;
-    figure_planner.set_config(config);
     for o in infeasible.iter().take(3) {
         let robot = o.trial.robot(scene.robot());
         // hgpp with the run's own budget: the start configuration drawn is
         // the same for any budget (the seed fixes it).
-        let plan = figure_planner.plan(&robot, &o.trial.query(), o.trial.plan_seed)?;
+        let plan = planner.plan(
+            &Problem::from_query(robot.clone(), o.trial.query()),
+            &Stop::after(time_limit),
+            o.trial.plan_seed,
+        )?;
         let svg = drawing::plan_figure(scene, &robot, &plan, 1);
         let name = format!("unsolved-{}-{}.svg", scene.name(), o.trial.index);
         write(&out.join(&name), &svg)?;
@@ -354,15 +350,6 @@ fn rerun_unsolved(
         &serde_json::to_string_pretty(&summary)?,
     )?;
     Ok(summary)
-}
-
-/// The paper's planner as the paper runs it: no time limit.
-fn paper_planner<'s>(planner: &Planner<'s>) -> Planner<'s> {
-    let mut paper = planner.clone();
-    let mut config = planner.config().clone();
-    config.time_limit = None;
-    paper.set_config(config);
-    paper
 }
 
 fn progress_bar(n: usize) -> Option<indicatif::ProgressBar> {
@@ -430,7 +417,7 @@ struct RunInfo<'a> {
     scene: &'a Scene,
     args: &'a RobustnessArgs,
     threads: usize,
-    config: &'a PlannerConfig,
+    config: &'a PaperConfig,
     wall: f64,
 }
 
@@ -463,11 +450,7 @@ fn write_outputs(
             args.class_attempts,
             args.mutation,
             args.time_limit,
-            args.planners.iter().map(|p| match p {
-                PlannerArg::Hgpp => "hgpp",
-                PlannerArg::Paper => "paper",
-                PlannerArg::RrtConnect => "rrt-connect",
-            }).collect::<Vec<_>>().join(","),
+            args.planners.iter().map(|p| p.name).collect::<Vec<_>>().join(","),
             if args.continuous { " --continuous" } else { "" }
         ),
         "planner_config": format!("{:?}", run.config),

@@ -6,14 +6,11 @@ use anyhow::{Context, Result, bail};
 use planner::Point;
 use planner::{
     GlobalPlanner, GppConfig, LmpConfig, MutationKind, Plan, PlannerOptions, PlanningContext,
-    Problem, Stop,
-    Policy, Query, Scene, Search,
+    Policy, Problem, Query, Scene, Search, Stop,
 };
 use serde_json::{Value, json};
 
-use crate::{
-    EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PolicyArg, SearchArg, load, write_file,
-};
+use crate::{EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PolicyArg, SearchArg, load, write_file};
 
 fn xy(p: Point) -> Value {
     json!([p.x, p.y])

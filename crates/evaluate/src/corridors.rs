@@ -18,8 +18,8 @@
 use std::ops::Range;
 
 use planner::{
-    CollisionOptions, GppError, PlannerEntry, PlannerOptions, PlanningContext, Point, Problem, Stop, Polygon, Query, Robot,
-    Scene, SceneError, Workspace,
+    CollisionOptions, GppError, PlannerEntry, PlannerOptions, PlanningContext, Point, Polygon,
+    Problem, Query, Robot, Scene, SceneError, Stop, Workspace,
 };
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
@@ -121,7 +121,8 @@ pub fn run_corridors(
                 goal: query.goal,
                 plan_seed,
             };
-            let problem = Problem::from_configuration(scene.robot().clone(), straight(n), query.goal);
+            let problem =
+                Problem::from_configuration(scene.robot().clone(), straight(n), query.goal);
             let stop = time_limit.map_or_else(Stop::never, Stop::after);
             let plan = planner.plan(&problem, &stop, plan_seed);
             Ok((n, Record::of_plan(&trial, entry.name, plan)))

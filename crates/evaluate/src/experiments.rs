@@ -63,11 +63,7 @@ pub struct LmpMetrics {
 }
 
 /// Follows `trial`'s shortest class with `lmp`, attempting every goal.
-pub fn follow_shortest(
-    planner: &Paper,
-    trial: &PreparedTrial,
-    lmp: &LmpConfig,
-) -> LmpMetrics {
+pub fn follow_shortest(planner: &Paper, trial: &PreparedTrial, lmp: &LmpConfig) -> LmpMetrics {
     let mut lmp = lmp.clone();
     lmp.fail_factor = f64::INFINITY;
     lmp.swept_region_check = false;

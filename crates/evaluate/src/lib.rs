@@ -54,7 +54,7 @@ pub mod trials;
 
 pub use ompl::benchmark_log;
 pub use run::{
-    PlannerContender, Contender, Contenders, HierarchicalContender, Record, TrialOutcome,
+    Contender, Contenders, HierarchicalContender, PlannerContender, Record, TrialOutcome,
     rerun_trials, run_trials,
 };
 pub use trials::{Trial, TrialError, TrialProtocol};

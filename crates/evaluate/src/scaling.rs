@@ -10,8 +10,8 @@
 use std::time::{Duration, Instant};
 
 use planner::{
-    GlobalPlanner, GppConfig, GppError, Hgpp, HgppConfig, Planner, PlanningContext, Point, Problem, Stop, Query,
-    QueryError, Robot, Scene, SceneError,
+    GlobalPlanner, GppConfig, GppError, Hgpp, HgppConfig, Planner, PlanningContext, Point, Problem,
+    Query, QueryError, Robot, Scene, SceneError, Stop,
 };
 
 /// A step of the benchmark.

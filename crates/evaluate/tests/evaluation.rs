@@ -4,10 +4,10 @@
 
 use evaluate::summary::Summary;
 use evaluate::{
-    CertifiedContender, Contender, Contenders, HierarchicalContender, Record, TrialOutcome,
+    Contender, Contenders, HierarchicalContender, PlannerContender, Record, TrialOutcome,
     TrialProtocol, run_trials,
 };
-use planner::{Planner, PlannerConfig, PlannerKind, Policy, Scene};
+use planner::{Paper, Planner, Policy, Scene};
 use serde_json::{Value, json};
 
 fn scene(name: &str) -> Scene {
@@ -29,12 +29,17 @@ fn untimed(outcomes: &[TrialOutcome], seed: u64) -> Vec<Value> {
 #[test]
 fn outcomes_do_not_depend_on_the_thread_count() {
     let s = scene("large-obstacle");
-    let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
+    let planner = Paper::for_scene(&s, Policy::AllClasses).unwrap();
     let protocol = TrialProtocol::new(&planner, 11);
+    let ctx = planner.context();
+    let certified = |name: &str| {
+        let entry = planner::planner_entry(name).unwrap();
+        PlannerContender::new((entry.make)(ctx, s.robot(), &Default::default()), None)
+    };
     let contender = Contenders::new()
-        .with(HierarchicalContender::new(&planner))
-        .with(CertifiedContender::new(&planner, PlannerKind::Hgpp))
-        .with(CertifiedContender::new(&planner, PlannerKind::RrtConnect));
+        .with(HierarchicalContender::new(&planner, None))
+        .with(certified("hgpp"))
+        .with(certified("rrt-connect"));
     assert_eq!(
         contender.planners(),
         ["shortest", "all", "hgpp", "rrt-connect"]
@@ -54,7 +59,7 @@ fn outcomes_do_not_depend_on_the_thread_count() {
 #[test]
 fn trials_are_valid_reproducible_and_independent_of_each_other() {
     let s = scene("narrow-passage");
-    let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
+    let planner = Paper::for_scene(&s, Policy::AllClasses).unwrap();
     let protocol = TrialProtocol::new(&planner, 5);
     let a = protocol.draw(3).unwrap();
     assert_eq!(a, protocol.draw(3).unwrap());
@@ -71,16 +76,16 @@ fn trials_are_valid_reproducible_and_independent_of_each_other() {
 #[test]
 fn records_and_summaries_agree_with_the_plans() {
     let s = scene("narrow-passage");
-    let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
+    let planner = Paper::for_scene(&s, Policy::AllClasses).unwrap();
     let protocol = TrialProtocol::new(&planner, 2);
-    let contender = HierarchicalContender::new(&planner);
+    let contender = HierarchicalContender::new(&planner, None);
     assert_eq!(contender.planners(), ["shortest", "all"]);
     let outcomes = run_trials(&protocol, &contender, 0..6, &|| {}).unwrap();
     for o in &outcomes {
         // The record of `all` is the plan made directly.
         let robot = o.trial.robot(s.robot());
         let plan = planner
-            .plan(&robot, &o.trial.query(), o.trial.plan_seed)
+            .plan_query(&robot, &o.trial.query(), o.trial.plan_seed)
             .unwrap();
         let all = &o.records[1];
         assert_eq!(all.planner, "all");
@@ -92,11 +97,11 @@ fn records_and_summaries_agree_with_the_plans() {
             j
         };
         assert_eq!(strip(&o.records[0]), strip(&shortest));
-        assert_eq!(all.solved, plan.solved);
+        assert_eq!(all.solved, plan.solved());
         assert_eq!(all.configurations, plan.configurations.len());
         assert_eq!(all.evaluations, plan.evaluations);
         // A solved record's configurations end at the goal.
-        if plan.solved {
+        if plan.solved() {
             let tip = robot.end_effector(plan.configurations.last().unwrap());
             assert!((tip - o.trial.goal).norm() < 0.1);
         }

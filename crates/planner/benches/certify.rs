@@ -4,30 +4,27 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use planner::{CollisionChecker, Planner, PlannerConfig, PlannerKind, Scene, certify_motion};
+use planner::{CollisionChecker, Problem, Scene, Stop, certify_motion};
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("certify");
     for name in ["narrow-passage", "large-obstacle"] {
         let s = Scene::load(fixtures::scene_file(name)).unwrap();
-        for kind in [PlannerKind::Hgpp, PlannerKind::RrtConnect] {
-            let config = PlannerConfig::for_kind(&s, kind);
-            let checker = CollisionChecker::new(&s, config.lmp.collision);
-            let planner = Planner::new(&s, config).unwrap();
-            let plan = planner.plan(s.robot(), &s.query().unwrap(), 1).unwrap();
-            assert!(plan.certified);
+        for kind in ["hgpp", "rrt-connect"] {
+            let planner = planner::planner_entry(kind).unwrap().for_scene(&s).unwrap();
+            let checker = CollisionChecker::new(&s, planner::CollisionOptions::default());
+            let problem = Problem::from_query(s.robot().clone(), s.query().unwrap());
+            let plan = planner.plan(&problem, &Stop::never(), 1).unwrap();
+            assert!(plan.certified());
             let motions = plan.configurations.len() - 1;
             group.throughput(Throughput::Elements(motions as u64));
-            group.bench_function(
-                format!("{name}/{}-plan-{motions}-motions", kind.name()),
-                |b| {
-                    b.iter(|| {
-                        for w in plan.configurations.windows(2) {
-                            black_box(certify_motion(s.robot(), &checker, &w[0], &w[1]));
-                        }
-                    })
-                },
-            );
+            group.bench_function(format!("{name}/{}-plan-{motions}-motions", kind), |b| {
+                b.iter(|| {
+                    for w in plan.configurations.windows(2) {
+                        black_box(certify_motion(s.robot(), &checker, &w[0], &w[1]));
+                    }
+                })
+            });
         }
     }
     group.finish();

@@ -7,8 +7,7 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ga::Problem;
 use planner::{
-    CollisionChecker, CollisionOptions, IkProblem, PAPER_V_MAX, Planner, PlannerConfig, Policy,
-    Scene,
+    CollisionChecker, CollisionOptions, IkProblem, PAPER_V_MAX, Paper, Planner, Policy, Scene, Stop,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -26,7 +25,7 @@ fn bench(c: &mut Criterion) {
     // A realistic population: converged on the start point, so most members
     // are collision-free arms reaching into the scene (random genomes mostly
     // hit a wall with the first link and exit early).
-    let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
+    let planner = Paper::for_scene(&s, Policy::AllClasses).unwrap();
     let start = planner.solve_start(s.robot(), q.start, 1, &mut rng);
     let genomes = start.genomes().to_vec();
     let mut out = vec![0.0; 100];
@@ -49,9 +48,14 @@ fn bench(c: &mut Criterion) {
     for name in ["narrow-passage", "large-obstacle"] {
         let s = scene(name);
         let q = s.query().unwrap();
-        let planner = Planner::new(&s, PlannerConfig::paper(&s, Policy::AllClasses)).unwrap();
+        let planner = Paper::for_scene(&s, Policy::AllClasses).unwrap();
+        let problem = planner::Problem::from_query(s.robot().clone(), q);
         group.bench_function(format!("{name}/default-query"), |b| {
-            b.iter(|| planner.plan(s.robot(), black_box(&q), 1).unwrap())
+            b.iter(|| {
+                planner
+                    .plan(black_box(&problem), &Stop::never(), 1)
+                    .unwrap()
+            })
         });
     }
     group.finish();

@@ -82,7 +82,6 @@ impl Chain {
     }
 }
 
-
 /// What a certified planner's search is given: the checked query, its start
 /// configuration, samplers of goal and further start configurations, the
 /// proof slot, the random stream.
@@ -428,7 +427,6 @@ impl Engine<'_> {
             self.config.reach_tolerance(),
         )
     }
-
 }
 
 /// The path a search found, with the certificates it proved for its edges,

@@ -330,7 +330,6 @@ impl<'c> Engine<'c> {
             &mut streams::class_attempt(prepared.seed, class, 0),
         ))
     }
-
 }
 
 /// The certificates of the motions between consecutive `configurations`,

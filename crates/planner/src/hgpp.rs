@@ -158,11 +158,17 @@ impl Hgpp {
         Hgpp { ctx, config }
     }
 
+    /// hgpp for `scene`'s own arm with its defaults, on a new context of
+    /// `scene`.
+    pub fn for_scene(scene: &Scene) -> Result<Self, crate::GppError> {
+        let config = HgppConfig::for_robot(scene, scene.robot());
+        Ok(Hgpp::new(PlanningContext::new(scene.clone())?, config))
+    }
+
     /// Its configuration.
     pub fn config(&self) -> &HgppConfig {
         &self.config
     }
-
 }
 
 impl Planner for Hgpp {
@@ -182,7 +188,8 @@ impl Planner for Hgpp {
         let robot = &problem.robot;
         let engine = Engine::new(
             &self.ctx,
-            self.config.settings(self.ctx.scene(), robot, stop.deadline()),
+            self.config
+                .settings(self.ctx.scene(), robot, stop.deadline()),
         );
         engine.plan_certified_problem(problem, seed, HGPP)
     }
@@ -207,128 +214,121 @@ impl Engine<'_> {
         let cfg = &self.config;
         let mut class_path = Vec::new();
         let (chain, stage) = {
-        // Classes on demand: the next only when the previous failed.
-        // From the shared cache when there is one (the assembly
-        // search), else searched for this arm alone.
-        let mut cached = self
-            .cached_classes(query.start, query.goal, robot.reach())
-            .map(|c| c.into_iter());
-        let mut stream = match cached {
-            Some(_) => None,
-            None => Some(
-                self.gpp
-                    .class_stream(
-                        query.start,
-                        query.goal,
-                        robot.reach(),
-                        &cfg.gpp,
-                        deadline,
-                    )
-                    .map_err(QueryError::Gpp)?,
-            ),
-        };
-        let tries = HGPP_CLASSES.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
-        let mut best = Chain::new(start.clone());
-        let mut solved = None;
-        let mut classes: Vec<PathClass> = Vec::new();
-        for k in 0..tries {
-            if deadline.is_some_and(|d| Instant::now() > d) {
-                break;
-            }
-            let next = match (&mut cached, &mut stream) {
-                (Some(c), _) => c.next(),
-                (None, Some(s)) => s.next(),
-                (None, None) => None,
+            // Classes on demand: the next only when the previous failed.
+            // From the shared cache when there is one (the assembly
+            // search), else searched for this arm alone.
+            let mut cached = self
+                .cached_classes(query.start, query.goal, robot.reach())
+                .map(|c| c.into_iter());
+            let mut stream = match cached {
+                Some(_) => None,
+                None => Some(
+                    self.gpp
+                        .class_stream(query.start, query.goal, robot.reach(), &cfg.gpp, deadline)
+                        .map_err(QueryError::Gpp)?,
+                ),
             };
-            let Some(class) = next else { break };
-            classes.push(class);
-            let class = &classes[k];
-            let (chain, attempt) =
-                self.follow_certified(robot, &checker, &start, k, class, &mut *rng);
-            plan.attempts.push(ClassAttempt {
-                finished_after: t0.elapsed(),
-                ..attempt
-            });
-            if plan.attempts.last().is_some_and(|a| a.failure.is_none()) {
-                solved = Some(chain);
-                break;
-            }
-            if chain.configurations.len() > best.configurations.len() {
-                best = chain;
-            }
-        }
-        plan.classes_found = classes.len();
-        plan.gpp_expansions = stream.as_ref().map_or(0, |s| s.expansions());
-        match solved {
-            Some(chain) => {
-                let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
-                    Stage::Repair
-                } else {
-                    Stage::Lmp
-                };
-                plan.class_index = plan.attempts.last().map(|a| a.class_index);
-                if let Some(k) = plan.class_index {
-                    class_path = classes[k].path.clone();
+            let tries = HGPP_CLASSES.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
+            let mut best = Chain::new(start.clone());
+            let mut solved = None;
+            let mut classes: Vec<PathClass> = Vec::new();
+            for k in 0..tries {
+                if deadline.is_some_and(|d| Instant::now() > d) {
+                    break;
                 }
-                (Some(chain), stage)
-            }
-            None if cfg.prove_before_fallback
-                && proof
-                    .get_or_init(|| self.proof(robot, query, &start, start_is_a_point))
-                    .is_some() =>
-            {
-                // No motion exists: the fallback would spend its
-                // whole budget for nothing.
-                (None, Stage::Fallback)
-            }
-            None => {
-                // The fallback grows from every configuration reached.
-                // Guided by the first class's path, except for long
-                // arms: on the 30-link corridor (10 s, seeds 5 to
-                // 14) the guided search solved 2 of 10 seeds, the
-                // unguided one 9 (docs/performance.md).
-                let guide = classes
-                    .first()
-                    .filter(|_| robot.dof() < LONG_ARM_LINKS)
-                    .map(|c| c.path.as_slice());
-                let out = rrt_connect(
-                    robot,
-                    &checker,
-                    &best.configurations,
-                    &best
-                        .motions
-                        .iter()
-                        .map(|m| m.certificate)
-                        .collect::<Vec<_>>(),
-                    other_starts.take(),
-                    &mut *sample_goal,
-                    guide,
-                    &cfg.rrt,
-                    deadline,
-                    &mut *rng,
-                );
-                let chain = certified_chain(out, Stage::Fallback).map(|mut chain| {
-                    // Motions kept from the classes keep their stage.
-                    for (m, w) in chain
-                        .motions
-                        .iter_mut()
-                        .zip(chain.configurations.windows(2))
-                    {
-                        let kept = best
-                            .configurations
-                            .iter()
-                            .position(|q| *q == w[0])
-                            .filter(|&i| best.configurations.get(i + 1) == Some(&w[1]));
-                        if let Some(i) = kept {
-                            m.stage = best.motions[i].stage;
-                        }
-                    }
-                    chain
+                let next = match (&mut cached, &mut stream) {
+                    (Some(c), _) => c.next(),
+                    (None, Some(s)) => s.next(),
+                    (None, None) => None,
+                };
+                let Some(class) = next else { break };
+                classes.push(class);
+                let class = &classes[k];
+                let (chain, attempt) =
+                    self.follow_certified(robot, checker, start, k, class, &mut *rng);
+                plan.attempts.push(ClassAttempt {
+                    finished_after: t0.elapsed(),
+                    ..attempt
                 });
-                (chain, Stage::Fallback)
+                if plan.attempts.last().is_some_and(|a| a.failure.is_none()) {
+                    solved = Some(chain);
+                    break;
+                }
+                if chain.configurations.len() > best.configurations.len() {
+                    best = chain;
+                }
             }
-        }
-    
+            plan.classes_found = classes.len();
+            plan.gpp_expansions = stream.as_ref().map_or(0, |s| s.expansions());
+            match solved {
+                Some(chain) => {
+                    let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
+                        Stage::Repair
+                    } else {
+                        Stage::Lmp
+                    };
+                    plan.class_index = plan.attempts.last().map(|a| a.class_index);
+                    if let Some(k) = plan.class_index {
+                        class_path = classes[k].path.clone();
+                    }
+                    (Some(chain), stage)
+                }
+                None if cfg.prove_before_fallback
+                    && proof
+                        .get_or_init(|| self.proof(robot, query, start, start_is_a_point))
+                        .is_some() =>
+                {
+                    // No motion exists: the fallback would spend its
+                    // whole budget for nothing.
+                    (None, Stage::Fallback)
+                }
+                None => {
+                    // The fallback grows from every configuration reached.
+                    // Guided by the first class's path, except for long
+                    // arms: on the 30-link corridor (10 s, seeds 5 to
+                    // 14) the guided search solved 2 of 10 seeds, the
+                    // unguided one 9 (docs/performance.md).
+                    let guide = classes
+                        .first()
+                        .filter(|_| robot.dof() < LONG_ARM_LINKS)
+                        .map(|c| c.path.as_slice());
+                    let out = rrt_connect(
+                        robot,
+                        checker,
+                        &best.configurations,
+                        &best
+                            .motions
+                            .iter()
+                            .map(|m| m.certificate)
+                            .collect::<Vec<_>>(),
+                        other_starts.take(),
+                        &mut *sample_goal,
+                        guide,
+                        &cfg.rrt,
+                        deadline,
+                        &mut *rng,
+                    );
+                    let chain = certified_chain(out, Stage::Fallback).map(|mut chain| {
+                        // Motions kept from the classes keep their stage.
+                        for (m, w) in chain
+                            .motions
+                            .iter_mut()
+                            .zip(chain.configurations.windows(2))
+                        {
+                            let kept = best
+                                .configurations
+                                .iter()
+                                .position(|q| *q == w[0])
+                                .filter(|&i| best.configurations.get(i + 1) == Some(&w[1]));
+                            if let Some(i) = kept {
+                                m.stage = best.motions[i].stage;
+                            }
+                        }
+                        chain
+                    });
+                    (chain, Stage::Fallback)
+                }
+            }
         };
         Ok(Found {
             chain,

@@ -85,24 +85,14 @@ mod rrt_connect;
 
 pub use geometry::{Point, Polygon, PolygonError, Workspace};
 
-pub use validity::{
-    self, Collision, CollisionChecker, CollisionOptions, MotionCertificate, MotionValidator,
-    certify_motion,
-};
+pub use context::PlanningContext;
 pub use cspace::ik::CcdConfig;
 pub use cspace::rrt::RrtConfig;
+pub use engine::{PreparedQuery, StartIk};
 pub use gpp::{
     ClassSearch, ClassStream, GlobalPlanner, GppConfig, GppError, PathClass, Search, SearchStop,
 };
-pub use context::PlanningContext;
-pub use engine::{PreparedQuery, StartIk};
 pub use hgpp::{Hgpp, HgppConfig};
-pub use paper::{Paper, PaperConfig, Policy};
-pub use planners::{
-    Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, REGISTRY, Start,
-    Stop, UnknownPlanner, parse_planner_name, planner_entry, registry,
-};
-pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use infeasibility::{
     Cell, CellMap, DEFAULT_GRID, InfeasibilityProof, cell_map, prove_infeasible,
 };
@@ -110,8 +100,18 @@ pub use lmp::{
     DEFAULT_BASE_MUTATION, DEFAULT_DISTAL_MUTATION, DEFAULT_MUTATION_SIGMA, IkProblem, LmpConfig,
     LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,
 };
+pub use paper::{Paper, PaperConfig, Policy};
 pub use plan::{ClassAttempt, Motion, Outcome, Plan, PlanFailure, Stage};
+pub use planners::{
+    Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, REGISTRY, Start,
+    Stop, UnknownPlanner, parse_planner_name, planner_entry, registry,
+};
+pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use scene::{
     self, MAX_COORDINATE, MAX_SCENE_BYTES, PointProblem, Position, Query, Robot, RobotError, Scene,
     SceneError, SceneProblem, SourceMap, read_input_text,
+};
+pub use validity::{
+    self, Collision, CollisionChecker, CollisionOptions, MotionCertificate, MotionValidator,
+    certify_motion,
 };

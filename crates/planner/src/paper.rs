@@ -152,8 +152,8 @@ pub(crate) const ENTRY: PlannerEntry = PlannerEntry {
         workspace_guided: true,
     },
     make: |ctx, robot, options| {
-        let config = PaperConfig::for_robot(ctx.scene(), robot, Policy::AllClasses)
-            .with_options(options);
+        let config =
+            PaperConfig::for_robot(ctx.scene(), robot, Policy::AllClasses).with_options(options);
         Box::new(Paper::new(ctx.clone(), config))
     },
 };
@@ -162,6 +162,13 @@ impl Paper {
     /// The paper's planner on `ctx` with `config`.
     pub fn new(ctx: PlanningContext, config: PaperConfig) -> Self {
         Paper { ctx, config }
+    }
+
+    /// The paper's planner for `scene`'s own arm with `policy`, on a new
+    /// context of `scene`.
+    pub fn for_scene(scene: &Scene, policy: Policy) -> Result<Self, crate::GppError> {
+        let config = PaperConfig::for_robot(scene, scene.robot(), policy);
+        Ok(Paper::new(PlanningContext::new(scene.clone())?, config))
     }
 
     /// Its configuration.
@@ -198,7 +205,13 @@ impl Paper {
         runs: usize,
         rng: &mut R,
     ) -> StartIk {
-        self.engine(robot, None).solve_start(robot, point, runs, rng)
+        self.engine(robot, None)
+            .solve_start(robot, point, runs, rng)
+    }
+
+    /// Checks a query for `robot` as the planner does before it plans.
+    pub fn check_query(&self, robot: &Robot, query: &Query) -> Result<(), QueryError> {
+        self.engine(robot, None).check_query(robot, query)
     }
 
     /// Checks `query`, solves its start (from the plan's start stream, up to
@@ -242,7 +255,9 @@ impl Planner for Paper {
 
     fn plan(&self, problem: &Problem, stop: &Stop, seed: u64) -> Result<Plan, QueryError> {
         let Start::Point(start) = problem.start else {
-            return Err(QueryError::StartConfigurationNotAccepted { planner: ENTRY.name });
+            return Err(QueryError::StartConfigurationNotAccepted {
+                planner: ENTRY.name,
+            });
         };
         let query = Query {
             start,
@@ -255,7 +270,12 @@ impl Planner for Paper {
 
 impl Engine<'_> {
     /// The paper's pipeline.
-    pub(crate) fn plan_paper(&self, robot: &Robot, query: &Query, seed: u64) -> Result<Plan, QueryError> {
+    pub(crate) fn plan_paper(
+        &self,
+        robot: &Robot,
+        query: &Query,
+        seed: u64,
+    ) -> Result<Plan, QueryError> {
         let t0 = Instant::now();
         let deadline = self.config.deadline;
         let prepared = self.prepare_within(robot, query, seed, deadline)?;

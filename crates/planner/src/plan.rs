@@ -4,9 +4,9 @@ use std::time::Duration;
 
 use geometry::Point;
 
-use validity::MotionCertificate;
 use crate::lmp::LmpFailure;
 use scene::Query;
+use validity::MotionCertificate;
 
 /// Which stage of a planner produced a motion, or solved a plan.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -329,8 +329,8 @@ impl Plan {
         step: f64,
     ) {
         self.joint_variation = crate::lmp::mean_joint_variation(&self.configurations);
-        self.continuous_valid =
-            self.solved() && crate::lmp::continuous_valid(robot, checker, &self.configurations, step);
+        self.continuous_valid = self.solved()
+            && crate::lmp::continuous_valid(robot, checker, &self.configurations, step);
     }
 
     /// Takes the configurations, trace and path of a run as the plan's own.

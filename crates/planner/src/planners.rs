@@ -219,6 +219,13 @@ pub trait Planner: Send + Sync + std::fmt::Debug {
     /// or `stop` says so. The same seed gives the same plan (a deadline may
     /// cut a search short; what it finds before is the same).
     fn plan(&self, problem: &Problem, stop: &Stop, seed: u64) -> Result<Plan, QueryError>;
+
+    /// [`plan`](Self::plan) from the end-effector point `query.start` of
+    /// `robot` to `query.goal`, without a deadline.
+    fn plan_query(&self, robot: &Robot, query: &Query, seed: u64) -> Result<Plan, QueryError> {
+        let problem = Problem::from_query(robot.clone(), *query);
+        self.plan(&problem, &Stop::never(), seed)
+    }
 }
 
 /// The knobs a user sets by name (the command line's flags), which each
@@ -255,7 +262,17 @@ pub struct PlannerEntry {
     pub specs: PlannerSpecs,
     /// The planner for arms like `robot` (joint count, length) on `ctx`,
     /// configured by default and then by `options`.
-    pub make: fn(ctx: &PlanningContext, robot: &Robot, options: &PlannerOptions) -> Box<dyn Planner>,
+    pub make:
+        fn(ctx: &PlanningContext, robot: &Robot, options: &PlannerOptions) -> Box<dyn Planner>,
+}
+
+impl PlannerEntry {
+    /// The planner for `scene`'s own arm, with default options, on a new
+    /// context of `scene` (its global planner built now).
+    pub fn for_scene(&self, scene: &scene::Scene) -> Result<Box<dyn Planner>, GppError> {
+        let ctx = PlanningContext::new(scene.clone())?;
+        Ok((self.make)(&ctx, scene.robot(), &PlannerOptions::default()))
+    }
 }
 
 /// Every planner, the default first.

@@ -15,7 +15,9 @@ use crate::gpp::GppConfig;
 use crate::lmp::LmpConfig;
 use crate::paper::Policy;
 use crate::plan::{Plan, Stage};
-use crate::planners::{Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, Stop};
+use crate::planners::{
+    Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, Stop,
+};
 
 /// RRT-Connect's parameters.
 #[derive(Clone, Debug, PartialEq)]

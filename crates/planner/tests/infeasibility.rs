@@ -171,7 +171,7 @@ fn attempts_no_proof_round_a_non_convex_obstacle() {
 /// the proof either way.
 #[test]
 fn proving_before_the_fallback_changes_no_outcome() {
-    use planner::{PlanFailure, Planner, PlannerConfig, PlannerKind};
+    use planner::{Hgpp, HgppConfig, PlanFailure, Planner, PlanningContext};
     let slot = slot();
     let paper = Scene::load(fixtures::scene_file("narrow-passage")).unwrap();
     for (scene, query) in [
@@ -194,26 +194,28 @@ fn proving_before_the_fallback_changes_no_outcome() {
         let plans: Vec<_> = [false, true]
             .into_iter()
             .map(|first| {
-                let mut config = PlannerConfig::for_kind(scene, PlannerKind::Hgpp);
+                let mut config = HgppConfig::for_robot(scene, scene.robot());
                 config.prove_before_fallback = first;
-                let planner = Planner::new(scene, config).unwrap();
-                planner.plan(scene.robot(), &query, 3).unwrap()
+                let ctx = PlanningContext::new((*scene).clone()).unwrap();
+                Hgpp::new(ctx, config)
+                    .plan_query(scene.robot(), &query, 3)
+                    .unwrap()
             })
             .collect();
-        assert_eq!(plans[0].solved, plans[1].solved, "{}", scene.name());
+        assert_eq!(plans[0].solved(), plans[1].solved(), "{}", scene.name());
         assert_eq!(
             plans[0].configurations,
             plans[1].configurations,
             "{}",
             scene.name()
         );
-        if !plans[0].solved {
+        if !plans[0].solved() {
             assert!(
                 plans
                     .iter()
-                    .all(|p| matches!(p.failure, Some(PlanFailure::Infeasible { .. }))),
+                    .all(|p| matches!(p.failure(), Some(PlanFailure::Infeasible { .. }))),
                 "{:?}",
-                plans[0].failure
+                plans[0].failure()
             );
         }
     }
@@ -283,8 +285,7 @@ fn regression_a_proof_at_the_planners_loosest_tolerance_keeps_its_goal_configura
     let checker = CollisionChecker::for_robot(&scene, &robot, CollisionOptions::default());
     assert!(!checker.collides(&robot.joint_points(&q)));
     // The tolerance hgpp proves at for this arm.
-    let loosest = planner::PlannerConfig::for_robot(&scene, &robot, planner::PlannerKind::Hgpp)
-        .reach_tolerance();
+    let loosest = planner::HgppConfig::for_robot(&scene, &robot).reach_tolerance();
     assert!((robot.end_effector(&q) - goal).norm() < loosest);
     let query = Query {
         start: robot.end_effector(&q),

@@ -4,7 +4,7 @@
 
 use std::time::Duration;
 
-use planner::{Plan, Planner, PlannerConfig, Policy, Query, Scene};
+use planner::{Paper, PaperConfig, Plan, Planner, PlanningContext, Policy, Query, Scene};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -24,7 +24,7 @@ fn untimed(mut plan: Plan) -> Plan {
 
 /// `count` queries from bases on a fixed random stream, each accepted by the
 /// planner's own query check.
-fn queries(planner: &Planner<'_>, count: usize, seed: u64) -> Vec<(planner::Robot, Query)> {
+fn queries(planner: &Paper, count: usize, seed: u64) -> Vec<(planner::Robot, Query)> {
     let scene = planner.scene();
     let ws = scene.workspace();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -52,16 +52,17 @@ fn queries(planner: &Planner<'_>, count: usize, seed: u64) -> Vec<(planner::Robo
 fn shortest_only_read_off_all_classes_equals_a_separate_run() {
     for (name, class_attempts) in [("large-obstacle", 1), ("narrow-passage", 2)] {
         let s = scene(name);
-        let mut config = PlannerConfig::paper(&s, Policy::AllClasses);
+        let mut config = PaperConfig::for_robot(&s, s.robot(), Policy::AllClasses);
         config.class_attempts = class_attempts;
-        let all = Planner::new(&s, config.clone()).unwrap();
+        let ctx = PlanningContext::new(s.clone()).unwrap();
+        let all = Paper::new(ctx.clone(), config.clone());
         config.policy = Policy::ShortestOnly;
-        let shortest = Planner::new(&s, config).unwrap();
+        let shortest = Paper::new(ctx, config);
         let (mut derived_failures, mut later_class_tried) = (0, 0);
         for (i, (robot, query)) in queries(&all, 10, 7).iter().enumerate() {
             let seed = 100 + i as u64;
-            let plan = all.plan(robot, query, seed).unwrap();
-            let direct = shortest.plan(robot, query, seed).unwrap();
+            let plan = all.plan_query(robot, query, seed).unwrap();
+            let direct = shortest.plan_query(robot, query, seed).unwrap();
             let derived = plan.shortest_only();
             assert_eq!(
                 untimed(derived.clone()),
@@ -71,8 +72,8 @@ fn shortest_only_read_off_all_classes_equals_a_separate_run() {
             // The derived plan of a ShortestOnly plan is the plan itself.
             assert_eq!(untimed(direct.shortest_only()), untimed(direct.clone()));
             // AllClasses solves whatever ShortestOnly solves.
-            assert!(!direct.solved || plan.solved, "{name} query {i}");
-            derived_failures += usize::from(!direct.solved);
+            assert!(!direct.solved() || plan.solved(), "{name} query {i}");
+            derived_failures += usize::from(!direct.solved());
             later_class_tried += usize::from(plan.attempts.iter().any(|a| a.class_index > 0));
         }
         // The comparison covered the interesting case: class 0 failed and
@@ -88,10 +89,10 @@ fn shortest_only_read_off_all_classes_equals_a_separate_run() {
 #[test]
 fn following_the_shortest_class_of_a_prepared_query_repeats_the_plans_first_attempt() {
     let s = scene("narrow-passage");
-    let config = PlannerConfig::paper(&s, Policy::ShortestOnly);
-    let planner = Planner::new(&s, config.clone()).unwrap();
+    let planner = Paper::for_scene(&s, Policy::ShortestOnly).unwrap();
+    let config = planner.config().clone();
     let q = s.query().unwrap();
-    let plan = planner.plan(s.robot(), &q, 3).unwrap();
+    let plan = planner.plan_query(s.robot(), &q, 3).unwrap();
     let prepared = planner.prepare(s.robot(), &q, 3).unwrap();
     assert!(prepared.start.reached);
     let run = planner.follow_class(&prepared, 0, &config.lmp).unwrap();

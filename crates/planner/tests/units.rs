@@ -2,7 +2,7 @@
 //! link length times one factor) plans the same, with the same seed.
 
 use geometry::{Point, Polygon, Workspace};
-use planner::{Planner, PlannerConfig, PlannerKind, Query, Robot, Scene};
+use planner::{Query, Robot, Scene};
 
 /// `scene` with every length multiplied by `factor`.
 fn scaled(scene: &Scene, factor: f64) -> Scene {
@@ -35,18 +35,21 @@ fn scaled(scene: &Scene, factor: f64) -> Scene {
 
 /// What a plan came to: solved, the stage, the configurations, and each
 /// configuration's end effector in units of the arm's reach.
-fn outcome(scene: &Scene, kind: PlannerKind, seed: u64) -> (bool, Option<&'static str>, usize) {
-    let planner = Planner::new(scene, PlannerConfig::for_kind(scene, kind)).unwrap();
-    let plan = planner
-        .plan(scene.robot(), &scene.query().unwrap(), seed)
+fn outcome(scene: &Scene, kind: &str, seed: u64) -> (bool, Option<&'static str>, usize) {
+    let planner = planner::planner_entry(kind)
+        .unwrap()
+        .for_scene(scene)
         .unwrap();
-    if plan.solved {
+    let plan = planner
+        .plan_query(scene.robot(), &scene.query().unwrap(), seed)
+        .unwrap();
+    if plan.solved() {
         // Every solved plan re-checked in its own scene's units: it ends
         // within the goal tolerance, a fraction of the reach (the CCD's for
         // the certified planners, the paper's 0.1 of 48 for the paper's).
         let reach = scene.robot().reach();
         let tolerance = match kind {
-            PlannerKind::Paper => planner::PAPER_GOAL_TOLERANCE / 48.0,
+            "paper" => planner::PAPER_GOAL_TOLERANCE / 48.0,
             _ => 1e-4,
         };
         let tip = scene
@@ -55,8 +58,8 @@ fn outcome(scene: &Scene, kind: PlannerKind, seed: u64) -> (bool, Option<&'stati
         assert!((tip - scene.query().unwrap().goal).norm() < tolerance * reach);
     }
     (
-        plan.solved,
-        plan.stage.map(|s| s.name()),
+        plan.solved(),
+        plan.stage().map(|s| s.name()),
         plan.configurations.len(),
     )
 }
@@ -65,11 +68,7 @@ fn outcome(scene: &Scene, kind: PlannerKind, seed: u64) -> (bool, Option<&'stati
 fn scaling_a_scene_by_any_factor_in_a_hundredth_to_a_hundred_plans_the_same() {
     for name in ["narrow-passage", "large-obstacle"] {
         let scene = Scene::load(fixtures::scene_file(name)).unwrap();
-        for kind in [
-            PlannerKind::Hgpp,
-            PlannerKind::RrtConnect,
-            PlannerKind::Paper,
-        ] {
+        for kind in ["hgpp", "rrt-connect", "paper"] {
             for seed in [1, 2, 3] {
                 let reference = outcome(&scene, kind, seed);
                 for factor in [0.01, 0.1, 10.0, 100.0] {

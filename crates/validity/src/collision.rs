@@ -178,7 +178,11 @@ impl<'a> CollisionChecker<'a> {
             return None;
         }
         for (link, w) in points.windows(2).enumerate() {
-            let r = if self.thin { 0.0 } else { self.link_radius(link) };
+            let r = if self.thin {
+                0.0
+            } else {
+                self.link_radius(link)
+            };
             let ends = if self.thin { &w[1..] } else { w };
             if ends.iter().any(|p| self.near_wall(*p, r)) {
                 return Some(Collision::Wall { link });
@@ -207,7 +211,10 @@ impl<'a> CollisionChecker<'a> {
                     geometry::segment_distance(&a, &b) <= self.link_radius(i) + self.link_radius(j)
                 };
                 if touch {
-                    return Some(Collision::Links { first: i, second: j });
+                    return Some(Collision::Links {
+                        first: i,
+                        second: j,
+                    });
                 }
             }
         }

@@ -33,4 +33,6 @@ mod validator;
 pub use certify::{MAX_STEPS, MIN_STEP, MotionCertificate, certify_motion};
 pub use collision::{Collision, CollisionChecker, CollisionOptions};
 pub use motion::{continuous_valid, mean_joint_variation, motion_is_free};
-pub use validator::{Certificate, MotionCheck, MotionValidator, Sampled, SweptRegion, swept_vertex};
+pub use validator::{
+    Certificate, MotionCheck, MotionValidator, Sampled, SweptRegion, swept_vertex,
+};

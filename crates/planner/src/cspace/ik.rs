@@ -11,9 +11,9 @@
 use geometry::Point;
 use rand::{Rng, RngExt};
 
-use validity::CollisionChecker;
 use scene::Robot;
 use scene::wrap;
+use validity::CollisionChecker;
 
 /// Parameters of the CCD solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -470,9 +470,9 @@ pub fn random_angle<R: Rng + ?Sized>(rng: &mut R) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use validity::CollisionOptions;
     use rand::SeedableRng;
     use scene::Scene;
+    use validity::CollisionOptions;
 
     #[test]
     fn ccd_reaches_points_inside_the_reach_of_a_redundant_arm() {

@@ -20,10 +20,10 @@ use rand::{Rng, RngExt};
 use super::ik::{CcdConfig, ccd, random_configuration};
 use super::metric::{distance, step};
 use super::path::{cumulative_lengths, point_at};
-use validity::{MotionCertificate, certify_motion};
-use validity::CollisionChecker;
 use scene::Robot;
 use scene::wrap;
+use validity::CollisionChecker;
+use validity::{MotionCertificate, certify_motion};
 
 const RANGE_FACTOR: f64 = 0.1;
 /// Goal samples to try while the goal tree is still empty.

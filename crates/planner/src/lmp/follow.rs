@@ -8,9 +8,9 @@ use rand::Rng;
 
 use super::LmpConfig;
 use super::ik::{IkProblem, IkSolution, solve_ik};
-use validity::motion_is_free;
-use validity::CollisionChecker;
 use scene::{Robot, Scene};
+use validity::CollisionChecker;
+use validity::motion_is_free;
 
 /// Points spaced equally along `path`, at most `spacing` apart, ending at the
 /// path's last point; the first point (the start) is not included.

@@ -6,8 +6,8 @@ use geometry::Point;
 use rand::Rng;
 
 use super::{LmpConfig, PAPER_GOAL_TOLERANCE};
-use validity::CollisionChecker;
 use scene::Robot;
+use validity::CollisionChecker;
 
 /// The inverse-kinematics objective for one goal: `F = f_collision · D_s`,
 /// with `f_collision` 1 for a free configuration and `V_max` otherwise, and
@@ -215,11 +215,11 @@ pub fn solve_ik<R: Rng + ?Sized>(
 #[cfg(test)]
 mod fitness_tests {
     use super::*;
-    use validity::CollisionOptions;
     use crate::lmp::PAPER_V_MAX;
     use geometry::{Polygon, Workspace, pt};
     use rand::SeedableRng;
     use scene::Scene;
+    use validity::CollisionOptions;
 
     /// Pins the bug where a colliding arm within 1e-4 of the goal scored
     /// below the GA's target (1000 · D_s < 0.1) and `solve_ik` restarted the

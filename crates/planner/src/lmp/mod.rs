@@ -23,14 +23,12 @@ pub use ik::IkProblem;
 
 pub(crate) use follow::{follow_path, intermediate_goals};
 pub(crate) use ik::solve_ik;
-#[cfg(test)]
-pub(crate) use validity::motion_is_free;
 pub(crate) use validity::{continuous_valid, mean_joint_variation};
 
 use ga::GaConfig;
 
-use validity::CollisionOptions;
 use scene::{Robot, Scene};
+use validity::CollisionOptions;
 
 /// The paper's collision penalty `V_max`.
 pub const PAPER_V_MAX: f64 = 1000.0;
