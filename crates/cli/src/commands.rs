@@ -279,7 +279,9 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     Ok(if plan.solved() { 0 } else { EXIT_NOT_SOLVED })
 }
 
-/// The plan as one JSON object (see the README for the fields).
+/// The plan as one JSON object (see the README for the fields): the plan's
+/// own serialization ([`Plan`] implements `Serialize`), with the scene's
+/// name, the seed, the planner and the policy, which the plan does not know.
 pub(crate) fn plan_json(
     scene: &Scene,
     plan: &Plan,
@@ -287,50 +289,12 @@ pub(crate) fn plan_json(
     planner: &str,
     policy: Policy,
 ) -> Value {
-    json!({
-        "scene": scene.name(),
-        "seed": seed,
-        "planner": planner,
-        "policy": policy.name(),
-        "solved": plan.solved(),
-        "stage": plan.stage().map(|s| s.name()),
-        "certified": plan.certified(),
-        "interpolation": "straight in joint space, each joint the shorter way round",
-        "motions": plan.motions.iter().map(|m| json!({
-            "certified": m.certificate.certified,
-            "min_clearance": m.certificate.min_clearance,
-            "steps": m.certificate.steps,
-            "stage": m.stage.name(),
-        })).collect::<Vec<_>>(),
-        "base": xy(plan.base),
-        "start": xy(plan.query.start),
-        "goal": xy(plan.query.goal),
-        "configurations": plan.configurations,
-        "end_effector": plan.end_effector.iter().map(|p| xy(*p)).collect::<Vec<_>>(),
-        "path": plan.path.iter().map(|p| xy(*p)).collect::<Vec<_>>(),
-        "class_index": plan.class_index,
-        "classes_found": plan.classes_found,
-        "classes_tried": plan.classes_tried(),
-        "attempts": plan.attempts.iter().map(|a| json!({
-            "class_index": a.class_index,
-            "attempt": a.attempt,
-            "length": a.length,
-            "signature": a.signature,
-            "goals": a.goals,
-            "goals_reached": a.goals_reached,
-            "failure": a.failure.as_ref().map(|f| f.to_string()),
-            "failure_kind": a.failure.as_ref().map(|f| f.kind()),
-            "finished_after_ms": a.finished_after.as_secs_f64() * 1e3,
-        })).collect::<Vec<_>>(),
-        "failure": plan.failure().as_ref().map(|f| f.to_string()),
-        "failure_kind": plan.failure().as_ref().map(|f| f.kind()),
-        "time_ms": plan.time.as_secs_f64() * 1e3,
-        "generations": plan.total_generations(),
-        "generations_per_goal": plan.generations_per_goal,
-        "evaluations": plan.evaluations,
-        "joint_variation": plan.joint_variation,
-        "continuous_valid": plan.continuous_valid,
-    })
+    let mut value = serde_json::to_value(plan).expect("a plan serializes to JSON");
+    value["scene"] = json!(scene.name());
+    value["seed"] = json!(seed);
+    value["planner"] = json!(planner);
+    value["policy"] = json!(policy.name());
+    value
 }
 
 fn print_plan(plan: &Plan, io: &mut Io<'_>) -> Result<()> {

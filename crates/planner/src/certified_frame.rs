@@ -300,7 +300,7 @@ impl Engine<'_> {
         let mut plan = Plan::new(robot.base(), *query);
         let start_is_a_point = start.is_none();
         // Out of time already (building the global planner took it all).
-        if deadline.is_some_and(|d| Instant::now() > d) {
+        if cfg.stop.expired() {
             plan.fail(PlanFailure::TimeLimit);
             plan.time = t0.elapsed();
             return Ok(plan);
@@ -377,7 +377,7 @@ impl Engine<'_> {
                 plan.solve(stage);
             }
             None => {
-                plan.fail(if deadline.is_some_and(|d| Instant::now() > d) {
+                plan.fail(if cfg.stop.expired() {
                     PlanFailure::TimeLimit
                 } else if let Some(proof) = planner
                     .proves_infeasibility

@@ -26,7 +26,7 @@ use crate::planners::QueryError;
 
 /// The parameters the stages read, filled by each planner from its own
 /// configuration (parameters a planner does not use keep the paper's values).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub(crate) struct Settings {
     /// Which classes to try (the paper's planner).
     pub(crate) policy: Policy,
@@ -58,6 +58,9 @@ pub(crate) struct Settings {
     /// When the query must stop: checked before each class attempt and by
     /// the searches ([`crate::Stop::deadline`]).
     pub(crate) deadline: Option<Instant>,
+    /// The whole stop condition (the deadline and a cancellation flag),
+    /// looked at where a planner moves from one stage to the next.
+    pub(crate) stop: crate::planners::Stop,
     /// The c-space search (the RRT-Connect planner, hgpp's repair and fallback).
     pub(crate) rrt: RrtConfig,
     /// The CCD inverse kinematics (hgpp's and RRT-Connect's).
@@ -87,6 +90,7 @@ impl Settings {
             start_sigma: 0.4,
             max_classes: None,
             deadline: None,
+            stop: crate::planners::Stop::never(),
             rrt: RrtConfig::default(),
             ccd: CcdConfig::for_arm(robot.reach()),
             repair_depth: 3,

@@ -12,8 +12,6 @@
 //! configuration the classes reached, toward goal configurations sampled by
 //! IK, with samples pulled along the shortest class's workspace path.
 
-use std::time::Instant;
-
 use rand::Rng;
 use scene::{Robot, Scene};
 use validity::{CollisionChecker, certify_motion};
@@ -106,7 +104,7 @@ impl HgppConfig {
         self.ccd.tolerance.max(self.lmp.goal_tolerance)
     }
 
-    fn settings(&self, scene: &Scene, robot: &Robot, deadline: Option<Instant>) -> Settings {
+    fn settings(&self, scene: &Scene, robot: &Robot, stop: &Stop) -> Settings {
         Settings {
             gpp: self.gpp,
             lmp: self.lmp.clone(),
@@ -116,7 +114,8 @@ impl HgppConfig {
             max_classes: self.max_classes,
             repair_depth: self.repair_depth,
             prove_before_fallback: self.prove_before_fallback,
-            deadline,
+            deadline: stop.deadline(),
+            stop: stop.clone(),
             ..Settings::paper_for(scene, robot, Policy::AllClasses)
         }
     }
@@ -188,8 +187,7 @@ impl Planner for Hgpp {
         let robot = &problem.robot;
         let engine = Engine::new(
             &self.ctx,
-            self.config
-                .settings(self.ctx.scene(), robot, stop.deadline()),
+            self.config.settings(self.ctx.scene(), robot, stop),
         );
         engine.plan_certified_problem(problem, seed, HGPP)
     }
@@ -233,7 +231,7 @@ impl Engine<'_> {
             let mut solved = None;
             let mut classes: Vec<PathClass> = Vec::new();
             for k in 0..tries {
-                if deadline.is_some_and(|d| Instant::now() > d) {
+                if cfg.stop.expired() {
                     break;
                 }
                 let next = match (&mut cached, &mut stream) {
@@ -273,6 +271,9 @@ impl Engine<'_> {
                     }
                     (Some(chain), stage)
                 }
+                // Cancelled: no fallback (a deadline the fallback's search
+                // watches itself).
+                None if cfg.stop.cancelled() => (None, Stage::Fallback),
                 None if cfg.prove_before_fallback
                     && proof
                         .get_or_init(|| self.proof(robot, query, start, start_is_a_point))

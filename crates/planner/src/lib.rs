@@ -1,53 +1,58 @@
-//! The hierarchical planner of hgpp, and the scene it plans in.
+//! The planners of hgpp behind one interface (OMPL's `Planner::solve`).
 //!
-//! A [`Scene`] (workspace, obstacles, robot, optional query) is loaded from
-//! RON or built with [`Scene::new`], and is valid by construction. The
-//! planner proper is layered as in the paper: a global path planner finds
-//! end-effector paths in the workspace, one per homotopy class, and a local
-//! motion planner follows them with a genetic inverse kinematics solver.
-//! This crate is the only one that knows about all of them; the evaluation
-//! library, the `hgpp` binary and the `xtask` experiments sit on top of it
-//! and use only the surface listed below.
+//! A [`PlanningContext`] owns a [`Scene`] and its global planner (MAKLINK
+//! free links, the midpoint graph, homotopy cuts: built once), and is shared
+//! by every planner of that scene, like OMPL's SpaceInformation. A
+//! [`Planner`] owns a context and its own configuration, so it is `'static`
+//! and `Send + Sync`: a service or a Python object can hold one. It plans a
+//! [`Problem`] (an arm, a start point or configuration, a goal) under a
+//! [`Stop`] condition (deadline, cancellation) with a seed, and returns a
+//! [`Plan`] whose [`Outcome`] is one value, or a [`QueryError`] for a
+//! problem it refuses. The [`registry`] lists the planners by name (`hgpp`,
+//! the default; `paper`, the reproduction; `rrt-connect`, the baseline),
+//! and feeds the command line, the xtask and the evaluation runners; adding
+//! a planner is one file and one registry line (docs/ARCHITECTURE.md).
 //!
-//! This crate depends on `geometry`, `maklink`, `homotopy` and `ga`; nothing of
-//! ours depends on it except the drawing crate, the evaluation library, the
-//! binary, the xtask and the tests. It draws nothing: its pictures are the
-//! `drawing` crate's.
+//! Depends on `geometry`, `scene`, `validity`, `maklink`, `homotopy` and
+//! `ga`; above it sit `drawing`, `evaluate`, the binary, the xtask and the
+//! tests. It reads no files, draws nothing, and prints nothing.
 //!
 //! ```
-//! use planner::{Planner, PlannerConfig, Policy, Scene};
+//! use planner::{Hgpp, Planner, Problem, Scene, Stop};
 //!
-//! let scene = Scene::load("../../scenes/large-obstacle.ron")?;
-//! let planner = Planner::new(&scene, PlannerConfig::paper(&scene, Policy::AllClasses))?;
-//! let plan = planner.plan(scene.robot(), &scene.query().unwrap(), 1)?;
-//! assert!(plan.solved);
-//! // The first configuration puts the end effector at the start.
-//! let tip = scene.robot().end_effector(&plan.configurations[0]);
-//! assert!((tip - scene.query().unwrap().start).norm() < 0.1);
+//! let scene = Scene::load("../../scenes/narrow-passage.ron")?;
+//! let hgpp = Hgpp::for_scene(&scene)?;
+//! // From the scene's start configuration to its goal, within a second.
+//! let start = scene.start_config().unwrap().to_vec();
+//! let goal = scene.query().unwrap().goal;
+//! let problem = Problem::from_configuration(scene.robot().clone(), start, goal);
+//! let plan = hgpp.plan(&problem, &Stop::after(std::time::Duration::from_secs(1)), 1)?;
+//! assert!(plan.certified());
+//! let tip = scene.robot().end_effector(plan.configurations.last().unwrap());
+//! assert!((tip - goal).norm() < 1e-3);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
 //! # The public surface
 //!
-//! Scenes
-//! - [`Scene`], [`Robot`], [`Query`]: the validated scene, the arm (with its
-//!   forward kinematics), an end-effector query.
-//! - [`SceneError`], [`SceneProblem`], [`Position`]: every problem of a scene
-//!   file, with its line and column; [`SourceMap`], the positions of a RON
-//!   text's values, for other RON files validated the same way.
-//! - [`MAX_COORDINATE`]: the largest workspace side accepted.
-//! - [`Point`], [`Polygon`], [`Workspace`]: the geometry types scenes are made of.
-//!
 //! Planning
-//! - [`Planner`], [`PlannerConfig`], [`Policy`]: the hierarchical planner of
-//!   one scene and its parameters; [`Planner::with_config`] and
-//!   [`Planner::share_classes`] let many arms share one global planner and
-//!   one class search per query.
-//! - [`Plan`], [`ClassAttempt`], [`PlanFailure`], [`QueryError`]: what a query
-//!   gave, what it tried, why it failed or was refused.
-//! - [`StartIk`], [`PreparedQuery`]: the start's inverse kinematics (the one
-//!   entry point, [`Planner::solve_start`]) and a query made ready for the
-//!   local planner ([`Planner::prepare`], [`Planner::follow_class`]).
+//! - [`Planner`], [`PlannerSpecs`], [`registry`], [`PlannerEntry`],
+//!   [`planner_entry`], [`parse_planner_name`], [`UnknownPlanner`],
+//!   [`PlannerOptions`]: the interface and the planners by name.
+//! - [`Hgpp`] and [`HgppConfig`], [`Paper`] and [`PaperConfig`] (with
+//!   [`Policy`]), [`RrtConnect`] and [`RrtConnectConfig`]: the planners.
+//! - [`PlanningContext`]: the scene and its global planner, shared;
+//!   [`PlanningContext::share_classes`] lets many arms share one class
+//!   search per query (the assembly search).
+//! - [`Problem`], [`Start`], [`Stop`], [`QueryError`]: what to plan, when to
+//!   stop, why a problem is refused.
+//! - [`Plan`], [`Outcome`], [`Stage`], [`Motion`], [`ClassAttempt`],
+//!   [`PlanFailure`]: what a query gave (serializes to the command line's
+//!   JSON with serde; [`INTERPOLATION`]).
+//! - [`StartIk`], [`PreparedQuery`]: the paper's start IK
+//!   ([`Paper::solve_start`], the trial protocol's reachability test) and a
+//!   query made ready for the local planner ([`Paper::prepare`],
+//!   [`Paper::follow_class`]).
 //!
 //! Proofs that no motion exists
 //! - [`prove_infeasible`], [`InfeasibilityProof`], [`DEFAULT_GRID`]: a cell
@@ -59,16 +64,14 @@
 //! - [`GlobalPlanner`], [`GppConfig`], [`Search`], [`ClassSearch`],
 //!   [`PathClass`], [`GppError`]: MAKLINK graph and homotopy classes.
 //! - [`LmpConfig`], [`MutationKind`], [`LmpRun`], [`LmpFailure`] and the
-//!   default constants: the local planner.
-//! - [`IkProblem`], [`CollisionChecker`], [`CollisionOptions`]: the GA's
-//!   objective and the collision model (public for benchmarks and tests of
-//!   the hot loop).
+//!   default constants: the local planner; [`CcdConfig`], [`RrtConfig`]:
+//!   the certified planners' inverse kinematics and c-space search.
+//! - [`IkProblem`]: the GA's objective (public for benchmarks of the hot loop).
 //!
-//! Angles
-//! - [`wrap`]: an angle wrapped into `[-π, π)`. Callers that take angles
-//!   from outside (a drawing of the arm in a given configuration) wrap them
-//!   before the forward kinematics, whose fast sine holds for moderate
-//!   angles only.
+//! Re-exported from below: [`scene`] (and [`Scene`], [`Robot`], [`Query`],
+//! [`SceneError`], ...), [`validity`] ([`CollisionChecker`],
+//! [`certify_motion`], [`MotionValidator`], [`Collision`]), and the
+//! geometry types [`Point`], [`Polygon`], [`Workspace`].
 
 mod certified_frame;
 mod context;
@@ -81,6 +84,7 @@ mod lmp;
 mod paper;
 mod plan;
 mod planners;
+mod report;
 mod rrt_connect;
 
 pub use geometry::{Point, Polygon, PolygonError, Workspace};
@@ -106,6 +110,7 @@ pub use planners::{
     Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, REGISTRY, Start,
     Stop, UnknownPlanner, parse_planner_name, planner_entry, registry,
 };
+pub use report::INTERPOLATION;
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use scene::{
     self, MAX_COORDINATE, MAX_SCENE_BYTES, PointProblem, Position, Query, Robot, RobotError, Scene,

@@ -98,7 +98,7 @@ impl PaperConfig {
     }
 
     /// The settings of the stages, with `deadline`.
-    fn settings(&self, scene: &Scene, robot: &Robot, deadline: Option<Instant>) -> Settings {
+    fn settings(&self, scene: &Scene, robot: &Robot, stop: &Stop) -> Settings {
         Settings {
             policy: self.policy,
             gpp: self.gpp,
@@ -107,7 +107,8 @@ impl PaperConfig {
             class_attempts: self.class_attempts,
             start_sigma: self.start_sigma,
             max_classes: self.max_classes,
-            deadline,
+            deadline: stop.deadline(),
+            stop: stop.clone(),
             ..Settings::paper_for(scene, robot, self.policy)
         }
     }
@@ -186,10 +187,10 @@ impl Paper {
         self.ctx.scene()
     }
 
-    fn engine(&self, robot: &Robot, deadline: Option<Instant>) -> Engine<'_> {
+    fn engine(&self, robot: &Robot, stop: &Stop) -> Engine<'_> {
         Engine::new(
             &self.ctx,
-            self.config.settings(self.ctx.scene(), robot, deadline),
+            self.config.settings(self.ctx.scene(), robot, stop),
         )
     }
 
@@ -205,13 +206,13 @@ impl Paper {
         runs: usize,
         rng: &mut R,
     ) -> StartIk {
-        self.engine(robot, None)
+        self.engine(robot, &Stop::never())
             .solve_start(robot, point, runs, rng)
     }
 
     /// Checks a query for `robot` as the planner does before it plans.
     pub fn check_query(&self, robot: &Robot, query: &Query) -> Result<(), QueryError> {
-        self.engine(robot, None).check_query(robot, query)
+        self.engine(robot, &Stop::never()).check_query(robot, query)
     }
 
     /// Checks `query`, solves its start (from the plan's start stream, up to
@@ -223,7 +224,8 @@ impl Paper {
         query: &Query,
         seed: u64,
     ) -> Result<PreparedQuery, QueryError> {
-        self.engine(robot, None).prepare(robot, query, seed)
+        self.engine(robot, &Stop::never())
+            .prepare(robot, query, seed)
     }
 
     /// Follows class `class` of a prepared query from its start, with the
@@ -235,7 +237,7 @@ impl Paper {
         class: usize,
         lmp: &LmpConfig,
     ) -> Option<LmpRun> {
-        self.engine(prepared.robot(), None)
+        self.engine(prepared.robot(), &Stop::never())
             .follow_class(prepared, class, lmp)
     }
 }
@@ -263,7 +265,7 @@ impl Planner for Paper {
             start,
             goal: problem.goal,
         };
-        self.engine(&problem.robot, stop.deadline())
+        self.engine(&problem.robot, stop)
             .plan_paper(&problem.robot, &query, seed)
     }
 }
@@ -326,7 +328,7 @@ impl Engine<'_> {
         .min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
         for (k, class) in classes.iter().enumerate().take(tries) {
             for attempt in 0..cfg.class_attempts.max(1) {
-                if cfg.deadline.is_some_and(|d| Instant::now() > d) {
+                if cfg.stop.expired() {
                     plan.fail(PlanFailure::TimeLimit);
                     return;
                 }

@@ -109,12 +109,16 @@ impl Stop {
         self.deadline
     }
 
-    /// Whether the planner must stop now: past the deadline, or cancelled.
-    pub fn expired(&self) -> bool {
+    /// Whether the cancellation flag is set.
+    pub fn cancelled(&self) -> bool {
         self.cancel
             .as_ref()
             .is_some_and(|c| c.load(Ordering::Relaxed))
-            || self.deadline.is_some_and(|d| Instant::now() > d)
+    }
+
+    /// Whether the planner must stop now: past the deadline, or cancelled.
+    pub fn expired(&self) -> bool {
+        self.cancelled() || self.deadline.is_some_and(|d| Instant::now() > d)
     }
 }
 

@@ -2,8 +2,6 @@
 //! the start configuration to IK-sampled goal configurations, with certified
 //! edges and shortcutting, unguided by the workspace.
 
-use std::time::Instant;
-
 use scene::{Robot, Scene};
 
 use crate::certified_frame::{CertifiedPlanner, Found, Search, certified_chain};
@@ -62,14 +60,15 @@ impl RrtConnectConfig {
         self
     }
 
-    fn settings(&self, scene: &Scene, robot: &Robot, deadline: Option<Instant>) -> Settings {
+    fn settings(&self, scene: &Scene, robot: &Robot, stop: &Stop) -> Settings {
         Settings {
             gpp: self.gpp,
             lmp: self.lmp.clone(),
             start_sigma: self.start_sigma,
             ccd: self.ccd,
             rrt: self.rrt.clone(),
-            deadline,
+            deadline: stop.deadline(),
+            stop: stop.clone(),
             ..Settings::paper_for(scene, robot, Policy::AllClasses)
         }
     }
@@ -133,8 +132,7 @@ impl Planner for RrtConnect {
     fn plan(&self, problem: &Problem, stop: &Stop, seed: u64) -> Result<Plan, QueryError> {
         let engine = Engine::new(
             &self.ctx,
-            self.config
-                .settings(self.ctx.scene(), &problem.robot, stop.deadline()),
+            self.config.settings(self.ctx.scene(), &problem.robot, stop),
         );
         engine.plan_certified_problem(problem, seed, RRT_CONNECT)
     }

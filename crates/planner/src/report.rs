@@ -1,0 +1,123 @@
+//! A plan as JSON (serde): the fields `hgpp plan --json` prints, so a
+//! library user gets the command line's output. The command adds only what
+//! the plan does not know: the scene's name, the seed, the planner's name
+//! and the policy. Serde stays at this edge: `Plan` itself holds plain
+//! values, and this view borrows them.
+
+use serde::Serialize as Derive;
+use serde::ser::{Serialize, Serializer};
+
+use crate::plan::{ClassAttempt, Motion, Plan};
+
+/// How a motion between two configurations is to be interpolated.
+pub const INTERPOLATION: &str = "straight in joint space, each joint the shorter way round";
+
+#[derive(Derive)]
+struct PlanView<'p> {
+    solved: bool,
+    stage: Option<&'static str>,
+    certified: bool,
+    interpolation: &'static str,
+    motions: Vec<MotionView>,
+    base: [f64; 2],
+    start: [f64; 2],
+    goal: [f64; 2],
+    configurations: &'p [Vec<f64>],
+    end_effector: Vec<[f64; 2]>,
+    path: Vec<[f64; 2]>,
+    class_index: Option<usize>,
+    classes_found: usize,
+    classes_tried: usize,
+    attempts: Vec<AttemptView<'p>>,
+    failure: Option<String>,
+    failure_kind: Option<&'static str>,
+    time_ms: f64,
+    generations: usize,
+    generations_per_goal: &'p [usize],
+    evaluations: u64,
+    joint_variation: &'p [f64],
+    continuous_valid: bool,
+}
+
+#[derive(Derive)]
+struct MotionView {
+    certified: bool,
+    min_clearance: f64,
+    steps: usize,
+    stage: &'static str,
+}
+
+#[derive(Derive)]
+struct AttemptView<'p> {
+    class_index: usize,
+    attempt: usize,
+    length: f64,
+    signature: &'p str,
+    goals: usize,
+    goals_reached: usize,
+    failure: Option<String>,
+    failure_kind: Option<&'static str>,
+    finished_after_ms: f64,
+}
+
+fn xy(p: geometry::Point) -> [f64; 2] {
+    [p.x, p.y]
+}
+
+impl MotionView {
+    fn of(m: &Motion) -> Self {
+        MotionView {
+            certified: m.certificate.certified,
+            min_clearance: m.certificate.min_clearance,
+            steps: m.certificate.steps,
+            stage: m.stage.name(),
+        }
+    }
+}
+
+impl<'p> AttemptView<'p> {
+    fn of(a: &'p ClassAttempt) -> Self {
+        AttemptView {
+            class_index: a.class_index,
+            attempt: a.attempt,
+            length: a.length,
+            signature: &a.signature,
+            goals: a.goals,
+            goals_reached: a.goals_reached,
+            failure: a.failure.as_ref().map(ToString::to_string),
+            failure_kind: a.failure.as_ref().map(|f| f.kind()),
+            finished_after_ms: a.finished_after.as_secs_f64() * 1e3,
+        }
+    }
+}
+
+impl Serialize for Plan {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        PlanView {
+            solved: self.solved(),
+            stage: self.stage().map(|s| s.name()),
+            certified: self.certified(),
+            interpolation: INTERPOLATION,
+            motions: self.motions.iter().map(MotionView::of).collect(),
+            base: xy(self.base),
+            start: xy(self.query.start),
+            goal: xy(self.query.goal),
+            configurations: &self.configurations,
+            end_effector: self.end_effector.iter().map(|p| xy(*p)).collect(),
+            path: self.path.iter().map(|p| xy(*p)).collect(),
+            class_index: self.class_index,
+            classes_found: self.classes_found,
+            classes_tried: self.classes_tried(),
+            attempts: self.attempts.iter().map(AttemptView::of).collect(),
+            failure: self.failure().map(ToString::to_string),
+            failure_kind: self.failure().map(|f| f.kind()),
+            time_ms: self.time.as_secs_f64() * 1e3,
+            generations: self.total_generations(),
+            generations_per_goal: &self.generations_per_goal,
+            evaluations: self.evaluations,
+            joint_variation: &self.joint_variation,
+            continuous_valid: self.continuous_valid,
+        }
+        .serialize(serializer)
+    }
+}
