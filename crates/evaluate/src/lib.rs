@@ -6,8 +6,10 @@
 //!   Trial `i` of seed `s` draws only from its own random stream.
 //! - [`run`]: any planner behind the [`Contender`] trait, run over trials in
 //!   parallel on the current rayon pool, giving one [`Record`] per planner
-//!   and trial; [`HierarchicalContender`] is hgpp's planner under both
-//!   policies. Records do not depend on the number of threads.
+//!   and trial; [`PlannerContender`] runs any planner through the
+//!   `planner::Planner` trait, [`HierarchicalContender`] the paper's
+//!   planner under both policies. Records do not depend on the number of
+//!   threads.
 //! - [`summary`]: solved counts, times and failure kinds per planner.
 //! - [`experiments`]: the paper's GA experiments (§III.B): the mutation-rate
 //!   sweep and population reuse against random initial populations.
@@ -30,12 +32,12 @@
 //!
 //! ```no_run
 //! use evaluate::{HierarchicalContender, TrialProtocol, run_trials, summary::Summary};
-//! use planner::{Planner, PlannerConfig, Policy, Scene};
+//! use planner::{Paper, Policy, Scene};
 //!
 //! let scene = Scene::load("scenes/narrow-passage.ron")?;
-//! let planner = Planner::new(&scene, PlannerConfig::paper(&scene, Policy::AllClasses))?;
+//! let planner = Paper::for_scene(&scene, Policy::AllClasses)?;
 //! let protocol = TrialProtocol::new(&planner, 1);
-//! let contender = HierarchicalContender::new(&planner);
+//! let contender = HierarchicalContender::new(&planner, None);
 //! let outcomes = run_trials(&protocol, &contender, 0..100, &|| {})?;
 //! let records: Vec<_> = outcomes.iter().flat_map(|o| &o.records).collect();
 //! let all = Summary::of("all", &records);
