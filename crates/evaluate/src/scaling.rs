@@ -46,7 +46,7 @@ impl Step {
 
 /// The random scene of `n` obstacles from `seed`, with its query.
 pub fn scaling_scene(n: usize, seed: u64) -> Result<Scene, SceneError> {
-    let (workspace, obstacles) = fixtures::jittered_grid(n, seed);
+    let (workspace, obstacles) = clutter::jittered_grid(n, seed);
     // The cells' gaps leave free corridors along x, y = 14.5 + 12 k (at
     // least 3 wide); the base stands where two cross, the start and the
     // goal two cells up and two cells right of it.
