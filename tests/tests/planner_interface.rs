@@ -121,26 +121,25 @@ fn a_plan_serializes_to_the_json_of_the_command_line() {
 fn a_colliding_start_configuration_names_the_link_and_the_obstacle() {
     let s = load("large-obstacle");
     let planner = Hgpp::for_scene(&s).unwrap();
-    // Straight along +x from the base (10, 4): the arm runs into obstacle 0.
-    let straight = vec![0.0; s.robot().dof()];
+    // Straight at 45° from the base (10, 4): link 1, from (15.7, 9.7) to
+    // (21.3, 15.3), enters obstacle 0 ([20, 40] × [12, 36]) at x = 20.
+    let mut diagonal = vec![0.0; s.robot().dof()];
+    diagonal[0] = std::f64::consts::FRAC_PI_4;
     let e = planner
         .plan(
-            &Problem::from_configuration(s.robot().clone(), straight, s.query().unwrap().goal),
+            &Problem::from_configuration(s.robot().clone(), diagonal, s.query().unwrap().goal),
             &Stop::never(),
             1,
         )
         .unwrap_err();
-    let QueryError::StartCollides(collision) = e else {
-        panic!("expected a colliding start, got {e}");
-    };
-    assert!(
-        matches!(
-            collision,
-            Collision::Obstacle { .. } | Collision::Wall { .. }
-        ),
-        "{collision}"
+    assert_eq!(
+        e,
+        QueryError::StartCollides(Collision::Obstacle {
+            link: 1,
+            obstacle: 0
+        })
     );
-    assert!(e.to_string().contains("link "), "{e}");
+    assert!(e.to_string().contains("link 1 touches obstacle 0"), "{e}");
 }
 
 #[test]

@@ -20,10 +20,10 @@
 //! ```
 //! use planner::{Hgpp, Planner, Problem, Scene, Stop};
 //!
-//! let scene = Scene::load("../../scenes/narrow-passage.ron")?;
+//! let scene = Scene::load("../../scenes/large-obstacle.ron")?;
 //! let hgpp = Hgpp::for_scene(&scene)?;
-//! // From the scene's start configuration to its goal, within a second.
-//! let start = scene.start_config().unwrap().to_vec();
+//! // From the arm stretched along +x to the scene's goal, within a second.
+//! let start = vec![0.0; scene.robot().dof()];
 //! let goal = scene.query().unwrap().goal;
 //! let problem = Problem::from_configuration(scene.robot().clone(), start, goal);
 //! let plan = hgpp.plan(&problem, &Stop::after(std::time::Duration::from_secs(1)), 1)?;
