@@ -145,6 +145,15 @@ pub(crate) const ENTRY: PlannerEntry = PlannerEntry {
     },
 };
 
+/// What following the classes left: the chain that reached the goal, if
+/// one did; else the longest chain (the fallback grows from it); the
+/// classes pulled.
+struct ClassesTried {
+    solved: Option<Chain>,
+    best: Chain,
+    classes: Vec<PathClass>,
+}
+
 /// hgpp's search, for the certified frame.
 const HGPP: CertifiedPlanner = CertifiedPlanner {
     search: |engine, search, plan| engine.hgpp_search(search, plan),
@@ -194,147 +203,149 @@ impl Planner for Hgpp {
 }
 
 impl Engine<'_> {
-    /// hgpp's search: the classes, then the fallback.
-    fn hgpp_search(&self, s: Search<'_, '_>, plan: &mut Plan) -> Result<Found, QueryError> {
-        let Search {
-            robot,
-            checker,
-            query,
-            start,
-            start_is_a_point,
-            deadline,
-            t0,
-            mut other_starts,
-            sample_goal,
-            proof,
-            rng,
-        } = s;
+    /// hgpp's search: the classes, then (unless the query is cancelled or
+    /// proven infeasible first) the fallback.
+    fn hgpp_search(&self, mut s: Search<'_, '_>, plan: &mut Plan) -> Result<Found, QueryError> {
+        let tried = self.follow_classes(&mut s, plan)?;
         let cfg = &self.config;
-        let mut class_path = Vec::new();
-        let (chain, stage) = {
-            // Classes on demand: the next only when the previous failed.
-            // From the shared cache when there is one (the assembly
-            // search), else searched for this arm alone.
-            let mut cached = self
-                .cached_classes(query.start, query.goal, robot.reach())
-                .map(|c| c.into_iter());
-            let mut stream = match cached {
-                Some(_) => None,
-                None => Some(
-                    self.gpp
-                        .class_stream(query.start, query.goal, robot.reach(), &cfg.gpp, deadline)
-                        .map_err(QueryError::Gpp)?,
-                ),
+        if let Some(chain) = tried.solved {
+            let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
+                Stage::Repair
+            } else {
+                Stage::Lmp
             };
-            let tries = HGPP_CLASSES.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
-            let mut best = Chain::new(start.clone());
-            let mut solved = None;
-            let mut classes: Vec<PathClass> = Vec::new();
-            for k in 0..tries {
-                if cfg.stop.expired() {
-                    break;
-                }
-                let next = match (&mut cached, &mut stream) {
-                    (Some(c), _) => c.next(),
-                    (None, Some(s)) => s.next(),
-                    (None, None) => None,
-                };
-                let Some(class) = next else { break };
-                classes.push(class);
-                let class = &classes[k];
-                let (chain, attempt) =
-                    self.follow_certified(robot, checker, start, k, class, &mut *rng);
-                plan.attempts.push(ClassAttempt {
-                    finished_after: t0.elapsed(),
-                    ..attempt
-                });
-                if plan.attempts.last().is_some_and(|a| a.failure.is_none()) {
-                    solved = Some(chain);
-                    break;
-                }
-                if chain.configurations.len() > best.configurations.len() {
-                    best = chain;
-                }
-            }
-            plan.classes_found = classes.len();
-            plan.gpp_expansions = stream.as_ref().map_or(0, |s| s.expansions());
-            match solved {
-                Some(chain) => {
-                    let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
-                        Stage::Repair
-                    } else {
-                        Stage::Lmp
-                    };
-                    plan.class_index = plan.attempts.last().map(|a| a.class_index);
-                    if let Some(k) = plan.class_index {
-                        class_path = classes[k].path.clone();
-                    }
-                    (Some(chain), stage)
-                }
-                // Cancelled: no fallback (a deadline the fallback's search
-                // watches itself).
-                None if cfg.stop.cancelled() => (None, Stage::Fallback),
-                None if cfg.prove_before_fallback
-                    && proof
-                        .get_or_init(|| self.proof(robot, query, start, start_is_a_point))
-                        .is_some() =>
-                {
-                    // No motion exists: the fallback would spend its
-                    // whole budget for nothing.
-                    (None, Stage::Fallback)
-                }
-                None => {
-                    // The fallback grows from every configuration reached.
-                    // Guided by the first class's path, except for long
-                    // arms: on the 30-link corridor (10 s, seeds 5 to
-                    // 14) the guided search solved 2 of 10 seeds, the
-                    // unguided one 9 (docs/performance.md).
-                    let guide = classes
-                        .first()
-                        .filter(|_| robot.dof() < LONG_ARM_LINKS)
-                        .map(|c| c.path.as_slice());
-                    let out = rrt_connect(
-                        robot,
-                        checker,
-                        &best.configurations,
-                        &best
-                            .motions
-                            .iter()
-                            .map(|m| m.certificate)
-                            .collect::<Vec<_>>(),
-                        other_starts.take(),
-                        &mut *sample_goal,
-                        guide,
-                        &cfg.rrt,
-                        deadline,
-                        &mut *rng,
-                    );
-                    let chain = certified_chain(out, Stage::Fallback).map(|mut chain| {
-                        // Motions kept from the classes keep their stage.
-                        for (m, w) in chain
-                            .motions
-                            .iter_mut()
-                            .zip(chain.configurations.windows(2))
-                        {
-                            let kept = best
-                                .configurations
-                                .iter()
-                                .position(|q| *q == w[0])
-                                .filter(|&i| best.configurations.get(i + 1) == Some(&w[1]));
-                            if let Some(i) = kept {
-                                m.stage = best.motions[i].stage;
-                            }
-                        }
-                        chain
-                    });
-                    (chain, Stage::Fallback)
-                }
-            }
+            plan.class_index = plan.attempts.last().map(|a| a.class_index);
+            let path = plan
+                .class_index
+                .map_or_else(Vec::new, |k| tried.classes[k].path.clone());
+            return Ok(Found {
+                chain: Some(chain),
+                stage,
+                path,
+            });
+        }
+        let (robot, query, start) = (s.robot, s.query, s.start);
+        let skip_fallback = cfg.stop.cancelled()
+            || (cfg.prove_before_fallback
+                && s.proof
+                    .get_or_init(|| self.proof(robot, query, start, s.start_is_a_point))
+                    .is_some());
+        // Cancelled (a deadline the fallback's search watches itself), or
+        // no motion exists: the fallback would spend its budget for nothing.
+        let chain = if skip_fallback {
+            None
+        } else {
+            self.fallback(&mut s, &tried.best, tried.classes.first())
         };
         Ok(Found {
             chain,
-            stage,
-            path: class_path,
+            stage: Stage::Fallback,
+            path: Vec::new(),
+        })
+    }
+
+    /// Follows the classes, shortest first, pulled on demand (the next only
+    /// when the previous failed) from the shared cache when there is one
+    /// (the assembly search), else searched for this arm alone.
+    fn follow_classes(
+        &self,
+        s: &mut Search<'_, '_>,
+        plan: &mut Plan,
+    ) -> Result<ClassesTried, QueryError> {
+        let (robot, query, cfg) = (s.robot, s.query, &self.config);
+        let mut cached = self
+            .cached_classes(query.start, query.goal, robot.reach())
+            .map(|c| c.into_iter());
+        let mut stream = match cached {
+            Some(_) => None,
+            None => Some(
+                self.gpp
+                    .class_stream(query.start, query.goal, robot.reach(), &cfg.gpp, s.deadline)
+                    .map_err(QueryError::Gpp)?,
+            ),
+        };
+        let tries = HGPP_CLASSES.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
+        let mut tried = ClassesTried {
+            solved: None,
+            best: Chain::new(s.start.clone()),
+            classes: Vec::new(),
+        };
+        for k in 0..tries {
+            if cfg.stop.expired() {
+                break;
+            }
+            let next = match (&mut cached, &mut stream) {
+                (Some(c), _) => c.next(),
+                (None, Some(st)) => st.next(),
+                (None, None) => None,
+            };
+            let Some(class) = next else { break };
+            tried.classes.push(class);
+            let class = &tried.classes[k];
+            let (chain, attempt) =
+                self.follow_certified(robot, s.checker, s.start, k, class, &mut *s.rng);
+            plan.attempts.push(ClassAttempt {
+                finished_after: s.t0.elapsed(),
+                ..attempt
+            });
+            if plan.attempts.last().is_some_and(|a| a.failure.is_none()) {
+                tried.solved = Some(chain);
+                break;
+            }
+            if chain.configurations.len() > tried.best.configurations.len() {
+                tried.best = chain;
+            }
+        }
+        plan.classes_found = tried.classes.len();
+        plan.gpp_expansions = stream.as_ref().map_or(0, |st| st.expansions());
+        Ok(tried)
+    }
+
+    /// The fallback: RRT-Connect in joint space grown from every
+    /// configuration the classes reached (`best`), toward sampled goal
+    /// configurations. Guided by the first class's path, except for long
+    /// arms: on the 30-link corridor (10 s, seeds 5 to 14) the guided search
+    /// solved 2 of 10 seeds, the unguided one 9 (docs/performance.md).
+    fn fallback(
+        &self,
+        s: &mut Search<'_, '_>,
+        best: &Chain,
+        first_class: Option<&PathClass>,
+    ) -> Option<Chain> {
+        let robot = s.robot;
+        let guide = first_class
+            .filter(|_| robot.dof() < LONG_ARM_LINKS)
+            .map(|c| c.path.as_slice());
+        let certificates: Vec<_> = best.motions.iter().map(|m| m.certificate).collect();
+        let out = rrt_connect(
+            robot,
+            s.checker,
+            &best.configurations,
+            &certificates,
+            s.other_starts.take(),
+            &mut *s.sample_goal,
+            guide,
+            &self.config.rrt,
+            s.deadline,
+            &mut *s.rng,
+        );
+        certified_chain(out, Stage::Fallback).map(|mut chain| {
+            // Motions kept from the classes keep their stage.
+            for (m, w) in chain
+                .motions
+                .iter_mut()
+                .zip(chain.configurations.windows(2))
+            {
+                let kept = best
+                    .configurations
+                    .iter()
+                    .position(|q| *q == w[0])
+                    .filter(|&i| best.configurations.get(i + 1) == Some(&w[1]));
+                if let Some(i) = kept {
+                    m.stage = best.motions[i].stage;
+                }
+            }
+            chain
         })
     }
 
