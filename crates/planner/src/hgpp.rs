@@ -14,7 +14,7 @@
 
 use rand::Rng;
 use scene::{Robot, Scene};
-use validity::{CollisionChecker, certify_motion};
+use validity::{Certificate, CollisionChecker, MotionValidator};
 
 use crate::certified_frame::{
     CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, REPAIR_ITERATIONS, Search,
@@ -432,8 +432,12 @@ impl Engine<'_> {
         rng: &mut R,
     ) -> bool {
         let from = chain.last().to_vec();
-        let certificate = certify_motion(robot, checker, &from, &q);
-        if certificate.certified {
+        // hgpp's validator is the proof: a motion is kept with its certificate.
+        let check = Certificate.check_motion(robot, checker, &from, &q);
+        let certificate = check
+            .certificate
+            .expect("the certificate validator gives a certificate");
+        if check.valid {
             let stage = if depth == self.config.repair_depth {
                 Stage::Lmp
             } else {

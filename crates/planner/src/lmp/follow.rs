@@ -3,14 +3,14 @@
 //! joint-space motion requirement.
 
 use ga::{Population, Problem};
-use geometry::{Point, SweptRegion};
+use geometry::Point;
 use rand::Rng;
 
 use super::LmpConfig;
 use super::ik::{IkProblem, IkSolution, solve_ik};
 use scene::{Robot, Scene};
 use validity::CollisionChecker;
-use validity::motion_is_free;
+use validity::{MotionValidator, Sampled, motion_is_free, swept_vertex};
 
 /// Points spaced equally along `path`, at most `spacing` apart, ending at the
 /// path's last point; the first point (the start) is not included.
@@ -192,13 +192,13 @@ pub fn follow_path<R: Rng + ?Sized>(
         let mut sol = sol;
         if config.continuous_motion {
             let previous = run.configurations.last().expect("starts with the start");
-            if !motion_is_free(
-                robot,
-                &checker,
-                previous,
-                &sol.angles,
-                config.continuous_step,
-            ) {
+            let sampled = Sampled {
+                step: config.continuous_step,
+            };
+            if !sampled
+                .check_motion(robot, &checker, previous, &sol.angles)
+                .valid
+            {
                 match continuous_alternative(&problem, &population, previous, &sol, config) {
                     Some((angles, distance)) => {
                         sol.angles = angles;
@@ -213,8 +213,9 @@ pub fn follow_path<R: Rng + ?Sized>(
         }
         let points = robot.joint_points(&sol.angles);
         if config.swept_region_check {
-            let region = SweptRegion::new(&previous_points, &points);
-            if let Some(v) = scene.obstacles().vertices().find(|&v| region.contains(v)) {
+            // The paper's criterion (`validity::SweptRegion`), by the vertex
+            // it finds, which the failure names.
+            if let Some(v) = swept_vertex(&checker, &previous_points, &points) {
                 run.failure = Some(LmpFailure::SweptObstacle { goal: k, vertex: v });
                 return run;
             }
