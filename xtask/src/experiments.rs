@@ -9,7 +9,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use evaluate::TrialProtocol;
-use evaluate::experiments::{ReuseComparison, SweepCell, prepare_trials, rank_cells};
+use evaluate::experiments::{
+    RATES, ReuseComparison, SweepCell, parse_sweep_csv, prepare_trials, rank_cells, sweep_csv,
+    sweep_grid,
+};
 use planner::{MutationKind, Planner, PlannerConfig, Policy};
 use serde_json::json;
 
@@ -39,9 +42,6 @@ pub struct SweepArgs {
     #[arg(long)]
     docs: bool,
 }
-
-/// The rate grid of the paper: 0.01, then 0.1 to 0.9.
-const RATES: [f64; 10] = [0.01, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9];
 
 pub fn mutation_kind(name: &str) -> Result<MutationKind> {
     match name {
@@ -102,36 +102,8 @@ pub fn mutation_sweep(args: &SweepArgs) -> Result<()> {
     Ok(())
 }
 
-fn sweep_csv(cells: &[SweepCell]) -> String {
-    let mut csv = String::from(
-        "base_rate,distal_rate,goals_reached_pct,generations_per_goal,joint_variation_rad,runs\n",
-    );
-    for c in cells {
-        csv.push_str(&format!(
-            "{},{},{:.3},{:.3},{:.6},{}\n",
-            c.base, c.distal, c.reached_pct, c.generations_per_goal, c.joint_variation, c.runs
-        ));
-    }
-    csv
-}
-
 fn sweep_maps(cells: &[SweepCell], scene: &str) -> Vec<(&'static str, String)> {
-    let grid = |key: fn(&SweepCell) -> f64| -> Vec<Vec<f64>> {
-        RATES
-            .iter()
-            .map(|&b| {
-                RATES
-                    .iter()
-                    .map(|&d| {
-                        cells
-                            .iter()
-                            .find(|c| c.base == b && c.distal == d)
-                            .map_or(f64::NAN, key)
-                    })
-                    .collect()
-            })
-            .collect()
-    };
+    let grid = |key: fn(&SweepCell) -> f64| sweep_grid(cells, key);
     let (x, y) = ("distal joint mutation rate", "base joint mutation rate");
     vec![
         (
@@ -168,23 +140,6 @@ fn sweep_maps(cells: &[SweepCell], scene: &str) -> Vec<(&'static str, String)> {
             ),
         ),
     ]
-}
-
-fn parse_sweep_csv(text: &str) -> Vec<SweepCell> {
-    text.lines()
-        .skip(1)
-        .filter_map(|l| {
-            let v: Vec<f64> = l.split(',').filter_map(|x| x.parse().ok()).collect();
-            (v.len() == 6).then(|| SweepCell {
-                base: v[0],
-                distal: v[1],
-                reached_pct: v[2],
-                generations_per_goal: v[3],
-                joint_variation: v[4],
-                runs: v[5] as usize,
-            })
-        })
-        .collect()
 }
 
 /// Arguments of the joint-variation comparison.

@@ -7,16 +7,13 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use evaluate::rerun::{Rerun, unsolved_trials};
 use evaluate::summary::Summary;
 use evaluate::{
     CertifiedContender, Contender, Contenders, HierarchicalContender, Record, Trial, TrialProtocol,
-    rerun_trials, run_trials,
+    run_trials,
 };
-use planner::{
-    DEFAULT_GRID, InfeasibilityProof, LmpConfig, Planner, PlannerConfig, PlannerKind, Policy,
-    Scene, cell_map, prove_infeasible,
-};
-use rayon::prelude::*;
+use planner::{DEFAULT_GRID, LmpConfig, Planner, PlannerConfig, PlannerKind, Policy, Scene};
 use serde_json::{Value, json};
 
 use crate::files::{load, root, scene_files, write};
@@ -189,11 +186,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         };
         write_outputs(&out, &run, &planners, &records, &summaries)?;
         if let Some(limit) = args.rerun_unsolved {
-            let unsolved: Vec<Trial> = records
-                .iter()
-                .filter(|r| r.planner == PlannerKind::Hgpp.name() && !r.solved)
-                .map(|r| r.trial.clone())
-                .collect();
+            let unsolved = unsolved_trials(&records, PlannerKind::Hgpp.name());
             let long = rerun_unsolved(&planner, &scene, &unsolved, limit, &pool, &out, args.docs)?;
             docs_long.push(json!({ "scene": scene.name(), "rerun": long }));
         }
@@ -226,8 +219,9 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
 }
 
 /// Plans `unsolved` again with hgpp, `limit` seconds each and no iteration
-/// cap; prints how many a long run solves, and draws the first three it
-/// does not (probably infeasible) into `out` (and docs/figures/ with `docs`).
+/// cap (`evaluate::rerun`); prints how many a long run solves, and draws the
+/// first proof and the first three it does not solve (probably infeasible)
+/// into `out` (and docs/figures/ with `docs`).
 fn rerun_unsolved(
     planner: &Planner<'_>,
     scene: &Scene,
@@ -241,114 +235,58 @@ fn rerun_unsolved(
         limit.is_finite() && limit > 0.0 && limit <= 3600.0,
         "--rerun-unsolved must be a number of seconds in (0, 3600], not {limit}"
     );
-    let mut long = planner.clone();
-    let mut config = planner.config().clone();
-    config.time_limit = Some(std::time::Duration::from_secs_f64(limit));
-    config.rrt.max_iterations = usize::MAX;
-    config.rrt.max_goals = 64;
-    long.set_config(config);
-    let contender = CertifiedContender::new(&long, PlannerKind::Hgpp);
-    // First the proofs (milliseconds each): a trial proven infeasible needs
-    // no long run.
-    let t0 = Instant::now();
-    // The loosest reach the planner accepts, as hgpp proves.
-    let tolerance = planner.config().reach_tolerance();
-    let proofs: Vec<Option<InfeasibilityProof>> = pool.install(|| {
-        unsolved
-            .par_iter()
-            .map(|t| {
-                let robot = t.robot(scene.robot());
-                prove_infeasible(scene, &robot, &t.query(), None, DEFAULT_GRID, tolerance)
-            })
-            .collect()
-    });
-    let proven: Vec<usize> = unsolved
-        .iter()
-        .zip(&proofs)
-        .filter(|(_, p)| p.is_some())
-        .map(|(t, _)| t.index)
-        .collect();
-    println!(
-        "  proven infeasible (no motion exists; first two joints, {DEFAULT_GRID}² cells): {} of {} {:?} ({:.1} s)",
-        proven.len(),
-        unsolved.len(),
-        proven,
-        t0.elapsed().as_secs_f64()
-    );
-    // The first proof of the scene, drawn: the cell map of its first two
-    // joints.
-    if let Some(t) = unsolved
-        .iter()
-        .zip(&proofs)
-        .find(|(_, p)| p.is_some())
-        .map(|(t, _)| t)
-    {
-        let robot = t.robot(scene.robot());
-        if let Some(map) = cell_map(scene, &robot, &t.query(), None, DEFAULT_GRID, tolerance) {
-            let title = format!(
-                "{} trial {}: no motion exists (no set holds blue and green)",
-                scene.name(),
-                t.index
-            );
-            let svg = planner::cell_map_figure(&map, &title);
-            let name = format!("proof-{}-{}.svg", scene.name(), t.index);
-            write(&out.join(&name), &svg)?;
-            if docs {
-                write(&root().join("docs/figures").join(&name), &svg)?;
-            }
-        }
-    }
-    let unsolved: Vec<Trial> = unsolved
-        .iter()
-        .zip(&proofs)
-        .filter(|(_, p)| p.is_none())
-        .map(|(t, _)| t.clone())
-        .collect();
-    let unsolved = unsolved.as_slice();
-    println!(
-        "  rerunning the other {} trials hgpp left unsolved, {limit} s each",
-        unsolved.len()
-    );
-    let t0 = Instant::now();
-    let outcomes = pool.install(|| rerun_trials(&contender, unsolved));
-    let solved: Vec<usize> = outcomes
-        .iter()
-        .filter(|o| o.records[0].solved)
-        .map(|o| o.trial.index)
-        .collect();
-    let infeasible: Vec<&evaluate::TrialOutcome> =
-        outcomes.iter().filter(|o| !o.records[0].solved).collect();
-    println!(
-        "  solved by a long run: {} {:?}; probably infeasible (not proven, no path in {limit} s): {} ({:.0} s)",
-        solved.len(),
-        solved,
-        infeasible.len(),
-        t0.elapsed().as_secs_f64()
-    );
-    let mut figure_planner = planner.clone();
-    let mut config = planner.config().clone();
-    config.kind = PlannerKind::Hgpp;
-    figure_planner.set_config(config);
-    for o in infeasible.iter().take(3) {
-        let robot = o.trial.robot(scene.robot());
-        // hgpp with the run's own budget: the start configuration drawn is
-        // the same for any budget (the seed fixes it).
-        let plan = figure_planner.plan(&robot, &o.trial.query(), o.trial.plan_seed)?;
-        let svg = planner::plan_figure(scene, &robot, &plan, 1);
-        let name = format!("unsolved-{}-{}.svg", scene.name(), o.trial.index);
+    let rerun = Rerun::new(planner, limit)?;
+    let figure = |name: String, svg: String| -> Result<()> {
         write(&out.join(&name), &svg)?;
         if docs {
             write(&root().join("docs/figures").join(&name), &svg)?;
         }
+        Ok(())
+    };
+    // First the proofs (milliseconds each): a trial proven infeasible needs
+    // no long run.
+    let t0 = Instant::now();
+    let proofs = pool.install(|| rerun.prove(unsolved));
+    println!(
+        "  proven infeasible (no motion exists; first two joints, {DEFAULT_GRID}² cells): {} of {} {:?} ({:.1} s)",
+        proofs.proven.len(),
+        unsolved.len(),
+        proofs.proven_indices(),
+        t0.elapsed().as_secs_f64()
+    );
+    // The first proof of the scene, drawn: the cell map of its first two
+    // joints.
+    if let Some((t, _)) = proofs.proven.first()
+        && let Some(map) = rerun.cell_map(t)
+    {
+        let title = format!(
+            "{} trial {}: no motion exists (no set holds blue and green)",
+            scene.name(),
+            t.index
+        );
+        let svg = planner::cell_map_figure(&map, &title);
+        figure(format!("proof-{}-{}.svg", scene.name(), t.index), svg)?;
     }
-    let summary = json!({
-        "unsolved": unsolved.len() + proven.len(),
-        "proven_infeasible": proven,
-        "proof_grid": DEFAULT_GRID,
-        "time_limit_s": limit,
-        "solved_by_long_run": solved,
-        "probably_infeasible": infeasible.iter().map(|o| o.trial.index).collect::<Vec<_>>(),
-    });
+    println!(
+        "  rerunning the other {} trials hgpp left unsolved, {limit} s each",
+        proofs.unproven.len()
+    );
+    let t0 = Instant::now();
+    let long = pool.install(|| rerun.rerun(&proofs.unproven));
+    let infeasible = long.probably_infeasible();
+    println!(
+        "  solved by a long run: {} {:?}; probably infeasible (not proven, no path in {limit} s): {} ({:.0} s)",
+        long.solved().len(),
+        long.solved(),
+        infeasible.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    for t in infeasible.iter().take(3) {
+        let (robot, plan) = rerun.replan(t)?;
+        let svg = planner::plan_figure(scene, &robot, &plan, 1);
+        figure(format!("unsolved-{}-{}.svg", scene.name(), t.index), svg)?;
+    }
+    let summary = rerun.to_json(&proofs, &long);
     write(
         &out.join("unsolved.json"),
         &serde_json::to_string_pretty(&summary)?,
@@ -613,19 +551,7 @@ pub fn redraw_docs_chart() -> Result<()> {
             .as_array()
             .into_iter()
             .flatten()
-            .map(|p| Summary {
-                planner: p["planner"].as_str().unwrap_or("?").to_string(),
-                trials: p["trials"].as_u64().unwrap_or(0) as usize,
-                solved: p["solved"].as_u64().unwrap_or(0) as usize,
-                continuous_valid: 0,
-                certified: 0,
-                median_time_s: 0.0,
-                p95_time_s: 0.0,
-                mean_time_s: 0.0,
-                mean_time_solved_s: 0.0,
-                failures: Default::default(),
-                evaluations: 0,
-            })
+            .filter_map(Summary::from_json)
             .collect();
         runs.push((name, sums));
     }

@@ -132,6 +132,62 @@ impl SweepCell {
     }
 }
 
+/// The rate grid of the paper's sweep (Fig. 10), for both joints: 0.01,
+/// then 0.1 to 0.9.
+pub const RATES: [f64; 10] = [0.01, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9];
+
+/// The cells as CSV, a header line and one line per cell.
+pub fn sweep_csv(cells: &[SweepCell]) -> String {
+    let mut csv = String::from(
+        "base_rate,distal_rate,goals_reached_pct,generations_per_goal,joint_variation_rad,runs\n",
+    );
+    for c in cells {
+        csv.push_str(&format!(
+            "{},{},{:.3},{:.3},{:.6},{}\n",
+            c.base, c.distal, c.reached_pct, c.generations_per_goal, c.joint_variation, c.runs
+        ));
+    }
+    csv
+}
+
+/// The cells of a CSV written by [`sweep_csv`]; lines that are not a cell
+/// are skipped.
+pub fn parse_sweep_csv(text: &str) -> Vec<SweepCell> {
+    text.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let v: Vec<f64> = l.split(',').filter_map(|x| x.parse().ok()).collect();
+            (v.len() == 6).then(|| SweepCell {
+                base: v[0],
+                distal: v[1],
+                reached_pct: v[2],
+                generations_per_goal: v[3],
+                joint_variation: v[4],
+                runs: v[5] as usize,
+            })
+        })
+        .collect()
+}
+
+/// One criterion of the cells over the [`RATES`] grid, base rate by row and
+/// distal rate by column; NaN where no cell has the pair.
+pub fn sweep_grid(cells: &[SweepCell], key: fn(&SweepCell) -> f64) -> Vec<Vec<f64>> {
+    RATES
+        .iter()
+        .map(|&b| {
+            RATES
+                .iter()
+                .map(|&d| {
+                    cells
+                        .iter()
+                        .find(|c| c.base == b && c.distal == d)
+                        .map_or(f64::NAN, key)
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// The cells ranked best first by the sum of their ranks over the three
 /// criteria (more goals reached, fewer generations, less joint variation);
 /// each with that sum. Ties go to the lower rates.

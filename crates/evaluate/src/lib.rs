@@ -9,6 +9,8 @@
 //!   and trial; [`HierarchicalContender`] is hgpp's planner under both
 //!   policies. Records do not depend on the number of threads.
 //! - [`summary`]: solved counts, times and failure kinds per planner.
+//! - [`rerun`]: the trials hgpp left unsolved, proven infeasible, solved by
+//!   a long rerun, or left probably infeasible.
 //! - [`experiments`]: the paper's GA experiments (§III.B): the mutation-rate
 //!   sweep and population reuse against random initial populations.
 //! - [`corridors`]: the long-arm corridor benchmark (OMPL's planar
@@ -47,6 +49,7 @@ pub mod charts;
 pub mod corridors;
 pub mod experiments;
 mod ompl;
+pub mod rerun;
 pub mod run;
 pub mod scaling;
 pub mod summary;

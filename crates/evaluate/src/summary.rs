@@ -85,6 +85,32 @@ impl Summary {
             "evaluations": self.evaluations,
         })
     }
+
+    /// Reads a summary written by [`to_json`](Self::to_json); `None` without
+    /// a planner name. A missing count reads as 0, a missing time (or a NaN,
+    /// which JSON writes as `null`) as NaN.
+    pub fn from_json(v: &Value) -> Option<Summary> {
+        let count = |k: &str| v[k].as_u64().unwrap_or(0);
+        let time = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+        let failures = v["failures"].as_object().map_or_else(BTreeMap::new, |m| {
+            m.iter()
+                .map(|(k, n)| (k.clone(), n.as_u64().unwrap_or(0) as usize))
+                .collect()
+        });
+        Some(Summary {
+            planner: v["planner"].as_str()?.to_string(),
+            trials: count("trials") as usize,
+            solved: count("solved") as usize,
+            continuous_valid: count("continuous_valid") as usize,
+            certified: count("certified") as usize,
+            median_time_s: time("median_time_s"),
+            p95_time_s: time("p95_time_s"),
+            mean_time_s: time("mean_time_s"),
+            mean_time_solved_s: time("mean_time_solved_s"),
+            failures,
+            evaluations: count("evaluations"),
+        })
+    }
 }
 
 /// The `q`-quantile (nearest rank), NaN for none.
@@ -102,4 +128,39 @@ fn quantile(xs: impl Iterator<Item = f64>, q: f64) -> f64 {
 fn mean(xs: impl Iterator<Item = f64>) -> f64 {
     let (s, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
     if n > 0 { s / n as f64 } else { f64::NAN }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_summary_reads_back_from_its_json() {
+        let s = Summary {
+            planner: "hgpp".into(),
+            trials: 10,
+            solved: 7,
+            continuous_valid: 6,
+            certified: 7,
+            median_time_s: 0.25,
+            p95_time_s: 1.5,
+            mean_time_s: 0.5,
+            mean_time_solved_s: f64::NAN,
+            failures: BTreeMap::from([("time-limit".to_string(), 3)]),
+            evaluations: 12345,
+        };
+        let back = Summary::from_json(&s.to_json()).unwrap();
+        assert!(back.mean_time_solved_s.is_nan());
+        assert_eq!(
+            Summary {
+                mean_time_solved_s: 0.0,
+                ..back
+            },
+            Summary {
+                mean_time_solved_s: 0.0,
+                ..s
+            }
+        );
+        assert_eq!(Summary::from_json(&json!({ "trials": 3 })), None);
+    }
 }

@@ -113,3 +113,46 @@ fn records_and_summaries_agree_with_the_plans() {
         assert_eq!(failures + summary.solved, summary.trials);
     }
 }
+
+#[test]
+fn a_rerun_classifies_every_trial_once_and_proves_no_solved_one_infeasible() {
+    use evaluate::rerun::{Rerun, unsolved_trials};
+    let s = scene("large-obstacle");
+    let mut config = PlannerConfig::paper(&s, Policy::AllClasses);
+    config.time_limit = Some(std::time::Duration::from_secs(2));
+    let planner = Planner::new(&s, config).unwrap();
+    let protocol = TrialProtocol::new(&planner, 3);
+    let contender = Contenders::new()
+        .with(CertifiedContender::new(&planner, PlannerKind::Hgpp))
+        .with(CertifiedContender::new(&planner, PlannerKind::RrtConnect));
+    let outcomes = run_trials(&protocol, &contender, 0..6, &|| {}).unwrap();
+    let records: Vec<&Record> = outcomes.iter().flat_map(|o| &o.records).collect();
+    let unsolved = unsolved_trials(&records, "hgpp");
+    let expected: Vec<usize> = outcomes
+        .iter()
+        .filter(|o| !o.records[0].solved)
+        .map(|o| o.trial.index)
+        .collect();
+    assert_eq!(
+        unsolved.iter().map(|t| t.index).collect::<Vec<_>>(),
+        expected
+    );
+    // Every trial, solved or not, through the rerun: a solved trial has a
+    // motion, so no proof may rule it out.
+    let all: Vec<_> = outcomes.iter().map(|o| o.trial.clone()).collect();
+    let rerun = Rerun::new(&planner, 1.0).unwrap();
+    let proofs = rerun.prove(&all);
+    for (t, _) in &proofs.proven {
+        assert!(expected.contains(&t.index), "trial {} was solved", t.index);
+    }
+    let long = rerun.rerun(&proofs.unproven);
+    let mut classified: Vec<usize> = proofs.proven_indices();
+    classified.extend(long.solved());
+    classified.extend(long.probably_infeasible().iter().map(|t| t.index));
+    classified.sort_unstable();
+    assert_eq!(classified, (0..6).collect::<Vec<_>>());
+    let summary = rerun.to_json(&proofs, &long);
+    assert_eq!(summary["unsolved"], 6);
+    assert_eq!(summary["time_limit_s"], 1.0);
+    assert_eq!(summary["solved_by_long_run"], json!(long.solved()));
+}

@@ -27,5 +27,7 @@ pub mod output;
 pub mod search;
 
 pub use inputs::{Catalogue, InputError, Module, RandomQueries, Task};
-pub use output::{AssembleOutcome, RunSpec, assemble, merge};
-pub use search::{Assembly, AssemblyRecord, PreparedTask, Progress, Shard, Stop, rank};
+pub use output::{AssembleOutcome, AssemblyError, RunSpec, assemble, merge};
+pub use search::{
+    Assembly, AssemblyRecord, PrepareError, PreparedTask, Progress, Shard, Stop, rank,
+};

@@ -7,12 +7,188 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
 use planner::escape_xml as escape;
 use serde_json::{Value, json};
 
-use super::inputs::{Catalogue, Task};
-use super::search::{AssemblyRecord, PreparedTask, Progress, Shard, Stop, enumerate, rank};
+use super::inputs::{Catalogue, InputError, Task};
+use super::search::{
+    AssemblyRecord, PrepareError, PreparedTask, Progress, Shard, Stop, enumerate, rank,
+};
+
+/// Why an assembly search or a merge of its shards failed.
+#[derive(Debug, thiserror::Error)]
+pub enum AssemblyError {
+    /// The task or the catalogue is invalid (every problem found).
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The task could not be made ready.
+    #[error(transparent)]
+    Prepare(#[from] PrepareError),
+    /// A file could not be read.
+    #[error("cannot read {}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A folder could not be created.
+    #[error("cannot create {}", path.display())]
+    Create {
+        /// The folder.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A file could not be written.
+    #[error("cannot write {}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The worker threads could not be started.
+    #[error("cannot start the worker threads")]
+    Threads(#[source] rayon::ThreadPoolBuildError),
+    /// A line of a records file that is not a record (and not a last line
+    /// cut short).
+    #[error("{}:{line}: not an assembly record", path.display())]
+    NotARecord {
+        /// The records file.
+        path: PathBuf,
+        /// The line, from 1.
+        line: usize,
+    },
+    /// Two records of one assembly in one records file that say different
+    /// things.
+    #[error("{}: assembly {id} has two records that disagree", path.display())]
+    RecordsDisagree {
+        /// The records file.
+        path: PathBuf,
+        /// The assembly.
+        id: usize,
+    },
+    /// The output folder holds a run of other inputs, seed or shard.
+    #[error(
+        "{} holds a run of other inputs, seed or shard ({}); give another --out or remove it",
+        dir.display(),
+        run.display()
+    )]
+    OtherRun {
+        /// The folder.
+        dir: PathBuf,
+        /// Its run file.
+        run: PathBuf,
+    },
+    /// A merge of no folder.
+    #[error("no folders to merge")]
+    NoFolders,
+    /// A folder to merge without a run file.
+    #[error("{} is not an assembly output folder (no {RUN})", dir.display())]
+    NotAnOutputFolder {
+        /// The folder.
+        dir: PathBuf,
+        /// Why its run file could not be read.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A run file that is not JSON.
+    #[error("{}: not JSON", path.display())]
+    NotJson {
+        /// The run file.
+        path: PathBuf,
+        /// The parser's complaint.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// A folder to merge that ran other inputs than the first.
+    #[error("{} is a run of other inputs than {} ({field} differs)", dir.display(), first.display())]
+    OtherInputs {
+        /// The folder.
+        dir: PathBuf,
+        /// The first folder.
+        first: PathBuf,
+        /// The field of the run file that differs.
+        field: &'static str,
+    },
+    /// A folder to merge whose shard is not one of the first folder's split.
+    #[error("{}: shard {index}/{count} does not belong to a split into {split}", dir.display())]
+    ForeignShard {
+        /// The folder.
+        dir: PathBuf,
+        /// Its shard.
+        index: usize,
+        /// Its shard count.
+        count: usize,
+        /// The first folder's shard count.
+        split: usize,
+    },
+    /// Two folders to merge of the same shard.
+    #[error("{}: shard {index}/{count} is given twice", dir.display())]
+    RepeatedShard {
+        /// The second folder of the shard.
+        dir: PathBuf,
+        /// The shard.
+        index: usize,
+        /// The shard count.
+        count: usize,
+    },
+    /// A shard that no folder to merge holds.
+    #[error("shard {index}/{count} is missing")]
+    MissingShard {
+        /// The shard.
+        index: usize,
+        /// The shard count.
+        count: usize,
+    },
+    /// The inputs' files differ from those the shards ran.
+    #[error("the task, scene or catalogue changed since the shards ran")]
+    InputsChanged,
+    /// Records of one assembly in two folders that say different things.
+    #[error("assembly {id} has records in two folders that disagree")]
+    ShardsDisagree {
+        /// The assembly.
+        id: usize,
+    },
+    /// Shards that together hold fewer records than there are assemblies.
+    #[error(
+        "the shards hold {records} of the {expected} assemblies: a shard did not finish (rerun it to resume)"
+    )]
+    Unfinished {
+        /// Assemblies with a record.
+        records: usize,
+        /// Assemblies of the catalogue.
+        expected: usize,
+    },
+}
+
+type Result<T, E = AssemblyError> = std::result::Result<T, E>;
+
+/// Writes `contents` to `path`.
+fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<()> {
+    std::fs::write(path, contents).map_err(|source| AssemblyError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Creates the folder `path` (and its parents).
+fn create_dir(path: &Path) -> Result<()> {
+    std::fs::create_dir_all(path).map_err(|source| AssemblyError::Create {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// `value` as pretty JSON and a newline (the same text as
+/// `serde_json::to_string_pretty`, which cannot fail on a `Value`).
+fn pretty(value: &Value) -> String {
+    format!("{value:#}\n")
+}
 
 /// The records file of an output folder.
 pub const RECORDS: &str = "assemblies.jsonl";
@@ -38,7 +214,10 @@ pub struct RunSpec {
 /// A fingerprint of a file's bytes (FNV-1a, 64 bits): resuming or merging
 /// outputs of other inputs is an error, not a mix.
 fn fingerprint(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let bytes = std::fs::read(path).map_err(|source| AssemblyError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes {
         h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
@@ -81,11 +260,11 @@ fn read_records(dir: &Path, repair: bool) -> Result<Vec<AssemblyRecord>> {
                 good.push('\n');
             }
             None if k + 1 == lines.len() && !text.ends_with('\n') => {}
-            None => bail!("{}:{}: not an assembly record", path.display(), k + 1),
+            None => return Err(AssemblyError::NotARecord { path, line: k + 1 }),
         }
     }
     if repair && good.len() != text.len() {
-        std::fs::write(&path, good)?;
+        write(&path, good)?;
     }
     // One record per assembly: a repeat must say the same (wall times aside).
     records.sort_by_key(|r| r.assembly.id);
@@ -94,11 +273,8 @@ fn read_records(dir: &Path, repair: bool) -> Result<Vec<AssemblyRecord>> {
         match unique.last() {
             Some(u) if u.assembly.id == r.assembly.id => {
                 if !same_result(u, &r) {
-                    bail!(
-                        "{}: assembly {} has two records that disagree",
-                        path.display(),
-                        r.assembly.id
-                    );
+                    let id = r.assembly.id;
+                    return Err(AssemblyError::RecordsDisagree { path, id });
                 }
             }
             _ => unique.push(r),
@@ -124,46 +300,58 @@ pub fn assemble(
 ) -> Result<AssembleOutcome> {
     let task = Task::load(&spec.task)?;
     let catalogue = Catalogue::load(&spec.catalogue)?;
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    create_dir(dir)?;
     let run = run_json(spec, &task)?;
     let run_path = dir.join(RUN);
     if let Ok(text) = std::fs::read_to_string(&run_path) {
         let old: Value = serde_json::from_str(&text).unwrap_or(Value::Null);
         if old != run {
-            bail!(
-                "{} holds a run of other inputs, seed or shard ({}); give another --out or remove it",
-                dir.display(),
-                run_path.display()
-            );
+            return Err(AssemblyError::OtherRun {
+                dir: dir.to_path_buf(),
+                run: run_path,
+            });
         }
     } else {
-        std::fs::write(&run_path, serde_json::to_string_pretty(&run)? + "\n")?;
+        write(&run_path, pretty(&run))?;
     }
     let done = read_records(dir, true)?;
     let resumed = done.len();
-    let prepared = PreparedTask::new(&task, &catalogue).map_err(anyhow::Error::msg)?;
+    let prepared = PreparedTask::new(&task, &catalogue)?;
     let queries = prepared.queries.len();
+    let records_path = dir.join(RECORDS);
+    let written = |source| AssemblyError::Write {
+        path: records_path.clone(),
+        source,
+    };
     let mut file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
-        .open(dir.join(RECORDS))?;
+        .open(&records_path)
+        .map_err(written)?;
     let pool = match spec.threads {
-        Some(n) => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build()?),
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(AssemblyError::Threads)?,
+        ),
         None => None,
     };
-    let records = prepared.search(
-        spec.shard,
-        spec.seed,
-        pool.as_ref(),
-        done,
-        &mut |r| {
-            // One line per record, flushed: an interruption loses at most
-            // the assemblies in flight.
-            writeln!(file, "{}", r.to_json(queries))?;
-            file.flush()
-        },
-        progress,
-    )?;
+    let records = prepared
+        .search(
+            spec.shard,
+            spec.seed,
+            pool.as_ref(),
+            done,
+            &mut |r| {
+                // One line per record, flushed: an interruption loses at most
+                // the assemblies in flight.
+                writeln!(file, "{}", r.to_json(queries))?;
+                file.flush()
+            },
+            progress,
+        )
+        .map_err(written)?;
     let summary = write_outputs(dir, &prepared, &records, spec.seed, &run)?;
     Ok(AssembleOutcome { summary, resumed })
 }
@@ -172,30 +360,29 @@ pub fn assemble(
 /// (the records' wall times aside).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
     if dirs.is_empty() {
-        bail!("no folders to merge");
+        return Err(AssemblyError::NoFolders);
     }
     let mut runs = Vec::new();
     for d in dirs {
         let path = d.join(RUN);
-        let text = std::fs::read_to_string(&path).with_context(|| {
-            format!(
-                "{} is not an assembly output folder (no {RUN})",
-                d.display()
-            )
-        })?;
-        let v: Value =
-            serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+        let text =
+            std::fs::read_to_string(&path).map_err(|source| AssemblyError::NotAnOutputFolder {
+                dir: d.clone(),
+                source,
+            })?;
+        let v: Value = serde_json::from_str(&text)
+            .map_err(|source| AssemblyError::NotJson { path, source })?;
         runs.push(v);
     }
     let first = &runs[0];
     for (d, r) in dirs.iter().zip(&runs) {
         for field in ["task", "catalogue", "fingerprint", "seed"] {
             if r[field] != first[field] {
-                bail!(
-                    "{} is a run of other inputs than {} ({field} differs)",
-                    d.display(),
-                    dirs[0].display()
-                );
+                return Err(AssemblyError::OtherInputs {
+                    dir: d.clone(),
+                    first: dirs[0].clone(),
+                    field,
+                });
             }
         }
     }
@@ -207,17 +394,23 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
             r["shard"][1].as_u64().unwrap_or(0) as usize,
         );
         if n != count || i == 0 || i > n {
-            bail!(
-                "{}: shard {i}/{n} does not belong to a split into {count}",
-                d.display()
-            );
+            return Err(AssemblyError::ForeignShard {
+                dir: d.clone(),
+                index: i,
+                count: n,
+                split: count,
+            });
         }
         if std::mem::replace(&mut seen[i], true) {
-            bail!("{}: shard {i}/{n} is given twice", d.display());
+            return Err(AssemblyError::RepeatedShard {
+                dir: d.clone(),
+                index: i,
+                count: n,
+            });
         }
     }
-    if let Some(i) = (1..=count).find(|&i| !seen[i]) {
-        bail!("shard {i}/{count} is missing");
+    if let Some(index) = (1..=count).find(|&i| !seen[i]) {
+        return Err(AssemblyError::MissingShard { index, count });
     }
     let spec = RunSpec {
         task: PathBuf::from(first["task"].as_str().unwrap_or_default()),
@@ -230,7 +423,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
     let catalogue = Catalogue::load(&spec.catalogue)?;
     let run = run_json(&spec, &task)?;
     if run["fingerprint"] != first["fingerprint"] {
-        bail!("the task, scene or catalogue changed since the shards ran");
+        return Err(AssemblyError::InputsChanged);
     }
     let mut records = Vec::new();
     for d in dirs {
@@ -239,23 +432,21 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
     records.sort_by_key(|r| r.assembly.id);
     for w in records.windows(2) {
         if w[0].assembly.id == w[1].assembly.id && !same_result(&w[0], &w[1]) {
-            bail!(
-                "assembly {} has records in two folders that disagree",
-                w[0].assembly.id
-            );
+            let id = w[0].assembly.id;
+            return Err(AssemblyError::ShardsDisagree { id });
         }
     }
     records.dedup_by_key(|r| r.assembly.id);
     let expected = enumerate(&catalogue).len();
     if records.len() != expected {
-        bail!(
-            "the shards hold {} of the {expected} assemblies: a shard did not finish (rerun it to resume)",
-            records.len()
-        );
+        return Err(AssemblyError::Unfinished {
+            records: records.len(),
+            expected,
+        });
     }
-    std::fs::create_dir_all(out)?;
-    std::fs::write(out.join(RUN), serde_json::to_string_pretty(&run)? + "\n")?;
-    let prepared = PreparedTask::new(&task, &catalogue).map_err(anyhow::Error::msg)?;
+    create_dir(out)?;
+    write(&out.join(RUN), pretty(&run))?;
+    let prepared = PreparedTask::new(&task, &catalogue)?;
     write_outputs(out, &prepared, &records, spec.seed, &run)
 }
 
@@ -328,16 +519,13 @@ fn write_outputs(
             "planning_s": records.iter().map(|r| r.time_ms()).sum::<f64>() / 1e3,
         },
     });
-    std::fs::write(
-        dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary)? + "\n",
-    )?;
+    write(&dir.join("summary.json"), pretty(&summary))?;
     let mut lines = String::new();
     for r in records {
         lines.push_str(&r.to_json(n).to_string());
         lines.push('\n');
     }
-    std::fs::write(dir.join(RECORDS), lines)?;
+    write(&dir.join(RECORDS), lines)?;
     let mut csv = String::from("rank,id,modules,links,cost,success,solved,queries,joint_travel\n");
     for (k, &id) in front.iter().enumerate() {
         let r = by_id(id);
@@ -355,9 +543,9 @@ fn write_outputs(
             r.joint_travel()
         );
     }
-    std::fs::write(dir.join("front.csv"), csv)?;
-    std::fs::write(
-        dir.join("front.svg"),
+    write(&dir.join("front.csv"), csv)?;
+    write(
+        &dir.join("front.svg"),
         front_chart(
             records,
             &front.iter().map(|&id| by_id(id)).collect::<Vec<_>>(),
@@ -369,12 +557,12 @@ fn write_outputs(
         for k in 0..n {
             if let Some((robot, plan)) = prepared.replan(record, k, seed) {
                 let scene = &prepared.task.scene;
-                std::fs::write(
-                    dir.join(format!("best-query-{k}.svg")),
+                write(
+                    &dir.join(format!("best-query-{k}.svg")),
                     planner::plan_figure(scene, &robot, &plan, 1),
                 )?;
-                std::fs::write(
-                    dir.join(format!("best-query-{k}.html")),
+                write(
+                    &dir.join(format!("best-query-{k}.html")),
                     planner::plan_html(scene, &robot, &plan),
                 )?;
             }

@@ -280,6 +280,41 @@ pub struct PreparedTask<'t> {
     pub longest_reach: f64,
 }
 
+/// Why a task could not be made ready ([`PreparedTask::new`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PrepareError {
+    /// The catalogue describes no assembly.
+    #[error("the catalogue describes no assembly")]
+    NoAssembly,
+    /// The longest assembly makes no valid arm (only for modules the
+    /// catalogue's validation would refuse).
+    #[error("assembly {id} makes no valid arm")]
+    Robot {
+        /// The assembly.
+        id: usize,
+        /// Why.
+        #[source]
+        source: planner::RobotError,
+    },
+    /// The global planner of the task's scene could not be built.
+    #[error(transparent)]
+    Planner(#[from] planner::GppError),
+    /// No point of a random query turned up that the longest assembly
+    /// reaches.
+    #[error(
+        "random query {query}: no point the longest assembly reaches turned up in {draws} draws"
+    )]
+    NoRandomQuery {
+        /// The random query, from 0.
+        query: usize,
+        /// Points drawn for one of its ends.
+        draws: usize,
+    },
+}
+
+/// Points drawn for one end of a random query before giving up.
+const RANDOM_QUERY_DRAWS: usize = 2000;
+
 /// Assemblies evaluated in one batch between dominance checks. Fixed, so
 /// that the result does not depend on the number of threads.
 const BATCH: usize = 16;
@@ -302,7 +337,7 @@ impl<'t> PreparedTask<'t> {
     /// kinematics (one GA run, the paper's reachability test, with its widths
     /// and limits) reaches it. A point some assembly reaches lies in that
     /// disc; the test is of the longest, which reaches the most.
-    pub fn new(task: &'t Task, catalogue: &'t Catalogue) -> Result<Self, String> {
+    pub fn new(task: &'t Task, catalogue: &'t Catalogue) -> Result<Self, PrepareError> {
         let scene: &Scene = &task.scene;
         let all = enumerate(catalogue);
         let longest = all
@@ -312,7 +347,7 @@ impl<'t> PreparedTask<'t> {
                     .total_cmp(&b.reach(catalogue))
                     .then(b.id.cmp(&a.id))
             })
-            .ok_or("the catalogue describes no assembly")?;
+            .ok_or(PrepareError::NoAssembly)?;
         let longest_reach = longest.reach(catalogue);
         let base = scene.robot().base();
         // The longest assembly has the most modules: if it makes a valid
@@ -320,16 +355,19 @@ impl<'t> PreparedTask<'t> {
         // checked that), which `robot_of` relies on.
         let robot = longest
             .robot(catalogue, base, scene.robot().self_collision())
-            .map_err(|e| format!("assembly {}: {e}", longest.id))?;
+            .map_err(|source| PrepareError::Robot {
+                id: longest.id,
+                source,
+            })?;
         let config = PlannerConfig::for_robot(scene, &robot, PlannerKind::Hgpp);
-        let mut planner = Planner::new(scene, config).map_err(|e| e.to_string())?;
+        let mut planner = Planner::new(scene, config)?;
         let mut queries = task.queries.clone();
         if let Some(r) = task.random_queries {
             let mut rng = ChaCha8Rng::seed_from_u64(r.seed);
             for k in 0..r.count {
                 rng.set_stream(k as u64);
                 let mut point = || -> Option<planner::Point> {
-                    for _ in 0..2000 {
+                    for _ in 0..RANDOM_QUERY_DRAWS {
                         let (rad, phi) = (
                             longest_reach * rng.random_range(0.0f64..1.0).sqrt(),
                             rng.random_range(0.0..std::f64::consts::TAU),
@@ -345,9 +383,10 @@ impl<'t> PreparedTask<'t> {
                     None
                 };
                 let (Some(start), Some(goal)) = (point(), point()) else {
-                    return Err(format!(
-                        "random query {k}: no point the longest assembly reaches turned up in 2000 draws"
-                    ));
+                    return Err(PrepareError::NoRandomQuery {
+                        query: k,
+                        draws: RANDOM_QUERY_DRAWS,
+                    });
                 };
                 queries.push(Query { start, goal });
             }
@@ -777,6 +816,69 @@ mod tests {
                 assert_eq!(holders, 1);
             }
         }
+    }
+
+    /// A task on the large-obstacle scene with `random` random queries.
+    fn task(random: usize) -> Task {
+        let scene_file = fixtures::scene_file("large-obstacle");
+        Task {
+            file: "task.ron".into(),
+            scene: Scene::load(&scene_file).unwrap(),
+            scene_file,
+            queries: vec![Query {
+                start: planner::Point::new(14.0, 26.0),
+                goal: planner::Point::new(45.0, 20.0),
+            }],
+            random_queries: (random > 0).then_some(super::super::RandomQueries {
+                count: random,
+                seed: 1,
+            }),
+            required_success: 1.0,
+            time_limit: 1.0,
+        }
+    }
+
+    #[test]
+    fn a_task_that_cannot_be_prepared_says_why() {
+        let task = task(0);
+        let none = catalogue([9, 9, 9], 3, 2);
+        let e = PreparedTask::new(&task, &none).unwrap_err();
+        assert_eq!(e, PrepareError::NoAssembly);
+        assert_eq!(e.to_string(), "the catalogue describes no assembly");
+        // A module the catalogue's validation would refuse, in the longest
+        // assembly (c-c).
+        let mut bad = catalogue([9, 9, 9], 1, 2);
+        bad.modules[2].length = 5.0;
+        bad.modules[2].thickness = -1.0;
+        let e = PreparedTask::new(&task, &bad).unwrap_err();
+        assert!(matches!(e, PrepareError::Robot { id: 11, .. }), "{e:?}");
+        assert_eq!(e.to_string(), "assembly 11 makes no valid arm");
+        let source = std::error::Error::source(&e).expect("the robot's error");
+        assert!(source.to_string().contains("width"), "{source}");
+    }
+
+    #[test]
+    fn random_queries_that_no_assembly_reaches_are_an_error() {
+        // One link far longer than the workspace: it leaves it in every
+        // configuration, so no drawn point is ever reached (and few are
+        // drawn inside the workspace at all).
+        let task = task(1);
+        let mut long = catalogue([9, 9, 9], 1, 1);
+        for m in &mut long.modules {
+            m.length = 1000.0;
+        }
+        let e = PreparedTask::new(&task, &long).unwrap_err();
+        assert_eq!(
+            e,
+            PrepareError::NoRandomQuery {
+                query: 0,
+                draws: RANDOM_QUERY_DRAWS
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "random query 0: no point the longest assembly reaches turned up in 2000 draws"
+        );
     }
 
     #[test]
