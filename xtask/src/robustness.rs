@@ -8,17 +8,16 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use drawing::{BarGroup, bar_chart};
+use evaluate::rerun::{Rerun, unsolved_trials};
 use evaluate::summary::Summary;
 use evaluate::{
     Contender, Contenders, HierarchicalContender, PlannerContender, Record, Trial, TrialProtocol,
-    rerun_trials, run_trials,
+    run_trials,
 };
 use planner::{
-    DEFAULT_GRID, Hgpp, HgppConfig, InfeasibilityProof, LmpConfig, Paper, PaperConfig, Planner,
-    PlannerEntry, PlannerOptions, PlanningContext, Policy, Problem, Scene, Stop, cell_map,
-    prove_infeasible,
+    DEFAULT_GRID, Hgpp, HgppConfig, LmpConfig, Paper, PaperConfig, PlannerEntry, PlannerOptions,
+    PlanningContext, Policy, Scene,
 };
-use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::files::{load, root, scene_files, write};
@@ -182,11 +181,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         };
         write_outputs(&out, &run, &planners, &records, &summaries)?;
         if let Some(limit) = args.rerun_unsolved {
-            let unsolved: Vec<Trial> = records
-                .iter()
-                .filter(|r| r.planner == "hgpp" && !r.solved)
-                .map(|r| r.trial.clone())
-                .collect();
+            let unsolved = unsolved_trials(&records, "hgpp");
             let hgpp = Hgpp::new(ctx.clone(), hgpp_config.clone());
             let long = rerun_unsolved(&hgpp, time_limit, &unsolved, limit, &pool, &out, args.docs)?;
             docs_long.push(json!({ "scene": scene.name(), "rerun": long }));
@@ -220,8 +215,9 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
 }
 
 /// Plans `unsolved` again with hgpp, `limit` seconds each and no iteration
-/// cap; prints how many a long run solves, and draws the first three it
-/// does not (probably infeasible) into `out` (and docs/figures/ with `docs`).
+/// cap (`evaluate::rerun`); prints how many a long run solves, and draws the
+/// first proof and the first three it does not solve (probably infeasible)
+/// into `out` (and docs/figures/ with `docs`).
 fn rerun_unsolved(
     planner: &Hgpp,
     time_limit: std::time::Duration,
@@ -236,115 +232,58 @@ fn rerun_unsolved(
         "--rerun-unsolved must be a number of seconds in (0, 3600], not {limit}"
     );
     let scene = planner.context().scene();
-    let mut config = planner.config().clone();
-    config.rrt.max_iterations = usize::MAX;
-    config.rrt.max_goals = 64;
-    let long = Hgpp::new(planner.context().clone(), config);
-    let contender = PlannerContender::new(
-        Box::new(long),
-        Some(std::time::Duration::from_secs_f64(limit)),
-    );
-    // First the proofs (milliseconds each): a trial proven infeasible needs
-    // no long run.
-    let t0 = Instant::now();
-    // The loosest reach the planner accepts, as hgpp proves.
-    let tolerance = planner.config().reach_tolerance();
-    let proofs: Vec<Option<InfeasibilityProof>> = pool.install(|| {
-        unsolved
-            .par_iter()
-            .map(|t| {
-                let robot = t.robot(scene.robot());
-                prove_infeasible(scene, &robot, &t.query(), None, DEFAULT_GRID, tolerance)
-            })
-            .collect()
-    });
-    let proven: Vec<usize> = unsolved
-        .iter()
-        .zip(&proofs)
-        .filter(|(_, p)| p.is_some())
-        .map(|(t, _)| t.index)
-        .collect();
-    println!(
-        "  proven infeasible (no motion exists; first two joints, {DEFAULT_GRID}² cells): {} of {} {:?} ({:.1} s)",
-        proven.len(),
-        unsolved.len(),
-        proven,
-        t0.elapsed().as_secs_f64()
-    );
-    // The first proof of the scene, drawn: the cell map of its first two
-    // joints.
-    if let Some(t) = unsolved
-        .iter()
-        .zip(&proofs)
-        .find(|(_, p)| p.is_some())
-        .map(|(t, _)| t)
-    {
-        let robot = t.robot(scene.robot());
-        if let Some(map) = cell_map(scene, &robot, &t.query(), None, DEFAULT_GRID, tolerance) {
-            let title = format!(
-                "{} trial {}: no motion exists (no set holds blue and green)",
-                scene.name(),
-                t.index
-            );
-            let svg = drawing::cell_map_figure(&map, &title);
-            let name = format!("proof-{}-{}.svg", scene.name(), t.index);
-            write(&out.join(&name), &svg)?;
-            if docs {
-                write(&root().join("docs/figures").join(&name), &svg)?;
-            }
-        }
-    }
-    let unsolved: Vec<Trial> = unsolved
-        .iter()
-        .zip(&proofs)
-        .filter(|(_, p)| p.is_none())
-        .map(|(t, _)| t.clone())
-        .collect();
-    let unsolved = unsolved.as_slice();
-    println!(
-        "  rerunning the other {} trials hgpp left unsolved, {limit} s each",
-        unsolved.len()
-    );
-    let t0 = Instant::now();
-    let outcomes = pool.install(|| rerun_trials(&contender, unsolved));
-    let solved: Vec<usize> = outcomes
-        .iter()
-        .filter(|o| o.records[0].solved)
-        .map(|o| o.trial.index)
-        .collect();
-    let infeasible: Vec<&evaluate::TrialOutcome> =
-        outcomes.iter().filter(|o| !o.records[0].solved).collect();
-    println!(
-        "  solved by a long run: {} {:?}; probably infeasible (not proven, no path in {limit} s): {} ({:.0} s)",
-        solved.len(),
-        solved,
-        infeasible.len(),
-        t0.elapsed().as_secs_f64()
-    );
-    for o in infeasible.iter().take(3) {
-        let robot = o.trial.robot(scene.robot());
-        // hgpp with the run's own budget: the start configuration drawn is
-        // the same for any budget (the seed fixes it).
-        let plan = planner.plan(
-            &Problem::from_query(robot.clone(), o.trial.query()),
-            &Stop::after(time_limit),
-            o.trial.plan_seed,
-        )?;
-        let svg = drawing::plan_figure(scene, &robot, &plan, 1);
-        let name = format!("unsolved-{}-{}.svg", scene.name(), o.trial.index);
+    let rerun = Rerun::new(planner, time_limit, limit)?;
+    let figure = |name: String, svg: String| -> Result<()> {
         write(&out.join(&name), &svg)?;
         if docs {
             write(&root().join("docs/figures").join(&name), &svg)?;
         }
+        Ok(())
+    };
+    // First the proofs (milliseconds each): a trial proven infeasible needs
+    // no long run.
+    let t0 = Instant::now();
+    let proofs = pool.install(|| rerun.prove(unsolved));
+    println!(
+        "  proven infeasible (no motion exists; first two joints, {DEFAULT_GRID}² cells): {} of {} {:?} ({:.1} s)",
+        proofs.proven.len(),
+        unsolved.len(),
+        proofs.proven_indices(),
+        t0.elapsed().as_secs_f64()
+    );
+    // The first proof of the scene, drawn: the cell map of its first two
+    // joints.
+    if let Some((t, _)) = proofs.proven.first()
+        && let Some(map) = rerun.cell_map(t)
+    {
+        let title = format!(
+            "{} trial {}: no motion exists (no set holds blue and green)",
+            scene.name(),
+            t.index
+        );
+        let svg = drawing::cell_map_figure(&map, &title);
+        figure(format!("proof-{}-{}.svg", scene.name(), t.index), svg)?;
     }
-    let summary = json!({
-        "unsolved": unsolved.len() + proven.len(),
-        "proven_infeasible": proven,
-        "proof_grid": DEFAULT_GRID,
-        "time_limit_s": limit,
-        "solved_by_long_run": solved,
-        "probably_infeasible": infeasible.iter().map(|o| o.trial.index).collect::<Vec<_>>(),
-    });
+    println!(
+        "  rerunning the other {} trials hgpp left unsolved, {limit} s each",
+        proofs.unproven.len()
+    );
+    let t0 = Instant::now();
+    let long = pool.install(|| rerun.rerun(&proofs.unproven));
+    let infeasible = long.probably_infeasible();
+    println!(
+        "  solved by a long run: {} {:?}; probably infeasible (not proven, no path in {limit} s): {} ({:.0} s)",
+        long.solved().len(),
+        long.solved(),
+        infeasible.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    for t in infeasible.iter().take(3) {
+        let (robot, plan) = rerun.replan(t)?;
+        let svg = drawing::plan_figure(scene, &robot, &plan, 1);
+        figure(format!("unsolved-{}-{}.svg", scene.name(), t.index), svg)?;
+    }
+    let summary = rerun.to_json(&proofs, &long);
     write(
         &out.join("unsolved.json"),
         &serde_json::to_string_pretty(&summary)?,
@@ -596,19 +535,7 @@ pub fn redraw_docs_chart() -> Result<()> {
             .as_array()
             .into_iter()
             .flatten()
-            .map(|p| Summary {
-                planner: p["planner"].as_str().unwrap_or("?").to_string(),
-                trials: p["trials"].as_u64().unwrap_or(0) as usize,
-                solved: p["solved"].as_u64().unwrap_or(0) as usize,
-                continuous_valid: 0,
-                certified: 0,
-                median_time_s: 0.0,
-                p95_time_s: 0.0,
-                mean_time_s: 0.0,
-                mean_time_solved_s: 0.0,
-                failures: Default::default(),
-                evaluations: 0,
-            })
+            .filter_map(Summary::from_json)
             .collect();
         runs.push((name, sums));
     }

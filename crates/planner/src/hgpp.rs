@@ -177,6 +177,11 @@ impl Hgpp {
     pub fn config(&self) -> &HgppConfig {
         &self.config
     }
+
+    /// Its context (also [`Planner::context`], without the trait in scope).
+    pub fn context(&self) -> &PlanningContext {
+        &self.ctx
+    }
 }
 
 impl Planner for Hgpp {

@@ -114,6 +114,11 @@ impl RrtConnect {
     pub fn config(&self) -> &RrtConnectConfig {
         &self.config
     }
+
+    /// Its context (also [`Planner::context`], without the trait in scope).
+    pub fn context(&self) -> &PlanningContext {
+        &self.ctx
+    }
 }
 
 impl Planner for RrtConnect {
