@@ -20,7 +20,7 @@ use crate::engine::{Engine, streams};
 use crate::gpp::PathClass;
 use crate::infeasibility::{InfeasibilityProof, prove_infeasible};
 use crate::plan::{Motion, Plan, PlanFailure, Stage};
-use crate::planners::{Problem, QueryError, Start};
+use crate::problem::{Problem, QueryError, Start};
 
 /// Classes hgpp follows before its fallback.
 pub(crate) const HGPP_CLASSES: usize = 1;

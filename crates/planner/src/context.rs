@@ -11,7 +11,7 @@ use geometry::Point;
 use scene::{Query, Robot, Scene};
 
 use crate::gpp::{GlobalPlanner, GppConfig, GppError, PathClass};
-use crate::planners::QueryError;
+use crate::problem::QueryError;
 
 /// The scene, its global planner (decomposition, graph, cuts: built once)
 /// and, with [`PlanningContext::share_classes`], the first classes of given

@@ -20,9 +20,9 @@ use crate::cspace::ik::CcdConfig;
 use crate::cspace::rrt::RrtConfig;
 use crate::gpp::{ClassSearch, GlobalPlanner, GppConfig, PathClass};
 use crate::lmp::{self, IkProblem, LmpConfig, LmpRun};
-use crate::paper::Policy;
+use crate::plan::Policy;
 use crate::plan::{ClassRun, Motion, Stage};
-use crate::planners::QueryError;
+use crate::problem::QueryError;
 
 /// The parameters the stages read, filled by each planner from its own
 /// configuration (parameters a planner does not use keep the paper's values).
@@ -60,7 +60,7 @@ pub(crate) struct Settings {
     pub(crate) deadline: Option<Instant>,
     /// The whole stop condition (the deadline and a cancellation flag),
     /// looked at where a planner moves from one stage to the next.
-    pub(crate) stop: crate::planners::Stop,
+    pub(crate) stop: crate::problem::Stop,
     /// The c-space search (the RRT-Connect planner, hgpp's repair and fallback).
     pub(crate) rrt: RrtConfig,
     /// The CCD inverse kinematics (hgpp's and RRT-Connect's).
@@ -90,7 +90,7 @@ impl Settings {
             start_sigma: 0.4,
             max_classes: None,
             deadline: None,
-            stop: crate::planners::Stop::never(),
+            stop: crate::problem::Stop::never(),
             rrt: RrtConfig::default(),
             ccd: CcdConfig::for_arm(robot.reach()),
             repair_depth: 3,

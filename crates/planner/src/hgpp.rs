@@ -26,11 +26,10 @@ use crate::cspace::rrt::{RrtConfig, rrt_connect};
 use crate::engine::{Engine, Settings};
 use crate::gpp::{GppConfig, PathClass};
 use crate::lmp::{self, LmpConfig, LmpFailure};
-use crate::paper::Policy;
+use crate::plan::Policy;
 use crate::plan::{ClassAttempt, Plan, Stage};
-use crate::planners::{
-    Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, Stop,
-};
+use crate::planners::{Planner, PlannerEntry, PlannerOptions, PlannerSpecs};
+use crate::problem::{Problem, QueryError, Stop};
 
 /// hgpp's parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -185,12 +184,8 @@ impl Hgpp {
 }
 
 impl Planner for Hgpp {
-    fn name(&self) -> &'static str {
-        ENTRY.name
-    }
-
-    fn specs(&self) -> PlannerSpecs {
-        ENTRY.specs
+    fn entry(&self) -> &'static PlannerEntry {
+        &ENTRY
     }
 
     fn context(&self) -> &PlanningContext {

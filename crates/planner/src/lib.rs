@@ -84,6 +84,8 @@ mod lmp;
 mod paper;
 mod plan;
 mod planners;
+mod problem;
+mod registry;
 mod report;
 mod rrt_connect;
 
@@ -104,12 +106,11 @@ pub use lmp::{
     DEFAULT_BASE_MUTATION, DEFAULT_DISTAL_MUTATION, DEFAULT_MUTATION_SIGMA, IkProblem, LmpConfig,
     LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,
 };
-pub use paper::{Paper, PaperConfig, Policy};
-pub use plan::{ClassAttempt, Motion, Outcome, Plan, PlanFailure, Stage};
-pub use planners::{
-    Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, REGISTRY, Start,
-    Stop, UnknownPlanner, parse_planner_name, planner_entry, registry,
-};
+pub use paper::{Paper, PaperConfig};
+pub use plan::{ClassAttempt, Motion, Outcome, Plan, PlanFailure, Policy, Stage};
+pub use planners::{Planner, PlannerEntry, PlannerOptions, PlannerSpecs};
+pub use problem::{Problem, QueryError, Start, Stop};
+pub use registry::{REGISTRY, UnknownPlanner, parse_planner_name, planner_entry, registry};
 pub use report::INTERPOLATION;
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use scene::{

@@ -25,29 +25,9 @@ use crate::context::PlanningContext;
 use crate::engine::{Engine, PreparedQuery, Settings, StartIk, certify_all, streams};
 use crate::gpp::{GppConfig, PathClass, SearchStop};
 use crate::lmp::{self, LmpConfig, LmpFailure, LmpRun};
-use crate::plan::{ClassAttempt, ClassRun, Plan, PlanFailure, Stage};
-use crate::planners::{
-    Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, Start, Stop,
-};
-
-/// Which homotopy classes to try.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Policy {
-    /// Only the shortest class (the planner of the paper's reference \[1\]).
-    ShortestOnly,
-    /// Every class in order of length until one succeeds (the paper's).
-    AllClasses,
-}
-
-impl Policy {
-    /// A short name: `shortest` or `all`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Policy::ShortestOnly => "shortest",
-            Policy::AllClasses => "all",
-        }
-    }
-}
+use crate::plan::{ClassAttempt, ClassRun, Plan, PlanFailure, Policy, Stage};
+use crate::planners::{Planner, PlannerEntry, PlannerOptions, PlannerSpecs};
+use crate::problem::{Problem, QueryError, Start, Stop};
 
 /// The paper's parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -243,12 +223,8 @@ impl Paper {
 }
 
 impl Planner for Paper {
-    fn name(&self) -> &'static str {
-        ENTRY.name
-    }
-
-    fn specs(&self) -> PlannerSpecs {
-        ENTRY.specs
+    fn entry(&self) -> &'static PlannerEntry {
+        &ENTRY
     }
 
     fn context(&self) -> &PlanningContext {

@@ -8,6 +8,25 @@ use crate::lmp::LmpFailure;
 use scene::Query;
 use validity::MotionCertificate;
 
+/// Which homotopy classes to try.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Policy {
+    /// Only the shortest class (the planner of the paper's reference \[1\]).
+    ShortestOnly,
+    /// Every class in order of length until one succeeds (the paper's).
+    AllClasses,
+}
+
+impl Policy {
+    /// A short name: `shortest` or `all`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Policy::ShortestOnly => "shortest",
+            Policy::AllClasses => "all",
+        }
+    }
+}
+
 /// Which stage of a planner produced a motion, or solved a plan.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {

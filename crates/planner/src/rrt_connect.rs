@@ -11,11 +11,10 @@ use crate::cspace::rrt::{RrtConfig, rrt_connect};
 use crate::engine::{Engine, Settings};
 use crate::gpp::GppConfig;
 use crate::lmp::LmpConfig;
-use crate::paper::Policy;
+use crate::plan::Policy;
 use crate::plan::{Plan, Stage};
-use crate::planners::{
-    Planner, PlannerEntry, PlannerOptions, PlannerSpecs, Problem, QueryError, Stop,
-};
+use crate::planners::{Planner, PlannerEntry, PlannerOptions, PlannerSpecs};
+use crate::problem::{Problem, QueryError, Stop};
 
 /// RRT-Connect's parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -122,12 +121,8 @@ impl RrtConnect {
 }
 
 impl Planner for RrtConnect {
-    fn name(&self) -> &'static str {
-        ENTRY.name
-    }
-
-    fn specs(&self) -> PlannerSpecs {
-        ENTRY.specs
+    fn entry(&self) -> &'static PlannerEntry {
+        &ENTRY
     }
 
     fn context(&self) -> &PlanningContext {

@@ -10,7 +10,8 @@ use serde::Deserialize;
 
 use crate::angles::wrap;
 use crate::format::{fmt_num, fmt_point};
-use crate::model::{MAX_COORDINATE, Query, Scene, free_point_problem};
+use crate::limits::{MAX_COORDINATE, MAX_NAME_CHARS, MAX_SCENE_BYTES};
+use crate::model::{Query, Scene, free_point_problem};
 use crate::robot::{Robot, RobotError};
 use crate::source_map::{Position, SourceMap};
 
@@ -103,13 +104,6 @@ pub fn read_input_text(path: &Path) -> Result<String, InputError> {
         byte: e.utf8_error().valid_up_to(),
     })
 }
-
-/// The largest scene file [`Scene::load`] reads, in bytes (16 MiB: a
-/// thousand-obstacle scene is well under 1 MiB).
-pub const MAX_SCENE_BYTES: u64 = 16 << 20;
-
-/// The longest scene name, in characters.
-pub const MAX_NAME_CHARS: usize = 200;
 
 /// A RON error's message in the file's own terms: ron names the Rust type
 /// of the struct a field is missing from or unknown in (`SceneFile`); that

@@ -40,17 +40,16 @@ mod angles;
 mod file;
 mod format;
 mod kinematics;
+mod limits;
 mod model;
 mod robot;
 mod source_map;
 
 pub use angles::{angle_difference, wrap};
-pub use file::{
-    InputError, MAX_NAME_CHARS, MAX_SCENE_BYTES, SceneError, SceneProblem, read_input_text,
-    ron_message,
-};
+pub use file::{InputError, SceneError, SceneProblem, read_input_text, ron_message};
 pub use format::fmt_num;
 pub use kinematics::sin_cos_fast;
-pub use model::{MAX_COORDINATE, PointProblem, Query, Scene};
-pub use robot::{MAX_LINKS, Robot, RobotBuilder, RobotError, RobotProblem};
+pub use limits::{MAX_COORDINATE, MAX_LINKS, MAX_NAME_CHARS, MAX_SCENE_BYTES};
+pub use model::{PointProblem, Query, Scene};
+pub use robot::{Robot, RobotBuilder, RobotError, RobotProblem};
 pub use source_map::{Position, SourceMap};

@@ -6,13 +6,9 @@ use geometry::{Location, ObstacleSet, Point, Polygon, Workspace};
 use crate::format::{fmt_num, fmt_point};
 use crate::robot::Robot;
 
-/// The largest workspace side (and so coordinate) accepted: the range for which
-/// the tolerance policy of `geometry::tolerance` is sound.
-pub const MAX_COORDINATE: f64 = 1e4;
-
 /// A validated scene: valid by construction. The only ways to make one are
 /// [`Scene::new`] and the loaders, which share one validation: the workspace
-/// is a positive rectangle no larger than [`MAX_COORDINATE`]; obstacles are
+/// is a positive rectangle no larger than [`crate::MAX_COORDINATE`]; obstacles are
 /// simple, counter-clockwise, inside the workspace and pairwise
 /// interior-disjoint; the robot has at least one link, each of positive
 /// finite length; the base and the query points lie in free space. The

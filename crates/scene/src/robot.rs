@@ -4,11 +4,7 @@
 use geometry::Point;
 
 use crate::format::fmt_num;
-use crate::model::MAX_COORDINATE;
-
-/// The most links a robot may have: enough for any modular arm, few enough
-/// that one forward kinematics stays microseconds.
-pub const MAX_LINKS: usize = 1000;
+use crate::limits::{MAX_COORDINATE, MAX_LINKS};
 
 /// A planar serial manipulator with revolute joints.
 ///
