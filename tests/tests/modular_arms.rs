@@ -121,7 +121,7 @@ fn certified_planners_keep_every_capsule_clear_and_every_joint_within_its_limits
             for (i, w) in configs.windows(2).enumerate() {
                 for q in samples(&w[0], &w[1], &limits, 0.05) {
                     verify_limits(std::slice::from_ref(&q), &limits);
-                    let arm = joints(base, &scene.robot().links(), &q);
+                    let arm = joints(base, scene.robot().links(), &q);
                     if let Err(e) = arm_is_free(&scene, &arm, &radii) {
                         panic!("{planner} seed {seed}, motion {i}: {e}");
                     }
@@ -149,7 +149,7 @@ fn the_paper_planner_keeps_its_genes_within_the_joint_limits() {
     let configs = configurations(&p);
     verify_limits(&configs, &limits);
     for (i, q) in configs.iter().enumerate() {
-        let arm = joints(scene.robot().base(), &scene.robot().links(), q);
+        let arm = joints(scene.robot().base(), scene.robot().links(), q);
         if let Err(e) = arm_is_free(&scene, &arm, &radii) {
             panic!("configuration {i}: {e}");
         }

@@ -31,7 +31,7 @@ fn assert_interpolation_free(scene: &Scene, base: Point, configs: &[Vec<f64>], s
             .iter()
             .enumerate()
         {
-            let arm = joints(base, &scene.robot().links(), q);
+            let arm = joints(base, scene.robot().links(), q);
             for link in arm.windows(2).map(|p| Segment::new(p[0], p[1])) {
                 assert!(
                     scene.workspace().contains_segment_strictly(&link)
@@ -67,7 +67,7 @@ fn verify(scene: &Scene, plan: &Value) {
     let ws: Workspace = scene.workspace();
     let arms: Vec<Vec<Point>> = configs
         .iter()
-        .map(|c| joints(base, &scene.robot().links(), c))
+        .map(|c| joints(base, scene.robot().links(), c))
         .collect();
     for (i, arm) in arms.iter().enumerate() {
         for w in arm.windows(2) {

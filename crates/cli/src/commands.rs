@@ -56,148 +56,215 @@ pub(crate) fn graph(
     options: ClassOptions,
     io: &mut Io<'_>,
 ) -> Result<()> {
-    let ClassOptions {
-        cutoff,
-        search,
-        max_classes,
-        time_limit,
-    } = options;
-    let deadline = time_limit.map(|(_, d)| d);
-    let out_of_time = |during: &str, note: &str| {
-        let limit = time_limit.map_or(0.0, |(t, _)| t.as_secs_f64());
+    let limit = GraphLimit {
+        scene_path,
+        time_limit: options.time_limit,
+    };
+    let (scene, gpp) = build_global_planner(scene_path, &limit)?;
+    let query = if start.is_some() || goal.is_some() || scene.query().is_some() {
+        Some(query_of(&scene, scene_path, start, goal)?)
+    } else {
+        None
+    };
+    let search = match query {
+        Some(q) => Some(enumerate_classes(&scene, &gpp, q, &options, &limit)?),
+        None => None,
+    };
+    if let Some(out) = output {
+        write_file(out, &graph_svg(&scene, &gpp, query, search.as_ref()))?;
+    }
+    if json {
+        let value = graph_json(&scene, &gpp, query, search.as_ref())?;
+        writeln!(io.out, "{value}")?;
+    }
+    Ok(())
+}
+
+/// `hgpp graph --time-limit`, whose running out is an error.
+struct GraphLimit<'a> {
+    scene_path: &'a Path,
+    time_limit: Option<(std::time::Duration, std::time::Instant)>,
+}
+
+impl GraphLimit<'_> {
+    /// The deadline, if there is a limit.
+    fn deadline(&self) -> Option<std::time::Instant> {
+        self.time_limit.map(|(_, d)| d)
+    }
+
+    /// The error of a limit that ran out `during` a step, with a `note`.
+    fn ran_out(&self, during: &str, note: &str) -> anyhow::Error {
+        let limit = self.time_limit.map_or(0.0, |(t, _)| t.as_secs_f64());
         anyhow::anyhow!(
             "the time limit of {limit} s ran out {during} of {}{note}",
-            scene_path.display()
+            self.scene_path.display()
         )
-    };
+    }
+}
+
+/// `hgpp graph`'s first step: the scene, and its global planner
+/// (decomposition and visibility graph), each within the time limit.
+fn build_global_planner(
+    scene_path: &Path,
+    limit: &GraphLimit<'_>,
+) -> Result<(Scene, GlobalPlanner)> {
+    let deadline = limit.deadline();
     let scene = load(scene_path)?;
     if deadline.is_some_and(|d| std::time::Instant::now() > d) {
-        return Err(out_of_time("while loading the scene", ""));
+        return Err(limit.ran_out("while loading the scene", ""));
     }
-    // The command line checked the cutoff (0, 6]: beyond a few arm lengths
-    // the number of classes explodes (195,000 at 10 on narrow-passage)
-    // while no arm could follow such paths.
     let gpp = match GlobalPlanner::new_within(&scene, deadline) {
         Err(planner::GppError::TimeLimit) => {
-            return Err(out_of_time(
+            return Err(limit.ran_out(
                 "while building the global planner (decomposition and visibility graph)",
                 "",
             ));
         }
         other => other?,
     };
-    let query = if start.is_some() || goal.is_some() || scene.query().is_some() {
-        Some(query_of(&scene, scene_path, start, goal)?)
-    } else {
-        None
-    };
+    Ok((scene, gpp))
+}
+
+/// The classes of `query`, shortest first, as `options` ask; a search the
+/// time limit stopped is an error.
+fn enumerate_classes(
+    scene: &Scene,
+    gpp: &GlobalPlanner,
+    query: Query,
+    options: &ClassOptions,
+    limit: &GraphLimit<'_>,
+) -> Result<planner::ClassSearch> {
+    // The command line checked the cutoff (0, 6]: beyond a few arm lengths
+    // the number of classes explodes (195,000 at 10 on narrow-passage)
+    // while no arm could follow such paths.
     let config = GppConfig {
-        cutoff_factor: cutoff,
-        search: match search {
+        cutoff_factor: options.cutoff,
+        search: match options.search {
             SearchArg::BestFirst => Search::BestFirst,
             SearchArg::DepthFirst => Search::DepthFirst,
         },
         ..GppConfig::default()
     };
-    let search = match query {
-        Some(q) => Some(
-            gpp.first_classes(
-                q.start,
-                q.goal,
-                scene.robot().reach(),
-                &config,
-                Some(max_classes),
-                deadline,
-            )
-            .with_context(|| format!("cannot search paths in {}", scene_path.display()))?,
-        ),
-        None => None,
-    };
-    if let Some(s) = search
-        .as_ref()
-        .filter(|s| s.stopped_by == Some(planner::SearchStop::Deadline))
-    {
-        return Err(out_of_time(
+    let search = gpp
+        .first_classes(
+            query.start,
+            query.goal,
+            scene.robot().reach(),
+            &config,
+            Some(options.max_classes),
+            limit.deadline(),
+        )
+        .with_context(|| format!("cannot search paths in {}", limit.scene_path.display()))?;
+    if search.stopped_by == Some(planner::SearchStop::Deadline) {
+        return Err(limit.ran_out(
             "during the class search",
-            &format!(" ({} classes found)", s.classes.len()),
+            &format!(" ({} classes found)", search.classes.len()),
         ));
     }
-    if let Some(out) = output {
-        let figure = planner::graph_figure(
-            &scene,
-            &gpp,
-            query
-                .zip(search.as_ref())
-                .map(|(q, s)| (q.start, q.goal, s)),
-        );
-        write_file(out, &figure)?;
-    }
-    if json {
-        let d = gpp.decomposition();
-        let links: Vec<Value> = d
-            .free_links()
-            .iter()
-            .map(|l| {
-                json!({
-                    "a": xy(l.segment.a),
-                    "b": xy(l.segment.b),
-                    "midpoint": xy(l.segment.midpoint()),
-                    "ends": l.ends.iter().map(|e| format!("{e:?}")).collect::<Vec<_>>(),
-                })
+    Ok(search)
+}
+
+/// `hgpp graph --output`: the figure of the graph, with the query and its
+/// classes when there is one.
+fn graph_svg(
+    scene: &Scene,
+    gpp: &GlobalPlanner,
+    query: Option<Query>,
+    search: Option<&planner::ClassSearch>,
+) -> String {
+    planner::graph_figure(
+        scene,
+        gpp,
+        query.zip(search).map(|(q, s)| (q.start, q.goal, s)),
+    )
+}
+
+/// `hgpp graph --json`: the free links, the graph (with the query's start
+/// and goal when there is one) and the classes found.
+fn graph_json(
+    scene: &Scene,
+    gpp: &GlobalPlanner,
+    query: Option<Query>,
+    search: Option<&planner::ClassSearch>,
+) -> Result<Value> {
+    let (nodes, edges) = graph_nodes_and_edges_json(gpp, query)?;
+    Ok(json!({
+        "scene": scene.name(),
+        "free_links": free_links_json(gpp),
+        "nodes": nodes,
+        "edges": edges,
+        "start": query.map(|q| xy(q.start)),
+        "goal": query.map(|q| xy(q.goal)),
+        "cutoff": search.map(|s| s.cutoff),
+        "classes": classes_json(search),
+        "paths_explored": search.map(|s| s.paths_explored),
+        "expansions": search.map(|s| s.expansions),
+        "truncated": search.map(|s| s.truncated),
+        "stopped_by": search.and_then(|s| s.stopped_by).map(|s| format!("{s:?}").to_lowercase()),
+    }))
+}
+
+/// The decomposition's free links as JSON: their ends, midpoints and what
+/// each end touches.
+fn free_links_json(gpp: &GlobalPlanner) -> Vec<Value> {
+    gpp.decomposition()
+        .free_links()
+        .iter()
+        .map(|l| {
+            json!({
+                "a": xy(l.segment.a),
+                "b": xy(l.segment.b),
+                "midpoint": xy(l.segment.midpoint()),
+                "ends": l.ends.iter().map(|e| format!("{e:?}")).collect::<Vec<_>>(),
             })
-            .collect();
-        let (nodes, edges) = match query {
-            Some(q) => {
-                let g = gpp.query_graph(q.start, q.goal)?;
-                (
-                    g.nodes().iter().map(|p| xy(*p)).collect::<Vec<_>>(),
-                    g.edges()
-                        .iter()
-                        .map(|e| json!([e.a, e.b, e.length]))
-                        .collect::<Vec<_>>(),
-                )
-            }
-            None => (
-                gpp.graph().nodes().iter().map(|p| xy(*p)).collect(),
-                gpp.graph()
-                    .edges()
+        })
+        .collect()
+}
+
+/// The visibility graph's nodes and edges as JSON, extended by `query`
+/// when there is one.
+fn graph_nodes_and_edges_json(
+    gpp: &GlobalPlanner,
+    query: Option<Query>,
+) -> Result<(Vec<Value>, Vec<Value>)> {
+    Ok(match query {
+        Some(q) => {
+            let g = gpp.query_graph(q.start, q.goal)?;
+            (
+                g.nodes().iter().map(|p| xy(*p)).collect::<Vec<_>>(),
+                g.edges()
                     .iter()
                     .map(|e| json!([e.a, e.b, e.length]))
-                    .collect(),
-            ),
-        };
-        let classes: Vec<Value> = search
-            .as_ref()
-            .map(|s| {
-                s.classes
-                    .iter()
-                    .map(|c| {
-                        json!({
-                            "length": c.length,
-                            "signature": c.signature.to_string(),
-                            "path": c.path.iter().map(|p| xy(*p)).collect::<Vec<_>>(),
-                        })
+                    .collect::<Vec<_>>(),
+            )
+        }
+        None => (
+            gpp.graph().nodes().iter().map(|p| xy(*p)).collect(),
+            gpp.graph()
+                .edges()
+                .iter()
+                .map(|e| json!([e.a, e.b, e.length]))
+                .collect(),
+        ),
+    })
+}
+
+/// The classes found as JSON, shortest first (none without a search).
+fn classes_json(search: Option<&planner::ClassSearch>) -> Vec<Value> {
+    search
+        .map(|s| {
+            s.classes
+                .iter()
+                .map(|c| {
+                    json!({
+                        "length": c.length,
+                        "signature": c.signature.to_string(),
+                        "path": c.path.iter().map(|p| xy(*p)).collect::<Vec<_>>(),
                     })
-                    .collect()
-            })
-            .unwrap_or_default();
-        let value = json!({
-            "scene": scene.name(),
-            "free_links": links,
-            "nodes": nodes,
-            "edges": edges,
-            "start": query.map(|q| xy(q.start)),
-            "goal": query.map(|q| xy(q.goal)),
-            "cutoff": search.as_ref().map(|s| s.cutoff),
-            "classes": classes,
-            "paths_explored": search.as_ref().map(|s| s.paths_explored),
-            "expansions": search.as_ref().map(|s| s.expansions),
-            "truncated": search.as_ref().map(|s| s.truncated),
-            "stopped_by": search.as_ref().and_then(|s| s.stopped_by).map(|s| format!("{s:?}").to_lowercase()),
-        });
-        writeln!(io.out, "{value}")?;
-    }
-    Ok(())
+                })
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {

@@ -25,10 +25,16 @@ pub enum PolygonError {
     TooFewVertices(usize),
     /// A coordinate is NaN or infinite.
     #[error("vertex {vertex} has a coordinate that is not finite")]
-    NonFinite { vertex: usize },
+    NonFinite {
+        /// The vertex, counted from 0.
+        vertex: usize,
+    },
     /// Vertex `vertex` repeats the one before it (cyclically).
     #[error("vertex {vertex} repeats the previous vertex")]
-    RepeatedVertex { vertex: usize },
+    RepeatedVertex {
+        /// The vertex, counted from 0.
+        vertex: usize,
+    },
     /// The enclosed area is zero: every vertex lies within
     /// [`EPS`](crate::tolerance::EPS) of one line.
     #[error("the polygon has zero area")]

@@ -23,7 +23,7 @@ use rand::Rng;
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::CollisionChecker;
 use crate::cspace::ik::{CcdConfig, ccd, finish_laid, free_ik, laid_along, near_ik, sampled_ik};
-use crate::cspace::rrt::{RrtConfig, RrtOutcome, Sampler, rrt_connect};
+use crate::cspace::rrt::{RrtConfig, RrtOutcome, RrtProblem, Sampler, rrt_connect};
 use crate::gpp::PathClass;
 use crate::hierarchical::{Planner, PlannerKind, QueryError, streams};
 use crate::infeasibility::prove_infeasible;
@@ -310,15 +310,17 @@ impl Planner<'_> {
         let (chain, stage) = match cfg.kind {
             PlannerKind::RrtConnect => {
                 let out = rrt_connect(
-                    robot,
-                    &checker,
-                    std::slice::from_ref(&start),
-                    &[],
-                    other_starts.take(),
-                    &mut sample_goal,
-                    None,
-                    &cfg.rrt,
-                    deadline,
+                    RrtProblem {
+                        robot,
+                        checker: &checker,
+                        starts: std::slice::from_ref(&start),
+                        start_certificates: &[],
+                        other_starts: other_starts.take(),
+                        goal_sampler: &mut sample_goal,
+                        guide: None,
+                        config: &cfg.rrt,
+                        deadline,
+                    },
                     &mut rng,
                 );
                 (certified_chain(out, Stage::RrtConnect), Stage::RrtConnect)
@@ -409,19 +411,21 @@ impl Planner<'_> {
                             .filter(|_| robot.dof() < LONG_ARM_LINKS)
                             .map(|c| c.path.as_slice());
                         let out = rrt_connect(
-                            robot,
-                            &checker,
-                            &best.configurations,
-                            &best
-                                .motions
-                                .iter()
-                                .map(|m| m.certificate)
-                                .collect::<Vec<_>>(),
-                            other_starts.take(),
-                            &mut sample_goal,
-                            guide,
-                            &cfg.rrt,
-                            deadline,
+                            RrtProblem {
+                                robot,
+                                checker: &checker,
+                                starts: &best.configurations,
+                                start_certificates: &best
+                                    .motions
+                                    .iter()
+                                    .map(|m| m.certificate)
+                                    .collect::<Vec<_>>(),
+                                other_starts: other_starts.take(),
+                                goal_sampler: &mut sample_goal,
+                                guide,
+                                config: &cfg.rrt,
+                                deadline,
+                            },
                             &mut rng,
                         );
                         let chain = certified_chain(out, Stage::Fallback).map(|mut chain| {
@@ -647,15 +651,17 @@ impl Planner<'_> {
             ..self.config.rrt.clone()
         };
         let out = rrt_connect(
-            robot,
-            checker,
-            &[from],
-            &[],
-            None,
-            &mut goal,
-            None,
-            &bridge,
-            None,
+            RrtProblem {
+                robot,
+                checker,
+                starts: &[from],
+                start_certificates: &[],
+                other_starts: None,
+                goal_sampler: &mut goal,
+                guide: None,
+                config: &bridge,
+                deadline: None,
+            },
             rng,
         );
         let Some(path) = out.path else {

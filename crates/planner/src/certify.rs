@@ -66,80 +66,113 @@ pub fn certify_motion(
     a: &[f64],
     b: &[f64],
 ) -> MotionCertificate {
+    if !is_admissible(robot, a, b) {
+        return REFUSED;
+    }
+    let mut motion = Interpolation::new(robot, a, b);
+    if motion.probes_collide(checker) {
+        return REFUSED;
+    }
+    advance(&mut motion, checker)
+}
+
+/// The certificate of a motion refused outright, or found to collide
+/// before any advancement step.
+const REFUSED: MotionCertificate = MotionCertificate {
+    certified: false,
+    min_clearance: 0.0,
+    steps: 0,
+};
+
+/// Whether `a` and `b` are configurations of the arm: one finite angle per
+/// joint, each within its limits (outside the joint space is no motion of
+/// the arm; within it, the direct interpolation of limited joints stays
+/// within their limits).
+fn is_admissible(robot: &Robot, a: &[f64], b: &[f64]) -> bool {
     let n = robot.dof();
-    let refused = MotionCertificate {
-        certified: false,
-        min_clearance: 0.0,
-        steps: 0,
-    };
     if a.len() != n || b.len() != n || a.iter().chain(b).any(|x| !x.is_finite()) {
-        return refused;
+        return false;
     }
-    // Outside the joint space is no motion of the arm; within it, the
-    // direct interpolation of limited joints stays within their limits.
-    if !(robot.within_limits(a) && robot.within_limits(b)) {
-        return refused;
+    robot.within_limits(a) && robot.within_limits(b)
+}
+
+/// The motion being certified, and the arm at its current t: the joint
+/// angles there and the joint points (base first).
+struct Interpolation<'r> {
+    robot: &'r Robot,
+    /// The start, wrapped into one turn.
+    start: Vec<f64>,
+    /// Each joint's step from the start to the end.
+    deltas: Vec<f64>,
+    angles: Vec<f64>,
+    points: Vec<Point>,
+}
+
+impl<'r> Interpolation<'r> {
+    /// The motion from `a` to `b`. One turn: huge angles would make the
+    /// interpolated arm inexact (limited joints are within one turn
+    /// already), so the start is wrapped first.
+    fn new(robot: &'r Robot, a: &[f64], b: &[f64]) -> Self {
+        let start: Vec<f64> = a.iter().map(|&x| wrap(x)).collect();
+        let deltas = robot.joint_steps(&start, b);
+        let angles = start.clone();
+        Interpolation {
+            robot,
+            start,
+            deltas,
+            angles,
+            points: Vec::with_capacity(robot.dof() + 1),
+        }
     }
-    // One turn: huge angles would make the interpolated arm inexact
-    // (limited joints are within one turn already).
-    let a: Vec<f64> = a.iter().map(|&x| wrap(x)).collect();
-    let a = a.as_slice();
-    let deltas = robot.joint_steps(a, b);
-    let mut angles = a.to_vec();
-    let mut points: Vec<Point> = Vec::with_capacity(n + 1);
-    // A colliding end, or a colliding configuration halfway, is the common
-    // way to fail: look for one at a few points before advancing (a
-    // collision found is a proof of failure; advancing toward it would
-    // take ever smaller steps).
-    let collides_at = |t: f64, angles: &mut Vec<f64>, points: &mut Vec<Point>| {
-        for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
+
+    /// Puts the arm at `t`.
+    fn place(&mut self, t: f64) {
+        for ((x, &start), &d) in self.angles.iter_mut().zip(&self.start).zip(&self.deltas) {
             *x = start + t * d;
         }
-        robot.joint_points_into(angles, points);
-        checker.collides(points)
-    };
-    let collision = |steps| MotionCertificate { steps, ..refused };
-    for t in [1.0, 0.5, 0.25, 0.75] {
-        if collides_at(t, &mut angles, &mut points) {
-            return collision(0);
-        }
+        self.robot.joint_points_into(&self.angles, &mut self.points);
     }
-    // The start must be free (the probes did not look at it); from a free
-    // configuration no link can enter an obstacle without first closing its
-    // clearance, which the bounds below forbid.
-    if collides_at(0.0, &mut angles, &mut points) {
-        return collision(0);
+
+    /// Whether the arm collides at `t` (and leaves it there).
+    fn collides_at(&mut self, t: f64, checker: &CollisionChecker<'_>) -> bool {
+        self.place(t);
+        checker.collides(&self.points)
     }
-    let mut bounds = SpeedBounds::new(robot, &deltas);
-    let options = checker.options();
-    // The checker's thin-link tests are fuzzy by a few EPS (inflated boxes,
-    // near-collinear touching), so each link's margin is its radius and 4 EPS.
-    let margins: Vec<f64> = (0..n).map(|k| checker.link_radius(k) + 4.0 * EPS).collect();
-    let ws = checker.workspace();
-    // One bound per link (against walls and obstacles) and, with
-    // self-collision, one per pair of non-adjacent links; each is proven
-    // free up to its own `until`. A step goes to the earliest `until` and
-    // renews only the bounds that end there: a link far from everything
-    // keeps its long certificate while one near an obstacle takes small
-    // steps, so a motion costs about one clearance per step, not one per
-    // link.
-    let pairs: Vec<(usize, usize)> = if options.self_collision {
-        (0..n)
-            .flat_map(|j| (j + 2..n).map(move |k| (j, k)))
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let mut until = vec![0.0_f64; n + pairs.len()];
+
+    /// Whether the arm collides at one of a few probes, or at the start;
+    /// it is left at the start. A colliding end, or a colliding
+    /// configuration halfway, is the common way to fail: a collision found
+    /// is a proof of failure, and advancing toward it would take ever
+    /// smaller steps. The start must be free (the probes did not look at
+    /// it): from a free configuration no link can enter an obstacle without
+    /// first closing its clearance, which the advancement forbids.
+    fn probes_collide(&mut self, checker: &CollisionChecker<'_>) -> bool {
+        [1.0, 0.5, 0.25, 0.75, 0.0]
+            .into_iter()
+            .any(|t| self.collides_at(t, checker))
+    }
+}
+
+/// Conservative advancement of `motion` from its start, which is free, to
+/// t = 1.
+///
+/// One bound per link (against walls and obstacles) and, with
+/// self-collision, one per pair of non-adjacent links; each is proven free
+/// up to its own `until`. A step goes to the earliest `until` and renews
+/// only the bounds that end there: a link far from everything keeps its
+/// long certificate while one near an obstacle takes small steps, so a
+/// motion costs about one clearance per step, not one per link.
+fn advance(motion: &mut Interpolation<'_>, checker: &CollisionChecker<'_>) -> MotionCertificate {
+    let n = motion.robot.dof();
+    let mut bounds = SpeedBounds::new(motion.robot, &motion.deltas);
+    let clearances = Clearances::new(checker, n);
+    let mut until = vec![0.0_f64; clearances.count()];
     let mut min_clearance = f64::INFINITY;
     let mut t = 0.0_f64;
     let budget = max_steps(n);
     for steps in 1..=budget {
         if steps > 1 {
-            for ((x, &start), &d) in angles.iter_mut().zip(a).zip(&deltas) {
-                *x = start + t * d;
-            }
-            robot.joint_points_into(&angles, &mut points);
+            motion.place(t);
         }
         bounds.moved();
         let remaining = 1.0 - t;
@@ -147,37 +180,7 @@ pub fn certify_motion(
             if *end > t {
                 continue;
             }
-            let (c, speed) = if b < n {
-                let k = b;
-                let link = Segment::new(points[k], points[k + 1]);
-                let margin = margins[k];
-                // Walls: the workspace is convex, so a link whose end
-                // points are inside (by its radius) is inside; both move no
-                // faster than the link. (The base of link 0 is fixed, and
-                // a thin link's checker tests only its far joint, so the
-                // near one counts only for capsules.)
-                let wall_of = |p: Point| p.x.min(p.y).min(ws.width - p.x).min(ws.height - p.y);
-                let tip = points[k + 1];
-                let wall = if margin > 4.0 * EPS {
-                    wall_of(tip).min(wall_of(points[k]))
-                } else {
-                    wall_of(tip)
-                };
-                // Obstacles farther than this link can travel in the rest
-                // of the motion need no exact distance.
-                let reach = bounds.straight[k] * remaining + margin;
-                let obstacle = checker.obstacles().segment_clearance(&link, reach + 1.0);
-                (wall.min(obstacle) - margin, bounds.link(k, &points))
-            } else {
-                let (j, k) = pairs[b - n];
-                let d = geometry::segment_distance(
-                    &Segment::new(points[j], points[j + 1]),
-                    &Segment::new(points[k], points[k + 1]),
-                ) - checker.link_radius(j)
-                    - checker.link_radius(k)
-                    - EPS;
-                (d, bounds.pair(j, k, &points))
-            };
+            let (c, speed) = clearances.bound(b, &motion.points, &mut bounds, remaining);
             min_clearance = min_clearance.min(c);
             let step = speed.step(c);
             if step.is_nan() || step < MIN_STEP || c <= 0.0 {
@@ -205,6 +208,106 @@ pub fn certify_motion(
         certified: false,
         min_clearance,
         steps: budget,
+    }
+}
+
+/// The clearance bounds of one arm: bound `b < n` is link b's clearance to
+/// the walls and obstacles, bound `n + i` that of the i-th pair of
+/// non-adjacent links (with self-collision).
+struct Clearances<'c, 'o> {
+    checker: &'c CollisionChecker<'o>,
+    /// Each link's margin: the checker's thin-link tests are fuzzy by a
+    /// few EPS (inflated boxes, near-collinear touching), so each link's
+    /// margin is its radius and 4 EPS.
+    margins: Vec<f64>,
+    /// The pairs of non-adjacent links (j, k), j < k; none without
+    /// self-collision.
+    pairs: Vec<(usize, usize)>,
+}
+
+impl<'c, 'o> Clearances<'c, 'o> {
+    fn new(checker: &'c CollisionChecker<'o>, n: usize) -> Self {
+        let margins = (0..n).map(|k| checker.link_radius(k) + 4.0 * EPS).collect();
+        let pairs = if checker.options().self_collision {
+            (0..n)
+                .flat_map(|j| (j + 2..n).map(move |k| (j, k)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Clearances {
+            checker,
+            margins,
+            pairs,
+        }
+    }
+
+    /// How many bounds there are.
+    fn count(&self) -> usize {
+        self.margins.len() + self.pairs.len()
+    }
+
+    /// Bound `b` at the configuration `points`, `remaining` of the motion
+    /// before t = 1: a lower bound on the clearance, and how fast it can
+    /// close.
+    fn bound(
+        &self,
+        b: usize,
+        points: &[Point],
+        bounds: &mut SpeedBounds,
+        remaining: f64,
+    ) -> (f64, Speed) {
+        let n = self.margins.len();
+        if b < n {
+            self.link(b, points, bounds, remaining)
+        } else {
+            let (j, k) = self.pairs[b - n];
+            self.pair(j, k, points, bounds)
+        }
+    }
+
+    /// Link k against the walls and the obstacles.
+    fn link(
+        &self,
+        k: usize,
+        points: &[Point],
+        bounds: &mut SpeedBounds,
+        remaining: f64,
+    ) -> (f64, Speed) {
+        let ws = self.checker.workspace();
+        let link = Segment::new(points[k], points[k + 1]);
+        let margin = self.margins[k];
+        // Walls: the workspace is convex, so a link whose end points are
+        // inside (by its radius) is inside; both move no faster than the
+        // link. (The base of link 0 is fixed, and a thin link's checker
+        // tests only its far joint, so the near one counts only for
+        // capsules.)
+        let wall_of = |p: Point| p.x.min(p.y).min(ws.width - p.x).min(ws.height - p.y);
+        let tip = points[k + 1];
+        let wall = if margin > 4.0 * EPS {
+            wall_of(tip).min(wall_of(points[k]))
+        } else {
+            wall_of(tip)
+        };
+        // Obstacles farther than this link can travel in the rest of the
+        // motion need no exact distance.
+        let reach = bounds.straight[k] * remaining + margin;
+        let obstacle = self
+            .checker
+            .obstacles()
+            .segment_clearance(&link, reach + 1.0);
+        (wall.min(obstacle) - margin, bounds.link(k, points))
+    }
+
+    /// Links j < k against each other.
+    fn pair(&self, j: usize, k: usize, points: &[Point], bounds: &mut SpeedBounds) -> (f64, Speed) {
+        let d = geometry::segment_distance(
+            &Segment::new(points[j], points[j + 1]),
+            &Segment::new(points[k], points[k + 1]),
+        ) - self.checker.link_radius(j)
+            - self.checker.link_radius(k)
+            - EPS;
+        (d, bounds.pair(j, k, points))
     }
 }
 

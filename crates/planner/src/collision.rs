@@ -69,7 +69,7 @@ impl<'a> CollisionChecker<'a> {
                 self_collision: options.self_collision || robot.self_collision(),
                 ..options
             },
-            widths: &robot.thickness(),
+            widths: robot.thickness(),
             thin: options.link_radius == 0.0 && !robot.has_thickness(),
         }
     }

@@ -166,127 +166,22 @@ impl Catalogue {
         let mut modules = Vec::new();
         let mut names = std::collections::HashSet::new();
         for (k, m) in raw.modules.into_iter().enumerate() {
-            let at = |f: &str| format!("modules[{k}].{f}");
-            if m.name.is_empty()
-                || m.name.chars().count() > 64
-                || m.name
-                    .chars()
-                    .any(|c| c.is_control() || c == '-' || c == ',')
-            {
-                report(
-                    &at("name"),
-                    format!(
-                        "module {k}: the name must be 1 to 64 characters, without control characters, '-' or ','"
-                    ),
-                );
-            }
-            if !names.insert(m.name.clone()) {
-                report(
-                    &at("name"),
-                    format!("module {k}: the name {:?} is used twice", m.name),
-                );
-            }
-            if !(m.length.is_finite() && m.length > 0.0 && m.length <= 2e4) {
-                report(
-                    &at("length"),
-                    format!(
-                        "module {k}: the length must be positive and at most 2e4, found {}",
-                        m.length
-                    ),
-                );
-            }
-            if !(m.cost.is_finite() && (0.0..=MAX_COST).contains(&m.cost)) {
-                report(
-                    &at("cost"),
-                    format!(
-                        "module {k}: the cost must be in [0, {MAX_COST:e}], found {}",
-                        m.cost
-                    ),
-                );
-            }
-            if let Some(l) = m.joint_limit
-                && (l.is_nan() || l <= 0.0)
-            {
-                report(
-                    &at("joint_limit"),
-                    format!(
-                        "module {k}: the joint limit must be a positive angle in radians, found {l}"
-                    ),
-                );
-            }
-            if let Some(w) = m.thickness
-                && !(w.is_finite() && (0.0..=2e4).contains(&w))
-            {
-                report(
-                    &at("thickness"),
-                    format!("module {k}: the thickness must be finite and not negative, found {w}"),
-                );
-            }
-            if m.max_count == Some(0) {
-                report(
-                    &at("max_count"),
-                    format!("module {k}: max_count must be at least 1"),
-                );
-            }
-            modules.push(Module {
-                name: m.name,
-                length: m.length,
-                cost: m.cost,
-                joint_limit: match m.joint_limit {
-                    Some(l) if l < std::f64::consts::PI => l,
-                    _ => f64::INFINITY,
-                },
-                thickness: m.thickness.unwrap_or(0.0),
-                max_count: m.max_count.unwrap_or(usize::MAX),
-            });
+            check_module(k, &m, &mut names, &mut report);
+            modules.push(module_of(m));
         }
-        if raw.min_modules == 0 {
-            report("min_modules", "min_modules must be at least 1".into());
-        }
-        if raw.max_modules < raw.min_modules {
-            report(
-                "max_modules",
-                format!(
-                    "max_modules ({}) is below min_modules ({})",
-                    raw.max_modules, raw.min_modules
-                ),
-            );
-        }
-        if raw.max_modules > MAX_MODULES {
-            report(
-                "max_modules",
-                format!(
-                    "max_modules is {}; assemblies have at most {MAX_MODULES} modules",
-                    raw.max_modules
-                ),
-            );
-        }
+        check_module_counts(raw.min_modules, raw.max_modules, &mut report);
         let catalogue = Catalogue {
             modules,
             min_modules: raw.min_modules,
             max_modules: raw.max_modules,
         };
-        let capacity = catalogue
-            .modules
-            .iter()
-            .map(|m| m.max_count)
-            .fold(0usize, usize::saturating_add);
-        if !catalogue.modules.is_empty() && capacity < raw.min_modules {
-            problems.push((
-                map.find("min_modules"),
-                format!(
-                    "the module caps allow at most {capacity} modules, fewer than min_modules ({}): the catalogue describes no assembly",
-                    raw.min_modules
-                ),
-            ));
+        if let Some(message) = capacity_problem(&catalogue) {
+            report("min_modules", message);
         }
-        if problems.is_empty() {
-            let count = catalogue.count_assemblies(MAX_ASSEMBLIES + 1);
-            if count > MAX_ASSEMBLIES {
-                problems.push((map.find("max_modules"), 
-                    format!("the catalogue describes over {MAX_ASSEMBLIES} assemblies; lower max_modules or cap modules with max_count"),
-                ));
-            }
+        if problems.is_empty()
+            && let Some(message) = too_many_assemblies(&catalogue)
+        {
+            problems.push((map.find("max_modules"), message));
         }
         if problems.is_empty() {
             Ok(catalogue)
@@ -307,6 +202,156 @@ impl Catalogue {
         });
         count
     }
+}
+
+/// Reports what is wrong with module `k` of a catalogue file: its name
+/// (its characters, and whether `names`, the names so far, has it already),
+/// length, cost, joint limit, thickness and cap.
+fn check_module(
+    k: usize,
+    m: &ModuleFile,
+    names: &mut std::collections::HashSet<String>,
+    report: &mut impl FnMut(&str, String),
+) {
+    check_module_name(k, &m.name, names, report);
+    check_module_values(k, m, report);
+}
+
+/// Reports a module name that is empty, too long, or has characters that
+/// assembly names cannot hold, or that `names` (the names so far) has
+/// already; adds it to them.
+fn check_module_name(
+    k: usize,
+    name: &str,
+    names: &mut std::collections::HashSet<String>,
+    report: &mut impl FnMut(&str, String),
+) {
+    let at = format!("modules[{k}].name");
+    if name.is_empty()
+        || name.chars().count() > 64
+        || name.chars().any(|c| c.is_control() || c == '-' || c == ',')
+    {
+        report(
+            &at,
+            format!(
+                "module {k}: the name must be 1 to 64 characters, without control characters, '-' or ','"
+            ),
+        );
+    }
+    if !names.insert(name.to_string()) {
+        report(&at, format!("module {k}: the name {name:?} is used twice"));
+    }
+}
+
+/// Reports a module's length, cost, joint limit, thickness or cap out of
+/// range.
+fn check_module_values(k: usize, m: &ModuleFile, report: &mut impl FnMut(&str, String)) {
+    let at = |f: &str| format!("modules[{k}].{f}");
+    if !(m.length.is_finite() && m.length > 0.0 && m.length <= 2e4) {
+        report(
+            &at("length"),
+            format!(
+                "module {k}: the length must be positive and at most 2e4, found {}",
+                m.length
+            ),
+        );
+    }
+    if !(m.cost.is_finite() && (0.0..=MAX_COST).contains(&m.cost)) {
+        report(
+            &at("cost"),
+            format!(
+                "module {k}: the cost must be in [0, {MAX_COST:e}], found {}",
+                m.cost
+            ),
+        );
+    }
+    if let Some(l) = m.joint_limit
+        && (l.is_nan() || l <= 0.0)
+    {
+        report(
+            &at("joint_limit"),
+            format!("module {k}: the joint limit must be a positive angle in radians, found {l}"),
+        );
+    }
+    if let Some(w) = m.thickness
+        && !(w.is_finite() && (0.0..=2e4).contains(&w))
+    {
+        report(
+            &at("thickness"),
+            format!("module {k}: the thickness must be finite and not negative, found {w}"),
+        );
+    }
+    if m.max_count == Some(0) {
+        report(
+            &at("max_count"),
+            format!("module {k}: max_count must be at least 1"),
+        );
+    }
+}
+
+/// The module a catalogue file's entry describes, its defaults filled in (a
+/// joint limit of π or more turns freely).
+fn module_of(m: ModuleFile) -> Module {
+    Module {
+        name: m.name,
+        length: m.length,
+        cost: m.cost,
+        joint_limit: match m.joint_limit {
+            Some(l) if l < std::f64::consts::PI => l,
+            _ => f64::INFINITY,
+        },
+        thickness: m.thickness.unwrap_or(0.0),
+        max_count: m.max_count.unwrap_or(usize::MAX),
+    }
+}
+
+/// Reports what is wrong with a catalogue's bounds on the number of modules.
+fn check_module_counts(
+    min_modules: usize,
+    max_modules: usize,
+    report: &mut impl FnMut(&str, String),
+) {
+    if min_modules == 0 {
+        report("min_modules", "min_modules must be at least 1".into());
+    }
+    if max_modules < min_modules {
+        report(
+            "max_modules",
+            format!("max_modules ({max_modules}) is below min_modules ({min_modules})"),
+        );
+    }
+    if max_modules > MAX_MODULES {
+        report(
+            "max_modules",
+            format!("max_modules is {max_modules}; assemblies have at most {MAX_MODULES} modules"),
+        );
+    }
+}
+
+/// The problem of a catalogue whose module caps allow fewer modules than
+/// its `min_modules`, if it has that problem.
+fn capacity_problem(catalogue: &Catalogue) -> Option<String> {
+    let capacity = catalogue
+        .modules
+        .iter()
+        .map(|m| m.max_count)
+        .fold(0usize, usize::saturating_add);
+    (!catalogue.modules.is_empty() && capacity < catalogue.min_modules).then(|| {
+        format!(
+            "the module caps allow at most {capacity} modules, fewer than min_modules ({}): the catalogue describes no assembly",
+            catalogue.min_modules
+        )
+    })
+}
+
+/// The problem of a catalogue that describes more than [`MAX_ASSEMBLIES`]
+/// assemblies, if it has that problem.
+fn too_many_assemblies(catalogue: &Catalogue) -> Option<String> {
+    (catalogue.count_assemblies(MAX_ASSEMBLIES + 1) > MAX_ASSEMBLIES).then(|| {
+        format!(
+            "the catalogue describes over {MAX_ASSEMBLIES} assemblies; lower max_modules or cap modules with max_count"
+        )
+    })
 }
 
 #[derive(Deserialize)]
@@ -350,72 +395,18 @@ impl Task {
         let mut report = |at: &str, message: String| problems.push((map.find(at), message));
         let folder = path.parent().unwrap_or(Path::new("."));
         let scene_file = folder.join(&raw.scene);
-        let scene = match Scene::load(&scene_file) {
-            Ok(s) => Some(s),
-            Err(e) => {
-                report(
-                    "scene",
-                    format!("the scene {:?} is not valid:\n{e}", raw.scene),
-                );
-                None
-            }
-        };
-        if !(raw.required_success > 0.0 && raw.required_success <= 1.0) {
-            report(
-                "required_success",
-                format!(
-                    "required_success must be in (0, 1], found {}",
-                    raw.required_success
-                ),
-            );
-        }
+        let scene = load_task_scene(&scene_file, &raw.scene, &mut report);
+        check_required_success(raw.required_success, &mut report);
         let time_limit = raw.time_limit.unwrap_or(DEFAULT_QUERY_TIME_LIMIT);
-        if !(time_limit > 0.0 && time_limit <= 3600.0) {
-            report(
-                "time_limit",
-                format!("time_limit must be in (0, 3600] seconds, found {time_limit}"),
-            );
-        }
+        check_time_limit(time_limit, &mut report);
         let random = raw.random_queries.map(|r| RandomQueries {
             count: r.count,
             seed: r.seed,
         });
-        let total = raw
-            .queries
-            .len()
-            .saturating_add(random.map_or(0, |r| r.count));
-        if total == 0 {
-            report(
-                "queries",
-                "the task has no queries (give queries or random_queries)".into(),
-            );
-        }
-        if total > MAX_QUERIES {
-            report(
-                "queries",
-                format!("the task has {total} queries; at most {MAX_QUERIES}"),
-            );
-        }
-        let pt = |(x, y): (f64, f64)| Point::new(x, y);
-        let queries: Vec<Query> = raw
-            .queries
-            .iter()
-            .map(|q| Query {
-                start: pt(q.start),
-                goal: pt(q.goal),
-            })
-            .collect();
+        check_query_count(raw.queries.len(), random, &mut report);
+        let queries = queries_of(&raw.queries);
         if let Some(scene) = &scene {
-            for (k, q) in queries.iter().enumerate() {
-                for (field, p) in [("start", q.start), ("goal", q.goal)] {
-                    if let Err(m) = scene.check_free_point(p) {
-                        report(
-                            &format!("queries[{k}].{field}"),
-                            format!("query {k}: the {field} {m}"),
-                        );
-                    }
-                }
-            }
+            check_query_points(scene, &queries, &mut report);
         }
         match scene {
             Some(scene) if problems.is_empty() => Ok(Task {
@@ -431,6 +422,90 @@ impl Task {
                 file: path.to_path_buf(),
                 problems,
             }),
+        }
+    }
+}
+
+/// The scene a task names (`name`, as written, resolved to `scene_file`),
+/// or `None` with a report of why it is not valid.
+fn load_task_scene(
+    scene_file: &Path,
+    name: &str,
+    report: &mut impl FnMut(&str, String),
+) -> Option<Scene> {
+    match Scene::load(scene_file) {
+        Ok(s) => Some(s),
+        Err(e) => {
+            report("scene", format!("the scene {name:?} is not valid:\n{e}"));
+            None
+        }
+    }
+}
+
+/// Reports a task's `required_success` outside (0, 1].
+fn check_required_success(required_success: f64, report: &mut impl FnMut(&str, String)) {
+    if !(required_success > 0.0 && required_success <= 1.0) {
+        report(
+            "required_success",
+            format!("required_success must be in (0, 1], found {required_success}"),
+        );
+    }
+}
+
+/// Reports a task's seconds per query outside (0, 3600].
+fn check_time_limit(time_limit: f64, report: &mut impl FnMut(&str, String)) {
+    if !(time_limit > 0.0 && time_limit <= 3600.0) {
+        report(
+            "time_limit",
+            format!("time_limit must be in (0, 3600] seconds, found {time_limit}"),
+        );
+    }
+}
+
+/// Reports a task with no queries, or more than [`MAX_QUERIES`]: `given`
+/// written out and the `random` ones.
+fn check_query_count(
+    given: usize,
+    random: Option<RandomQueries>,
+    report: &mut impl FnMut(&str, String),
+) {
+    let total = given.saturating_add(random.map_or(0, |r| r.count));
+    if total == 0 {
+        report(
+            "queries",
+            "the task has no queries (give queries or random_queries)".into(),
+        );
+    }
+    if total > MAX_QUERIES {
+        report(
+            "queries",
+            format!("the task has {total} queries; at most {MAX_QUERIES}"),
+        );
+    }
+}
+
+/// The queries written out in a task file.
+fn queries_of(queries: &[QueryFile]) -> Vec<Query> {
+    let pt = |(x, y): (f64, f64)| Point::new(x, y);
+    queries
+        .iter()
+        .map(|q| Query {
+            start: pt(q.start),
+            goal: pt(q.goal),
+        })
+        .collect()
+}
+
+/// Reports every start and goal of `queries` that is not free in `scene`.
+fn check_query_points(scene: &Scene, queries: &[Query], report: &mut impl FnMut(&str, String)) {
+    for (k, q) in queries.iter().enumerate() {
+        for (field, p) in [("start", q.start), ("goal", q.goal)] {
+            if let Err(m) = scene.check_free_point(p) {
+                report(
+                    &format!("queries[{k}].{field}"),
+                    format!("query {k}: the {field} {m}"),
+                );
+            }
         }
     }
 }

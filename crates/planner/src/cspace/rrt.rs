@@ -230,145 +230,268 @@ impl Search<'_, '_> {
 /// Draws a configuration (an IK solution) from the random stream, or none.
 pub type Sampler<'s, R> = &'s mut dyn FnMut(&mut R) -> Option<Vec<f64>>;
 
-/// RRT-Connect from `start` (a certified chain of configurations, the first
-/// being the start; the tree grows from all of them) to configurations that
-/// `goal` samples, within `config.max_iterations` and the `deadline`.
-/// `other_starts`, when the start is a point rather than a configuration,
-/// samples further start configurations, added as roots of the start tree
-/// the way goal configurations are: a start configuration boxed in by the
-/// obstacles then does not doom the search. `guide`, a workspace path of the
-/// end effector, biases the sampling.
-#[allow(clippy::too_many_arguments)]
-pub fn rrt_connect<R: Rng + ?Sized>(
-    robot: &Robot,
-    checker: &CollisionChecker<'_>,
-    start: &[Vec<f64>],
-    start_certificates: &[MotionCertificate],
-    mut other_starts: Option<Sampler<'_, R>>,
-    goal: Sampler<'_, R>,
-    guide: Option<&[Point]>,
-    config: &RrtConfig,
-    deadline: Option<Instant>,
-    rng: &mut R,
-) -> RrtOutcome {
-    let n = robot.dof();
-    let search = Search {
-        robot,
-        checker,
-        range: config.range_factor * n as f64 * std::f64::consts::PI,
-    };
-    let mut start_tree = Tree::new(robot);
-    for (k, q) in start.iter().enumerate() {
-        match k.checked_sub(1) {
-            None => start_tree.push(q, usize::MAX, ROOT),
-            Some(parent) => start_tree.push(q, parent, start_certificates[parent]),
-        };
-    }
-    let mut goal_tree = Tree::new(robot);
-    let mut outcome = RrtOutcome {
-        path: None,
-        certificates: Vec::new(),
-        iterations: 0,
-        nodes: 0,
-        goals: 0,
-        starts: 0,
-        timed_out: false,
-    };
-    let guide_cum = guide.map(cumulative_lengths);
-    let mut sample = vec![0.0; n];
-    // `a` is the tree extended toward the random sample, `b` the other;
-    // they swap every iteration. `a_is_start` says which is which.
-    let mut a_is_start = true;
-    let mut goal_attempts = 0;
-    for it in 0..config.max_iterations {
-        outcome.iterations = it + 1;
+/// One RRT-Connect query: the arm, where it starts, what it is to reach,
+/// and the limits of the search.
+pub struct RrtProblem<'a, R: ?Sized> {
+    /// The arm.
+    pub robot: &'a Robot,
+    /// Its collision model, which every edge is certified against.
+    pub checker: &'a CollisionChecker<'a>,
+    /// A certified chain of configurations, the first being the start; the
+    /// start tree grows from all of them.
+    pub starts: &'a [Vec<f64>],
+    /// The certificates of the chain's motions, in order.
+    pub start_certificates: &'a [MotionCertificate],
+    /// When the start is a point rather than a configuration: samples
+    /// further start configurations, added as roots of the start tree the
+    /// way goal configurations are, so that a start configuration boxed in
+    /// by the obstacles does not doom the search.
+    pub other_starts: Option<Sampler<'a, R>>,
+    /// Samples goal configurations, the roots of the goal tree.
+    pub goal_sampler: Sampler<'a, R>,
+    /// A workspace path of the end effector that biases the sampling.
+    pub guide: Option<&'a [Point]>,
+    /// The search's parameters; it stops after `config.max_iterations`.
+    pub config: &'a RrtConfig,
+    /// It stops when this has passed.
+    pub deadline: Option<Instant>,
+}
+
+/// RRT-Connect from `problem.starts` to configurations that
+/// `problem.goal_sampler` samples, within `problem.config.max_iterations`
+/// and the `problem.deadline` (see [`RrtProblem`]). Each iteration may add
+/// a start root and a goal root, draws a sample, extends one tree toward it
+/// and connects the other to what it reached; the trees swap roles every
+/// iteration.
+pub fn rrt_connect<R: Rng + ?Sized>(problem: RrtProblem<'_, R>, rng: &mut R) -> RrtOutcome {
+    let deadline = problem.deadline;
+    let mut run = Run::new(problem);
+    for it in 0..run.config.max_iterations {
+        run.outcome.iterations = it + 1;
         if deadline.is_some_and(|d| it % 32 == 0 && Instant::now() > d) {
-            outcome.timed_out = true;
+            run.outcome.timed_out = true;
             break;
         }
-        // Another start root now and then, on the goal roots' schedule.
-        if let Some(sample_start) = other_starts.as_mut() {
-            let every = 16 << outcome.starts.min(6);
-            if outcome.starts < config.max_goals
-                && it % every == every / 2
-                && let Some(q) = sample_start(rng)
-            {
-                start_tree.push(&q, usize::MAX, ROOT);
-                outcome.starts += 1;
-            }
+        run.add_start_root(it, rng);
+        match run.add_goal_root(it, rng) {
+            GoalRoots::Ready => {}
+            GoalRoots::NotYet => continue,
+            GoalRoots::NoneFound => break,
         }
-        // A new goal root now and then (always while there is none), less
-        // often with every attempt, found or not: sampling one can cost
-        // milliseconds, and where the quick IK finds nothing (a long arm's
-        // goal in a corridor) retrying at a fixed rate took most of the time.
-        let every = 16 << goal_attempts.min(6);
-        if outcome.goals < config.max_goals.max(1) && (goal_tree.len() == 0 || it % every == 0) {
-            goal_attempts += 1;
-            if let Some(q) = goal(rng) {
-                goal_tree.push(&q, usize::MAX, ROOT);
-                outcome.goals += 1;
-            } else if goal_tree.len() == 0 {
-                if goal_attempts >= MAX_EMPTY_GOAL_ATTEMPTS {
-                    // No collision-free IK solution at the goal turns up.
-                    break;
-                }
-                continue;
-            }
+        run.draw_sample(rng);
+        if run.extend_and_connect(rng) {
+            break;
         }
-        let (a, b) = if a_is_start {
-            (&mut start_tree, &mut goal_tree)
-        } else {
-            (&mut goal_tree, &mut start_tree)
+        run.a_is_start = !run.a_is_start;
+    }
+    run.finish()
+}
+
+/// A workspace path guiding the sampling, with its cumulative lengths.
+struct Guide<'a> {
+    path: &'a [Point],
+    cumulative: Vec<f64>,
+}
+
+/// Whether the goal tree has a root to grow from this iteration.
+enum GoalRoots {
+    /// It has one.
+    Ready,
+    /// It has none yet: skip this iteration.
+    NotYet,
+    /// It has none, and no collision-free IK solution at the goal turns up.
+    NoneFound,
+}
+
+/// One search under way: the two trees, the samplers that add their roots,
+/// and what it has done so far.
+struct Run<'a, R: ?Sized> {
+    search: Search<'a, 'a>,
+    other_starts: Option<Sampler<'a, R>>,
+    goal_sampler: Sampler<'a, R>,
+    guide: Option<Guide<'a>>,
+    config: &'a RrtConfig,
+    start_tree: Tree,
+    goal_tree: Tree,
+    outcome: RrtOutcome,
+    /// The current sample.
+    sample: Vec<f64>,
+    /// `a` is the tree extended toward the random sample, `b` the other;
+    /// they swap every iteration. This says which is which.
+    a_is_start: bool,
+    /// Goal roots sampled so far, found or not.
+    goal_attempts: usize,
+}
+
+impl<'a, R: Rng + ?Sized> Run<'a, R> {
+    /// The start tree from the start chain, and an empty goal tree.
+    fn new(problem: RrtProblem<'a, R>) -> Self {
+        let RrtProblem {
+            robot,
+            checker,
+            starts,
+            start_certificates,
+            other_starts,
+            goal_sampler,
+            guide,
+            config,
+            deadline: _,
+        } = problem;
+        let n = robot.dof();
+        let mut start_tree = Tree::new(robot);
+        for (k, q) in starts.iter().enumerate() {
+            match k.checked_sub(1) {
+                None => start_tree.push(q, usize::MAX, ROOT),
+                Some(parent) => start_tree.push(q, parent, start_certificates[parent]),
+            };
+        }
+        Run {
+            search: Search {
+                robot,
+                checker,
+                range: config.range_factor * n as f64 * std::f64::consts::PI,
+            },
+            other_starts,
+            goal_sampler,
+            guide: guide.map(|path| Guide {
+                path,
+                cumulative: cumulative_lengths(path),
+            }),
+            config,
+            start_tree,
+            goal_tree: Tree::new(robot),
+            outcome: RrtOutcome {
+                path: None,
+                certificates: Vec::new(),
+                iterations: 0,
+                nodes: 0,
+                goals: 0,
+                starts: 0,
+                timed_out: false,
+            },
+            sample: vec![0.0; n],
+            a_is_start: true,
+            goal_attempts: 0,
+        }
+    }
+
+    /// Another start root now and then, on the goal roots' schedule, when
+    /// there is a start sampler.
+    fn add_start_root(&mut self, it: usize, rng: &mut R) {
+        let Some(sample_start) = self.other_starts.as_mut() else {
+            return;
         };
-        match (guide, &guide_cum) {
-            (Some(path), Some(cum)) if rng.random_bool(config.guide_probability) => {
-                // Pull a random node of the tree toward a random point of
-                // the workspace path with a few CCD sweeps.
+        let every = 16 << self.outcome.starts.min(6);
+        if self.outcome.starts < self.config.max_goals
+            && it % every == every / 2
+            && let Some(q) = sample_start(rng)
+        {
+            self.start_tree.push(&q, usize::MAX, ROOT);
+            self.outcome.starts += 1;
+        }
+    }
+
+    /// A new goal root now and then (always while there is none), less
+    /// often with every attempt, found or not: sampling one can cost
+    /// milliseconds, and where the quick IK finds nothing (a long arm's
+    /// goal in a corridor) retrying at a fixed rate took most of the time.
+    fn add_goal_root(&mut self, it: usize, rng: &mut R) -> GoalRoots {
+        let every = 16 << self.goal_attempts.min(6);
+        if self.outcome.goals < self.config.max_goals.max(1)
+            && (self.goal_tree.len() == 0 || it.is_multiple_of(every))
+        {
+            self.goal_attempts += 1;
+            if let Some(q) = (self.goal_sampler)(rng) {
+                self.goal_tree.push(&q, usize::MAX, ROOT);
+                self.outcome.goals += 1;
+            } else if self.goal_tree.len() == 0 {
+                if self.goal_attempts >= MAX_EMPTY_GOAL_ATTEMPTS {
+                    return GoalRoots::NoneFound;
+                }
+                return GoalRoots::NotYet;
+            }
+        }
+        GoalRoots::Ready
+    }
+
+    /// Draws the sample tree `a` is extended toward: with a guide, now and
+    /// then a random node of the tree pulled toward a random point of the
+    /// workspace path with a few CCD sweeps; otherwise a random
+    /// configuration.
+    fn draw_sample(&mut self, rng: &mut R) {
+        let robot = self.search.robot;
+        let a = if self.a_is_start {
+            &self.start_tree
+        } else {
+            &self.goal_tree
+        };
+        match &self.guide {
+            Some(guide) if rng.random_bool(self.config.guide_probability) => {
+                let cum = &guide.cumulative;
                 let s = rng.random_range(0.0..=cum[cum.len() - 1]);
-                let target = point_at(path, cum, s);
+                let target = point_at(guide.path, cum, s);
                 let from = rng.random_range(0..a.len());
-                sample.copy_from_slice(a.node(from));
+                self.sample.copy_from_slice(a.node(from));
                 let pull = CcdConfig {
                     tolerance: 2e-5 * robot.reach(),
                     max_sweeps: 2,
                     restarts: 0,
                 };
-                ccd(robot, target, &mut sample, &pull);
+                ccd(robot, target, &mut self.sample, &pull);
             }
-            _ => random_configuration(robot, &mut sample, rng),
+            _ => random_configuration(robot, &mut self.sample, rng),
         }
-        let reached_a = match search.extend(a, &sample, !a_is_start) {
-            Step::Trapped => None,
-            Step::Advanced(i) | Step::Reached(i) => Some(i),
-        };
-        if let Some(i) = reached_a {
-            let q = a.node(i).to_vec();
-            if let Step::Reached(j) = search.connect(b, &q, a_is_start) {
-                let (si, gi) = if a_is_start { (i, j) } else { (j, i) };
-                // Root to si in the start tree, then gi (the same
-                // configuration) up to its root in the goal tree.
-                let (mut path, mut edges) = start_tree.branch(si);
-                path.reverse();
-                edges.reverse();
-                let (back, back_edges) = goal_tree.branch(gi);
-                path.extend(back.into_iter().skip(1));
-                edges.extend(back_edges);
-                shortcut(
-                    &search,
-                    &mut path,
-                    &mut edges,
-                    config.shortcut_attempts,
-                    rng,
-                );
-                outcome.path = Some(path);
-                outcome.certificates = edges;
-                break;
-            }
-        }
-        a_is_start = !a_is_start;
     }
-    outcome.nodes = start_tree.len() + goal_tree.len();
-    outcome
+
+    /// Extends tree `a` toward the sample and connects tree `b` to what it
+    /// reached. When they meet, the path through both (shortcut) is the
+    /// outcome's, and this says so.
+    fn extend_and_connect(&mut self, rng: &mut R) -> bool {
+        let a_is_start = self.a_is_start;
+        let (a, b) = if a_is_start {
+            (&mut self.start_tree, &mut self.goal_tree)
+        } else {
+            (&mut self.goal_tree, &mut self.start_tree)
+        };
+        let i = match self.search.extend(a, &self.sample, !a_is_start) {
+            Step::Trapped => return false,
+            Step::Advanced(i) | Step::Reached(i) => i,
+        };
+        let q = a.node(i).to_vec();
+        let Step::Reached(j) = self.search.connect(b, &q, a_is_start) else {
+            return false;
+        };
+        let (si, gi) = if a_is_start { (i, j) } else { (j, i) };
+        let (mut path, mut edges) = self.joined_path(si, gi);
+        shortcut(
+            &self.search,
+            &mut path,
+            &mut edges,
+            self.config.shortcut_attempts,
+            rng,
+        );
+        self.outcome.path = Some(path);
+        self.outcome.certificates = edges;
+        true
+    }
+
+    /// Root to `si` in the start tree, then `gi` (the same configuration)
+    /// up to its root in the goal tree, with the certificates of the edges.
+    fn joined_path(&self, si: usize, gi: usize) -> (Vec<Vec<f64>>, Vec<MotionCertificate>) {
+        let (mut path, mut edges) = self.start_tree.branch(si);
+        path.reverse();
+        edges.reverse();
+        let (back, back_edges) = self.goal_tree.branch(gi);
+        path.extend(back.into_iter().skip(1));
+        edges.extend(back_edges);
+        (path, edges)
+    }
+
+    /// The outcome, with the number of tree nodes.
+    fn finish(mut self) -> RrtOutcome {
+        self.outcome.nodes = self.start_tree.len() + self.goal_tree.len();
+        self.outcome
+    }
 }
 
 /// Random shortcuts: replace the stretch between two waypoints by their
