@@ -22,7 +22,7 @@ use crate::certified_frame::{
 };
 use crate::context::PlanningContext;
 use crate::cspace::ik::{CcdConfig, ccd, near_ik};
-use crate::cspace::rrt::{RrtConfig, rrt_connect};
+use crate::cspace::rrt::{RrtConfig, RrtProblem, rrt_connect};
 use crate::engine::{Engine, Settings};
 use crate::gpp::{GppConfig, PathClass};
 use crate::lmp::{self, LmpConfig, LmpFailure};
@@ -318,15 +318,17 @@ impl Engine<'_> {
             .map(|c| c.path.as_slice());
         let certificates: Vec<_> = best.motions.iter().map(|m| m.certificate).collect();
         let out = rrt_connect(
-            robot,
-            s.checker,
-            &best.configurations,
-            &certificates,
-            s.other_starts.take(),
-            &mut *s.sample_goal,
-            guide,
-            &self.config.rrt,
-            s.deadline,
+            RrtProblem {
+                robot,
+                checker: s.checker,
+                starts: &best.configurations,
+                start_certificates: &certificates,
+                other_starts: s.other_starts.take(),
+                goal_sampler: &mut *s.sample_goal,
+                guide,
+                config: &self.config.rrt,
+                deadline: s.deadline,
+            },
             &mut *s.rng,
         );
         certified_chain(out, Stage::Fallback).map(|mut chain| {
@@ -489,15 +491,17 @@ impl Engine<'_> {
             ..self.config.rrt.clone()
         };
         let out = rrt_connect(
-            robot,
-            checker,
-            &[from],
-            &[],
-            None,
-            &mut goal,
-            None,
-            &bridge,
-            None,
+            RrtProblem {
+                robot,
+                checker,
+                starts: &[from],
+                start_certificates: &[],
+                other_starts: None,
+                goal_sampler: &mut goal,
+                guide: None,
+                config: &bridge,
+                deadline: None,
+            },
             rng,
         );
         let Some(path) = out.path else {

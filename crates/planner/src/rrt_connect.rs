@@ -7,7 +7,7 @@ use scene::{Robot, Scene};
 use crate::certified_frame::{CertifiedPlanner, Found, Search, certified_chain};
 use crate::context::PlanningContext;
 use crate::cspace::ik::CcdConfig;
-use crate::cspace::rrt::{RrtConfig, rrt_connect};
+use crate::cspace::rrt::{RrtConfig, RrtProblem, rrt_connect};
 use crate::engine::{Engine, Settings};
 use crate::gpp::GppConfig;
 use crate::lmp::LmpConfig;
@@ -146,15 +146,17 @@ fn rrt_connect_search(
     _plan: &mut Plan,
 ) -> Result<Found, QueryError> {
     let out = rrt_connect(
-        s.robot,
-        s.checker,
-        std::slice::from_ref(s.start),
-        &[],
-        s.other_starts,
-        s.sample_goal,
-        None,
-        &engine.config.rrt,
-        s.deadline,
+        RrtProblem {
+            robot: s.robot,
+            checker: s.checker,
+            starts: std::slice::from_ref(s.start),
+            start_certificates: &[],
+            other_starts: s.other_starts,
+            goal_sampler: s.sample_goal,
+            guide: None,
+            config: &engine.config.rrt,
+            deadline: s.deadline,
+        },
         s.rng,
     );
     Ok(Found {
