@@ -18,9 +18,9 @@ use crate::cspace::ik::{CcdConfig, ccd, finish_laid, free_ik, laid_along, sample
 use crate::cspace::rrt::{RrtOutcome, Sampler};
 use crate::engine::{Engine, streams};
 use crate::gpp::PathClass;
-use crate::infeasibility::{InfeasibilityProof, prove_infeasible};
 use crate::plan::{Motion, Plan, PlanFailure, Stage};
 use crate::problem::{Problem, QueryError, Start};
+use validity::{InfeasibilityProof, prove_infeasible};
 
 /// Classes hgpp follows before its fallback.
 pub(crate) const HGPP_CLASSES: usize = 1;
@@ -417,7 +417,7 @@ impl Engine<'_> {
         query: &Query,
         start: &[f64],
         start_is_a_point: bool,
-    ) -> Option<crate::infeasibility::InfeasibilityProof> {
+    ) -> Option<InfeasibilityProof> {
         prove_infeasible(
             self.scene,
             robot,

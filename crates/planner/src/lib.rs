@@ -79,7 +79,6 @@ mod cspace;
 mod engine;
 mod gpp;
 mod hgpp;
-mod infeasibility;
 mod lmp;
 mod paper;
 mod plan;
@@ -99,9 +98,6 @@ pub use gpp::{
     ClassSearch, ClassStream, GlobalPlanner, GppConfig, GppError, PathClass, Search, SearchStop,
 };
 pub use hgpp::{Hgpp, HgppConfig};
-pub use infeasibility::{
-    Cell, CellMap, DEFAULT_GRID, InfeasibilityProof, cell_map, prove_infeasible,
-};
 pub use lmp::{
     DEFAULT_BASE_MUTATION, DEFAULT_DISTAL_MUTATION, DEFAULT_MUTATION_SIGMA, IkProblem, LmpConfig,
     LmpFailure, LmpRun, MutationKind, PAPER_GOAL_TOLERANCE, PAPER_V_MAX,
@@ -118,6 +114,7 @@ pub use scene::{
     SceneError, SceneProblem, SourceMap, read_input_text,
 };
 pub use validity::{
-    self, Collision, CollisionChecker, CollisionOptions, MotionCertificate, MotionValidator,
-    certify_motion,
+    self, Cell, CellMap, Collision, CollisionChecker, CollisionOptions, DEFAULT_GRID,
+    InfeasibilityProof, MotionCertificate, MotionValidator, cell_map, certify_motion,
+    prove_infeasible,
 };

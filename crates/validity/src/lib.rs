@@ -11,7 +11,8 @@
 //! [`MotionValidator`]s judge one: [`Certificate`], a proof by conservative
 //! advancement that it is free for every t; [`Sampled`], a check at fixed
 //! joint steps; and [`SweptRegion`], the paper's criterion, no obstacle
-//! vertex inside the region the links sweep.
+//! vertex inside the region the links sweep. And the converse proof: that a
+//! query has no collision-free motion at all ([`prove_infeasible`]).
 //!
 //! Depends on `geometry` and `scene` only, of our crates.
 //!
@@ -21,17 +22,24 @@
 //!   [`SweptRegion`].
 //! - [`certify_motion`], [`MotionCertificate`], [`MIN_STEP`], [`MAX_STEPS`]:
 //!   the certificate as a function.
+//! - [`prove_infeasible`], [`InfeasibilityProof`], [`DEFAULT_GRID`],
+//!   [`cell_map`], [`CellMap`], [`Cell`]: proofs that no motion exists at
+//!   all (a cell decomposition of the first two joints).
 //! - [`motion_is_free`], [`continuous_valid`], [`mean_joint_variation`]:
 //!   the sampled check of one motion and of a path, and the paper's joint
 //!   variation.
 
 mod certify;
 mod collision;
+mod infeasibility;
 mod motion;
 mod validator;
 
 pub use certify::{MAX_STEPS, MIN_STEP, MotionCertificate, certify_motion};
 pub use collision::{Collision, CollisionChecker, CollisionOptions};
+pub use infeasibility::{
+    Cell, CellMap, DEFAULT_GRID, InfeasibilityProof, cell_map, prove_infeasible,
+};
 pub use motion::{continuous_valid, mean_joint_variation, motion_is_free};
 pub use validator::{
     Certificate, MotionCheck, MotionValidator, Sampled, SweptRegion, swept_vertex,
