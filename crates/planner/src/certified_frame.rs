@@ -284,6 +284,10 @@ impl Engine<'_> {
             .find_map(|q| finish_laid(robot, checker, q, point, &self.config.ccd))
     }
 
+    /// Plans a checked query with a certified planner: the start
+    /// configuration (given, or found by a thorough IK), the planner's
+    /// search with goal and further start roots sampled on demand, then the
+    /// certified plan or the failure with its kind.
     pub(crate) fn plan_certified(
         &self,
         robot: &Robot,
@@ -346,7 +350,7 @@ impl Engine<'_> {
             start_is_a_point.then_some(&mut sample_start);
         // hgpp's proof of infeasibility, when it tries one (before its
         // fallback, or after the fallback failed): tried at most once.
-        let proof = std::cell::OnceCell::new();
+        let proof = OnceCell::new();
         let found = (planner.search)(
             self,
             Search {
@@ -364,49 +368,49 @@ impl Engine<'_> {
             },
             &mut plan,
         )?;
-        let (chain, stage, class_path) = (found.chain, found.stage, found.path);
-        match chain {
-            Some(chain) => {
-                plan.end_effector = chain
-                    .configurations
-                    .iter()
-                    .map(|q| robot.end_effector(q))
-                    .collect();
-                plan.configurations = chain.configurations;
-                plan.motions = chain.motions;
-                plan.solve(stage);
-            }
+        match found.chain {
+            Some(chain) => adopt_chain(&mut plan, robot, chain, found.stage),
             None => {
-                plan.fail(if cfg.stop.expired() {
-                    PlanFailure::TimeLimit
-                } else if let Some(proof) = planner
-                    .proves_infeasibility
-                    .then(|| {
-                        // Why the search failed: where no motion exists, the
-                        // failure says so, with its proof (milliseconds,
-                        // against the search's tens; tried once per plan).
-                        proof.get_or_init(|| self.proof(robot, query, &start, start_is_a_point))
-                    })
-                    .and_then(Option::as_ref)
-                {
-                    PlanFailure::Infeasible {
-                        grid: proof.grid,
-                        components: proof.components,
-                    }
-                } else {
-                    PlanFailure::SearchFailed
-                });
+                let why = || self.proof(robot, query, &start, start_is_a_point);
+                plan.fail(self.failure_of(planner, &proof, why));
                 plan.configurations = vec![start.clone()];
                 plan.end_effector = vec![robot.end_effector(&start)];
             }
         }
-        plan.path = class_path;
+        plan.path = found.path;
         // The planning time, without the sampled re-check below: that is a
         // figure for the report (an oracle independent of the planner), which
         // a benchmark harness would not time either.
         plan.time = t0.elapsed();
         plan.measure_motions(robot, &checker, cfg.lmp.continuous_step);
         Ok(plan)
+    }
+
+    /// Why a certified search found no chain: the time ran out, or (where
+    /// the planner tries a proof, from `prove`, at most once per plan) no
+    /// motion exists, or the search failed within its budget.
+    fn failure_of(
+        &self,
+        planner: CertifiedPlanner,
+        proof: &OnceCell<Option<InfeasibilityProof>>,
+        prove: impl FnOnce() -> Option<InfeasibilityProof>,
+    ) -> PlanFailure {
+        if self.config.stop.expired() {
+            return PlanFailure::TimeLimit;
+        }
+        // Where no motion exists, the failure says so, with its proof
+        // (milliseconds, against the search's tens).
+        match planner
+            .proves_infeasibility
+            .then(|| proof.get_or_init(prove))
+            .and_then(Option::as_ref)
+        {
+            Some(p) => PlanFailure::Infeasible {
+                grid: p.grid,
+                components: p.components,
+            },
+            None => PlanFailure::SearchFailed,
+        }
     }
 
     /// hgpp's proof that `query` has no motion, from `start` when the query
@@ -427,6 +431,18 @@ impl Engine<'_> {
             self.config.reach_tolerance(),
         )
     }
+}
+
+/// Takes `chain` as the plan's motion, solved by `stage`.
+fn adopt_chain(plan: &mut Plan, robot: &Robot, chain: Chain, stage: Stage) {
+    plan.end_effector = chain
+        .configurations
+        .iter()
+        .map(|q| robot.end_effector(q))
+        .collect();
+    plan.configurations = chain.configurations;
+    plan.motions = chain.motions;
+    plan.solve(stage);
 }
 
 /// The path a search found, with the certificates it proved for its edges,
