@@ -54,7 +54,15 @@ pub struct RobustnessArgs {
     mutation: String,
     /// Planners to run side by side on the same trials: hgpp, paper (both
     /// policies, the reproduction), rrt-connect.
-    #[arg(long, value_delimiter = ',', default_value = "hgpp,paper,rrt-connect", value_parser = planner::parse_planner_name)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "hgpp,paper,rrt-connect",
+        value_parser = clap::builder::TypedValueParser::try_map(
+            clap::builder::PossibleValuesParser::new(planner::registry().iter().map(|e| e.name)),
+            |name: String| planner::parse_planner_name(&name),
+        )
+    )]
     planners: Vec<&'static PlannerEntry>,
     /// Time limit per query of the certified planners, seconds.
     #[arg(long, default_value_t = 2.0)]

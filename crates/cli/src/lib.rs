@@ -143,7 +143,14 @@ pub(crate) struct PlanArgs {
     /// Which planner: hgpp (certified, GPP-guided, with repair and a c-space
     /// fallback), paper (the paper's GA pipeline, faithfully) or rrt-connect
     /// (the joint-space baseline).
-    #[arg(long, default_value = "hgpp", value_parser = planner::parse_planner_name)]
+    #[arg(
+        long,
+        default_value = "hgpp",
+        value_parser = clap::builder::TypedValueParser::try_map(
+            clap::builder::PossibleValuesParser::new(planner::registry().iter().map(|e| e.name)),
+            |name: String| planner::parse_planner_name(&name),
+        )
+    )]
     pub(crate) planner: &'static planner::PlannerEntry,
     /// Start from this joint configuration `θ1,…,θn` (radians) instead of a
     /// start point (not with `--planner paper`).
