@@ -15,8 +15,8 @@ use evaluate::{
     run_trials,
 };
 use planner::{
-    DEFAULT_GRID, Hgpp, HgppConfig, LmpConfig, Paper, PaperConfig, PlannerEntry, PlannerOptions,
-    PlanningContext, Policy, Scene,
+    DEFAULT_GRID, Hgpp, HgppConfig, LmpConfig, Paper, PaperConfig, Planner, PlannerEntry,
+    PlannerOptions, PlanningContext, Policy, Scene,
 };
 use serde_json::{Value, json};
 

@@ -298,13 +298,13 @@ impl Engine<'_> {
     ) -> Result<Plan, QueryError> {
         let t0 = Instant::now();
         let cfg = &self.config;
-        let deadline = cfg.deadline;
+        let deadline = self.stop.deadline();
         let checker = CollisionChecker::for_robot(self.scene, robot, cfg.lmp.collision);
         let mut rng = streams::certified(seed);
         let mut plan = Plan::new(robot.base(), *query);
         let start_is_a_point = start.is_none();
         // Out of time already (building the global planner took it all).
-        if cfg.stop.expired() {
+        if self.stop.expired() {
             plan.fail(PlanFailure::TimeLimit);
             plan.time = t0.elapsed();
             return Ok(plan);
@@ -395,7 +395,7 @@ impl Engine<'_> {
         proof: &OnceCell<Option<InfeasibilityProof>>,
         prove: impl FnOnce() -> Option<InfeasibilityProof>,
     ) -> PlanFailure {
-        if self.config.stop.expired() {
+        if self.stop.expired() {
             return PlanFailure::TimeLimit;
         }
         // Where no motion exists, the failure says so, with its proof

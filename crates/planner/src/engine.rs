@@ -22,7 +22,7 @@ use crate::gpp::{ClassSearch, GlobalPlanner, GppConfig, PathClass};
 use crate::lmp::{self, IkProblem, LmpConfig, LmpRun};
 use crate::plan::Policy;
 use crate::plan::{ClassRun, Motion, Stage};
-use crate::problem::QueryError;
+use crate::problem::{QueryError, Stop};
 
 /// The parameters the stages read, filled by each planner from its own
 /// configuration (parameters a planner does not use keep the paper's values).
@@ -55,12 +55,6 @@ pub(crate) struct Settings {
     /// Try at most this many classes (`None`: all within the cutoff). A
     /// cluttered scene can have a thousand classes within 2.5 arm lengths.
     pub(crate) max_classes: Option<usize>,
-    /// When the query must stop: checked before each class attempt and by
-    /// the searches ([`crate::Stop::deadline`]).
-    pub(crate) deadline: Option<Instant>,
-    /// The whole stop condition (the deadline and a cancellation flag),
-    /// looked at where a planner moves from one stage to the next.
-    pub(crate) stop: crate::problem::Stop,
     /// The c-space search (the RRT-Connect planner, hgpp's repair and fallback).
     pub(crate) rrt: RrtConfig,
     /// The CCD inverse kinematics (hgpp's and RRT-Connect's).
@@ -89,8 +83,6 @@ impl Settings {
             class_attempts: 1,
             start_sigma: 0.4,
             max_classes: None,
-            deadline: None,
-            stop: crate::problem::Stop::never(),
             rrt: RrtConfig::default(),
             ccd: CcdConfig::for_arm(robot.reach()),
             repair_depth: 3,
@@ -104,7 +96,7 @@ impl Settings {
     /// a proof of infeasibility must allow that much (at CCD's it would rule
     /// out configurations the planner itself uses).
     pub(crate) fn reach_tolerance(&self) -> f64 {
-        self.ccd.tolerance.max(self.lmp.goal_tolerance)
+        reach_tolerance(&self.ccd, &self.lmp)
     }
 
     /// The LMP configuration of the start IK: the LMP's, with the mutation
@@ -180,17 +172,23 @@ pub(crate) struct Engine<'c> {
     pub(crate) ctx: &'c PlanningContext,
     pub(crate) scene: &'c Scene,
     pub(crate) gpp: &'c GlobalPlanner,
-    pub(crate) config: Settings,
+    /// The planner's settings, made once when the planner was.
+    pub(crate) config: &'c Settings,
+    /// When this query must stop: its deadline is checked before each
+    /// class attempt and by the searches, the whole condition (with the
+    /// cancellation flag) where a planner moves between stages.
+    pub(crate) stop: &'c Stop,
 }
 
 impl<'c> Engine<'c> {
-    /// The stages on `ctx` with `config`.
-    pub(crate) fn new(ctx: &'c PlanningContext, config: Settings) -> Self {
+    /// The stages on `ctx` with `config`, for one query held to `stop`.
+    pub(crate) fn new(ctx: &'c PlanningContext, config: &'c Settings, stop: &'c Stop) -> Self {
         Engine {
             ctx,
             scene: ctx.scene(),
             gpp: ctx.global(),
             config,
+            stop,
         }
     }
 
@@ -334,6 +332,13 @@ impl<'c> Engine<'c> {
             &mut streams::class_attempt(prepared.seed, class, 0),
         ))
     }
+}
+
+/// How close to a point an end effector must come to count as there, for
+/// a planner whose IK is CCD's behind the GA's: the looser of the two
+/// tolerances (a proof of infeasibility must allow that much).
+pub(crate) fn reach_tolerance(ccd: &CcdConfig, lmp: &LmpConfig) -> f64 {
+    ccd.tolerance.max(lmp.goal_tolerance)
 }
 
 /// The certificates of the motions between consecutive `configurations`,

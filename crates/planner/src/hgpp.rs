@@ -100,10 +100,11 @@ impl HgppConfig {
     /// the loosest tolerance hgpp accepts (its GA IK's, not CCD's), at which
     /// a proof of infeasibility must be made.
     pub fn reach_tolerance(&self) -> f64 {
-        self.ccd.tolerance.max(self.lmp.goal_tolerance)
+        crate::engine::reach_tolerance(&self.ccd, &self.lmp)
     }
 
-    fn settings(&self, scene: &Scene, robot: &Robot, stop: &Stop) -> Settings {
+    /// The settings of the stages in `scene`.
+    fn settings(&self, scene: &Scene) -> Settings {
         Settings {
             gpp: self.gpp,
             lmp: self.lmp.clone(),
@@ -113,9 +114,7 @@ impl HgppConfig {
             max_classes: self.max_classes,
             repair_depth: self.repair_depth,
             prove_before_fallback: self.prove_before_fallback,
-            deadline: stop.deadline(),
-            stop: stop.clone(),
-            ..Settings::paper_for(scene, robot, Policy::AllClasses)
+            ..Settings::paper_for(scene, scene.robot(), Policy::AllClasses)
         }
     }
 }
@@ -125,6 +124,8 @@ impl HgppConfig {
 pub struct Hgpp {
     ctx: PlanningContext,
     config: HgppConfig,
+    /// The stages' settings, made from `config` once.
+    settings: Settings,
 }
 
 /// hgpp's registry entry.
@@ -162,7 +163,12 @@ const HGPP: CertifiedPlanner = CertifiedPlanner {
 impl Hgpp {
     /// hgpp on `ctx` with `config`.
     pub fn new(ctx: PlanningContext, config: HgppConfig) -> Self {
-        Hgpp { ctx, config }
+        let settings = config.settings(ctx.scene());
+        Hgpp {
+            ctx,
+            config,
+            settings,
+        }
     }
 
     /// hgpp for `scene`'s own arm with its defaults, on a new context of
@@ -176,11 +182,6 @@ impl Hgpp {
     pub fn config(&self) -> &HgppConfig {
         &self.config
     }
-
-    /// Its context (also [`Planner::context`], without the trait in scope).
-    pub fn context(&self) -> &PlanningContext {
-        &self.ctx
-    }
 }
 
 impl Planner for Hgpp {
@@ -193,11 +194,7 @@ impl Planner for Hgpp {
     }
 
     fn plan(&self, problem: &Problem, stop: &Stop, seed: u64) -> Result<Plan, QueryError> {
-        let robot = &problem.robot;
-        let engine = Engine::new(
-            &self.ctx,
-            self.config.settings(self.ctx.scene(), robot, stop),
-        );
+        let engine = Engine::new(&self.ctx, &self.settings, stop);
         engine.plan_certified_problem(problem, seed, HGPP)
     }
 }
@@ -225,7 +222,7 @@ impl Engine<'_> {
             });
         }
         let (robot, query, start) = (s.robot, s.query, s.start);
-        let skip_fallback = cfg.stop.cancelled()
+        let skip_fallback = self.stop.cancelled()
             || (cfg.prove_before_fallback
                 && s.proof
                     .get_or_init(|| self.proof(robot, query, start, s.start_is_a_point))
@@ -271,7 +268,7 @@ impl Engine<'_> {
             classes: Vec::new(),
         };
         for k in 0..tries {
-            if cfg.stop.expired() {
+            if self.stop.expired() {
                 break;
             }
             let next = match (&mut cached, &mut stream) {

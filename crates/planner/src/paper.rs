@@ -77,8 +77,8 @@ impl PaperConfig {
         }
     }
 
-    /// The settings of the stages, with `deadline`.
-    fn settings(&self, scene: &Scene, robot: &Robot, stop: &Stop) -> Settings {
+    /// The settings of the stages in `scene`.
+    fn settings(&self, scene: &Scene) -> Settings {
         Settings {
             policy: self.policy,
             gpp: self.gpp,
@@ -87,9 +87,7 @@ impl PaperConfig {
             class_attempts: self.class_attempts,
             start_sigma: self.start_sigma,
             max_classes: self.max_classes,
-            deadline: stop.deadline(),
-            stop: stop.clone(),
-            ..Settings::paper_for(scene, robot, self.policy)
+            ..Settings::paper_for(scene, scene.robot(), self.policy)
         }
     }
 
@@ -119,6 +117,8 @@ impl PaperConfig {
 pub struct Paper {
     ctx: PlanningContext,
     config: PaperConfig,
+    /// The stages' settings, made from `config` once.
+    settings: Settings,
 }
 
 /// The paper's registry entry.
@@ -142,7 +142,12 @@ pub(crate) const ENTRY: PlannerEntry = PlannerEntry {
 impl Paper {
     /// The paper's planner on `ctx` with `config`.
     pub fn new(ctx: PlanningContext, config: PaperConfig) -> Self {
-        Paper { ctx, config }
+        let settings = config.settings(ctx.scene());
+        Paper {
+            ctx,
+            config,
+            settings,
+        }
     }
 
     /// The paper's planner for `scene`'s own arm with `policy`, on a new
@@ -157,21 +162,13 @@ impl Paper {
         &self.config
     }
 
-    /// Its context.
-    pub fn context(&self) -> &PlanningContext {
-        &self.ctx
-    }
-
     /// Its scene.
     pub fn scene(&self) -> &Scene {
         self.ctx.scene()
     }
 
-    fn engine(&self, robot: &Robot, stop: &Stop) -> Engine<'_> {
-        Engine::new(
-            &self.ctx,
-            self.config.settings(self.ctx.scene(), robot, stop),
-        )
+    fn engine<'s>(&'s self, stop: &'s Stop) -> Engine<'s> {
+        Engine::new(&self.ctx, &self.settings, stop)
     }
 
     /// The one entry point for the inverse kinematics at a start point:
@@ -186,13 +183,13 @@ impl Paper {
         runs: usize,
         rng: &mut R,
     ) -> StartIk {
-        self.engine(robot, &Stop::never())
+        self.engine(&Stop::never())
             .solve_start(robot, point, runs, rng)
     }
 
     /// Checks a query for `robot` as the planner does before it plans.
     pub fn check_query(&self, robot: &Robot, query: &Query) -> Result<(), QueryError> {
-        self.engine(robot, &Stop::never()).check_query(robot, query)
+        self.engine(&Stop::never()).check_query(robot, query)
     }
 
     /// Checks `query`, solves its start (from the plan's start stream, up to
@@ -204,8 +201,7 @@ impl Paper {
         query: &Query,
         seed: u64,
     ) -> Result<PreparedQuery, QueryError> {
-        self.engine(robot, &Stop::never())
-            .prepare(robot, query, seed)
+        self.engine(&Stop::never()).prepare(robot, query, seed)
     }
 
     /// Follows class `class` of a prepared query from its start, with the
@@ -217,7 +213,7 @@ impl Paper {
         class: usize,
         lmp: &LmpConfig,
     ) -> Option<LmpRun> {
-        self.engine(prepared.robot(), &Stop::never())
+        self.engine(&Stop::never())
             .follow_class(prepared, class, lmp)
     }
 }
@@ -241,8 +237,7 @@ impl Planner for Paper {
             start,
             goal: problem.goal,
         };
-        self.engine(&problem.robot, stop)
-            .plan_paper(&problem.robot, &query, seed)
+        self.engine(stop).plan_paper(&problem.robot, &query, seed)
     }
 }
 
@@ -255,7 +250,7 @@ impl Engine<'_> {
         seed: u64,
     ) -> Result<Plan, QueryError> {
         let t0 = Instant::now();
-        let deadline = self.config.deadline;
+        let deadline = self.stop.deadline();
         let prepared = self.prepare_within(robot, query, seed, deadline)?;
         let mut plan = Plan::new(robot.base(), *query);
         let start = &prepared.start;
@@ -304,7 +299,7 @@ impl Engine<'_> {
         .min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
         for (k, class) in classes.iter().enumerate().take(tries) {
             for attempt in 0..cfg.class_attempts.max(1) {
-                if cfg.stop.expired() {
+                if self.stop.expired() {
                     plan.fail(PlanFailure::TimeLimit);
                     return;
                 }

@@ -59,16 +59,15 @@ impl RrtConnectConfig {
         self
     }
 
-    fn settings(&self, scene: &Scene, robot: &Robot, stop: &Stop) -> Settings {
+    /// The settings of the stages in `scene`.
+    fn settings(&self, scene: &Scene) -> Settings {
         Settings {
             gpp: self.gpp,
             lmp: self.lmp.clone(),
             start_sigma: self.start_sigma,
             ccd: self.ccd,
             rrt: self.rrt.clone(),
-            deadline: stop.deadline(),
-            stop: stop.clone(),
-            ..Settings::paper_for(scene, robot, Policy::AllClasses)
+            ..Settings::paper_for(scene, scene.robot(), Policy::AllClasses)
         }
     }
 }
@@ -78,6 +77,8 @@ impl RrtConnectConfig {
 pub struct RrtConnect {
     ctx: PlanningContext,
     config: RrtConnectConfig,
+    /// The stages' settings, made from `config` once.
+    settings: Settings,
 }
 
 /// RRT-Connect's registry entry.
@@ -106,17 +107,17 @@ const RRT_CONNECT: CertifiedPlanner = CertifiedPlanner {
 impl RrtConnect {
     /// RRT-Connect on `ctx` with `config`.
     pub fn new(ctx: PlanningContext, config: RrtConnectConfig) -> Self {
-        RrtConnect { ctx, config }
+        let settings = config.settings(ctx.scene());
+        RrtConnect {
+            ctx,
+            config,
+            settings,
+        }
     }
 
     /// Its configuration.
     pub fn config(&self) -> &RrtConnectConfig {
         &self.config
-    }
-
-    /// Its context (also [`Planner::context`], without the trait in scope).
-    pub fn context(&self) -> &PlanningContext {
-        &self.ctx
     }
 }
 
@@ -130,10 +131,7 @@ impl Planner for RrtConnect {
     }
 
     fn plan(&self, problem: &Problem, stop: &Stop, seed: u64) -> Result<Plan, QueryError> {
-        let engine = Engine::new(
-            &self.ctx,
-            self.config.settings(self.ctx.scene(), &problem.robot, stop),
-        );
+        let engine = Engine::new(&self.ctx, &self.settings, stop);
         engine.plan_certified_problem(problem, seed, RRT_CONNECT)
     }
 }

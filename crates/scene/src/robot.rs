@@ -203,12 +203,6 @@ impl Robot {
         self.self_collision
     }
 
-    /// The same arm with self-collision checked (`true`) or not.
-    pub fn with_self_collision(mut self, on: bool) -> Robot {
-        self.self_collision = on;
-        self
-    }
-
     /// The arm's first `m` links (at least one, at most all), with their
     /// widths and limits, on the same base: a sub-chain is a valid arm.
     pub fn first_links(&self, m: usize) -> Robot {

@@ -166,16 +166,13 @@ impl<'h> ClassStream<'h> {
     /// budget is spent or (looked at every 256 expansions) the deadline
     /// has passed.
     fn may_expand(&mut self) -> bool {
-        if self.expansions >= self.max_expansions {
-            self.stopped_by = Some(SearchStop::Expansions);
-            return false;
+        match super::budget_stop(self.expansions, self.max_expansions, 256, self.deadline) {
+            Some(stop) => {
+                self.stopped_by = Some(stop);
+                false
+            }
+            None => true,
         }
-        if self.expansions.is_multiple_of(256) && self.deadline.is_some_and(|d| Instant::now() > d)
-        {
-            self.stopped_by = Some(SearchStop::Deadline);
-            return false;
-        }
-        true
     }
 
     /// The end-effector path of `state`: the start, the nodes of its walk,

@@ -140,16 +140,13 @@ impl<'a> Dfs<'a> {
         if self.stopped_by.is_some() {
             return false;
         }
-        if self.expansions >= self.budget {
-            self.stopped_by = Some(SearchStop::Expansions);
-            return false;
+        match super::budget_stop(self.expansions, self.budget, 1024, self.deadline) {
+            Some(stop) => {
+                self.stopped_by = Some(stop);
+                false
+            }
+            None => true,
         }
-        if self.expansions.is_multiple_of(1024) && self.deadline.is_some_and(|d| Instant::now() > d)
-        {
-            self.stopped_by = Some(SearchStop::Deadline);
-            return false;
-        }
-        true
     }
 
     /// The outcome: the best path of each class, shortest first.

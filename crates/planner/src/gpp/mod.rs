@@ -290,3 +290,23 @@ impl GlobalPlanner {
         ))
     }
 }
+
+/// Why a class search must stop before one more expansion: its budget of
+/// `budget` expansions is spent, or (looked at every `every` expansions,
+/// the clock being dearer than an expansion) `deadline` has passed.
+fn budget_stop(
+    expansions: u64,
+    budget: u64,
+    every: u64,
+    deadline: Option<std::time::Instant>,
+) -> Option<SearchStop> {
+    if expansions >= budget {
+        Some(SearchStop::Expansions)
+    } else if expansions.is_multiple_of(every)
+        && deadline.is_some_and(|d| std::time::Instant::now() > d)
+    {
+        Some(SearchStop::Deadline)
+    } else {
+        None
+    }
+}
