@@ -174,7 +174,7 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
     draw_base(&mut s, robot.base());
     let status = if plan.solved() {
         let by = match (plan.stage(), plan.class_index) {
-            (Some(Stage::Lmp | Stage::Repair) | None, Some(k)) => {
+            (Some(Stage::Lmp | Stage::Backbone | Stage::Repair) | None, Some(k)) => {
                 format!("with class {k} of {}", plan.classes_found)
             }
             (Some(stage), _) => format!("by the {}", stage.name()),
@@ -199,7 +199,7 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
         svg::caption_line(
             &mut s,
             1,
-            "end-effector trace: blue LMP, orange repair, purple fallback, gold RRT-Connect",
+            "end-effector trace: blue LMP, teal backbone, orange repair, purple fallback, gold RRT-Connect",
         );
     }
     s.finish()
@@ -209,6 +209,7 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
 fn stage_colour(stage: Stage) -> &'static str {
     match stage {
         Stage::Lmp => "#1d3557",
+        Stage::Backbone => "#2a9d8f",
         Stage::Repair => "#f4a261",
         Stage::Fallback => "#7b2cbf",
         Stage::RrtConnect => "#c9a227",

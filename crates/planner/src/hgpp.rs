@@ -16,6 +16,7 @@ use rand::Rng;
 use scene::{Robot, Scene};
 use validity::{Certificate, CollisionChecker, MotionValidator};
 
+use crate::backbone::{BACKBONE_CLASSES, BackboneFailure, follow_backbone};
 use crate::certified_frame::{
     CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, REPAIR_ITERATIONS, Search,
     TRACK_SPACING, certified_chain,
@@ -208,6 +209,8 @@ impl Engine<'_> {
         if let Some(chain) = tried.solved {
             let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
                 Stage::Repair
+            } else if chain.motions.iter().any(|m| m.stage == Stage::Backbone) {
+                Stage::Backbone
             } else {
                 Stage::Lmp
             };
@@ -261,7 +264,15 @@ impl Engine<'_> {
                     .map_err(QueryError::Gpp)?,
             ),
         };
-        let tries = HGPP_CLASSES.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
+        // Long arms follow several classes with the backbone: a class out
+        // of the arm's reach fails in a few steps (its string outgrows the
+        // arm), so trying the next is cheap.
+        let classes = if robot.dof() >= LONG_ARM_LINKS {
+            BACKBONE_CLASSES
+        } else {
+            HGPP_CLASSES
+        };
+        let tries = classes.min(cfg.max_classes.unwrap_or(usize::MAX).max(1));
         let mut tried = ClassesTried {
             solved: None,
             best: Chain::new(s.start.clone()),
@@ -360,6 +371,47 @@ impl Engine<'_> {
         rng: &mut R,
     ) -> (Chain, ClassAttempt) {
         let cfg = &self.config;
+        if robot.dof() >= LONG_ARM_LINKS {
+            // Long arms: the backbone follower, the start settled onto its
+            // string by hgpp's repair.
+            let mut settle = |chain: &mut Chain, q: Vec<f64>| {
+                self.connect(robot, checker, chain, q, cfg.repair_depth, &mut *rng)
+            };
+            let (chain, failure) = follow_backbone(
+                robot,
+                checker,
+                start,
+                &class.path,
+                &cfg.ccd,
+                self.stop,
+                &mut settle,
+            );
+            {
+                let attempt = ClassAttempt {
+                    class_index: k,
+                    attempt: 0,
+                    length: class.length,
+                    signature: class.signature.to_string(),
+                    goals: chain.configurations.len() - 1,
+                    goals_reached: chain.configurations.len() - 1,
+                    failure: failure.map(|f| match f {
+                        BackboneFailure::OutOfReach => LmpFailure::OutOfReach {
+                            goal: chain.configurations.len() - 1,
+                        },
+                        BackboneFailure::Stuck | BackboneFailure::Stopped => {
+                            LmpFailure::BlockedMotion {
+                                goal: chain.configurations.len() - 1,
+                            }
+                        }
+                    }),
+                    configurations: chain.configurations.len(),
+                    generations: 0,
+                    evaluations: 0,
+                    finished_after: std::time::Duration::ZERO,
+                };
+                return (chain, attempt);
+            }
+        }
         // Goals a fraction of a link apart, whatever the scene's units (the
         // paper's spacing, (w + h) / l, is not a length).
         let spacing = TRACK_SPACING * robot.reach() / robot.dof() as f64;

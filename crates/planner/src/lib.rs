@@ -73,6 +73,7 @@
 //! [`certify_motion`], [`MotionValidator`], [`Collision`]), and the
 //! geometry types [`Point`], [`Polygon`], [`Workspace`].
 
+mod backbone;
 mod certified_frame;
 mod context;
 mod cspace;

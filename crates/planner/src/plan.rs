@@ -32,6 +32,9 @@ impl Policy {
 pub enum Stage {
     /// The local motion planner following a GPP path.
     Lmp,
+    /// The backbone follower (long arms): the whole arm laid along the
+    /// taut string from its base, moving along a GPP path.
+    Backbone,
     /// A repair of a motion the LMP could not certify (subdivision or a
     /// local c-space search).
     Repair,
@@ -42,10 +45,11 @@ pub enum Stage {
 }
 
 impl Stage {
-    /// A short name: `lmp`, `repair`, `fallback`, `rrt-connect`.
+    /// A short name: `lmp`, `backbone`, `repair`, `fallback`, `rrt-connect`.
     pub fn name(self) -> &'static str {
         match self {
             Stage::Lmp => "lmp",
+            Stage::Backbone => "backbone",
             Stage::Repair => "repair",
             Stage::Fallback => "fallback",
             Stage::RrtConnect => "rrt-connect",

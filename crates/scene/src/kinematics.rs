@@ -21,7 +21,8 @@ impl Robot {
     /// the planner checks exactly the arm the GA evaluated.
     #[inline]
     pub fn walk_joints(&self, angles: &[f64], mut visit: impl FnMut(usize, Point)) {
-        debug_assert_eq!(angles.len(), self.links.len());
+        // A prefix of the angles walks the first links only.
+        debug_assert!(angles.len() <= self.links.len());
         visit(0, self.base);
         let (mut x, mut y, mut heading) = (self.base.x, self.base.y, 0.0_f64);
         for (k, (&len, &theta)) in self.links.iter().zip(angles).enumerate() {
@@ -36,6 +37,15 @@ impl Robot {
     /// Writes the base and every joint point, ending with the end effector,
     /// into `out` (cleared first): `dof() + 1` points.
     pub fn joint_points_into(&self, angles: &[f64], out: &mut Vec<Point>) {
+        out.clear();
+        self.walk_joints(angles, |_, p| out.push(p));
+    }
+
+    /// Writes the base and the joint points of the first `angles.len()`
+    /// links into `out` (cleared first): `angles.len() + 1` points, the same
+    /// as the first of [`Self::joint_points_into`]'s for any angles beyond.
+    pub fn joint_points_of_first(&self, angles: &[f64], out: &mut Vec<Point>) {
+        assert!(angles.len() <= self.links.len(), "more angles than joints");
         out.clear();
         self.walk_joints(angles, |_, p| out.push(p));
     }

@@ -28,7 +28,8 @@
 use geometry::tolerance::EPS;
 use geometry::{Point, Segment};
 
-use crate::collision::CollisionChecker;
+use crate::chain_tree::ChainTree;
+use crate::collision::{CollisionChecker, PAIRWISE_LINKS};
 use scene::Robot;
 use scene::wrap;
 
@@ -127,10 +128,21 @@ impl<'r> Interpolation<'r> {
 
     /// Puts the arm at `t`.
     fn place(&mut self, t: f64) {
-        for ((x, &start), &d) in self.angles.iter_mut().zip(&self.start).zip(&self.deltas) {
+        self.place_links(t, self.robot.dof());
+    }
+
+    /// Puts the arm's first `links` links at `t` (`points` then holds
+    /// `links + 1` points): a bound of link k needs no joint beyond k + 1.
+    fn place_links(&mut self, t: f64, links: usize) {
+        for ((x, &start), &d) in self.angles[..links]
+            .iter_mut()
+            .zip(&self.start)
+            .zip(&self.deltas)
+        {
             *x = start + t * d;
         }
-        self.robot.joint_points_into(&self.angles, &mut self.points);
+        self.robot
+            .joint_points_of_first(&self.angles[..links], &mut self.points);
     }
 
     /// Whether the arm collides at `t` (and leaves it there).
@@ -166,23 +178,40 @@ fn advance(motion: &mut Interpolation<'_>, checker: &CollisionChecker<'_>) -> Mo
     let n = motion.robot.dof();
     let mut bounds = SpeedBounds::new(motion.robot, &motion.deltas);
     let clearances = Clearances::new(checker, n);
+    let mut tree = clearances.self_by_tree.then(ChainTree::default);
     let mut until = vec![0.0_f64; clearances.count()];
+    // A bound is renewed once half its step has passed, not only when it
+    // ends: renewing early is sound (the new bound holds from t on), and it
+    // keeps the bounds of a long arm in step, so that the arm is placed a
+    // few times per motion, not once for each of its links' bounds.
+    let mut halfway = vec![0.0_f64; clearances.count()];
     let mut min_clearance = f64::INFINITY;
     let mut t = 0.0_f64;
     let budget = max_steps(n);
     for steps in 1..=budget {
+        // Only the links up to the last bound renewed here need placing.
+        let links = halfway
+            .iter()
+            .enumerate()
+            .filter(|&(_, &half)| half <= t)
+            .map(|(b, _)| clearances.link_of(b) + 1)
+            .max()
+            .unwrap_or(0);
         if steps > 1 {
-            motion.place(t);
+            motion.place_links(t, links);
+        }
+        if let Some(tree) = &mut tree {
+            tree.build(&motion.points, links);
         }
         bounds.moved();
         let remaining = 1.0 - t;
-        for (b, end) in until.iter_mut().enumerate() {
-            if *end > t {
+        for (b, (end, half)) in until.iter_mut().zip(&mut halfway).enumerate() {
+            if *half > t {
                 continue;
             }
-            let (c, speed) = clearances.bound(b, &motion.points, &mut bounds, remaining);
+            let (c, step) =
+                clearances.bound(b, &motion.points, &mut bounds, remaining, tree.as_ref());
             min_clearance = min_clearance.min(c);
-            let step = speed.step(c);
             if step.is_nan() || step < MIN_STEP || c <= 0.0 {
                 // The motion grazes an obstacle here (or the bound is lost).
                 return MotionCertificate {
@@ -192,6 +221,7 @@ fn advance(motion: &mut Interpolation<'_>, checker: &CollisionChecker<'_>) -> Mo
                 };
             }
             *end = t + step;
+            *half = t + 0.5 * step;
         }
         let next = until.iter().fold(f64::INFINITY, |m, &u| m.min(u));
         if next > 1.0 {
@@ -212,23 +242,31 @@ fn advance(motion: &mut Interpolation<'_>, checker: &CollisionChecker<'_>) -> Mo
 }
 
 /// The clearance bounds of one arm: bound `b < n` is link b's clearance to
-/// the walls and obstacles, bound `n + i` that of the i-th pair of
-/// non-adjacent links (with self-collision).
+/// the walls and obstacles (and, for arms longer than [`PAIRWISE_LINKS`]
+/// with self-collision, to the links below it), bound `n + i` that of the
+/// i-th pair of non-adjacent links (self-collision on shorter arms).
 struct Clearances<'c, 'o> {
     checker: &'c CollisionChecker<'o>,
     /// Each link's margin: the checker's thin-link tests are fuzzy by a
     /// few EPS (inflated boxes, near-collinear touching), so each link's
     /// margin is its radius and 4 EPS.
     margins: Vec<f64>,
-    /// The pairs of non-adjacent links (j, k), j < k; none without
-    /// self-collision.
+    /// The pairs of non-adjacent links (j, k), j < k, of a short arm with
+    /// self-collision; none otherwise.
     pairs: Vec<(usize, usize)>,
+    /// Whether each link's bound also covers the links `j ≤ k − 2` below
+    /// it, through the tree of the links' boxes (long arms, self-collision).
+    self_by_tree: bool,
+    /// The widest link's radius (the tree's boxes are of bare segments).
+    widest: f64,
 }
 
 impl<'c, 'o> Clearances<'c, 'o> {
     fn new(checker: &'c CollisionChecker<'o>, n: usize) -> Self {
         let margins = (0..n).map(|k| checker.link_radius(k) + 4.0 * EPS).collect();
-        let pairs = if checker.options().self_collision {
+        let self_collision = checker.options().self_collision;
+        let self_by_tree = self_collision && n > PAIRWISE_LINKS;
+        let pairs = if self_collision && !self_by_tree {
             (0..n)
                 .flat_map(|j| (j + 2..n).map(move |k| (j, k)))
                 .collect()
@@ -239,6 +277,8 @@ impl<'c, 'o> Clearances<'c, 'o> {
             checker,
             margins,
             pairs,
+            self_by_tree,
+            widest: checker.max_link_radius(),
         }
     }
 
@@ -247,33 +287,44 @@ impl<'c, 'o> Clearances<'c, 'o> {
         self.margins.len() + self.pairs.len()
     }
 
+    /// The highest link bound `b` looks at.
+    fn link_of(&self, b: usize) -> usize {
+        let n = self.margins.len();
+        if b < n { b } else { self.pairs[b - n].1 }
+    }
+
     /// Bound `b` at the configuration `points`, `remaining` of the motion
-    /// before t = 1: a lower bound on the clearance, and how fast it can
-    /// close.
+    /// before t = 1: a lower bound on the clearance, and the step of t it
+    /// is proven free for. `tree` holds the links' boxes at `points` when
+    /// `self_by_tree`.
     fn bound(
         &self,
         b: usize,
         points: &[Point],
         bounds: &mut SpeedBounds,
         remaining: f64,
-    ) -> (f64, Speed) {
+        tree: Option<&ChainTree>,
+    ) -> (f64, f64) {
         let n = self.margins.len();
         if b < n {
-            self.link(b, points, bounds, remaining)
+            self.link(b, points, bounds, remaining, tree)
         } else {
             let (j, k) = self.pairs[b - n];
-            self.pair(j, k, points, bounds)
+            let (c, speed) = self.pair(j, k, points, bounds);
+            (c, speed.step(c))
         }
     }
 
-    /// Link k against the walls and the obstacles.
+    /// Link k against the walls and the obstacles (and, with a tree, the
+    /// links below it).
     fn link(
         &self,
         k: usize,
         points: &[Point],
         bounds: &mut SpeedBounds,
         remaining: f64,
-    ) -> (f64, Speed) {
+        tree: Option<&ChainTree>,
+    ) -> (f64, f64) {
         let ws = self.checker.workspace();
         let link = Segment::new(points[k], points[k + 1]);
         let margin = self.margins[k];
@@ -291,12 +342,39 @@ impl<'c, 'o> Clearances<'c, 'o> {
         };
         // Obstacles farther than this link can travel in the rest of the
         // motion need no exact distance.
-        let reach = bounds.straight[k] * remaining + margin;
+        let speed = bounds.link(k, points);
+        let reach = speed.straight.min(speed.heading) * remaining + margin;
         let obstacle = self
             .checker
             .obstacles()
             .segment_clearance(&link, reach + 1.0);
-        (wall.min(obstacle) - margin, bounds.link(k, points))
+        let clearance = wall.min(obstacle) - margin;
+        let step = speed.step(clearance);
+        let Some(tree) = tree else {
+            return (clearance, step);
+        };
+        // Links j ≤ k − 2 against link k, each pair by its own relative
+        // speed (`SpeedBounds::pair`), the nearest in time found through
+        // the tree: a node of links from `lo` on is no sooner than its box
+        // distance at the fastest of its pairs, the pair (lo, k) (the
+        // speeds sum over the joints between the two links).
+        let r_k = self.checker.link_radius(k);
+        let slack = r_k + self.widest + EPS;
+        let mut nearest = f64::INFINITY;
+        let query = tree.link_box(k);
+        let bounds = std::cell::RefCell::new(bounds);
+        let pair_step = tree.min_below(
+            k,
+            &query,
+            step,
+            &mut |lo, d| bounds.borrow_mut().pair(lo, k, points).step(d - slack),
+            &mut |j| {
+                let (c, speed) = self.pair(j, k, points, &mut bounds.borrow_mut());
+                nearest = nearest.min(c);
+                speed.step(c)
+            },
+        );
+        (clearance.min(nearest), step.min(pair_step))
     }
 
     /// Links j < k against each other.
@@ -315,7 +393,11 @@ impl<'c, 'o> Clearances<'c, 'o> {
 /// another) move with t, over a step of t from the current configuration.
 #[derive(Clone, Copy, Debug)]
 struct Speed {
-    /// Valid over the whole motion: the straight-arm worst case.
+    /// Valid over the whole motion: the heading bound (of the distance to
+    /// the world, or between two links).
+    heading: f64,
+    /// Valid over the whole motion: the lever-arm bound of the straight arm
+    /// (of the motion in the other link's frame), or the heading bound.
     straight: f64,
     /// Valid at the current t, from the arm's shape there.
     now: f64,
@@ -329,8 +411,9 @@ impl Speed {
     /// `now · h + growth · h² / 2 = c` (the distance the linearly growing
     /// bound allows), whichever is longer (both are bounds).
     fn step(self, c: f64) -> f64 {
-        let straight = if self.straight > 0.0 {
-            c / self.straight
+        let whole = self.straight.min(self.heading);
+        let straight = if whole > 0.0 {
+            c / whole
         } else {
             f64::INFINITY
         };
@@ -345,31 +428,53 @@ impl Speed {
     }
 }
 
+/// Arms of at most this many links also get the shape bounds of
+/// [`SpeedBounds`] (O(n²)); longer ones the heading bound alone.
+const SHAPE_LINKS: usize = 64;
+
+/// Rounding allowance of the heading bounds' sums (relative).
+const SUM_SLACK: f64 = 1e-9;
+
 /// The speed bounds of one motion, whose joints turn at the constant rates
 /// `Δθ_i` (relative angles, so turning joint i turns everything beyond it
 /// about joint point p_i).
 ///
-/// A point P of link k moves at `|dP/dt| ≤ Σ_{i ≤ k} |Δθ_i| · |P − p_i|`,
-/// and `|P − p_i| ≤ D_ik = max(|p_k − p_i|, |p_{k+1} − p_i|)` (distance to a
-/// point is convex along the link). `D_ik ≤ L_ik = l_i + … + l_k` always
-/// (the straight arm, the bound for the whole motion); at the current
-/// configuration `D_ik` is usually much smaller for a folded chain. It can
+/// **Heading bound** (every arm, O(n)): link j points along the absolute
+/// heading `φ_j = θ_1 + … + θ_j`, which the straight joint-space motion
+/// turns at the constant rate `Φ_j = Δθ_1 + … + Δθ_j`, signs included.
+/// Joint point `p_k = base + Σ_{j<k} l_j (cos φ_j, sin φ_j)` therefore moves
+/// at most at `V_k = Σ_{j<k} l_j |Φ_j|`, and every point of link k at most
+/// at `V_(k+1)`, for the whole motion. Where the joints turn against each
+/// other (a chain sliding along itself, a zigzag opening) the headings
+/// barely turn, and this is far below the lever-arm bounds below, which
+/// add every joint's turn. Two links j < k move relative to each other at
+/// most at `Σ_{j ≤ m ≤ k} l_m |Φ_m|` (the difference of their points is a
+/// sum of those links' vectors), `V_(k+1) − V_j`.
+///
+/// **Shape bounds** (arms of at most [`SHAPE_LINKS`] links: they take
+/// O(n²) memory and time): a point P of link k moves at
+/// `|dP/dt| ≤ Σ_{i ≤ k} |Δθ_i| · |P − p_i|`, and
+/// `|P − p_i| ≤ D_ik = max(|p_k − p_i|, |p_{k+1} − p_i|)` (distance to a
+/// point is convex along the link). At the current configuration `D_ik` is
+/// much smaller than `L_ik = l_i + … + l_k` for a folded chain. It can
 /// grow only as the joints between i and k turn: `|p_j − p_i|` changes at
 /// most at `Σ_{i < m < j} |Δθ_m| · |p_j − p_m|` (joint i and those before it
 /// turn p_j about p_i or turn both rigidly), so `D_ik` grows at most at
 /// `S_ik = Σ_{i < m ≤ k} |Δθ_m| · L_mk`, and over a step h from t the speed
-/// of link k is at most `Σ_i |Δθ_i| (D_ik(t) + h S_ik)`.
-///
-/// Two links j < k move relative to each other only by the joints between
-/// them: in link j's frame the joints up to j turn nothing, so link k's
-/// points move at most at `Σ_{j < i ≤ k} |Δθ_i| · |P − p_i|`, which bounds
-/// how fast their distance changes (no longer the sum of both links' speeds).
+/// of link k is at most `Σ_i |Δθ_i| (D_ik(t) + h S_ik)`. Relative to link
+/// j < k, only the joints between them count: `Σ_{j < i ≤ k}`.
 struct SpeedBounds {
+    /// `heading[k] = V_(k+1) = Σ_{j ≤ k} l_j |Φ_j|` (with its rounding
+    /// allowance): link k's speed for the whole motion.
+    heading: Vec<f64>,
+    shape: Option<ShapeBounds>,
+}
+
+/// The O(n²) shape bounds of a short arm (see [`SpeedBounds`]).
+struct ShapeBounds {
     n: usize,
     /// |Δθ_i|.
     rate: Vec<f64>,
-    /// Link k's speed over the whole motion, `Σ_{i ≤ k} |Δθ_i| L_ik`.
-    straight: Vec<f64>,
     /// `[k * n + i]`: `Σ_{i ≤ m ≤ k} |Δθ_m| L_mk`, the straight-arm bound of
     /// link k's speed from joints i to k.
     straight_from: Vec<f64>,
@@ -383,6 +488,59 @@ struct SpeedBounds {
 }
 
 impl SpeedBounds {
+    fn new(robot: &Robot, deltas: &[f64]) -> Self {
+        let n = robot.dof();
+        let mut heading = Vec::with_capacity(n);
+        let (mut turn, mut speed) = (0.0_f64, 0.0_f64);
+        for (&l, &d) in robot.links().iter().zip(deltas) {
+            turn += d;
+            speed += l * turn.abs();
+            heading.push(speed * (1.0 + SUM_SLACK));
+        }
+        SpeedBounds {
+            heading,
+            shape: (n <= SHAPE_LINKS).then(|| ShapeBounds::new(robot, deltas)),
+        }
+    }
+
+    /// The arm moved: the shape bounds must be taken again.
+    fn moved(&mut self) {
+        if let Some(shape) = &mut self.shape {
+            shape.fresh.fill(false);
+        }
+    }
+
+    /// Link k's speed against the fixed walls and obstacles.
+    fn link(&mut self, k: usize, points: &[Point]) -> Speed {
+        let heading = self.heading[k];
+        match &mut self.shape {
+            Some(shape) => shape.from(0, k, points, heading),
+            None => Speed {
+                heading,
+                straight: heading,
+                now: heading,
+                growth: 0.0,
+            },
+        }
+    }
+
+    /// How fast links j < k can approach each other.
+    fn pair(&mut self, j: usize, k: usize, points: &[Point]) -> Speed {
+        let below = if j == 0 { 0.0 } else { self.heading[j - 1] };
+        let heading = (self.heading[k] - below) * (1.0 + SUM_SLACK);
+        match &mut self.shape {
+            Some(shape) => shape.from(j + 1, k, points, heading),
+            None => Speed {
+                heading,
+                straight: heading,
+                now: heading,
+                growth: 0.0,
+            },
+        }
+    }
+}
+
+impl ShapeBounds {
     fn new(robot: &Robot, deltas: &[f64]) -> Self {
         let n = robot.dof();
         let rate: Vec<f64> = deltas.iter().map(|d| d.abs()).collect();
@@ -403,22 +561,15 @@ impl SpeedBounds {
                 growth_from[k * n + m] = growth;
             }
         }
-        let straight = (0..n).map(|k| straight_from[k * n]).collect();
-        SpeedBounds {
+        ShapeBounds {
             n,
             rate,
-            straight,
             straight_from,
             growth_from,
             now_from: vec![0.0; n * n],
             fresh: vec![false; n],
             lengths: robot.links().to_vec(),
         }
-    }
-
-    /// The arm moved: the shape bounds must be taken again.
-    fn moved(&mut self) {
-        self.fresh.fill(false);
     }
 
     /// The sums of `now_from` for link k at the configuration `points`.
@@ -439,21 +590,13 @@ impl SpeedBounds {
         self.fresh[k] = true;
     }
 
-    /// Link k's speed against the fixed walls and obstacles.
-    fn link(&mut self, k: usize, points: &[Point]) -> Speed {
-        self.from(0, k, points)
-    }
-
-    /// How fast links j < k can approach each other.
-    fn pair(&mut self, j: usize, k: usize, points: &[Point]) -> Speed {
-        self.from(j + 1, k, points)
-    }
-
-    /// The speed of link k's points from joints i to k.
-    fn from(&mut self, i: usize, k: usize, points: &[Point]) -> Speed {
+    /// The speed of link k's points from joints i to k, with `heading`,
+    /// the heading bound of the same distance.
+    fn from(&mut self, i: usize, k: usize, points: &[Point], heading: f64) -> Speed {
         self.refresh(k, points);
         let at = k * self.n + i;
         Speed {
+            heading,
             straight: self.straight_from[at],
             now: self.now_from[at],
             growth: self.growth_from[at],
@@ -571,6 +714,143 @@ mod tests {
             }
         }
         assert!(shaped < 0.5 * straight, "{shaped} against {straight}");
+    }
+
+    /// The heading bounds against the motion itself, on chains too long for
+    /// the shape bounds: over random steps of random motions of 100-link
+    /// chains (random shapes and zigzags, joints turning with or against
+    /// each other), no point of a link moves farther than `V_(k+1) · h`, and
+    /// the distance between two points of links j < k changes by at most
+    /// `(V_(k+1) − V_j) · h`.
+    #[test]
+    fn the_heading_speed_bounds_hold_for_chains_of_a_hundred_links() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let n: usize = 100;
+        for round in 0..20 {
+            let links: Vec<f64> = (0..n).map(|_| rng.random_range(0.005..0.02)).collect();
+            let robot = Robot::new(pt(0.0, 0.0), links).unwrap();
+            let a: Vec<f64> = (0..n)
+                .map(|k| match round % 3 {
+                    0 => rng.random_range(-3.0..3.0),
+                    1 => {
+                        if k % 2 == 0 {
+                            1.2
+                        } else {
+                            -1.2
+                        }
+                    }
+                    _ => rng.random_range(-0.1..0.1),
+                })
+                .collect();
+            let spread = rng.random_range(0.001..0.5);
+            // Joints turning against each other (alternating) or at random.
+            let d: Vec<f64> = (0..n)
+                .map(|k| {
+                    if round % 2 == 0 {
+                        if k % 2 == 0 { spread } else { -spread }
+                    } else {
+                        rng.random_range(-spread..spread)
+                    }
+                })
+                .collect();
+            let at = |t: f64| -> Vec<Point> {
+                let q: Vec<f64> = a.iter().zip(&d).map(|(x, dx)| x + t * dx).collect();
+                robot.joint_points(&q)
+            };
+            let mut bounds = SpeedBounds::new(&robot, &d);
+            assert!(bounds.shape.is_none(), "100 links: heading bounds only");
+            let t0 = rng.random_range(0.0..0.7);
+            let p0 = at(t0);
+            let point = |p: &[Point], k: usize, u: f64| p[k] + (p[k + 1] - p[k]) * u;
+            for h in [1e-3, 1e-2, 0.1, 0.3] {
+                let p1 = at(t0 + h);
+                for k in (0..n).step_by(7) {
+                    let v = bounds.link(k, &p0).heading;
+                    for u in [0.0, 0.5, 1.0] {
+                        let moved = (point(&p1, k, u) - point(&p0, k, u)).norm();
+                        assert!(moved <= v * h + 1e-12, "link {k}: {moved} > {}", v * h);
+                    }
+                    for j in (0..k.saturating_sub(1)).step_by(5) {
+                        let w = bounds.pair(j, k, &p0).heading;
+                        for (u, x) in [(0.0, 1.0), (0.5, 0.5), (1.0, 0.0)] {
+                            let before = (point(&p0, k, u) - point(&p0, j, x)).norm();
+                            let after = (point(&p1, k, u) - point(&p1, j, x)).norm();
+                            assert!(
+                                (after - before).abs() <= w * h + 1e-12,
+                                "links {j}, {k}: {} > {}",
+                                (after - before).abs(),
+                                w * h
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Long arms in a narrow channel, self-collision on: every motion the
+    /// certificate proves is free at 2,000 sampled configurations by the
+    /// checker; and a zigzag opening (joints turning against each other,
+    /// which the heading bound sees barely move the links) certifies in few
+    /// steps at 300 links.
+    #[test]
+    fn certified_long_arm_motions_are_free_when_sampled_densely() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for n in [40_usize, 300] {
+            let l = 1.0 / n as f64;
+            // A channel 4 links high along the floor of a 1.25 box.
+            let roof = Polygon::rectangle(0.0, 4.0 * l, 1.25, 1.25).unwrap();
+            let s = Scene::new(
+                "channel",
+                Workspace::new(1.25, 1.25),
+                vec![roof],
+                Robot::builder(pt(1e-3, 2.0 * l), vec![l; n])
+                    .self_collision(true)
+                    .build()
+                    .unwrap(),
+                None,
+            )
+            .unwrap();
+            let c = CollisionChecker::for_robot(&s, s.robot(), CollisionOptions::default());
+            let zigzag = |amp: f64| -> Vec<f64> {
+                (0..n)
+                    .map(|k| match k {
+                        0 => amp / 2.0,
+                        _ if k % 2 == 1 => -amp,
+                        _ => amp,
+                    })
+                    .collect()
+            };
+            let a = zigzag(0.2);
+            let b = zigzag(0.3);
+            assert!(!c.collides(&s.robot().joint_points(&a)));
+            assert!(!c.collides(&s.robot().joint_points(&b)));
+            let cert = certify_motion(s.robot(), &c, &a, &b);
+            assert!(cert.certified, "n {n}: {cert:?}");
+            assert!(cert.steps < 50, "n {n}: {cert:?}");
+            // Random small motions from the zigzag: whatever is certified
+            // is free when sampled.
+            let mut certified = 0;
+            for _ in 0..30 {
+                let spread = rng.random_range(0.05..2.0) / n as f64;
+                let q: Vec<f64> = a
+                    .iter()
+                    .map(|x| x + rng.random_range(-spread..spread))
+                    .collect();
+                if !certify_motion(s.robot(), &c, &a, &q).certified {
+                    continue;
+                }
+                certified += 1;
+                for i in 0..=2000 {
+                    let t = i as f64 / 2000.0;
+                    let m: Vec<f64> = a.iter().zip(&q).map(|(x, y)| x + t * (y - x)).collect();
+                    assert!(!c.collides(&s.robot().joint_points(&m)), "n {n}, t {t}");
+                }
+            }
+            assert!(certified > 0, "n {n}: some random motion certifies");
+        }
     }
 
     /// A folded 30-link arm in an empty world moving a little: certified in

@@ -15,6 +15,8 @@ use geometry::{ObstacleSet, Point, Segment, Workspace};
 
 use scene::{Robot, Scene};
 
+use crate::chain_tree::ChainTree;
+
 /// Options of the collision model. `Default` is the paper's.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CollisionOptions {
@@ -232,8 +234,16 @@ impl<'a> CollisionChecker<'a> {
 
     /// Whether two non-adjacent links of the chain come within the sum of
     /// their radii of each other (thin links: whether they intersect).
+    /// Arms longer than [`PAIRWISE_LINKS`] go through a tree of the links'
+    /// boxes ([`ChainTree`]): about O(n log n) instead of every pair.
     fn self_intersects(&self, points: &[Point]) -> bool {
         let n = points.len().saturating_sub(1);
+        if n > PAIRWISE_LINKS {
+            return SELF_TREE.with(|tree| {
+                let mut tree = tree.borrow_mut();
+                self.self_intersects_tree(points, &mut tree)
+            });
+        }
         (0..n).any(|i| {
             let a = Segment::new(points[i], points[i + 1]);
             (i + 2..n).any(|j| {
@@ -246,6 +256,44 @@ impl<'a> CollisionChecker<'a> {
             })
         })
     }
+}
+
+impl CollisionChecker<'_> {
+    /// The widest link's radius.
+    pub(crate) fn max_link_radius(&self) -> f64 {
+        self.options.link_radius + self.widths.iter().fold(0.0_f64, |m, &w| m.max(0.5 * w))
+    }
+
+    /// [`Self::self_intersects`] through the tree of the links' boxes: the
+    /// same pairs tested by the same predicate, only those whose boxes
+    /// (grown by both radii and the segment test's own tolerance) meet.
+    fn self_intersects_tree(&self, points: &[Point], tree: &mut ChainTree) -> bool {
+        let n = points.len() - 1;
+        tree.build(points, n);
+        let grow = self.max_link_radius() + 4.0 * geometry::tolerance::EPS;
+        (2..n).any(|k| {
+            let b = Segment::new(points[k], points[k + 1]);
+            let query = tree.link_box(k).inflated(grow + self.link_radius(k));
+            tree.any_below(k, &query, &mut |j| {
+                let a = Segment::new(points[j], points[j + 1]);
+                if self.thin {
+                    a.intersects(&b)
+                } else {
+                    geometry::segment_distance(&a, &b) <= self.link_radius(j) + self.link_radius(k)
+                }
+            })
+        })
+    }
+}
+
+/// Arms of more links than this test self-collision (and certify it)
+/// through the tree of their links' boxes rather than pair by pair.
+pub(crate) const PAIRWISE_LINKS: usize = 24;
+
+thread_local! {
+    /// The self-collision test's tree, one per thread: the GA's hot loop
+    /// allocates nothing once it has grown to the arm's size.
+    static SELF_TREE: std::cell::RefCell<ChainTree> = std::cell::RefCell::default();
 }
 
 #[cfg(test)]
@@ -334,6 +382,55 @@ mod tests {
             .build()
             .unwrap();
         assert!(CollisionChecker::for_robot(&s, &arm3, options).collides(&folded));
+    }
+
+    /// The tree's self-collision test on long chains against every pair:
+    /// the same verdict on random chains, folded and loose, thin and thick.
+    #[test]
+    fn self_collision_of_long_arms_agrees_with_every_pair() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let s = Scene::new(
+            "open",
+            Workspace::new(100.0, 100.0),
+            vec![],
+            Robot::new(pt(50.0, 50.0), vec![1.0]).unwrap(),
+            None,
+        )
+        .unwrap();
+        let (mut hits, mut misses) = (0, 0);
+        for round in 0..300 {
+            let n = rng.random_range(PAIRWISE_LINKS + 1..120);
+            let radius = if round % 2 == 0 { 0.0 } else { 0.05 };
+            let c = CollisionChecker::new(
+                &s,
+                CollisionOptions {
+                    link_radius: radius,
+                    self_collision: true,
+                },
+            );
+            let bend = rng.random_range(0.0..2.0);
+            let mut p = vec![pt(50.0, 50.0)];
+            let mut heading = 0.0_f64;
+            for _ in 0..n {
+                heading += rng.random_range(-bend..bend);
+                let last = *p.last().unwrap();
+                p.push(last + geometry::Vector2::new(heading.cos(), heading.sin()) * 0.2);
+            }
+            let brute = (0..n).any(|i| {
+                (i + 2..n).any(|j| {
+                    let (a, b) = (Segment::new(p[i], p[i + 1]), Segment::new(p[j], p[j + 1]));
+                    if radius == 0.0 {
+                        a.intersects(&b)
+                    } else {
+                        geometry::segment_distance(&a, &b) <= 2.0 * radius
+                    }
+                })
+            });
+            assert_eq!(c.self_intersects(&p), brute, "round {round}, {n} links");
+            if brute { hits += 1 } else { misses += 1 }
+        }
+        assert!(hits > 30 && misses > 30, "{hits} hits, {misses} misses");
     }
 
     #[test]

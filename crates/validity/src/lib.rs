@@ -30,6 +30,7 @@
 //!   variation.
 
 mod certify;
+mod chain_tree;
 mod collision;
 mod infeasibility;
 mod motion;

@@ -84,6 +84,14 @@ pub enum LmpFailure {
         /// Index of the goal along the path, from 0.
         goal: usize,
     },
+    /// The backbone follower (long arms): at goal `goal` the shortest curve
+    /// from the base in the arm's class grew longer than the arm, so the
+    /// arm cannot follow this path any farther.
+    #[error("intermediate goal {goal}: the path leads out of the arm's reach in its class")]
+    OutOfReach {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+    },
     /// A retry of a class (see `PlannerConfig::class_attempts`) found no
     /// other start configuration to begin from.
     #[error("no other start configuration was found for a retry")]
@@ -104,6 +112,7 @@ impl LmpFailure {
             LmpFailure::NoFreeConfiguration { .. } => "no-free-configuration",
             LmpFailure::SweptObstacle { .. } => "swept-obstacle",
             LmpFailure::BlockedMotion { .. } => "blocked-motion",
+            LmpFailure::OutOfReach { .. } => "out-of-reach",
             LmpFailure::NoStartConfiguration => "no-start-configuration",
             LmpFailure::GoalNotReached { .. } => "goal-not-reached",
         }

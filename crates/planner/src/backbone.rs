@@ -1,0 +1,563 @@
+//! The backbone follower: hgpp's local planner for long arms, which moves
+//! the whole arm through the free space the GPP found, like a snake, at a
+//! cost that grows about linearly with the number of links.
+//!
+//! A motion of the arm is a homotopy of its shape: the shape at any moment
+//! is homotopic (end points fixed) to the start shape followed by the path
+//! the end effector has taken so far. The follower keeps the shortest curve
+//! of that class, the **backbone**: a taut string from the base to the end
+//! effector, pulled round the obstacle corners at a margin (each corner
+//! replaced by a peg outside it). As the end effector advances along the
+//! class path, the string is extended by the piece travelled and pulled
+//! taut again at its end (a corner the string swings off is let go, a
+//! corner it swings onto is wrapped). The arm is then laid along the
+//! string: joint k at its share of the string's length, alternately either
+//! side, so that the length the string does not need (the arm's reach
+//! minus the string's length) is taken up by a zigzag, and the last
+//! joints close onto the target by CCD. Consecutive layouts differ little
+//! (the string and the zigzag change continuously), so each motion is
+//! short and, with the heading bound of the certificate (which sees links
+//! sliding along themselves barely move), cheap to certify.
+//!
+//! Steps along the path are adaptive: a step whose layout collides or whose
+//! motion does not certify is halved, a step that certifies lets the next
+//! grow. The follower fails where the string gets longer than the arm (the
+//! class is out of the arm's reach), where a step falls below the smallest
+//! allowed, or at the deadline.
+
+use geometry::{ObstacleSet, Point, Segment, Vector2};
+use scene::{Robot, wrap};
+use validity::{Certificate, CollisionChecker, MotionValidator};
+
+use crate::certified_frame::Chain;
+use crate::cspace::ik::{CcdConfig, ccd};
+use crate::cspace::path::{cumulative_lengths, point_at};
+use crate::plan::Stage;
+use crate::problem::Stop;
+
+/// Classes hgpp follows with the backbone before its fallback.
+pub(crate) const BACKBONE_CLASSES: usize = 6;
+/// The margin at which the string passes obstacle corners, in link lengths:
+/// more than the zigzag's half-width (at most half a link) and the chain's
+/// deviation from its targets.
+const MARGIN_LINKS: f64 = 0.75;
+/// The first step along the path, in link lengths.
+const FIRST_STEP_LINKS: f64 = 4.0;
+/// The longest step along the path, in link lengths.
+const MAX_STEP_LINKS: f64 = 64.0;
+/// Steps shorter than this (in link lengths) give up.
+const MIN_STEP_LINKS: f64 = 1.0 / 64.0;
+/// The zigzag flattens within this many links of a corner of the string.
+const CORNER_LINKS: f64 = 4.0;
+/// A corner of the string turning this much (radians) or more flattens the
+/// zigzag fully there.
+const CORNER_TURN: f64 = std::f64::consts::FRAC_PI_4;
+/// The zigzag tapers to nothing over this many links at either end.
+const TAPER_LINKS: f64 = 3.0;
+
+/// Why the backbone follower stopped short of the goal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum BackboneFailure {
+    /// The string grew longer than the arm can lay along.
+    OutOfReach,
+    /// Steps along the path shrank below the smallest allowed: no layout
+    /// that is free and certifies was found there.
+    Stuck,
+    /// The query's deadline passed (or it was cancelled).
+    Stopped,
+}
+
+/// The obstacle corners the string is pulled round: every obstacle vertex
+/// (to test what a pull would cross) and, for each convex one, its peg,
+/// the point the string passes it by (the corner pushed out along its
+/// bisector so that both of its edges are `margin` away).
+pub(crate) struct Corners {
+    vertices: Vec<Point>,
+    pegs: Vec<Option<Point>>,
+}
+
+impl Corners {
+    /// The corners of `obstacles` at `margin`.
+    pub(crate) fn new(obstacles: &ObstacleSet, margin: f64) -> Self {
+        let mut vertices = Vec::new();
+        let mut pegs = Vec::new();
+        for poly in obstacles.polygons() {
+            let v = poly.vertices();
+            let m = v.len();
+            for i in 0..m {
+                let (u, p, w) = (v[(i + m - 1) % m], v[i], v[(i + 1) % m]);
+                let (e1, e2) = (p - u, w - p);
+                vertices.push(p);
+                // Counter-clockwise polygons: a left turn is a convex corner.
+                let convex = e1.x * e2.y - e1.y * e2.x > 0.0;
+                let outward = |d: Vector2<f64>| Vector2::new(d.y, -d.x) / d.norm();
+                let (n1, n2) = (outward(e1), outward(e2));
+                let bisector = n1 + n2;
+                let peg = (convex && bisector.norm() > 1e-12).then(|| {
+                    let b = bisector / bisector.norm();
+                    // The miter, capped for very sharp corners.
+                    let reach = (margin / b.dot(&n1).max(1e-3)).min(3.0 * margin);
+                    p + b * reach
+                });
+                pegs.push(peg);
+            }
+        }
+        Corners { vertices, pegs }
+    }
+}
+
+/// The taut string from the base to the end effector (base first).
+#[derive(Clone, Debug)]
+pub(crate) struct Backbone {
+    points: Vec<Point>,
+}
+
+impl Backbone {
+    /// The string of the shape through `points` (base first), pulled taut.
+    pub(crate) fn of_shape(points: &[Point], corners: &Corners, obstacles: &ObstacleSet) -> Self {
+        let mut string = Backbone {
+            points: vec![points[0]],
+        };
+        for &p in &points[1..] {
+            string.extend_to(p, corners, obstacles);
+        }
+        string
+    }
+
+    /// Its length.
+    pub(crate) fn length(&self) -> f64 {
+        self.points.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+    }
+
+    /// The string extended to `p` (the end effector's next position, a
+    /// short free move from the current end) and pulled taut again.
+    pub(crate) fn extend_to(&mut self, p: Point, corners: &Corners, obstacles: &ObstacleSet) {
+        if self.points.last().is_some_and(|&q| (q - p).norm() == 0.0) {
+            return;
+        }
+        self.points.push(p);
+        self.pull(corners, obstacles);
+    }
+
+    /// Pulls the string taut from its end back, vertex by vertex, until a
+    /// vertex stays: each interior vertex b between a and c is dropped when
+    /// the triangle a, b, c holds no obstacle corner (the straight a–c is
+    /// then homotopic to a–b–c), and otherwise replaced by the convex chain
+    /// of the pegs of the corners it holds (the string caught on them).
+    fn pull(&mut self, corners: &Corners, obstacles: &ObstacleSet) {
+        // Passes from the end back until one changes nothing; each change
+        // shortens the string, and a budget bounds the work regardless.
+        let mut budget = 16 * self.points.len() + 256;
+        loop {
+            let mut changed = false;
+            let mut i = self.points.len().saturating_sub(2);
+            while i >= 1 && budget > 0 {
+                budget -= 1;
+                let (a, b, c) = (self.points[i - 1], self.points[i], self.points[i + 1]);
+                match wrap_chain(a, b, c, corners, obstacles) {
+                    Pull::Drop => {
+                        self.points.remove(i);
+                        changed = true;
+                        // Next: the vertex that followed b (its neighbour
+                        // changed), or a when that was the end.
+                        i = i.min(self.points.len() - 2);
+                    }
+                    Pull::Replace(chain) => {
+                        self.points.splice(i..=i, chain);
+                        changed = true;
+                        i -= 1;
+                    }
+                    Pull::Stays => i -= 1,
+                }
+            }
+            if !changed || budget == 0 {
+                break;
+            }
+        }
+    }
+}
+
+/// What pulling vertex b of a–b–c does.
+enum Pull {
+    Drop,
+    Replace(Vec<Point>),
+    Stays,
+}
+
+/// The way a–b–c pulls taut: see [`Backbone::pull`].
+fn wrap_chain(a: Point, b: Point, c: Point, corners: &Corners, obstacles: &ObstacleSet) -> Pull {
+    let side = cross(c - a, b - a);
+    if side == 0.0 && (b - a).dot(&(c - b)) >= 0.0 {
+        // b lies on a–c: nothing to hold.
+        return Pull::Drop;
+    }
+    // The corners in the triangle a, b, c (closed, on b's side of a–c).
+    let inside = |v: Point| {
+        let (s1, s2, s3) = (
+            cross(b - a, v - a),
+            cross(c - b, v - b),
+            cross(a - c, v - c),
+        );
+        // The triangle's orientation: b is on the `side` of a–c.
+        let s = -side.signum();
+        s1 * s >= 0.0 && s2 * s >= 0.0 && s3 * s >= 0.0
+    };
+    // A peg stays while the string would otherwise pass between it and its
+    // corner (the straight a–c crossing the gap from the peg to the corner).
+    let own = corners
+        .pegs
+        .iter()
+        .position(|&peg| peg == Some(b))
+        .map(|k| corners.vertices[k]);
+    if own.is_some_and(|v| Segment::new(b, v).intersects(&Segment::new(a, c))) {
+        return Pull::Stays;
+    }
+    let mut held: Vec<Point> = Vec::new();
+    for (k, &v) in corners.vertices.iter().enumerate() {
+        // A convex corner holds the string when it, or its peg, is in the
+        // triangle: the string must not pass between a corner and its peg.
+        // A reflex corner holds nothing itself: the convex corners of its
+        // obstacle do, or the pull below is refused.
+        if let Some(peg) = corners.pegs[k] {
+            // (b's own peg holds only by its corner.)
+            if peg != a && peg != c && (inside(v) || (peg != b && inside(peg))) {
+                held.push(peg);
+            }
+        }
+    }
+    if held.is_empty() {
+        return if obstacles.segment_hits(&Segment::new(a, c)) {
+            Pull::Stays
+        } else {
+            Pull::Drop
+        };
+    }
+    // The convex chain from a to c round the held pegs, on b's side: the
+    // upper hull of the points, in the frame of a–c with b "up".
+    let axis = c - a;
+    let len2 = axis.norm_squared();
+    if len2 == 0.0 {
+        return Pull::Stays;
+    }
+    let mut pts: Vec<Point> = held
+        .into_iter()
+        .filter(|p| cross(axis, p - a) * side.signum() > 0.0)
+        .collect();
+    pts.sort_by(|p, q| (p - a).dot(&axis).total_cmp(&(q - a).dot(&axis)));
+    let mut hull: Vec<Point> = vec![a];
+    for p in pts.into_iter().chain(std::iter::once(c)) {
+        while hull.len() >= 2 {
+            let (u, v) = (hull[hull.len() - 2], hull[hull.len() - 1]);
+            // Keep only turns away from b's side (convex toward b).
+            if cross(v - u, p - u) * side.signum() >= 0.0 {
+                hull.pop();
+            } else {
+                break;
+            }
+        }
+        hull.push(p);
+    }
+    let chain: Vec<Point> = hull[1..hull.len() - 1].to_vec();
+    if chain.len() == 1 && (chain[0] - b).norm() <= 1e-12 * (1.0 + b.coords.norm()) {
+        return Pull::Stays;
+    }
+    if chain.is_empty() {
+        return Pull::Stays;
+    }
+    // Every piece of the new chain must be free.
+    let free = hull
+        .windows(2)
+        .all(|w| !obstacles.segment_hits(&Segment::new(w[0], w[1])));
+    if free {
+        Pull::Replace(chain)
+    } else {
+        Pull::Stays
+    }
+}
+
+#[inline]
+fn cross(u: Vector2<f64>, v: Vector2<f64>) -> f64 {
+    u.x * v.y - u.y * v.x
+}
+
+/// The arm laid along `string` (base first, ending at the target), closed
+/// onto the target by CCD. `None` if the string is longer than the arm can
+/// follow, or CCD does not close the gap.
+pub(crate) fn lay_along(
+    robot: &Robot,
+    string: &[Point],
+    ccd_config: &CcdConfig,
+) -> Option<Vec<f64>> {
+    let n = robot.dof();
+    let cum = cumulative_lengths(string);
+    let total = *cum.last()?;
+    let reach = robot.reach();
+    if string.len() < 2 || total.is_nan() || total <= 0.0 || total > reach {
+        return None;
+    }
+    // The zigzag: joint k sits `h_k = ½ l_k f_k σ` to alternate sides of
+    // the string, tapered to nothing over the first and last links (f_k),
+    // so that the end effector comes straight onto the target and the base
+    // leaves straight. Link k then advances `√(l_k² − (h_k + h_(k+1))²)`
+    // along the string, and σ is chosen (by bisection: the advance falls
+    // as σ grows) so that the links' advances add up to the string's
+    // length: the zigzag takes up exactly the length the string does not
+    // need.
+    let links = robot.links();
+    let mean = reach / n as f64;
+    // The string's corners (arc length, how sharply it turns there): the
+    // zigzag flattens near a sharp one, where the chain could not follow
+    // its targets round the turn, by as much as the corner turns (so that a
+    // corner the string has just caught changes the layout only a little).
+    let bends: Vec<(f64, f64)> = (1..string.len() - 1)
+        .map(|i| {
+            let (u, v) = (string[i] - string[i - 1], string[i + 1] - string[i]);
+            let turn = cross(u, v).atan2(u.dot(&v)).abs();
+            (cum[i], (turn / CORNER_TURN).min(1.0))
+        })
+        .collect();
+    // Station estimates for the taper (it must not depend on σ): the zigzag
+    // spreads the links evenly over the string.
+    let station = |k: usize| total * k as f64 / n as f64;
+    // (Over fewer links on short arms, which have few to spare.)
+    let (end_links, corner_links) = (
+        TAPER_LINKS.min(n as f64 / 10.0),
+        CORNER_LINKS.min(n as f64 / 10.0),
+    );
+    let taper: Vec<f64> = (0..=n)
+        .map(|k| {
+            let ends = (k.min(n - k) as f64 / end_links).min(1.0);
+            let s = station(k);
+            bends.iter().fold(ends, |f, &(at, depth)| {
+                let near = (1.0 - (s - at).abs() / (corner_links * mean)).max(0.0);
+                f.min(1.0 - depth * near)
+            })
+        })
+        .collect();
+    let half = |k: usize, sigma: f64| {
+        if k == 0 || k == n {
+            0.0
+        } else {
+            0.5 * links[k - 1].min(links[k]) * taper[k] * sigma
+        }
+    };
+    let advance = |sigma: f64| -> f64 {
+        (0..n)
+            .map(|k| {
+                let lateral = half(k, sigma) + half(k + 1, sigma);
+                (links[k] * links[k] - lateral * lateral).max(0.0).sqrt()
+            })
+            .sum()
+    };
+    if advance(1.0) > total {
+        // Even the deepest zigzag leaves the arm too long for the string.
+        return None;
+    }
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if advance(mid) > total {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let sigma = 0.5 * (lo + hi);
+    let tangent = |s: f64| {
+        let h = 1e-6 * reach;
+        let d =
+            point_at(string, &cum, (s + h).min(total)) - point_at(string, &cum, (s - h).max(0.0));
+        let len = d.norm();
+        if len > 0.0 {
+            d / len
+        } else {
+            Vector2::new(1.0, 0.0)
+        }
+    };
+    // The chain pursues its targets with its own link lengths: joint k + 1
+    // is link k's length from joint k toward target k + 1 (exact where the
+    // string is straight).
+    let mut q = Vec::with_capacity(n);
+    let (mut p, mut heading, mut s) = (robot.base(), 0.0_f64, 0.0_f64);
+    for (k, &l) in links.iter().enumerate() {
+        let lateral = half(k, sigma) + half(k + 1, sigma);
+        s = (s + (l * l - lateral * lateral).max(0.0).sqrt()).min(total);
+        let t = tangent(s);
+        let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+        let target =
+            point_at(string, &cum, s) + Vector2::new(-t.y, t.x) * (side * half(k + 1, sigma));
+        let d = target - p;
+        let absolute = if d.norm() > 0.0 {
+            d.y.atan2(d.x)
+        } else {
+            heading
+        };
+        q.push(wrap(absolute - heading));
+        heading = absolute;
+        let (sn, cs) = absolute.sin_cos();
+        p += Vector2::new(cs, sn) * l;
+    }
+    let goal = *string.last()?;
+    (close_tip(robot, &mut q, goal, ccd_config) && robot.within_limits(&q)).then_some(q)
+}
+
+/// Closes the small gap between the laid arm's end effector and `target`:
+/// damped least-squares steps over every joint (the gap is a fraction of a
+/// link, so the correction spreads thinly and Gauss–Newton converges in a
+/// few steps, where CCD crawls on a zigzag), then CCD if that stalls.
+fn close_tip(robot: &Robot, q: &mut [f64], target: Point, ccd_config: &CcdConfig) -> bool {
+    let n = robot.dof();
+    let tolerance = ccd_config.tolerance;
+    let mut points = Vec::with_capacity(n + 1);
+    for _ in 0..12 {
+        robot.joint_points_into(q, &mut points);
+        let tip = points[n];
+        let e = target - tip;
+        if e.norm() < tolerance {
+            return true;
+        }
+        // J Jᵀ of the 2 × n Jacobian: column j is perp(tip − p_j).
+        let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+        for p in &points[..n] {
+            let r = tip - p;
+            a += r.y * r.y;
+            b -= r.x * r.y;
+            c += r.x * r.x;
+        }
+        let damping = 1e-9 * (a + c);
+        let (a, c) = (a + damping, c + damping);
+        let det = a * c - b * b;
+        if det.is_nan() || det <= 0.0 {
+            break;
+        }
+        let w = Vector2::new((c * e.x - b * e.y) / det, (a * e.y - b * e.x) / det);
+        for (x, p) in q.iter_mut().zip(&points[..n]) {
+            let r = tip - p;
+            *x = wrap(*x + (-r.y * w.x + r.x * w.y));
+        }
+    }
+    let refine = CcdConfig {
+        restarts: 0,
+        ..*ccd_config
+    };
+    ccd(robot, target, q, &refine) < tolerance
+}
+
+/// Follows `path` (from the end effector's start to the goal) from the
+/// start configuration `start` with the backbone: the certified chain as far
+/// as it got and, if it stopped short, why.
+///
+/// The start configuration need not lie along its own string (a start found
+/// by inverse kinematics is bent its own way): the arm is first laid along
+/// it, and `settle` connects the start to that layout (hgpp's repair).
+pub(crate) fn follow_backbone(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    start: &[f64],
+    path: &[Point],
+    ccd_config: &CcdConfig,
+    stop: &Stop,
+    settle: &mut dyn FnMut(&mut Chain, Vec<f64>) -> bool,
+) -> (Chain, Option<BackboneFailure>) {
+    let n = robot.dof();
+    let link = robot.reach() / n as f64;
+    let obstacles = checker.obstacles();
+    let corners = Corners::new(obstacles, MARGIN_LINKS * link);
+    let mut chain = Chain::new(start.to_vec());
+    let mut string = Backbone::of_shape(&robot.joint_points(start), &corners, obstacles);
+    let mut points = Vec::with_capacity(n + 1);
+    // The start laid along its string, unless it nearly is already.
+    if let Some(laid) = lay_along(robot, &string.points, ccd_config) {
+        robot.joint_points_into(&laid, &mut points);
+        let moved = crate::cspace::metric::distance(robot, start, &laid);
+        if moved > 1e-9 && !checker.collides(&points) && !settle(&mut chain, laid) {
+            return (chain, Some(BackboneFailure::Stuck));
+        }
+    }
+    // The path itself pulled taut at the margin: the GPP's path runs through
+    // free-link midpoints and may pass a corner closer than the zigzag's
+    // half-width.
+    let path = &Backbone::of_shape(path, &corners, obstacles).points;
+    let cum = cumulative_lengths(path);
+    let Some(&total) = cum.last() else {
+        return (chain, None);
+    };
+    let (mut tau, mut step) = (0.0_f64, FIRST_STEP_LINKS * link);
+    while tau < total {
+        if stop.expired() {
+            return (chain, Some(BackboneFailure::Stopped));
+        }
+        if step < MIN_STEP_LINKS * link {
+            return (chain, Some(BackboneFailure::Stuck));
+        }
+        let next = (tau + step).min(total);
+        // The string extended by the path's piece from tau to next.
+        let mut extended = string.clone();
+        for (k, &c) in cum.iter().enumerate() {
+            if c > tau && c < next {
+                extended.extend_to(path[k], &corners, obstacles);
+            }
+        }
+        let target = point_at(path, &cum, next);
+        extended.extend_to(target, &corners, obstacles);
+        if extended.length() > robot.reach() {
+            return (chain, Some(BackboneFailure::OutOfReach));
+        }
+        let accepted = lay_along(robot, &extended.points, ccd_config).filter(|q| {
+            robot.joint_points_into(q, &mut points);
+            !checker.collides(&points)
+        });
+        let certified = accepted.and_then(|q| {
+            let check = Certificate.check_motion(robot, checker, chain.last(), &q);
+            check.valid.then(|| {
+                let certificate = check
+                    .certificate
+                    .expect("the certificate validator gives a certificate");
+                (q, certificate)
+            })
+        });
+        match certified {
+            Some((q, certificate)) => {
+                chain.push(q, certificate, Stage::Backbone);
+                string = extended;
+                tau = next;
+                step = (step * 1.5).min(MAX_STEP_LINKS * link);
+            }
+            None => step *= 0.5,
+        }
+    }
+    (chain, None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use geometry::{Polygon, pt};
+
+    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
+        Polygon::rectangle(x0, y0, x1, y1).unwrap()
+    }
+
+    /// A string pulled round a box: it wraps the two corners it must pass
+    /// (their pegs, a margin out), and lets go of them when the end swings
+    /// back.
+    #[test]
+    fn the_string_wraps_corners_it_must_pass_and_lets_go_of_the_others() {
+        let obstacles = ObstacleSet::new(vec![rect(4.0, 0.0, 6.0, 5.0)]);
+        let corners = Corners::new(&obstacles, 0.1);
+        // Over the box's top from (0, 1) to (10, 1), through (5, 8).
+        let mut s = Backbone::of_shape(&[pt(0.0, 1.0), pt(5.0, 8.0)], &corners, &obstacles);
+        s.extend_to(pt(10.0, 1.0), &corners, &obstacles);
+        assert_eq!(s.points.len(), 4, "{:?}", s.points);
+        assert!((s.points[1] - pt(3.9, 5.1)).norm() < 1e-9, "{:?}", s.points);
+        assert!((s.points[2] - pt(6.1, 5.1)).norm() < 1e-9, "{:?}", s.points);
+        // The end swings back over the top and down the left: the right
+        // corner is let go.
+        s.extend_to(pt(5.0, 9.0), &corners, &obstacles);
+        s.extend_to(pt(1.0, 9.0), &corners, &obstacles);
+        assert_eq!(s.points.len(), 2, "{:?}", s.points);
+        for w in s.points.windows(2) {
+            assert!(!obstacles.segment_hits(&Segment::new(w[0], w[1])));
+        }
+    }
+}
