@@ -655,14 +655,17 @@ fn a_query_with_no_motion_is_reported_infeasible_with_its_proof() {
             .unwrap()
             .contains("no collision-free motion exists")
     );
-    // The baseline does not look for proofs: its search just fails.
-    let (status, plan) = plan_json(&[
-        "plan",
-        file.to_str().unwrap(),
-        "--json",
-        "--planner",
-        "rrt-connect",
-    ]);
-    assert_eq!(status, 3, "{plan}");
-    assert_eq!(plan["failure_kind"], "search-failed", "{plan}");
+    // The baseline does not look for proofs: its search, bounded by the
+    // time limit, runs out of time (or, capped, fails).
+    for (args, kind) in [
+        (["--time-limit", "0.3"], "time-limit"),
+        (["--iterations", "2000"], "search-failed"),
+    ] {
+        let mut argv = vec!["plan", file.to_str().unwrap(), "--json"];
+        argv.extend(["--planner", "rrt-connect"]);
+        argv.extend(args);
+        let (status, plan) = plan_json(&argv);
+        assert_eq!(status, 3, "{plan}");
+        assert_eq!(plan["failure_kind"], kind, "{plan}");
+    }
 }

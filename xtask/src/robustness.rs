@@ -16,7 +16,7 @@ use evaluate::{
 };
 use planner::{
     DEFAULT_GRID, Hgpp, HgppConfig, LmpConfig, Paper, PaperConfig, Planner, PlannerEntry,
-    PlannerOptions, PlanningContext, Policy, Scene,
+    PlannerOptions, PlanningContext, Policy, RrtConfig, Scene,
 };
 use serde_json::{Value, json};
 
@@ -110,6 +110,13 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
             policy: Some(Policy::AllClasses),
             lmp: Some(lmp),
             class_attempts: Some(args.class_attempts as usize),
+            // The protocol's c-space searches keep the cap they had before
+            // the planners became time-bounded by default, so the published
+            // figures stay comparable: without it, hgpp's and RRT-Connect's
+            // unsolved trials spend their whole time limit (seed 1, 100
+            // trials: the run took 54 s instead of 33 s, and 1 to 3 more
+            // trials per planner and scene were solved).
+            rrt_iterations: Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE),
             ..PlannerOptions::default()
         };
         println!(

@@ -298,7 +298,7 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         rrt_iterations: args.iterations.map(|n| n as usize),
         ..PlannerOptions::default()
     };
-    let deadline = args.time_limit.map(|limit| io.work_deadline(limit));
+    let deadline = Some(io.work_deadline(args.time_limit));
     let plan = match PlanningContext::new_within(scene.clone(), deadline) {
         // Out of time before planning could start: an unsolved plan.
         Err(planner::GppError::TimeLimit) => {

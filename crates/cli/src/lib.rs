@@ -156,7 +156,8 @@ pub(crate) struct PlanArgs {
     /// start point (not with `--planner paper`).
     #[arg(long, value_parser = parse_angles, allow_hyphen_values = true)]
     pub(crate) start_config: Option<Angles>,
-    /// Iterations of the c-space search (RRT-Connect; hgpp's fallback).
+    /// Cap the c-space search (RRT-Connect; hgpp's fallback) at this many
+    /// iterations (default: no cap, the search runs until the time limit).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000_000))]
     pub(crate) iterations: Option<u32>,
     /// Which homotopy classes to try (the paper's planner).
@@ -191,9 +192,17 @@ pub(crate) struct PlanArgs {
     /// Try at most this many homotopy classes.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub(crate) max_classes: Option<u32>,
-    /// Stop after this many seconds (a positive number).
-    #[arg(long, value_parser = parse_seconds, allow_hyphen_values = true)]
-    pub(crate) time_limit: Option<std::time::Duration>,
+    /// Stop after this many seconds (a positive number; the limit OMPL's
+    /// tools give by default): loading the scene and building the global
+    /// planner count against it, and the c-space search runs until it
+    /// unless `--iterations` caps it.
+    #[arg(
+        long,
+        default_value = DEFAULT_PLAN_TIME_LIMIT,
+        value_parser = parse_seconds,
+        allow_hyphen_values = true
+    )]
+    pub(crate) time_limit: std::time::Duration,
     /// Mutation rates of the base and distal joints, `base,distal`.
     #[arg(long, value_parser = parse_rates)]
     pub(crate) rates: Option<(f64, f64)>,
@@ -358,6 +367,10 @@ impl Io<'_> {
         self.started + limit.saturating_sub(reserve)
     }
 }
+
+/// `hgpp plan`'s default `--time-limit`, in seconds: what OMPL's tools
+/// typically give a query.
+pub const DEFAULT_PLAN_TIME_LIMIT: &str = "10";
 
 /// Exit status of `hgpp plan` when planning ran but found no motion.
 pub const EXIT_NOT_SOLVED: u8 = 3;

@@ -80,7 +80,8 @@ impl Rerun {
             });
         }
         let mut config = planner.config().clone();
-        config.rrt.max_iterations = usize::MAX;
+        // No iteration cap: the rerun's deadline ends each search.
+        config.rrt.max_iterations = None;
         config.rrt.max_goals = RERUN_GOALS;
         let long = Hgpp::new(planner.context().clone(), config);
         Ok(Rerun {

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use planner::{
     GlobalPlanner, GppConfig, GppError, Hgpp, HgppConfig, Planner, PlanningContext, Point, Problem,
-    Query, QueryError, Robot, Scene, SceneError, Stop,
+    Query, QueryError, Robot, RrtConfig, Scene, SceneError, Stop,
 };
 
 /// A step of the benchmark.
@@ -133,7 +133,10 @@ pub fn measure(
         }
         Step::Plan => {
             let robot = scene.robot().clone();
-            let config = HgppConfig::for_robot(&scene, &robot);
+            let mut config = HgppConfig::for_robot(&scene, &robot);
+            // The search's previous budget, so that the figures stay
+            // comparable (the planners are time-bounded by default).
+            config.rrt.max_iterations = Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE);
             let ctx = PlanningContext::new(scene).map_err(ScalingError::Gpp)?;
             let planner = Hgpp::new(ctx, config);
             let plan = planner

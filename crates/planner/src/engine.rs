@@ -55,7 +55,9 @@ pub(crate) struct Settings {
     /// Try at most this many classes (`None`: all within the cutoff). A
     /// cluttered scene can have a thousand classes within 2.5 arm lengths.
     pub(crate) max_classes: Option<usize>,
-    /// The c-space search (the RRT-Connect planner, hgpp's repair and fallback).
+    /// The c-space search (the RRT-Connect planner, hgpp's repair and
+    /// fallback): bounded by the query's deadline unless it gives an
+    /// iteration count (`RrtConfig::max_iterations`).
     pub(crate) rrt: RrtConfig,
     /// The CCD inverse kinematics (hgpp's and RRT-Connect's).
     pub(crate) ccd: CcdConfig,
@@ -67,7 +69,8 @@ pub(crate) struct Settings {
     /// before, every fallback pays it (the robustness median on
     /// narrow-passage went from 0.72 to 2.2 ms); after, only the failures
     /// do. Worth it where failures dominate, as in an assembly search, whose
-    /// failing queries cost a fallback's whole budget (off by default).
+    /// failing queries cost a fallback's whole budget (off by default; a
+    /// fallback bounded only by the deadline is always preceded by it).
     pub(crate) prove_before_fallback: bool,
 }
 

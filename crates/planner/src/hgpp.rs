@@ -56,6 +56,10 @@ pub struct HgppConfig {
     /// narrow-passage went from 0.72 to 2.2 ms); after, only the failures
     /// do. Worth it where failures dominate, as in an assembly search, whose
     /// failing queries cost a fallback's whole budget (off by default).
+    /// A fallback bounded only by the query's deadline (the default with a
+    /// deadline, see [`RrtConfig::max_iterations`]) is always preceded by
+    /// the proof: on a query with no motion it would spend the whole
+    /// deadline, leaving no time for the proof after it.
     pub prove_before_fallback: bool,
 }
 
@@ -87,8 +91,8 @@ impl HgppConfig {
         if options.max_classes.is_some() {
             self.max_classes = options.max_classes;
         }
-        if let Some(n) = options.rrt_iterations {
-            self.rrt.max_iterations = n;
+        if options.rrt_iterations.is_some() {
+            self.rrt.max_iterations = options.rrt_iterations;
         }
         if let Some(p) = options.prove_before_fallback {
             self.prove_before_fallback = p;
@@ -222,8 +226,12 @@ impl Engine<'_> {
             });
         }
         let (robot, query, start) = (s.robot, s.query, s.start);
+        // Prove first where asked, or where the fallback's search is bounded
+        // only by the deadline: on a query with no motion it would spend
+        // all of it, and the proof after it would never run.
+        let prove_first = cfg.prove_before_fallback || cfg.rrt.runs_to_deadline(s.deadline);
         let skip_fallback = self.stop.cancelled()
-            || (cfg.prove_before_fallback
+            || (prove_first
                 && s.proof
                     .get_or_init(|| self.proof(robot, query, start, s.start_is_a_point))
                     .is_some());
@@ -483,7 +491,7 @@ impl Engine<'_> {
         let mut target = Some(q);
         let mut goal = |_: &mut R| target.take();
         let bridge = RrtConfig {
-            max_iterations: REPAIR_ITERATIONS,
+            max_iterations: Some(REPAIR_ITERATIONS),
             max_goals: 1,
             ..self.config.rrt.clone()
         };

@@ -72,7 +72,11 @@ pub struct PlannerOptions {
     pub class_attempts: Option<usize>,
     /// At most this many classes.
     pub max_classes: Option<usize>,
-    /// The c-space search's iteration cap (the certified planners).
+    /// The c-space search's iteration cap (the certified planners): given,
+    /// it caps the search with or without a deadline; `None` leaves the
+    /// search to the query's deadline, or to
+    /// [`crate::RrtConfig::ITERATIONS_WITHOUT_DEADLINE`] when there is none
+    /// (see [`crate::RrtConfig::max_iterations`]).
     pub rrt_iterations: Option<usize>,
     /// Try the proof of infeasibility before the fallback (hgpp).
     pub prove_before_fallback: Option<bool>,

@@ -57,6 +57,10 @@ impl Problem {
 /// neither. A plan that stops reports [`crate::PlanFailure::TimeLimit`]. The
 /// deadline is checked throughout (class searches, c-space searches, before
 /// each class); the flag where a planner moves from one stage to the next.
+/// With a deadline, the certified planners' c-space search runs until it
+/// (no iteration cap unless one is configured, see
+/// [`crate::RrtConfig::max_iterations`]); without one, it stops after
+/// [`crate::RrtConfig::ITERATIONS_WITHOUT_DEADLINE`] iterations.
 #[derive(Clone, Debug, Default)]
 pub struct Stop {
     deadline: Option<Instant>,
@@ -64,7 +68,8 @@ pub struct Stop {
 }
 
 impl Stop {
-    /// Never stop early (budgets in iterations still end a search).
+    /// Never stop early (budgets in iterations still end a search: the
+    /// c-space search's is [`crate::RrtConfig::ITERATIONS_WITHOUT_DEADLINE`]).
     pub fn never() -> Self {
         Stop::default()
     }

@@ -53,8 +53,8 @@ impl RrtConnectConfig {
         if let Some(c) = options.collision {
             self.lmp.collision = c;
         }
-        if let Some(n) = options.rrt_iterations {
-            self.rrt.max_iterations = n;
+        if options.rrt_iterations.is_some() {
+            self.rrt.max_iterations = options.rrt_iterations;
         }
         self
     }

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use planner::{
     Hgpp, HgppConfig, Paper, PaperConfig, Plan, Planner, PlanningContext, Policy, Problem, Query,
-    Robot, Scene,
+    Robot, RrtConfig, Scene,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -456,6 +456,10 @@ impl<'t> PreparedTask<'t> {
         // Most of a search's time goes to queries an arm fails: a proof that
         // no motion exists spares the fallback's whole budget for them.
         config.prove_before_fallback = true;
+        // The search's previous budget, not the task's whole time limit:
+        // a failing query the proof leaves open would otherwise spend all
+        // of it in the fallback (the planners are time-bounded by default).
+        config.rrt.max_iterations = Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE);
         Hgpp::new(self.ctx.clone(), config)
     }
 

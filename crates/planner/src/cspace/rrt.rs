@@ -35,8 +35,14 @@ pub struct RrtConfig {
     /// The largest step, as a fraction of the space's extent `n · π` (OMPL's
     /// default range is 0.2 of the extent).
     pub range_factor: f64,
-    /// Iterations (one extension of each tree) before giving up.
-    pub max_iterations: usize,
+    /// Iterations (one extension of each tree) before giving up. `None`,
+    /// the default, leaves it to the query's stop, as OMPL's planners do:
+    /// with a deadline the search runs until it finds a path or the
+    /// deadline passes (no cap); without one it stops after
+    /// [`RrtConfig::ITERATIONS_WITHOUT_DEADLINE`], so that it always ends.
+    /// `Some(n)` caps it at `n` iterations either way (see
+    /// [`RrtConfig::iteration_cap`]).
+    pub max_iterations: Option<usize>,
     /// Goal configurations to sample at most.
     pub max_goals: usize,
     /// Random shortcut attempts on a path found.
@@ -49,11 +55,35 @@ impl Default for RrtConfig {
     fn default() -> Self {
         RrtConfig {
             range_factor: RANGE_FACTOR,
-            max_iterations: 20_000,
+            max_iterations: None,
             max_goals: 12,
             shortcut_attempts: 64,
             guide_probability: 0.3,
         }
+    }
+}
+
+impl RrtConfig {
+    /// The iteration cap of a search with no deadline and no explicit
+    /// count: 20,000 iterations, 0.1 to 0.6 s on the paper's scenes and the
+    /// 30-link corridor.
+    pub const ITERATIONS_WITHOUT_DEADLINE: usize = 20_000;
+
+    /// The iterations a search with `deadline` may make: `max_iterations`
+    /// when given; else unbounded with a deadline (it decides) and
+    /// [`Self::ITERATIONS_WITHOUT_DEADLINE`] without one.
+    pub fn iteration_cap(&self, deadline: Option<Instant>) -> usize {
+        match (self.max_iterations, deadline) {
+            (Some(n), _) => n,
+            (None, Some(_)) => usize::MAX,
+            (None, None) => Self::ITERATIONS_WITHOUT_DEADLINE,
+        }
+    }
+
+    /// Whether a search with `deadline` has no iteration cap: it ends only
+    /// when it finds a path, runs out of goal roots, or the deadline passes.
+    pub fn runs_to_deadline(&self, deadline: Option<Instant>) -> bool {
+        self.iteration_cap(deadline) == usize::MAX
     }
 }
 
@@ -256,22 +286,25 @@ pub struct RrtProblem<'a, 's, R: ?Sized> {
     pub goal_sampler: SamplerIn<'a, 's, R>,
     /// A workspace path of the end effector that biases the sampling.
     pub guide: Option<&'a [Point]>,
-    /// The search's parameters; it stops after `config.max_iterations`.
+    /// The search's parameters; it stops after
+    /// `config.iteration_cap(deadline)` iterations.
     pub config: &'a RrtConfig,
     /// It stops when this has passed.
     pub deadline: Option<Instant>,
 }
 
 /// RRT-Connect from `problem.starts` to configurations that
-/// `problem.goal_sampler` samples, within `problem.config.max_iterations`
-/// and the `problem.deadline` (see [`RrtProblem`]). Each iteration may add
+/// `problem.goal_sampler` samples, until the `problem.deadline`, within
+/// the iteration cap `problem.config.iteration_cap(deadline)` (see
+/// [`RrtConfig::max_iterations`]). Each iteration may add
 /// a start root and a goal root, draws a sample, extends one tree toward it
 /// and connects the other to what it reached; the trees swap roles every
 /// iteration.
 pub fn rrt_connect<R: Rng + ?Sized>(problem: RrtProblem<'_, '_, R>, rng: &mut R) -> RrtOutcome {
     let deadline = problem.deadline;
+    let cap = problem.config.iteration_cap(deadline);
     let mut run = Run::new(problem);
-    for it in 0..run.config.max_iterations {
+    for it in 0..cap {
         run.outcome.iterations = it + 1;
         if deadline.is_some_and(|d| it % 32 == 0 && Instant::now() > d) {
             run.outcome.timed_out = true;
@@ -519,5 +552,30 @@ fn shortcut<R: Rng + ?Sized>(
             path.drain(i + 1..j);
             edges.splice(i..j, [certificate]);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_iteration_cap_is_the_deadline_s_unless_a_count_is_given() {
+        let soon = Some(Instant::now());
+        let default = RrtConfig::default();
+        assert_eq!(default.max_iterations, None);
+        assert_eq!(default.iteration_cap(soon), usize::MAX);
+        assert_eq!(
+            default.iteration_cap(None),
+            RrtConfig::ITERATIONS_WITHOUT_DEADLINE
+        );
+        let given = RrtConfig {
+            max_iterations: Some(7),
+            ..RrtConfig::default()
+        };
+        assert_eq!(given.iteration_cap(soon), 7);
+        assert_eq!(given.iteration_cap(None), 7);
+        assert!(default.runs_to_deadline(soon));
+        assert!(!default.runs_to_deadline(None) && !given.runs_to_deadline(soon));
     }
 }
