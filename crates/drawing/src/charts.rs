@@ -1,6 +1,7 @@
-//! SVG charts of results: grouped bars (on a linear or a logarithmic axis)
-//! and heat maps. They know no evaluation type: callers pass titles,
-//! series and numbers (the `xtask` experiments draw theirs with them).
+//! SVG charts of results: grouped bars (on a linear or a logarithmic axis),
+//! heat maps and line charts on logarithmic axes. They know no evaluation
+//! type: callers pass titles, series and numbers (the `xtask` experiments
+//! draw theirs with them).
 
 use std::fmt::Write as _;
 
@@ -233,6 +234,235 @@ fn fmt_tick(v: f64) -> String {
     }
 }
 
+/// One point of a [`LineSeries`]; a `hollow` point is drawn as an open
+/// marker (for example a value that is only a bound).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinePoint {
+    /// Its abscissa (positive, for a logarithmic axis).
+    pub x: f64,
+    /// Its ordinate (positive, for a logarithmic axis).
+    pub y: f64,
+    /// Drawn as an open marker.
+    pub hollow: bool,
+}
+
+/// One line of a line chart: its legend name, colour, dash, and points
+/// joined in the order given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineSeries {
+    /// The legend's name.
+    pub name: String,
+    /// An SVG colour.
+    pub colour: String,
+    /// Drawn dashed.
+    pub dashed: bool,
+    /// The points, joined in this order.
+    pub points: Vec<LinePoint>,
+}
+
+/// A logarithmic axis over whole decades, 10^lo to 10^hi.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LogAxis {
+    lo: i32,
+    hi: i32,
+}
+
+impl LogAxis {
+    /// The decades spanning `values` (their positive, finite ones; one
+    /// decade at least, 1 to 10 for none).
+    fn spanning(values: impl Iterator<Item = f64>) -> LogAxis {
+        let (lo, hi) = values
+            .filter(|v| *v > 0.0 && v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        if lo > hi {
+            return LogAxis { lo: 0, hi: 1 };
+        }
+        // A hair of slack, so that a value at a power of ten does not
+        // open a decade of its own through rounding.
+        let lo = (lo.log10() + 1e-9).floor() as i32;
+        let hi = ((hi.log10() - 1e-9).ceil() as i32).max(lo + 1);
+        LogAxis { lo, hi }
+    }
+
+    /// Where `v` falls, from 0 (10^lo) to 1 (10^hi).
+    fn position(self, v: f64) -> f64 {
+        (v.log10() - self.lo as f64) / (self.hi - self.lo) as f64
+    }
+
+    /// The ticks: 1, 2 and 5 times every power of ten from 10^lo to 10^hi,
+    /// as (value, label); the 2s and 5s are labelled only on axes of three
+    /// decades or fewer (otherwise their label is empty).
+    fn ticks(self) -> Vec<(f64, String)> {
+        let label_minor = self.hi - self.lo <= 3;
+        let mut out = Vec::new();
+        for k in self.lo..=self.hi {
+            for m in [1, 2, 5] {
+                if k == self.hi && m > 1 {
+                    break;
+                }
+                // Parsed from the decimal, so the value is the nearest f64
+                // to m·10^k and prints as such.
+                let v: f64 = format!("{m}e{k}").parse().unwrap_or(f64::NAN);
+                let label = if m == 1 || label_minor {
+                    format!("{v}")
+                } else {
+                    String::new()
+                };
+                out.push((v, label));
+            }
+        }
+        out
+    }
+}
+
+/// A line chart with both axes logarithmic (whole decades, ticks at 1, 2
+/// and 5 of each), one line per series with a marker at each point (open
+/// where the point is `hollow`), a legend below the axes and `notes`, one
+/// line each, under the legend. Points that are not positive and finite
+/// are left out.
+pub fn line_chart_loglog(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[LineSeries],
+    notes: &[&str],
+) -> String {
+    let drawable = |p: &&LinePoint| p.x > 0.0 && p.y > 0.0 && p.x.is_finite() && p.y.is_finite();
+    let points = || series.iter().flat_map(|s| s.points.iter().filter(drawable));
+    let xa = LogAxis::spanning(points().map(|p| p.x));
+    let ya = LogAxis::spanning(points().map(|p| p.y));
+    let (w, left, right, top) = (760.0, 80.0, 30.0, 50.0);
+    let plot_w = w - left - right;
+    let plot_h = 360.0;
+    // Legend rows below the x axis's title, then the notes.
+    let entry_width = |name: &str| 44.0 + 6.6 * name.chars().count() as f64;
+    let mut rows = 1;
+    let mut x = left;
+    for s in series {
+        if x + entry_width(&s.name) > w - right && x > left {
+            rows += 1;
+            x = left;
+        }
+        x += entry_width(&s.name);
+    }
+    let legend_top = top + plot_h + 58.0;
+    let notes_top = legend_top + 18.0 * rows as f64 + 8.0;
+    let h = notes_top + 16.0 * notes.len() as f64 + 10.0;
+    let px = |p: &LinePoint| {
+        (
+            left + plot_w * xa.position(p.x),
+            top + plot_h - plot_h * ya.position(p.y),
+        )
+    };
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">
+<rect width="{w}" height="{h}" fill="white"/>
+<text x="{}" y="28" {FONT} font-size="16" text-anchor="middle">{}</text>
+"#,
+        w / 2.0,
+        escape(title)
+    );
+    for (v, label) in ya.ticks() {
+        let y = top + plot_h - plot_h * ya.position(v);
+        let colour = if label.is_empty() { "#f0f0f0" } else { "#ddd" };
+        let _ = writeln!(
+            s,
+            r#"<line x1="{left}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}"/><text x="{:.1}" y="{:.1}" {FONT} font-size="11" text-anchor="end">{}</text>"#,
+            left + plot_w,
+            left - 6.0,
+            y + 4.0,
+            escape(&label)
+        );
+    }
+    for (v, label) in xa.ticks() {
+        let x = left + plot_w * xa.position(v);
+        let colour = if label.is_empty() { "#f0f0f0" } else { "#ddd" };
+        let _ = writeln!(
+            s,
+            r#"<line x1="{x:.1}" y1="{top}" x2="{x:.1}" y2="{:.1}" stroke="{colour}"/><text x="{x:.1}" y="{:.1}" {FONT} font-size="11" text-anchor="middle">{}</text>"#,
+            top + plot_h,
+            top + plot_h + 16.0,
+            escape(&label)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r##"<rect x="{left}" y="{top}" width="{plot_w}" height="{plot_h}" fill="none" stroke="#333"/>
+<text x="{:.1}" y="{:.1}" {FONT} font-size="12" text-anchor="middle">{}</text>
+<text transform="translate(20,{:.1}) rotate(-90)" {FONT} font-size="12" text-anchor="middle">{}</text>"##,
+        left + plot_w / 2.0,
+        top + plot_h + 36.0,
+        escape(x_label),
+        top + plot_h / 2.0,
+        escape(y_label)
+    );
+    let marker = |s: &mut String, x: f64, y: f64, colour: &str, hollow: bool| {
+        let fill = if hollow { "white" } else { colour };
+        let _ = writeln!(
+            s,
+            r#"<circle cx="{x:.1}" cy="{y:.1}" r="4" fill="{fill}" stroke="{colour}" stroke-width="1.8"/>"#
+        );
+    };
+    for line in series {
+        let colour = escape(&line.colour);
+        let dash = if line.dashed {
+            r#" stroke-dasharray="6 4""#
+        } else {
+            ""
+        };
+        let pts: Vec<(f64, f64)> = line.points.iter().filter(drawable).map(px).collect();
+        if pts.len() > 1 {
+            let attr: Vec<String> = pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+            let _ = writeln!(
+                s,
+                r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#,
+                attr.join(" ")
+            );
+        }
+        for p in line.points.iter().filter(drawable) {
+            let (x, y) = px(p);
+            marker(&mut s, x, y, &colour, p.hollow);
+        }
+    }
+    let (mut x, mut y) = (left, legend_top);
+    for line in series {
+        let width = entry_width(&line.name);
+        if x + width > w - right && x > left {
+            x = left;
+            y += 18.0;
+        }
+        let colour = escape(&line.colour);
+        let dash = if line.dashed {
+            r#" stroke-dasharray="5 3""#
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            s,
+            r#"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="2"{dash}/><text x="{:.1}" y="{y:.1}" {FONT} font-size="12">{}</text>"#,
+            y - 4.0,
+            x + 28.0,
+            y - 4.0,
+            x + 34.0,
+            escape(&line.name)
+        );
+        marker(&mut s, x + 14.0, y - 4.0, &colour, false);
+        x += width;
+    }
+    for (k, note) in notes.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            r##"<text x="{left}" y="{:.1}" {FONT} font-size="11" fill="#444">{}</text>"##,
+            notes_top + 16.0 * k as f64,
+            escape(note)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
 /// A heat map of `values[row][col]` with axis labels, like the paper's Fig. 10.
 /// `higher_is_better` picks the colour direction.
 pub fn heat_map(
@@ -368,6 +598,94 @@ mod tests {
         assert!(!svg.contains("<t>"));
         // One bar (and the legend's two swatches).
         assert_eq!(svg.matches("<rect x=").count(), 3);
+    }
+
+    /// Whether every element of `svg` that opens is closed, in order.
+    fn balanced(svg: &str) -> bool {
+        let mut open: Vec<&str> = Vec::new();
+        let mut rest = svg;
+        while let Some(start) = rest.find('<') {
+            let Some(len) = rest[start..].find('>') else {
+                return false;
+            };
+            let tag = &rest[start + 1..start + len];
+            rest = &rest[start + len + 1..];
+            if let Some(name) = tag.strip_prefix('/') {
+                if open.pop() != Some(name.trim()) {
+                    return false;
+                }
+            } else if !tag.ends_with('/') {
+                open.push(tag.split_whitespace().next().unwrap_or(""));
+            }
+        }
+        open.is_empty()
+    }
+
+    #[test]
+    fn a_loglog_line_chart_is_well_formed_with_open_markers_where_asked() {
+        let series = [
+            LineSeries {
+                name: "a & b".into(),
+                colour: "#264653".into(),
+                dashed: false,
+                points: vec![
+                    LinePoint {
+                        x: 10.0,
+                        y: 0.004,
+                        hollow: false,
+                    },
+                    LinePoint {
+                        x: 100.0,
+                        y: 0.3,
+                        hollow: false,
+                    },
+                    LinePoint {
+                        x: 1000.0,
+                        y: 10.0,
+                        hollow: true,
+                    },
+                ],
+            },
+            LineSeries {
+                name: "c".into(),
+                colour: "#e9c46a".into(),
+                dashed: true,
+                // Not drawable on a log axis: left out.
+                points: vec![LinePoint {
+                    x: 0.0,
+                    y: 1.0,
+                    hollow: false,
+                }],
+            },
+        ];
+        let svg = line_chart_loglog("<t>", "links", "time (s)", &series, &["open: a bound"]);
+        assert!(balanced(&svg), "{svg}");
+        assert!(svg.contains("&lt;t&gt;") && svg.contains("a &amp; b"));
+        // Three points of the first series and one legend marker each.
+        assert_eq!(svg.matches("<circle").count(), 5);
+        assert_eq!(svg.matches(r##"fill="white" stroke="#264653""##).count(), 1);
+        // Labelled decades on both axes.
+        for label in [">10<", ">100<", ">1000<", ">0.001<", ">10<"] {
+            assert!(svg.contains(label), "{label}");
+        }
+    }
+
+    #[test]
+    fn log_ticks_rise_monotonically_over_whole_decades() {
+        let axis = LogAxis::spanning([0.004, 0.3, 10.0].into_iter());
+        assert_eq!(axis, LogAxis { lo: -3, hi: 1 });
+        let ticks = axis.ticks();
+        let at: Vec<f64> = ticks.iter().map(|(v, _)| axis.position(*v)).collect();
+        assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
+        assert_eq!((at[0], at[at.len() - 1]), (0.0, 1.0));
+        // 1, 2, 5 per decade and the last power: 4 · 3 + 1.
+        assert_eq!(ticks.len(), 13);
+        assert_eq!(ticks[1].1, "", "minor ticks unlabelled over four decades");
+        assert_eq!(ticks[3].1, "0.01");
+        let links = LogAxis::spanning([10.0, 1000.0].into_iter());
+        assert_eq!(links, LogAxis { lo: 1, hi: 3 });
+        let labels: Vec<String> = links.ticks().into_iter().map(|(_, l)| l).collect();
+        assert_eq!(labels, ["10", "20", "50", "100", "200", "500", "1000"]);
     }
 
     #[test]

@@ -21,8 +21,8 @@
 //! # The public surface
 //!
 //! Scenes, graphs and plans
-//! - [`render_scene`]: the scene (workspace, obstacles, base, query),
-//!   optionally with the arm in a configuration.
+//! - [`render_scene`], [`render_scene_titled`]: the scene (workspace,
+//!   obstacles, base, query), optionally with the arm in a configuration.
 //! - [`graph_figure`]: the paper's Fig. 1: free links, the visibility graph
 //!   and, with a query, each homotopy class's shortest path.
 //! - [`plan_figure`], [`plan_html`]: a plan as a Fig. 8-style SVG, and as a
@@ -34,6 +34,8 @@
 //! - [`bar_chart`], [`bar_chart_log`], [`BarGroup`]: grouped bar charts on a
 //!   linear or a logarithmic axis.
 //! - [`heat_map`]: a heat map of a grid of values (the paper's Fig. 10).
+//! - [`line_chart_loglog`], [`LineSeries`], [`LinePoint`]: lines on
+//!   logarithmic axes (times against sizes), open markers for bounds.
 //!
 //! Text
 //! - [`escape_xml`]: text escaped for SVG and HTML content, for callers that
@@ -43,6 +45,8 @@ mod charts;
 mod figures;
 mod svg;
 
-pub use charts::{BarGroup, bar_chart, bar_chart_log, heat_map};
+pub use charts::{
+    BarGroup, LinePoint, LineSeries, bar_chart, bar_chart_log, heat_map, line_chart_loglog,
+};
 pub use figures::{cell_map_figure, graph_figure, plan_figure, plan_html};
-pub use svg::{escape as escape_xml, render_scene};
+pub use svg::{escape as escape_xml, render_scene, render_scene_titled};

@@ -206,6 +206,13 @@ pub fn draw_arm(svg: &mut Svg, pts: &[Point], opacity: f64) {
             palette::ARM
         ),
     );
+    // Joints are marked only where links are long enough on the page to
+    // show them apart (a 1,000-link arm would be a string of beads).
+    let drawn: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let links = pts.len().saturating_sub(1).max(1) as f64;
+    if drawn * svg.scale / links < 8.0 {
+        return;
+    }
     for p in &pts[1..pts.len() - 1] {
         svg.circle(
             *p,
@@ -247,6 +254,16 @@ pub fn draw_query(svg: &mut Svg, start: Point, goal: Point) {
 /// The scene picture: workspace, obstacles, base, optionally the arm in a
 /// configuration, and the query markers.
 pub fn render_scene(scene: &Scene, config: Option<&[f64]>) -> String {
+    let title = match config {
+        Some(_) => format!("{} (configuration shown)", scene.name()),
+        None => scene.name().to_string(),
+    };
+    render_scene_titled(scene, config, &title)
+}
+
+/// [`render_scene`] with `title` under the drawing instead of the scene's
+/// name.
+pub fn render_scene_titled(scene: &Scene, config: Option<&[f64]>, title: &str) -> String {
     let mut svg = scene_canvas(scene, 640.0);
     if let Some(q) = scene.query() {
         draw_query(&mut svg, q.start, q.goal);
@@ -258,13 +275,9 @@ pub fn render_scene(scene: &Scene, config: Option<&[f64]>) -> String {
         draw_arm(&mut svg, &scene.robot().joint_points(&theta), 1.0);
     }
     draw_base(&mut svg, scene.robot().base());
-    let title = match config {
-        Some(_) => format!("{} (configuration shown)", scene.name()),
-        None => scene.name().to_string(),
-    };
     let h = svg.drawing_height_px();
     svg.reserve_bottom(22.0);
-    svg.text_px(12.0, h + 10.0, 13.0, &title);
+    svg.text_px(12.0, h + 10.0, 13.0, title);
     svg.finish()
 }
 

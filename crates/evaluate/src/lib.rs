@@ -15,8 +15,10 @@
 //!   a long rerun, or left probably infeasible.
 //! - [`experiments`]: the paper's GA experiments (§III.B): the mutation-rate
 //!   sweep and population reuse against random initial populations.
-//! - [`corridors`]: the long-arm corridor benchmark (OMPL's planar
-//!   manipulator "corridor"), arms of 10 to 30 links from a straight start.
+//! - [`long_arms`]: the long-arm benchmark: OMPL's planar-manipulator
+//!   worlds (corridor, constricted) for arms of 10 to 1,000 links from a
+//!   straight start, and the paper's scenes with their arm split into more
+//!   links, on the paper's trials.
 //! - [`scaling`]: the scaling benchmark, random scenes of 10 to 1,000
 //!   obstacles: building the global planner, the first class, a plan.
 //! - [`assembly`]: the assembly search: rank module assemblies for a task
@@ -48,8 +50,8 @@
 //! ```
 
 pub mod assembly;
-pub mod corridors;
 pub mod experiments;
+pub mod long_arms;
 mod ompl;
 pub mod rerun;
 pub mod run;

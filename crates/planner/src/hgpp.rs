@@ -90,6 +90,10 @@ impl HgppConfig {
         if let Some(n) = options.rrt_iterations {
             self.rrt.max_iterations = n;
         }
+        if let Some(t) = options.goal_tolerance {
+            self.ccd.tolerance = self.ccd.tolerance.min(t);
+            self.lmp.goal_tolerance = self.lmp.goal_tolerance.min(t);
+        }
         if let Some(p) = options.prove_before_fallback {
             self.prove_before_fallback = p;
         }

@@ -76,6 +76,10 @@ pub struct PlannerOptions {
     pub rrt_iterations: Option<usize>,
     /// Try the proof of infeasibility before the fallback (hgpp).
     pub prove_before_fallback: Option<bool>,
+    /// The end effector must end within this distance of the goal point
+    /// (the certified planners): their IK tolerances (CCD's and the GA's)
+    /// are capped at it; tighter defaults are kept.
+    pub goal_tolerance: Option<f64>,
 }
 
 /// A registered planner: its name, a line on what it is, its specs and how

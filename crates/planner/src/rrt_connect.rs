@@ -56,6 +56,10 @@ impl RrtConnectConfig {
         if let Some(n) = options.rrt_iterations {
             self.rrt.max_iterations = n;
         }
+        if let Some(t) = options.goal_tolerance {
+            self.ccd.tolerance = self.ccd.tolerance.min(t);
+            self.lmp.goal_tolerance = self.lmp.goal_tolerance.min(t);
+        }
         self
     }
 
