@@ -6,9 +6,9 @@
 //! docs/; `slurm-test` runs the Slurm deployment's own test crate,
 //! deploy/slurm/test/.
 
-mod corridors;
 mod experiments;
 mod files;
+mod long_arms;
 mod robustness;
 mod scaling;
 
@@ -30,8 +30,8 @@ struct Args {
 enum Task {
     /// The main job: 1000-trial robustness runs of every planner side by side on every scene (paper §III.A).
     Robustness(robustness::RobustnessArgs),
-    /// Long arms (10-30 links) threading OMPL's planar-manipulator corridor, the certified planners side by side.
-    Corridors(corridors::CorridorArgs),
+    /// Long arms: OMPL's corridor and constricted worlds for 10 to 1000 links, and the paper's scenes with the arm split, planners side by side.
+    LongArms(long_arms::LongArmArgs),
     /// Mutation-rate sweep over base and distal rates (paper Fig. 10).
     MutationSweep(experiments::SweepArgs),
     /// Joint variation with population reuse vs random initial populations (paper Fig. 11).
@@ -54,7 +54,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Some(Task::Robustness(a)) => robustness::run(&a),
-        Some(Task::Corridors(a)) => corridors::run(&a),
+        Some(Task::LongArms(a)) => long_arms::run(&a),
         Some(Task::MutationSweep(a)) => experiments::mutation_sweep(&a),
         Some(Task::JointVariation(a)) => experiments::joint_variation(&a),
         Some(Task::Scaling(a)) => scaling::run(&a),
@@ -177,6 +177,7 @@ fn figures() -> Result<()> {
         }
     }
     robustness::redraw_docs_chart()?;
+    long_arms::redraw_docs_chart()?;
     experiments::redraw_docs_charts()?;
     scaling::redraw_docs_chart()?;
     Ok(())

@@ -1,0 +1,269 @@
+//! The long-arm benchmark: OMPL's worlds as the demo defines them, the
+//! straight start free under the scene's own checker, split arms, and runs
+//! in an order that does not depend on the thread count.
+
+use evaluate::long_arms::{
+    BASE_X, JOINT_LIMIT, LongArmRun, World, constricted_gap, constricted_scene, corridor_gap,
+    corridor_scene, goal_configurations, run_split, run_worlds, split_arm, straight, summarize,
+};
+use planner::{CollisionChecker, CollisionOptions, Point, Scene};
+
+fn scene(name: &str) -> Scene {
+    Scene::load(fixtures::scene_file(name)).unwrap()
+}
+
+/// The axis-aligned box of a polygon: (x0, y0, x1, y1).
+fn bounds(vertices: &[Point]) -> (f64, f64, f64, f64) {
+    vertices.iter().fold(
+        (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(a, b, c, d), p| (a.min(p.x), b.min(p.y), c.max(p.x), d.max(p.y)),
+    )
+}
+
+fn close(a: (f64, f64, f64, f64), b: (f64, f64, f64, f64)) -> bool {
+    [(a.0, b.0), (a.1, b.1), (a.2, b.2), (a.3, b.3)]
+        .iter()
+        .all(|(x, y)| (x - y).abs() < 5e-5)
+}
+
+#[test]
+fn the_constricted_world_at_10_links_is_the_demos() {
+    // OMPL's README (shared/ompl-native, "Problem definitions"), n = 10:
+    // [0,0.5]×[0,0.4], [0,0.5]×[0.6,1.25], [0.7,1.0]×[0.6,0.7]; goal (0.75,0.8).
+    let s = constricted_scene(10).unwrap();
+    assert!((constricted_gap(10) - 0.2).abs() < 1e-12);
+    let boxes: Vec<_> = s
+        .obstacles()
+        .polygons()
+        .iter()
+        .map(|p| bounds(p.vertices()))
+        .collect();
+    let demo = [
+        (0.0, 0.0, 0.5, 0.4),
+        (0.0, 0.6, 0.5, 1.25),
+        (0.7, 0.6, 1.0, 0.7),
+    ];
+    assert_eq!(boxes.len(), 3);
+    for (b, d) in boxes.iter().zip(demo) {
+        assert!(close(*b, d), "{b:?} is not the demo's {d:?}");
+    }
+    // Rectangles, four vertices each.
+    assert!(
+        s.obstacles()
+            .polygons()
+            .iter()
+            .all(|p| p.vertices().len() == 4)
+    );
+    let q = s.query().unwrap();
+    assert!((q.goal - Point::new(0.75, 0.8)).norm() < 1e-12);
+    assert_eq!(s.workspace().width, 1.25);
+    assert_eq!(s.workspace().height, 1.25);
+    // The base: OMPL's (0, 0.5), BASE_X inside the wall.
+    assert_eq!(s.robot().base(), Point::new(BASE_X, 0.5));
+    // At n = 100 too: [0.54,1.0]×[0.52,0.54], goal (0.75,0.56).
+    let s = constricted_scene(100).unwrap();
+    let plate = bounds(s.obstacles().polygons()[2].vertices());
+    assert!(close(plate, (0.54, 0.52, 1.0, 0.54)), "{plate:?}");
+    assert!((s.query().unwrap().goal - Point::new(0.75, 0.56)).norm() < 1e-12);
+}
+
+#[test]
+fn the_corridor_is_the_demos() {
+    // n = 30: [0,0.5060]×[0.1190,1.1310] and [0.625,1.25]×[0.1190,1.1310];
+    // base (0,0.0595); goal (0.5938,0.4759).
+    let s = corridor_scene(30).unwrap();
+    let boxes: Vec<_> = s
+        .obstacles()
+        .polygons()
+        .iter()
+        .map(|p| bounds(p.vertices()))
+        .collect();
+    assert!(
+        close(boxes[0], (0.0, 0.1190, 0.5060, 1.1310)),
+        "{:?}",
+        boxes[0]
+    );
+    assert!(
+        close(boxes[1], (0.625, 0.1190, 1.25, 1.1310)),
+        "{:?}",
+        boxes[1]
+    );
+    assert!((s.robot().base().y - 0.5 * corridor_gap(30)).abs() < 1e-15);
+    assert!((s.query().unwrap().goal - Point::new(0.59375, 0.4759)).norm() < 5e-5);
+}
+
+#[test]
+fn both_worlds_arms_are_unit_chains_with_limits_and_self_collision_and_start_free() {
+    for world in World::ALL {
+        for n in [10, 30, 100, 1000] {
+            let s = world.scene(n).unwrap();
+            let robot = s.robot();
+            assert_eq!(robot.dof(), n);
+            assert!((robot.reach() - 1.0).abs() < 1e-9);
+            assert!(robot.self_collision());
+            assert!(robot.has_joint_limits(), "{}: limited joints", s.name());
+            assert!((0..n).all(|k| robot.joint_limit(k) == JOINT_LIMIT));
+            assert!(JOINT_LIMIT < std::f64::consts::PI);
+            // The straight start is free under the planners' checker of
+            // the scene's arm (self-collision from the robot), and its end effector is the
+            // query's start.
+            let checker = CollisionChecker::for_robot(&s, robot, CollisionOptions::default());
+            let points = robot.joint_points(&straight(n));
+            assert!(
+                !checker.collides(&points),
+                "{}: the start collides",
+                s.name()
+            );
+            assert_eq!(s.query().unwrap().start, *points.last().unwrap());
+            // A folded arm collides with itself: self-collision is on.
+            let mut folded = straight(n);
+            folded[n / 2] = 3.0;
+            folded[n / 2 + 1] = 3.0;
+            assert!(
+                checker.collides(&robot.joint_points(&folded)),
+                "{}",
+                s.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn split_arm_keeps_the_base_the_length_and_the_query() {
+    for name in ["large-obstacle", "narrow-passage"] {
+        let s = scene(name);
+        for links in [6, 12, 96] {
+            let split = split_arm(&s, links).unwrap();
+            let (a, b) = (s.robot(), split.robot());
+            assert_eq!(b.dof(), links);
+            assert_eq!(b.base(), a.base());
+            assert!((b.reach() - a.reach()).abs() < 1e-9 * a.reach());
+            assert!(b.links().iter().all(|&l| l == b.links()[0]));
+            assert_eq!(b.self_collision(), a.self_collision());
+            assert_eq!(split.query(), s.query());
+            assert_eq!(split.obstacles().polygons(), s.obstacles().polygons());
+            assert_eq!(split.name(), format!("{name}-{links}"));
+        }
+    }
+    assert!(split_arm(&scene("large-obstacle"), 0).is_err());
+}
+
+/// What identifies a run, and its outcome but for the clock.
+fn key(r: &LongArmRun) -> (String, usize, String, usize, u64) {
+    (
+        r.world.clone(),
+        r.links,
+        r.record.planner.clone(),
+        r.record.trial.index,
+        r.record.trial.plan_seed,
+    )
+}
+
+fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+#[test]
+fn world_runs_come_in_the_same_order_on_one_and_two_threads() {
+    let planners = ["hgpp", "rrt-connect"].map(|n| planner::planner_entry(n).unwrap());
+    let limit = Some(std::time::Duration::from_millis(300));
+    let run = |threads| {
+        on_threads(threads, || {
+            run_worlds(
+                &World::ALL,
+                &planners,
+                &Default::default(),
+                limit,
+                &[10],
+                0..2,
+            )
+            .unwrap()
+        })
+    };
+    let one = run(1);
+    let two = run(2);
+    let keys: Vec<_> = one.iter().map(key).collect();
+    assert_eq!(keys, two.iter().map(key).collect::<Vec<_>>());
+    // World, arm, seed, planner.
+    let order: Vec<(String, usize, String)> = keys
+        .iter()
+        .map(|k| (k.0.clone(), k.3, k.2.clone()))
+        .collect();
+    let mut expected = Vec::new();
+    for w in ["corridor", "constricted"] {
+        for seed in 0..2 {
+            for p in ["hgpp", "rrt-connect"] {
+                expected.push((w.to_string(), seed, p.to_string()));
+            }
+        }
+    }
+    assert_eq!(order, expected);
+    // A solved run's goal is within the tolerance, its configuration kept.
+    for r in one.iter().chain(&two) {
+        assert_eq!(r.record.solved, r.goal_configuration.is_some());
+        if let Some(e) = r.goal_error {
+            assert!(e < evaluate::long_arms::GOAL_TOLERANCE, "{e}");
+        }
+    }
+    let summaries = summarize(&one, &["hgpp", "rrt-connect"]);
+    assert_eq!(summaries.len(), 2);
+    assert!(
+        summaries
+            .iter()
+            .all(|s| s.planners.iter().all(|p| p.trials == 2))
+    );
+    // A goal configuration per world where hgpp solved a seed, from the
+    // lowest seed it solved.
+    for (world, n, seed, q) in goal_configurations(&one, "hgpp") {
+        let lowest = one
+            .iter()
+            .filter(|r| r.world == world && r.record.planner == "hgpp" && r.record.solved)
+            .map(|r| r.record.trial.index as u64)
+            .min();
+        assert_eq!(Some(seed), lowest);
+        assert_eq!(q.len(), n);
+    }
+}
+
+#[test]
+fn split_runs_come_in_the_same_order_on_one_and_two_threads() {
+    let s = scene("large-obstacle");
+    let planners = ["hgpp", "rrt-connect"].map(|n| planner::planner_entry(n).unwrap());
+    let limit = Some(std::time::Duration::from_millis(300));
+    let run = |threads| {
+        on_threads(threads, || {
+            run_split(
+                &s,
+                &[6, 12],
+                &planners,
+                &Default::default(),
+                limit,
+                0..3,
+                1,
+                &|| {},
+            )
+            .unwrap()
+        })
+    };
+    let one = run(1);
+    let two = run(2);
+    assert_eq!(one.len(), 2 * 3 * 2);
+    let keys: Vec<_> = one.iter().map(key).collect();
+    assert_eq!(keys, two.iter().map(key).collect::<Vec<_>>());
+    // Split, trial, planner; the same trials for every split.
+    for (k, r) in one.iter().enumerate() {
+        assert_eq!(r.links, [6, 12][k / 6]);
+        assert_eq!(r.record.trial.index, (k / 2) % 3);
+        assert_eq!(r.record.planner, ["hgpp", "rrt-connect"][k % 2]);
+        assert_eq!(r.record.trial, one[k % 6].record.trial);
+    }
+}
