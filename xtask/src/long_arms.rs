@@ -135,14 +135,32 @@ pub fn run(args: &LongArmArgs) -> Result<()> {
         args.time_limit,
         threads
     );
+    // The arms each world defines (OMPL's corridor has its goal inside a
+    // block from 112 links on): the others are skipped, and said so.
+    let mut arms = Vec::new();
+    let mut skipped = Vec::new();
+    for &world in &worlds {
+        for &n in &links {
+            match world.scene(n) {
+                Ok(_) => arms.push((world, n)),
+                Err(e) => {
+                    let why = format!("{:#}", anyhow::Error::from(e));
+                    println!(
+                        "{}-{n}: not run, the demo's world is not valid: {why}",
+                        world.name()
+                    );
+                    skipped.push(json!({ "world": world.name(), "links": n, "why": why }));
+                }
+            }
+        }
+    }
     let mut runs = if args.seeds > 0 {
         pool.install(|| {
             run_worlds(
-                &worlds,
+                &arms,
                 &args.planners,
                 &options,
                 Some(time_limit),
-                &links,
                 0..args.seeds,
             )
         })?
@@ -226,6 +244,7 @@ pub fn run(args: &LongArmArgs) -> Result<()> {
         "time_limit_s": args.time_limit,
         "trial_time_limit_s": args.trial_time_limit,
         "worlds": world_summaries.iter().map(ArmSummary::to_json).collect::<Vec<_>>(),
+        "skipped": skipped,
         "scenes": scene_summaries.iter().map(ArmSummary::to_json).collect::<Vec<_>>(),
     });
     let text = serde_json::to_string_pretty(&data)?;
@@ -251,7 +270,11 @@ pub fn run(args: &LongArmArgs) -> Result<()> {
     // hgpp's plan of seed 0 per world at the sizes asked for.
     if let Some(hgpp) = args.planners.iter().find(|e| e.name == "hgpp") {
         for &world in &worlds {
-            for &n in args.draw_links.iter().filter(|n| links.contains(n)) {
+            for &n in args
+                .draw_links
+                .iter()
+                .filter(|&&n| arms.contains(&(world, n)))
+            {
                 let svg = plan_picture(&runs, world, n, hgpp, &options, time_limit)?;
                 let name = format!("long-arms-{}-{n}.svg", world.name());
                 write(&out.join(&name), &svg)?;
@@ -286,7 +309,7 @@ fn command(args: &LongArmArgs) -> String {
             .join(",")
     };
     format!(
-        "cargo xtask long-arms --planners {} --worlds {} --links {} --seeds {} --time-limit {} --iterations {} --split {} --trials {} --seed {} --trial-time-limit {}",
+        "cargo xtask long-arms --planners {} --worlds {} --links {} --seeds {} --time-limit {} --iterations {} --split {} --trials {} --seed {} --trial-time-limit {} --draw-links {}{}",
         args.planners
             .iter()
             .map(|e| e.name)
@@ -300,7 +323,16 @@ fn command(args: &LongArmArgs) -> String {
         list(&args.split),
         args.trials,
         args.seed,
-        args.trial_time_limit
+        args.trial_time_limit,
+        args.draw_links
+            .iter()
+            .map(|n| n.to_string())
+            .collect::<Vec<_>>()
+            .join(","),
+        args.scenes
+            .iter()
+            .map(|f| format!(" --scene {}", f.display()))
+            .collect::<String>()
     )
 }
 

@@ -260,65 +260,84 @@ pub struct LineSeries {
     pub points: Vec<LinePoint>,
 }
 
-/// A logarithmic axis over whole decades, 10^lo to 10^hi.
+/// A logarithmic axis from `lo` to `hi`, both steps of the 1-2-5
+/// sequence (1, 2 and 5 times a power of ten).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct LogAxis {
-    lo: i32,
-    hi: i32,
+    lo: f64,
+    hi: f64,
+}
+
+/// The step `m`·10^`k` of the 1-2-5 sequence, parsed from its decimal so
+/// that it is the nearest `f64` and prints as such.
+fn step(m: u8, k: i32) -> f64 {
+    format!("{m}e{k}").parse().unwrap_or(f64::NAN)
+}
+
+/// The 1-2-5 steps from the decade of `lo` to the one after `hi`'s.
+fn steps(lo: f64, hi: f64) -> Vec<f64> {
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    (k0..=k1)
+        .flat_map(|k| [1, 2, 5].map(|m| step(m, k)))
+        .collect()
 }
 
 impl LogAxis {
-    /// The decades spanning `values` (their positive, finite ones; one
-    /// decade at least, 1 to 10 for none).
+    /// The smallest axis over `values` (their positive, finite ones) that
+    /// starts and ends at a 1-2-5 step and spans at least one step (1 to
+    /// 10 for no value).
     fn spanning(values: impl Iterator<Item = f64>) -> LogAxis {
-        let (lo, hi) = values
+        let (min, max) = values
             .filter(|v| *v > 0.0 && v.is_finite())
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
                 (a.min(v), b.max(v))
             });
-        if lo > hi {
-            return LogAxis { lo: 0, hi: 1 };
+        if min > max {
+            return LogAxis { lo: 1.0, hi: 10.0 };
         }
-        // A hair of slack, so that a value at a power of ten does not
-        // open a decade of its own through rounding.
-        let lo = (lo.log10() + 1e-9).floor() as i32;
-        let hi = ((hi.log10() - 1e-9).ceil() as i32).max(lo + 1);
+        let all = steps(min, max);
+        // A hair of slack, so that a value at a step is not rounded past it.
+        let lo = all
+            .iter()
+            .copied()
+            .filter(|&v| v <= min * (1.0 + 1e-9))
+            .fold(all[0], f64::max);
+        let hi = all
+            .iter()
+            .copied()
+            .filter(|&v| v >= max * (1.0 - 1e-9) && v > lo)
+            .fold(f64::INFINITY, f64::min);
         LogAxis { lo, hi }
     }
 
-    /// Where `v` falls, from 0 (10^lo) to 1 (10^hi).
+    /// Where `v` falls, from 0 (`lo`) to 1 (`hi`).
     fn position(self, v: f64) -> f64 {
-        (v.log10() - self.lo as f64) / (self.hi - self.lo) as f64
+        (v / self.lo).log10() / (self.hi / self.lo).log10()
     }
 
-    /// The ticks: 1, 2 and 5 times every power of ten from 10^lo to 10^hi,
-    /// as (value, label); the 2s and 5s are labelled only on axes of three
-    /// decades or fewer (otherwise their label is empty).
+    /// The ticks: every 1-2-5 step from `lo` to `hi`, as (value, label);
+    /// the 2s and 5s are labelled only on axes of three decades or fewer
+    /// (otherwise their label is empty).
     fn ticks(self) -> Vec<(f64, String)> {
-        let label_minor = self.hi - self.lo <= 3;
-        let mut out = Vec::new();
-        for k in self.lo..=self.hi {
-            for m in [1, 2, 5] {
-                if k == self.hi && m > 1 {
-                    break;
-                }
-                // Parsed from the decimal, so the value is the nearest f64
-                // to m·10^k and prints as such.
-                let v: f64 = format!("{m}e{k}").parse().unwrap_or(f64::NAN);
-                let label = if m == 1 || label_minor {
+        let label_minor = (self.hi / self.lo).log10() <= 3.0 + 1e-9;
+        steps(self.lo, self.hi)
+            .into_iter()
+            .filter(|&v| v >= self.lo && v <= self.hi)
+            .map(|v| {
+                let power = v.log10().fract().abs() < 1e-9;
+                let label = if power || label_minor {
                     format!("{v}")
                 } else {
                     String::new()
                 };
-                out.push((v, label));
-            }
-        }
-        out
+                (v, label)
+            })
+            .collect()
     }
 }
 
-/// A line chart with both axes logarithmic (whole decades, ticks at 1, 2
-/// and 5 of each), one line per series with a marker at each point (open
+/// A line chart with both axes logarithmic (from and to steps of the
+/// 1-2-5 sequence, a tick at each step), one line per series with a marker at each point (open
 /// where the point is `hollow`), a legend below the axes and `notes`, one
 /// line each, under the legend. Points that are not positive and finite
 /// are left out.
@@ -665,27 +684,44 @@ mod tests {
         assert_eq!(svg.matches("<circle").count(), 5);
         assert_eq!(svg.matches(r##"fill="white" stroke="#264653""##).count(), 1);
         // Labelled decades on both axes.
-        for label in [">10<", ">100<", ">1000<", ">0.001<", ">10<"] {
+        for label in [">10<", ">100<", ">1000<", ">0.01<", ">1<"] {
             assert!(svg.contains(label), "{label}");
         }
     }
 
     #[test]
-    fn log_ticks_rise_monotonically_over_whole_decades() {
+    fn log_ticks_rise_monotonically_from_step_to_step() {
         let axis = LogAxis::spanning([0.004, 0.3, 10.0].into_iter());
-        assert_eq!(axis, LogAxis { lo: -3, hi: 1 });
+        assert_eq!(
+            axis,
+            LogAxis {
+                lo: 0.002,
+                hi: 10.0
+            }
+        );
         let ticks = axis.ticks();
         let at: Vec<f64> = ticks.iter().map(|(v, _)| axis.position(*v)).collect();
         assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
-        assert_eq!((at[0], at[at.len() - 1]), (0.0, 1.0));
-        // 1, 2, 5 per decade and the last power: 4 · 3 + 1.
-        assert_eq!(ticks.len(), 13);
-        assert_eq!(ticks[1].1, "", "minor ticks unlabelled over four decades");
-        assert_eq!(ticks[3].1, "0.01");
-        let links = LogAxis::spanning([10.0, 1000.0].into_iter());
-        assert_eq!(links, LogAxis { lo: 1, hi: 3 });
+        assert!(at[0].abs() < 1e-12 && (at[at.len() - 1] - 1.0).abs() < 1e-12);
+        // 0.002, 0.005, then 1, 2, 5 of three decades, and 10.
+        assert_eq!(ticks.len(), 12);
+        assert_eq!(ticks[0].1, "", "minor ticks unlabelled over 3.7 decades");
+        assert_eq!(ticks[2].1, "0.01");
+        let links = LogAxis::spanning([6.0, 10.0, 1000.0].into_iter());
+        assert_eq!(
+            links,
+            LogAxis {
+                lo: 5.0,
+                hi: 1000.0
+            }
+        );
         let labels: Vec<String> = links.ticks().into_iter().map(|(_, l)| l).collect();
-        assert_eq!(labels, ["10", "20", "50", "100", "200", "500", "1000"]);
+        assert_eq!(labels, ["5", "10", "20", "50", "100", "200", "500", "1000"]);
+        // A value on a step is not rounded past it; one value spans a step.
+        assert_eq!(
+            LogAxis::spanning([2.0].into_iter()),
+            LogAxis { lo: 2.0, hi: 5.0 }
+        );
     }
 
     #[test]

@@ -11,7 +11,9 @@
 //! - [`corridor_scene`]: two blocks fill the world but for a channel of
 //!   width `gap = (1/n)(1.1π + ln n / n)` along the floor, a vertical slot
 //!   of the same width between them, and the top. The goal is up in the
-//!   slot, `((w + gap) · 0.95, min(4 gap, 0.5))` with `w = 0.625 − gap`.
+//!   slot, `((w + gap) · 0.95, min(4 gap, 0.5))` with `w = 0.625 − gap`,
+//!   for arms of up to 111 links: from 112 on, the goal is inside the left
+//!   block (the demo's definition, not ours), and there is no scene.
 //! - [`constricted_scene`]: `gap = 2 log₁₀(n)/n`, `inner = 1/n`; two
 //!   blocks [0, 0.5] × [0, 0.5 − inner] and [0, 0.5] × [0.5 + inner, 1.25]
 //!   leave a channel 2/n wide from the left wall, and a plate
@@ -150,6 +152,12 @@ fn world_scene(
 /// OMPL's corridor for an arm of `links` equal links of total length 1,
 /// with its query: from the straight arm ([`straight`]) to the goal point
 /// in the slot.
+///
+/// From 112 links on there is no such scene: the demo's goal stays at
+/// x = 0.59375 while the slot, `[0.625 − gap, 0.625]`, narrows to its
+/// right, so the goal lies inside the left block (OMPL's own problem has
+/// no valid goal state there); the scene's validation says so
+/// ([`LongArmError::Scene`]).
 pub fn corridor_scene(links: usize) -> Result<Scene, LongArmError> {
     let g = corridor_gap(links);
     let w = 0.5 * WORLD - g;
@@ -295,32 +303,29 @@ pub fn plan_world(
     Ok((scene, trial, plan))
 }
 
-/// Plans every world of `worlds` for every arm of `links` with every
-/// planner of `planners` (made with [`world_options`] of `options`), each
-/// plan held to `time_limit`, once per seed of `seeds`, in parallel on the
-/// current rayon pool. One run per plan, in the order world, arm, seed,
-/// planner, the same for any number of threads.
+/// Plans every world and arm of `arms` with every planner of `planners`
+/// (made with [`world_options`] of `options`), each plan held to
+/// `time_limit`, once per seed of `seeds`, in parallel on the current rayon
+/// pool. One run per plan, in the order of `arms`, then seed, then planner,
+/// the same for any number of threads. Every scene is built before any
+/// plan starts; the first that is not valid is the error (see
+/// [`corridor_scene`]: OMPL's corridor has its goal inside a block from 112
+/// links).
 pub fn run_worlds(
-    worlds: &[World],
+    arms: &[(World, usize)],
     planners: &[&'static PlannerEntry],
     options: &PlannerOptions,
     time_limit: Option<Duration>,
-    links: &[usize],
     seeds: Range<u64>,
 ) -> Result<Vec<LongArmRun>, LongArmError> {
-    // Every scene is checked before any plan starts.
-    for &world in worlds {
-        for &n in links {
-            world.scene(n)?;
-        }
+    for &(world, n) in arms {
+        world.scene(n)?;
     }
     let mut runs = Vec::new();
-    for &world in worlds {
-        for &n in links {
-            for seed in seeds.clone() {
-                for &entry in planners {
-                    runs.push((world, n, seed, entry));
-                }
+    for &(world, n) in arms {
+        for seed in seeds.clone() {
+            for &entry in planners {
+                runs.push((world, n, seed, entry));
             }
         }
     }

@@ -3,8 +3,9 @@
 //! in an order that does not depend on the thread count.
 
 use evaluate::long_arms::{
-    BASE_X, JOINT_LIMIT, LongArmRun, World, constricted_gap, constricted_scene, corridor_gap,
-    corridor_scene, goal_configurations, run_split, run_worlds, split_arm, straight, summarize,
+    BASE_X, JOINT_LIMIT, LongArmError, LongArmRun, World, constricted_gap, constricted_scene,
+    corridor_gap, corridor_scene, goal_configurations, run_split, run_worlds, split_arm, straight,
+    summarize,
 };
 use planner::{CollisionChecker, CollisionOptions, Point, Scene};
 
@@ -98,9 +99,28 @@ fn the_corridor_is_the_demos() {
 }
 
 #[test]
+fn the_demos_corridor_has_its_goal_inside_a_block_from_112_links() {
+    assert!(corridor_scene(111).is_ok());
+    for n in [112, 200, 1000] {
+        let Err(LongArmError::Scene(e)) = corridor_scene(n) else {
+            panic!("corridor-{n} should have no scene");
+        };
+        let text = e.to_string();
+        assert!(
+            text.contains("goal") && text.contains("inside obstacle 0"),
+            "{text}"
+        );
+    }
+}
+
+#[test]
 fn both_worlds_arms_are_unit_chains_with_limits_and_self_collision_and_start_free() {
-    for world in World::ALL {
-        for n in [10, 30, 100, 1000] {
+    for (world, n) in [10, 30, 100, 111]
+        .map(|n| (World::Corridor, n))
+        .into_iter()
+        .chain([10, 30, 100, 200, 500, 1000].map(|n| (World::Constricted, n)))
+    {
+        {
             let s = world.scene(n).unwrap();
             let robot = s.robot();
             assert_eq!(robot.dof(), n);
@@ -179,11 +199,10 @@ fn world_runs_come_in_the_same_order_on_one_and_two_threads() {
     let run = |threads| {
         on_threads(threads, || {
             run_worlds(
-                &World::ALL,
+                &[(World::Corridor, 10), (World::Constricted, 10)],
                 &planners,
                 &Default::default(),
                 limit,
-                &[10],
                 0..2,
             )
             .unwrap()
