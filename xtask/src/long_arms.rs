@@ -10,8 +10,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use drawing::{LinePoint, LineSeries, line_chart_loglog, plan_figure, render_scene_titled};
 use evaluate::long_arms::{
-    ArmSummary, GOAL_TOLERANCE, LongArmRun, World, goal_configurations, plan_world, run_split,
-    run_worlds, straight, summarize,
+    ArmSummary, GOAL_TOLERANCE, Lineup, LongArmRun, World, goal_configurations, plan_world,
+    run_split, run_worlds, straight, summarize,
 };
 use evaluate::summary::Summary;
 use planner::{PlannerEntry, PlannerOptions};
@@ -156,13 +156,12 @@ pub fn run(args: &LongArmArgs) -> Result<()> {
     }
     let mut runs = if args.seeds > 0 {
         pool.install(|| {
-            run_worlds(
-                &arms,
-                &args.planners,
-                &options,
-                Some(time_limit),
-                0..args.seeds,
-            )
+            let lineup = Lineup {
+                planners: &args.planners,
+                options: &options,
+                time_limit: Some(time_limit),
+            };
+            run_worlds(&arms, &lineup, 0..args.seeds)
         })?
     } else {
         Vec::new()
@@ -198,12 +197,15 @@ pub fn run(args: &LongArmArgs) -> Result<()> {
             };
             let t = Instant::now();
             let split_runs = pool.install(|| {
+                let lineup = Lineup {
+                    planners: &args.planners,
+                    options: &options,
+                    time_limit: Some(trial_limit),
+                };
                 run_split(
                     &scene,
                     &splits,
-                    &args.planners,
-                    &options,
-                    Some(trial_limit),
+                    &lineup,
                     0..args.trials,
                     args.seed,
                     &progress,

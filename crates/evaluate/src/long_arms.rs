@@ -303,9 +303,21 @@ pub fn plan_world(
     Ok((scene, trial, plan))
 }
 
-/// Plans every world and arm of `arms` with every planner of `planners`
-/// (made with [`world_options`] of `options`), each plan held to
-/// `time_limit`, once per seed of `seeds`, in parallel on the current rayon
+/// The planners a run puts side by side: registry entries, the options
+/// they are made with and the time limit of each plan.
+#[derive(Clone, Copy, Debug)]
+pub struct Lineup<'a> {
+    /// The planners, in the order of their records.
+    pub planners: &'a [&'static PlannerEntry],
+    /// The options each is made with.
+    pub options: &'a PlannerOptions,
+    /// Each plan's time limit (`None`: none).
+    pub time_limit: Option<Duration>,
+}
+
+/// Plans every world and arm of `arms` with every planner of `lineup`
+/// (made with [`world_options`] of its options), each plan held to its
+/// time limit, once per seed of `seeds`, in parallel on the current rayon
 /// pool. One run per plan, in the order of `arms`, then seed, then planner,
 /// the same for any number of threads. Every scene is built before any
 /// plan starts; the first that is not valid is the error (see
@@ -313,9 +325,7 @@ pub fn plan_world(
 /// links).
 pub fn run_worlds(
     arms: &[(World, usize)],
-    planners: &[&'static PlannerEntry],
-    options: &PlannerOptions,
-    time_limit: Option<Duration>,
+    lineup: &Lineup<'_>,
     seeds: Range<u64>,
 ) -> Result<Vec<LongArmRun>, LongArmError> {
     for &(world, n) in arms {
@@ -324,14 +334,15 @@ pub fn run_worlds(
     let mut runs = Vec::new();
     for &(world, n) in arms {
         for seed in seeds.clone() {
-            for &entry in planners {
+            for &entry in lineup.planners {
                 runs.push((world, n, seed, entry));
             }
         }
     }
     runs.into_par_iter()
         .map(|(world, n, seed, entry)| {
-            let (scene, trial, plan) = plan_world(world, n, entry, options, time_limit, seed)?;
+            let (scene, trial, plan) =
+                plan_world(world, n, entry, lineup.options, lineup.time_limit, seed)?;
             let last = plan
                 .as_ref()
                 .ok()
@@ -375,17 +386,14 @@ pub fn protocol_planner(scene: &Scene) -> Result<Paper, LongArmError> {
 
 /// Draws trials `0..trials` of the paper's protocol on `scene` with `seed`
 /// (its own arm's reachability test, [`protocol_planner`]), then plans each
-/// with every planner of `planners` (made with `options`, each plan held to
-/// `time_limit`) for the arm split into each of `splits` links
+/// with every planner of `lineup` for the arm split into each of `splits` links
 /// ([`split_arm`]), in parallel on the current rayon pool; `progress` is
 /// called once per trial planned on one split. One run per plan, in the
 /// order split, trial, planner, the same for any number of threads.
 pub fn run_split(
     scene: &Scene,
     splits: &[usize],
-    planners: &[&'static PlannerEntry],
-    options: &PlannerOptions,
-    time_limit: Option<Duration>,
+    lineup: &Lineup<'_>,
     trials: Range<usize>,
     seed: u64,
     progress: &(dyn Fn() + Sync),
@@ -402,9 +410,9 @@ pub fn run_split(
         let split = split_arm(scene, links)?;
         let ctx = PlanningContext::new(split.clone()).map_err(LongArmError::Planner)?;
         let mut contender = Contenders::new();
-        for entry in planners {
-            let planner = (entry.make)(&ctx, split.robot(), options);
-            contender = contender.with(PlannerContender::new(planner, time_limit));
+        for entry in lineup.planners {
+            let planner = (entry.make)(&ctx, split.robot(), lineup.options);
+            contender = contender.with(PlannerContender::new(planner, lineup.time_limit));
         }
         let outcomes = rerun_trials(&Progress(&contender, progress), &drawn);
         runs.extend(

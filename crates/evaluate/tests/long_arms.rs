@@ -3,9 +3,9 @@
 //! in an order that does not depend on the thread count.
 
 use evaluate::long_arms::{
-    BASE_X, JOINT_LIMIT, LongArmError, LongArmRun, World, constricted_gap, constricted_scene,
-    corridor_gap, corridor_scene, goal_configurations, run_split, run_worlds, split_arm, straight,
-    summarize,
+    BASE_X, JOINT_LIMIT, Lineup, LongArmError, LongArmRun, World, constricted_gap,
+    constricted_scene, corridor_gap, corridor_scene, goal_configurations, run_split, run_worlds,
+    split_arm, straight, summarize,
 };
 use planner::{CollisionChecker, CollisionOptions, Point, Scene};
 
@@ -128,7 +128,7 @@ fn both_worlds_arms_are_unit_chains_with_limits_and_self_collision_and_start_fre
             assert!(robot.self_collision());
             assert!(robot.has_joint_limits(), "{}: limited joints", s.name());
             assert!((0..n).all(|k| robot.joint_limit(k) == JOINT_LIMIT));
-            assert!(JOINT_LIMIT < std::f64::consts::PI);
+            const { assert!(JOINT_LIMIT < std::f64::consts::PI) };
             // The straight start is free under the planners' checker of
             // the scene's arm (self-collision from the robot), and its end effector is the
             // query's start.
@@ -198,11 +198,14 @@ fn world_runs_come_in_the_same_order_on_one_and_two_threads() {
     let limit = Some(std::time::Duration::from_millis(300));
     let run = |threads| {
         on_threads(threads, || {
+            let lineup = Lineup {
+                planners: &planners,
+                options: &Default::default(),
+                time_limit: limit,
+            };
             run_worlds(
                 &[(World::Corridor, 10), (World::Constricted, 10)],
-                &planners,
-                &Default::default(),
-                limit,
+                &lineup,
                 0..2,
             )
             .unwrap()
@@ -260,17 +263,12 @@ fn split_runs_come_in_the_same_order_on_one_and_two_threads() {
     let limit = Some(std::time::Duration::from_millis(300));
     let run = |threads| {
         on_threads(threads, || {
-            run_split(
-                &s,
-                &[6, 12],
-                &planners,
-                &Default::default(),
-                limit,
-                0..3,
-                1,
-                &|| {},
-            )
-            .unwrap()
+            let lineup = Lineup {
+                planners: &planners,
+                options: &Default::default(),
+                time_limit: limit,
+            };
+            run_split(&s, &[6, 12], &lineup, 0..3, 1, &|| {}).unwrap()
         })
     };
     let one = run(1);
