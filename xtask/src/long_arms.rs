@@ -24,10 +24,11 @@ use crate::robustness::print_rows;
 #[derive(clap::Args, Debug)]
 #[command(after_help = "\
 Writes records.jsonl, summary.json, long-arms-chart.svg, a plan picture per world \
-at each --draw-links size, and goals/{world}-{n}.txt: per world and arm, the last \
-configuration of hgpp's solved plan of the lowest solved seed, one line of \
-comma-separated joint angles in radians (relative, within [-pi, pi]), to give \
-OMPL's demo as a goal state instead of its IK goal sampler.")]
+at each --draw-links size (long-arms-WORLD-N.svg), and goals/WORLD-N.txt: per world \
+and arm, the last configuration of hgpp's solved plan of the lowest solved seed, one \
+line of comma-separated joint angles in radians (relative, within [-pi, pi]), to give \
+OMPL's demo as a goal state instead of its IK goal sampler. OMPL's corridor has its \
+goal inside a block from 112 links on: those arms are skipped (summary.json lists them).")]
 pub struct LongArmArgs {
     /// Planners to run side by side.
     #[arg(
