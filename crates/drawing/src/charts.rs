@@ -317,7 +317,7 @@ impl LogAxis {
 
     /// The ticks: every 1-2-5 step from `lo` to `hi`, as (value, label);
     /// the 2s and 5s are labelled only on axes of three decades or fewer
-    /// (otherwise their label is empty).
+    /// or at the axis's ends (otherwise their label is empty).
     fn ticks(self) -> Vec<(f64, String)> {
         let label_minor = (self.hi / self.lo).log10() <= 3.0 + 1e-9;
         steps(self.lo, self.hi)
@@ -325,7 +325,8 @@ impl LogAxis {
             .filter(|&v| v >= self.lo && v <= self.hi)
             .map(|v| {
                 let power = v.log10().fract().abs() < 1e-9;
-                let label = if power || label_minor {
+                let end = v == self.lo || v == self.hi;
+                let label = if power || label_minor || end {
                     format!("{v}")
                 } else {
                     String::new()
@@ -705,7 +706,8 @@ mod tests {
         assert!(at[0].abs() < 1e-12 && (at[at.len() - 1] - 1.0).abs() < 1e-12);
         // 0.002, 0.005, then 1, 2, 5 of three decades, and 10.
         assert_eq!(ticks.len(), 12);
-        assert_eq!(ticks[0].1, "", "minor ticks unlabelled over 3.7 decades");
+        assert_eq!(ticks[0].1, "0.002", "the ends are labelled");
+        assert_eq!(ticks[1].1, "", "minor ticks unlabelled over 3.7 decades");
         assert_eq!(ticks[2].1, "0.01");
         let links = LogAxis::spanning([6.0, 10.0, 1000.0].into_iter());
         assert_eq!(
