@@ -1,6 +1,7 @@
-//! SVG charts of results: grouped bars (on a linear or a logarithmic axis)
-//! and heat maps. They know no evaluation type: callers pass titles,
-//! series and numbers (the `xtask` experiments draw theirs with them).
+//! SVG charts of results: grouped bars (on a linear or a logarithmic axis),
+//! heat maps and line charts on logarithmic axes. They know no evaluation
+//! type: callers pass titles, series and numbers (the `xtask` experiments
+//! draw theirs with them).
 
 use std::fmt::Write as _;
 
@@ -233,6 +234,255 @@ fn fmt_tick(v: f64) -> String {
     }
 }
 
+/// One point of a [`LineSeries`]; a `hollow` point is drawn as an open
+/// marker (for example a value that is only a bound).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinePoint {
+    /// Its abscissa (positive, for a logarithmic axis).
+    pub x: f64,
+    /// Its ordinate (positive, for a logarithmic axis).
+    pub y: f64,
+    /// Drawn as an open marker.
+    pub hollow: bool,
+}
+
+/// One line of a line chart: its legend name, colour, dash, and points
+/// joined in the order given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineSeries {
+    /// The legend's name.
+    pub name: String,
+    /// An SVG colour.
+    pub colour: String,
+    /// Drawn dashed.
+    pub dashed: bool,
+    /// The points, joined in this order.
+    pub points: Vec<LinePoint>,
+}
+
+/// A logarithmic axis from `lo` to `hi`, both steps of the 1-2-5
+/// sequence (1, 2 and 5 times a power of ten).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LogAxis {
+    lo: f64,
+    hi: f64,
+}
+
+/// The step `m`·10^`k` of the 1-2-5 sequence, parsed from its decimal so
+/// that it is the nearest `f64` and prints as such.
+fn step(m: u8, k: i32) -> f64 {
+    format!("{m}e{k}").parse().unwrap_or(f64::NAN)
+}
+
+/// The 1-2-5 steps from the decade of `lo` to the one after `hi`'s.
+fn steps(lo: f64, hi: f64) -> Vec<f64> {
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    (k0..=k1)
+        .flat_map(|k| [1, 2, 5].map(|m| step(m, k)))
+        .collect()
+}
+
+impl LogAxis {
+    /// The smallest axis over `values` (their positive, finite ones) that
+    /// starts and ends at a 1-2-5 step and spans at least one step (1 to
+    /// 10 for no value).
+    fn spanning(values: impl Iterator<Item = f64>) -> LogAxis {
+        let (min, max) = values
+            .filter(|v| *v > 0.0 && v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        if min > max {
+            return LogAxis { lo: 1.0, hi: 10.0 };
+        }
+        let all = steps(min, max);
+        // A hair of slack, so that a value at a step is not rounded past it.
+        let lo = all
+            .iter()
+            .copied()
+            .filter(|&v| v <= min * (1.0 + 1e-9))
+            .fold(all[0], f64::max);
+        let hi = all
+            .iter()
+            .copied()
+            .filter(|&v| v >= max * (1.0 - 1e-9) && v > lo)
+            .fold(f64::INFINITY, f64::min);
+        LogAxis { lo, hi }
+    }
+
+    /// Where `v` falls, from 0 (`lo`) to 1 (`hi`).
+    fn position(self, v: f64) -> f64 {
+        (v / self.lo).log10() / (self.hi / self.lo).log10()
+    }
+
+    /// The ticks: every 1-2-5 step from `lo` to `hi`, as (value, label);
+    /// the 2s and 5s are labelled only on axes of three decades or fewer
+    /// or at the axis's ends (otherwise their label is empty).
+    fn ticks(self) -> Vec<(f64, String)> {
+        let label_minor = (self.hi / self.lo).log10() <= 3.0 + 1e-9;
+        steps(self.lo, self.hi)
+            .into_iter()
+            .filter(|&v| v >= self.lo && v <= self.hi)
+            .map(|v| {
+                let power = v.log10().fract().abs() < 1e-9;
+                let end = v == self.lo || v == self.hi;
+                let label = if power || label_minor || end {
+                    format!("{v}")
+                } else {
+                    String::new()
+                };
+                (v, label)
+            })
+            .collect()
+    }
+}
+
+/// A line chart with both axes logarithmic (from and to steps of the
+/// 1-2-5 sequence, a tick at each step), one line per series with a marker at each point (open
+/// where the point is `hollow`), a legend below the axes and `notes`, one
+/// line each, under the legend. Points that are not positive and finite
+/// are left out.
+pub fn line_chart_loglog(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[LineSeries],
+    notes: &[&str],
+) -> String {
+    let drawable = |p: &&LinePoint| p.x > 0.0 && p.y > 0.0 && p.x.is_finite() && p.y.is_finite();
+    let points = || series.iter().flat_map(|s| s.points.iter().filter(drawable));
+    let xa = LogAxis::spanning(points().map(|p| p.x));
+    let ya = LogAxis::spanning(points().map(|p| p.y));
+    let (w, left, right, top) = (760.0, 80.0, 30.0, 50.0);
+    let plot_w = w - left - right;
+    let plot_h = 360.0;
+    // Legend rows below the x axis's title, then the notes.
+    let entry_width = |name: &str| 44.0 + 6.6 * name.chars().count() as f64;
+    let mut rows = 1;
+    let mut x = left;
+    for s in series {
+        if x + entry_width(&s.name) > w - right && x > left {
+            rows += 1;
+            x = left;
+        }
+        x += entry_width(&s.name);
+    }
+    let legend_top = top + plot_h + 58.0;
+    let notes_top = legend_top + 18.0 * rows as f64 + 8.0;
+    let h = notes_top + 16.0 * notes.len() as f64 + 10.0;
+    let px = |p: &LinePoint| {
+        (
+            left + plot_w * xa.position(p.x),
+            top + plot_h - plot_h * ya.position(p.y),
+        )
+    };
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">
+<rect width="{w}" height="{h}" fill="white"/>
+<text x="{}" y="28" {FONT} font-size="16" text-anchor="middle">{}</text>
+"#,
+        w / 2.0,
+        escape(title)
+    );
+    for (v, label) in ya.ticks() {
+        let y = top + plot_h - plot_h * ya.position(v);
+        let colour = if label.is_empty() { "#f0f0f0" } else { "#ddd" };
+        let _ = writeln!(
+            s,
+            r#"<line x1="{left}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}"/><text x="{:.1}" y="{:.1}" {FONT} font-size="11" text-anchor="end">{}</text>"#,
+            left + plot_w,
+            left - 6.0,
+            y + 4.0,
+            escape(&label)
+        );
+    }
+    for (v, label) in xa.ticks() {
+        let x = left + plot_w * xa.position(v);
+        let colour = if label.is_empty() { "#f0f0f0" } else { "#ddd" };
+        let _ = writeln!(
+            s,
+            r#"<line x1="{x:.1}" y1="{top}" x2="{x:.1}" y2="{:.1}" stroke="{colour}"/><text x="{x:.1}" y="{:.1}" {FONT} font-size="11" text-anchor="middle">{}</text>"#,
+            top + plot_h,
+            top + plot_h + 16.0,
+            escape(&label)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r##"<rect x="{left}" y="{top}" width="{plot_w}" height="{plot_h}" fill="none" stroke="#333"/>
+<text x="{:.1}" y="{:.1}" {FONT} font-size="12" text-anchor="middle">{}</text>
+<text transform="translate(20,{:.1}) rotate(-90)" {FONT} font-size="12" text-anchor="middle">{}</text>"##,
+        left + plot_w / 2.0,
+        top + plot_h + 36.0,
+        escape(x_label),
+        top + plot_h / 2.0,
+        escape(y_label)
+    );
+    let marker = |s: &mut String, x: f64, y: f64, colour: &str, hollow: bool| {
+        let fill = if hollow { "white" } else { colour };
+        let _ = writeln!(
+            s,
+            r#"<circle cx="{x:.1}" cy="{y:.1}" r="4" fill="{fill}" stroke="{colour}" stroke-width="1.8"/>"#
+        );
+    };
+    for line in series {
+        let colour = escape(&line.colour);
+        let dash = if line.dashed {
+            r#" stroke-dasharray="6 4""#
+        } else {
+            ""
+        };
+        let pts: Vec<(f64, f64)> = line.points.iter().filter(drawable).map(px).collect();
+        if pts.len() > 1 {
+            let attr: Vec<String> = pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+            let _ = writeln!(
+                s,
+                r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#,
+                attr.join(" ")
+            );
+        }
+        for p in line.points.iter().filter(drawable) {
+            let (x, y) = px(p);
+            marker(&mut s, x, y, &colour, p.hollow);
+        }
+    }
+    let (mut x, mut y) = (left, legend_top);
+    for line in series {
+        let width = entry_width(&line.name);
+        if x + width > w - right && x > left {
+            x = left;
+            y += 18.0;
+        }
+        let colour = escape(&line.colour);
+        let dash = if line.dashed {
+            r#" stroke-dasharray="5 3""#
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            s,
+            r#"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="2"{dash}/><text x="{:.1}" y="{y:.1}" {FONT} font-size="12">{}</text>"#,
+            y - 4.0,
+            x + 28.0,
+            y - 4.0,
+            x + 34.0,
+            escape(&line.name)
+        );
+        marker(&mut s, x + 14.0, y - 4.0, &colour, false);
+        x += width;
+    }
+    for (k, note) in notes.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            r##"<text x="{left}" y="{:.1}" {FONT} font-size="11" fill="#444">{}</text>"##,
+            notes_top + 16.0 * k as f64,
+            escape(note)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
 /// A heat map of `values[row][col]` with axis labels, like the paper's Fig. 10.
 /// `higher_is_better` picks the colour direction.
 pub fn heat_map(
@@ -368,6 +618,112 @@ mod tests {
         assert!(!svg.contains("<t>"));
         // One bar (and the legend's two swatches).
         assert_eq!(svg.matches("<rect x=").count(), 3);
+    }
+
+    /// Whether every element of `svg` that opens is closed, in order.
+    fn balanced(svg: &str) -> bool {
+        let mut open: Vec<&str> = Vec::new();
+        let mut rest = svg;
+        while let Some(start) = rest.find('<') {
+            let Some(len) = rest[start..].find('>') else {
+                return false;
+            };
+            let tag = &rest[start + 1..start + len];
+            rest = &rest[start + len + 1..];
+            if let Some(name) = tag.strip_prefix('/') {
+                if open.pop() != Some(name.trim()) {
+                    return false;
+                }
+            } else if !tag.ends_with('/') {
+                open.push(tag.split_whitespace().next().unwrap_or(""));
+            }
+        }
+        open.is_empty()
+    }
+
+    #[test]
+    fn a_loglog_line_chart_is_well_formed_with_open_markers_where_asked() {
+        let series = [
+            LineSeries {
+                name: "a & b".into(),
+                colour: "#264653".into(),
+                dashed: false,
+                points: vec![
+                    LinePoint {
+                        x: 10.0,
+                        y: 0.004,
+                        hollow: false,
+                    },
+                    LinePoint {
+                        x: 100.0,
+                        y: 0.3,
+                        hollow: false,
+                    },
+                    LinePoint {
+                        x: 1000.0,
+                        y: 10.0,
+                        hollow: true,
+                    },
+                ],
+            },
+            LineSeries {
+                name: "c".into(),
+                colour: "#e9c46a".into(),
+                dashed: true,
+                // Not drawable on a log axis: left out.
+                points: vec![LinePoint {
+                    x: 0.0,
+                    y: 1.0,
+                    hollow: false,
+                }],
+            },
+        ];
+        let svg = line_chart_loglog("<t>", "links", "time (s)", &series, &["open: a bound"]);
+        assert!(balanced(&svg), "{svg}");
+        assert!(svg.contains("&lt;t&gt;") && svg.contains("a &amp; b"));
+        // Three points of the first series and one legend marker each.
+        assert_eq!(svg.matches("<circle").count(), 5);
+        assert_eq!(svg.matches(r##"fill="white" stroke="#264653""##).count(), 1);
+        // Labelled decades on both axes.
+        for label in [">10<", ">100<", ">1000<", ">0.01<", ">1<"] {
+            assert!(svg.contains(label), "{label}");
+        }
+    }
+
+    #[test]
+    fn log_ticks_rise_monotonically_from_step_to_step() {
+        let axis = LogAxis::spanning([0.004, 0.3, 10.0].into_iter());
+        assert_eq!(
+            axis,
+            LogAxis {
+                lo: 0.002,
+                hi: 10.0
+            }
+        );
+        let ticks = axis.ticks();
+        let at: Vec<f64> = ticks.iter().map(|(v, _)| axis.position(*v)).collect();
+        assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
+        assert!(at[0].abs() < 1e-12 && (at[at.len() - 1] - 1.0).abs() < 1e-12);
+        // 0.002, 0.005, then 1, 2, 5 of three decades, and 10.
+        assert_eq!(ticks.len(), 12);
+        assert_eq!(ticks[0].1, "0.002", "the ends are labelled");
+        assert_eq!(ticks[1].1, "", "minor ticks unlabelled over 3.7 decades");
+        assert_eq!(ticks[2].1, "0.01");
+        let links = LogAxis::spanning([6.0, 10.0, 1000.0].into_iter());
+        assert_eq!(
+            links,
+            LogAxis {
+                lo: 5.0,
+                hi: 1000.0
+            }
+        );
+        let labels: Vec<String> = links.ticks().into_iter().map(|(_, l)| l).collect();
+        assert_eq!(labels, ["5", "10", "20", "50", "100", "200", "500", "1000"]);
+        // A value on a step is not rounded past it; one value spans a step.
+        assert_eq!(
+            LogAxis::spanning([2.0].into_iter()),
+            LogAxis { lo: 2.0, hi: 5.0 }
+        );
     }
 
     #[test]

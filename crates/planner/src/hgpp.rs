@@ -95,6 +95,10 @@ impl HgppConfig {
         if options.rrt_iterations.is_some() {
             self.rrt.max_iterations = options.rrt_iterations;
         }
+        if let Some(t) = options.goal_tolerance {
+            self.ccd.tolerance = self.ccd.tolerance.min(t);
+            self.lmp.goal_tolerance = self.lmp.goal_tolerance.min(t);
+        }
         if let Some(p) = options.prove_before_fallback {
             self.prove_before_fallback = p;
         }

@@ -56,6 +56,10 @@ impl RrtConnectConfig {
         if options.rrt_iterations.is_some() {
             self.rrt.max_iterations = options.rrt_iterations;
         }
+        if let Some(t) = options.goal_tolerance {
+            self.ccd.tolerance = self.ccd.tolerance.min(t);
+            self.lmp.goal_tolerance = self.lmp.goal_tolerance.min(t);
+        }
         self
     }
 
