@@ -443,6 +443,42 @@ fn close_tip(robot: &Robot, q: &mut [f64], target: Point, ccd_config: &CcdConfig
     ccd(robot, target, q, &refine) < tolerance
 }
 
+/// The arm laid along the taut string of `path` (a free path from the base
+/// to a target), if that layout is free: a configuration at the target
+/// that the backbone follower starts from (or ends at) without settling.
+pub(crate) fn laid_on_path(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    path: &[Point],
+    ccd_config: &CcdConfig,
+) -> Option<Vec<f64>> {
+    let link = robot.reach() / robot.dof() as f64;
+    let obstacles = checker.obstacles();
+    let corners = Corners::new(obstacles, MARGIN_LINKS * link);
+    let string = Backbone::of_shape(path, &corners, obstacles);
+    let q = lay_along(robot, &string.points, ccd_config)?;
+    (!checker.collides(&robot.joint_points(&q))).then_some(q)
+}
+
+/// The length of the string the arm would end with after following `path`
+/// from `start`: longer than the arm's reach means the class is out of its
+/// reach, whatever the follower tries.
+pub(crate) fn final_string_length(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    start: &[f64],
+    path: &[Point],
+) -> f64 {
+    let link = robot.reach() / robot.dof() as f64;
+    let obstacles = checker.obstacles();
+    let corners = Corners::new(obstacles, MARGIN_LINKS * link);
+    let mut string = Backbone::of_shape(&robot.joint_points(start), &corners, obstacles);
+    for &p in path.iter().skip(1) {
+        string.extend_to(p, &corners, obstacles);
+    }
+    string.length()
+}
+
 /// Follows `path` (from the end effector's start to the goal) from the
 /// start configuration `start` with the backbone: the certified chain as far
 /// as it got and, if it stopped short, why.

@@ -14,6 +14,7 @@ use rand_chacha::ChaCha8Rng;
 use scene::{Query, Robot, wrap};
 use validity::{CollisionChecker, MotionCertificate};
 
+use crate::backbone::laid_on_path;
 use crate::cspace::ik::{CcdConfig, ccd, finish_laid, free_ik, laid_along, sampled_ik};
 use crate::cspace::rrt::{RrtOutcome, Sampler};
 use crate::engine::{Engine, streams};
@@ -208,6 +209,11 @@ impl Engine<'_> {
             restarts: GOAL_SAMPLE_RESTARTS,
             ..self.config.ccd
         };
+        if robot.dof() >= LONG_ARM_LINKS
+            && let Some(q) = self.backbone_layout(robot, checker, point)
+        {
+            return Ok(q);
+        }
         if let Some(q) = sampled_ik(robot, checker, point, SAMPLED_IK_ATTEMPTS, tolerance, rng) {
             return Ok(q);
         }
@@ -237,6 +243,38 @@ impl Engine<'_> {
         Err(best)
     }
 
+    /// The first [`PATH_IK_CLASSES`] of the GPP's classes from the base to
+    /// `point` (shared from the cache when there is one).
+    fn classes_from_base(&self, robot: &Robot, point: Point) -> Option<Vec<PathClass>> {
+        Some(
+            match self.cached_classes(robot.base(), point, robot.reach()) {
+                Some(classes) => classes.into_iter().take(PATH_IK_CLASSES).collect(),
+                None => self
+                    .gpp
+                    .class_stream(robot.base(), point, robot.reach(), &self.config.gpp, None)
+                    .ok()?
+                    .take(PATH_IK_CLASSES)
+                    .collect(),
+            },
+        )
+    }
+
+    /// A long arm laid along the taut string of one of the GPP's classes
+    /// from its base to `point` ([`crate::backbone::laid_on_path`]), the
+    /// first that is free: the configuration the backbone follower itself
+    /// would lay there, so that following a class from it starts with no
+    /// settling motion.
+    pub(crate) fn backbone_layout(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        point: Point,
+    ) -> Option<Vec<f64>> {
+        self.classes_from_base(robot, point)?
+            .iter()
+            .find_map(|class| laid_on_path(robot, checker, &class.path, &self.config.ccd))
+    }
+
     /// The arm laid along one of the GPP's shortest paths from its base to
     /// `point` ([`laid_along`]), the first of [`PATH_IK_CLASSES`] that is free:
     /// where the solutions are a thin set along a passage (a long arm's goal
@@ -251,16 +289,7 @@ impl Engine<'_> {
         point: Point,
         near: Option<&[f64]>,
     ) -> Option<Vec<f64>> {
-        let classes: Vec<PathClass> = match self.cached_classes(robot.base(), point, robot.reach())
-        {
-            Some(classes) => classes.into_iter().take(PATH_IK_CLASSES).collect(),
-            None => self
-                .gpp
-                .class_stream(robot.base(), point, robot.reach(), &self.config.gpp, None)
-                .ok()?
-                .take(PATH_IK_CLASSES)
-                .collect(),
-        };
+        let classes = self.classes_from_base(robot, point)?;
         // Every path, both zigzag phases; with `near`, nearest first. The
         // layouts are ranked before CCD closes them (CCD moves a laid arm
         // little, and closing all of them was half of a 10-link tracking's

@@ -16,7 +16,7 @@ use rand::Rng;
 use scene::{Robot, Scene};
 use validity::{Certificate, CollisionChecker, MotionValidator};
 
-use crate::backbone::{BACKBONE_CLASSES, BackboneFailure, follow_backbone};
+use crate::backbone::{BACKBONE_CLASSES, BackboneFailure, final_string_length, follow_backbone};
 use crate::certified_frame::{
     CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, REPAIR_ITERATIONS, Search,
     TRACK_SPACING, certified_chain,
@@ -384,6 +384,13 @@ impl Engine<'_> {
     ) -> (Chain, ClassAttempt) {
         let cfg = &self.config;
         if robot.dof() >= LONG_ARM_LINKS {
+            if final_string_length(robot, checker, start, &class.path) > robot.reach() {
+                // Out of the arm's reach in this class: the arm would end
+                // on a string longer than itself.
+                let mut attempt = self.backbone_attempt(k, class, &Chain::new(start.to_vec()));
+                attempt.failure = Some(LmpFailure::OutOfReach { goal: 0 });
+                return (Chain::new(start.to_vec()), attempt);
+            }
             // Long arms: the backbone follower, the start settled onto its
             // string by hgpp's repair.
             let mut settle = |chain: &mut Chain, q: Vec<f64>| {
@@ -399,28 +406,17 @@ impl Engine<'_> {
                 &mut settle,
             );
             {
-                let attempt = ClassAttempt {
-                    class_index: k,
-                    attempt: 0,
-                    length: class.length,
-                    signature: class.signature.to_string(),
-                    goals: chain.configurations.len() - 1,
-                    goals_reached: chain.configurations.len() - 1,
-                    failure: failure.map(|f| match f {
-                        BackboneFailure::OutOfReach => LmpFailure::OutOfReach {
+                let mut attempt = self.backbone_attempt(k, class, &chain);
+                attempt.failure = failure.map(|f| match f {
+                    BackboneFailure::OutOfReach => LmpFailure::OutOfReach {
+                        goal: chain.configurations.len() - 1,
+                    },
+                    BackboneFailure::Stuck | BackboneFailure::Stopped => {
+                        LmpFailure::BlockedMotion {
                             goal: chain.configurations.len() - 1,
-                        },
-                        BackboneFailure::Stuck | BackboneFailure::Stopped => {
-                            LmpFailure::BlockedMotion {
-                                goal: chain.configurations.len() - 1,
-                            }
                         }
-                    }),
-                    configurations: chain.configurations.len(),
-                    generations: 0,
-                    evaluations: 0,
-                    finished_after: std::time::Duration::ZERO,
-                };
+                    }
+                });
                 return (chain, attempt);
             }
         }
@@ -480,6 +476,24 @@ impl Engine<'_> {
         }
         attempt.configurations = chain.configurations.len();
         (chain, attempt)
+    }
+
+    /// The record of the backbone's attempt at class `k` that made `chain`
+    /// (a goal for each motion; the failure, if any, set by the caller).
+    fn backbone_attempt(&self, k: usize, class: &PathClass, chain: &Chain) -> ClassAttempt {
+        ClassAttempt {
+            class_index: k,
+            attempt: 0,
+            length: class.length,
+            signature: class.signature.to_string(),
+            goals: chain.motions.len(),
+            goals_reached: chain.motions.len(),
+            failure: None,
+            configurations: chain.configurations.len(),
+            generations: 0,
+            evaluations: 0,
+            finished_after: std::time::Duration::ZERO,
+        }
     }
 
     /// Appends a certified way from the chain's last configuration to `q`:
