@@ -195,6 +195,23 @@ impl Population {
         P: Problem + ?Sized,
         R: Rng + ?Sized,
     {
+        self.evolve_while(problem, config, rng, &mut || true)
+    }
+
+    /// [`Self::evolve`], also stopping before any generation at which
+    /// `go_on()` is false (a deadline): the generations run before are the
+    /// same as `evolve`'s, so a run cut short is a prefix of the full one.
+    pub fn evolve_while<P, R>(
+        &mut self,
+        problem: &P,
+        config: &GaConfig,
+        rng: &mut R,
+        go_on: &mut dyn FnMut() -> bool,
+    ) -> Result<RunStats, GaError>
+    where
+        P: Problem + ?Sized,
+        R: Rng + ?Sized,
+    {
         self.check_problem(problem.domains())?;
         config.validate(&self.domains, self.size)?;
 
@@ -212,7 +229,10 @@ impl Population {
         let below_target = |best: f64| config.target_fitness.is_some_and(|target| best < target);
 
         let mut generations = 0;
-        while generations < config.max_generations && !below_target(self.fitness[self.best]) {
+        while generations < config.max_generations
+            && !below_target(self.fitness[self.best])
+            && go_on()
+        {
             evaluations += self.generation(problem, config, rng) as u64;
             generations += 1;
             if let Some(history) = history.as_mut() {

@@ -220,11 +220,17 @@ impl Engine<'_> {
         if let Some(q) = self.laid_along_path(robot, checker, point, None) {
             return Ok(q);
         }
+        if self.stop.expired() {
+            return Err(f64::INFINITY);
+        }
         if let Some(q) = free_ik(robot, checker, point, None, &quick, rng) {
             return Ok(q);
         }
         let mut best = f64::INFINITY;
         for _ in 0..ga_runs.max(1) {
+            if self.stop.expired() {
+                break;
+            }
             let s = self.solve_start(robot, point, 1, rng);
             // The GA's best arm, reached or only near: CCD finishes the
             // reach from there when that stays free (the GA searches around

@@ -244,11 +244,15 @@ impl<'c> Engine<'c> {
         let mut made = 0;
         loop {
             let mut population = random_population(&problem, &config, rng);
-            let solution = lmp::solve_ik(&problem, &mut population, &config, rng);
+            // The query's deadline cuts a run short, and ends the runs.
+            let solution =
+                lmp::solve_ik_while(&problem, &mut population, &config, rng, &mut || {
+                    !self.stop.expired()
+                });
             generations += solution.generations;
             evaluations += solution.evaluations;
             made += 1;
-            if solution.reached || made >= runs.max(1) {
+            if solution.reached || made >= runs.max(1) || self.stop.expired() {
                 return StartIk {
                     angles: solution.angles,
                     distance: solution.distance,

@@ -195,10 +195,22 @@ pub fn solve_ik<R: Rng + ?Sized>(
     config: &LmpConfig,
     rng: &mut R,
 ) -> IkSolution {
+    solve_ik_while(problem, population, config, rng, &mut || true)
+}
+
+/// [`solve_ik`], cut short before any generation at which `go_on()` is
+/// false (the query's deadline).
+pub fn solve_ik_while<R: Rng + ?Sized>(
+    problem: &IkProblem<'_>,
+    population: &mut Population,
+    config: &LmpConfig,
+    rng: &mut R,
+    go_on: &mut dyn FnMut() -> bool,
+) -> IkSolution {
     let mut ga = config.ga.clone();
     ga.target_fitness = Some(config.goal_tolerance);
     let stats = population
-        .evolve(problem, &ga, rng)
+        .evolve_while(problem, &ga, rng, go_on)
         .expect("the planner builds the population and configuration consistently");
     let (best, _) = population.best().expect("evaluated");
     let (distance, free) = problem.evaluate(best);
