@@ -47,6 +47,13 @@ const FIRST_STEP_LINKS: f64 = 4.0;
 const MAX_STEP_LINKS: f64 = 64.0;
 /// Steps shorter than this (in link lengths) give up.
 const MIN_STEP_LINKS: f64 = 1.0 / 64.0;
+/// The zigzag alone takes up slack up to this depth (σ: its links at
+/// asin σ to the string); beyond, the string meanders first.
+const SIGMA_MAX: f64 = 0.9;
+/// The deepest meander, in links of amplitude.
+const MAX_MEANDER_LINKS: f64 = 2.5;
+/// The meander's shortest wavelength, in links.
+const MEANDER_WAVELENGTH_LINKS: f64 = 8.0;
 /// The zigzag flattens within this many links of a corner of the string.
 const CORNER_LINKS: f64 = 4.0;
 /// A corner of the string turning this much (radians) or more flattens the
@@ -285,6 +292,200 @@ fn cross(u: Vector2<f64>, v: Vector2<f64>) -> f64 {
 /// follow, or CCD does not close the gap.
 pub(crate) fn lay_along(
     robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    string: &[Point],
+    ccd_config: &CcdConfig,
+) -> Option<Vec<f64>> {
+    let total: f64 = string.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let fits = |carrier: &[Point], length: f64| {
+        zigzag_advance(robot, string, carrier, SIGMA_MAX).is_some_and(|a| a <= length)
+    };
+    if total > robot.reach() || fits(string, total) {
+        return zigzag_along(robot, string, string, ccd_config);
+    }
+    // Too much slack for a zigzag alone: the string meanders into the free
+    // space beside it first, as little as will do (the amplitude found by
+    // bisection; the meander's length grows with it).
+    let most = meander(robot, checker, string, MAX_MEANDER_LINKS);
+    let most_length = polyline_length(&most);
+    if !fits(&most, most_length) {
+        return zigzag_along(robot, string, &most, ccd_config);
+    }
+    let (mut lo, mut hi) = (0.0_f64, MAX_MEANDER_LINKS);
+    for _ in 0..24 {
+        let mid = 0.5 * (lo + hi);
+        let carrier = meander(robot, checker, string, mid);
+        if fits(&carrier, polyline_length(&carrier)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    zigzag_along(
+        robot,
+        string,
+        &meander(robot, checker, string, hi),
+        ccd_config,
+    )
+}
+
+/// The length of a polyline.
+fn polyline_length(points: &[Point]) -> f64 {
+    points.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+}
+
+/// `string` made to meander sideways into the free space beside it: a wave
+/// of wavelength [`MEANDER_WAVELENGTH_LINKS`] links whose amplitude is at
+/// most `amplitude` links (and a slope of 2), and everywhere at
+/// most the clearance there less the margin and the zigzag's half-width
+/// (so the wave never reaches an obstacle), tapered to nothing at the ends
+/// and at the string's corners. The phase runs from the base, so that
+/// strings that differ little give meanders that differ little.
+fn meander(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    string: &[Point],
+    amplitude: f64,
+) -> Vec<Point> {
+    let link = robot.reach() / robot.dof() as f64;
+    let cum = cumulative_lengths(string);
+    let total = *cum.last().unwrap_or(&0.0);
+    if amplitude <= 0.0 || total <= 0.0 {
+        return string.to_vec();
+    }
+    // Waves of a fixed length, no steeper than a slope of 2 (a chain of
+    // links follows them): deeper meanders come from more room, not
+    // longer waves.
+    let wavelength = MEANDER_WAVELENGTH_LINKS * link;
+    let top = (amplitude * link).min(wavelength / std::f64::consts::PI);
+    let ws = checker.workspace();
+    let room = |p: Point| {
+        let wall = p.x.min(p.y).min(ws.width - p.x).min(ws.height - p.y);
+        let obstacle = checker
+            .obstacles()
+            .segment_clearance(&Segment::new(p, p), top + 2.0 * link);
+        (wall.min(obstacle) - (MARGIN_LINKS + 0.5) * link).max(0.0)
+    };
+    let corners: Vec<f64> = (1..string.len() - 1).map(|i| cum[i]).collect();
+    let step = 0.25 * link;
+    let samples = ((total / step).ceil() as usize).max(2);
+    (0..=samples)
+        .map(|i| {
+            let s = total * i as f64 / samples as f64;
+            let p = point_at(string, &cum, s);
+            // The normal from a tangent over a link either side: it turns
+            // smoothly round the string's corners.
+            let d = point_at(string, &cum, (s + link).min(total))
+                - point_at(string, &cum, (s - link).max(0.0));
+            let normal = if d.norm() > 0.0 {
+                Vector2::new(-d.y, d.x) / d.norm()
+            } else {
+                Vector2::new(0.0, 1.0)
+            };
+            // Tapered over a wavelength at the ends and at the corners.
+            let near = corners
+                .iter()
+                .map(|&c| (s - c).abs())
+                .fold(s.min(total - s), f64::min);
+            let taper = (near / (0.25 * wavelength)).min(1.0);
+            let wave = (std::f64::consts::TAU * s / wavelength).sin();
+            p + normal * (wave * taper * top.min(room(p)))
+        })
+        .collect()
+}
+
+/// The zigzag's total advance along `carrier` at depth `sigma` (see
+/// [`zigzag_along`]); `None` for a degenerate carrier.
+fn zigzag_advance(robot: &Robot, string: &[Point], carrier: &[Point], sigma: f64) -> Option<f64> {
+    let shape = ZigzagShape::new(robot, string, polyline_length(carrier))?;
+    Some(shape.advance(sigma))
+}
+
+/// The taper of a zigzag along one carrier: see [`zigzag_along`].
+struct ZigzagShape<'r> {
+    links: &'r [f64],
+    taper: Vec<f64>,
+}
+
+impl<'r> ZigzagShape<'r> {
+    /// The zigzag's taper along a carrier of length `total` laid over
+    /// `string` (the taut string itself, or a meander of it: its corners,
+    /// not the meander's waves, flatten the zigzag, at their arc length
+    /// scaled to the carrier's).
+    fn new(robot: &'r Robot, string: &[Point], total: f64) -> Option<Self> {
+        let n = robot.dof();
+        let cum = cumulative_lengths(string);
+        let length = *cum.last()?;
+        if string.len() < 2 || total.is_nan() || total <= 0.0 || length <= 0.0 {
+            return None;
+        }
+        let scale = total / length;
+        let mean = robot.reach() / n as f64;
+        let bends: Vec<(f64, f64)> = (1..string.len() - 1)
+            .map(|i| {
+                let (u, v) = (string[i] - string[i - 1], string[i + 1] - string[i]);
+                let turn = cross(u, v).atan2(u.dot(&v)).abs();
+                (cum[i] * scale, (turn / CORNER_TURN).min(1.0))
+            })
+            .collect();
+        let station = |k: usize| total * k as f64 / n as f64;
+        let (end_links, corner_links) = (
+            TAPER_LINKS.min(n as f64 / 10.0),
+            CORNER_LINKS.min(n as f64 / 10.0),
+        );
+        // (The bends are in order along the string: each station looks at
+        // those within reach only.)
+        let reach = corner_links * mean;
+        let taper = (0..=n)
+            .map(|k| {
+                let ends = (k.min(n - k) as f64 / end_links).min(1.0);
+                let s = station(k);
+                let first = bends.partition_point(|&(at, _)| at < s - reach);
+                bends[first..]
+                    .iter()
+                    .take_while(|&&(at, _)| at <= s + reach)
+                    .fold(ends, |f, &(at, depth)| {
+                        let near = (1.0 - (s - at).abs() / reach).max(0.0);
+                        f.min(1.0 - depth * near)
+                    })
+            })
+            .collect();
+        Some(ZigzagShape {
+            links: robot.links(),
+            taper,
+        })
+    }
+
+    /// Joint k's offset from the carrier at depth `sigma`.
+    fn half(&self, k: usize, sigma: f64) -> f64 {
+        let n = self.links.len();
+        if k == 0 || k == n {
+            0.0
+        } else {
+            0.5 * self.links[k - 1].min(self.links[k]) * self.taper[k] * sigma
+        }
+    }
+
+    /// Link k's advance along the carrier at depth `sigma`.
+    fn link_advance(&self, k: usize, sigma: f64) -> f64 {
+        let lateral = self.half(k, sigma) + self.half(k + 1, sigma);
+        (self.links[k] * self.links[k] - lateral * lateral)
+            .max(0.0)
+            .sqrt()
+    }
+
+    fn advance(&self, sigma: f64) -> f64 {
+        (0..self.links.len())
+            .map(|k| self.link_advance(k, sigma))
+            .sum()
+    }
+}
+
+/// The arm laid along `string` (the taut string `taut`, or a meander of it)
+/// in a zigzag (see [`lay_along`]).
+fn zigzag_along(
+    robot: &Robot,
+    taut: &[Point],
     string: &[Point],
     ccd_config: &CcdConfig,
 ) -> Option<Vec<f64>> {
@@ -303,52 +504,15 @@ pub(crate) fn lay_along(
     // as σ grows) so that the links' advances add up to the string's
     // length: the zigzag takes up exactly the length the string does not
     // need.
-    let links = robot.links();
-    let mean = reach / n as f64;
     // The string's corners (arc length, how sharply it turns there): the
     // zigzag flattens near a sharp one, where the chain could not follow
     // its targets round the turn, by as much as the corner turns (so that a
-    // corner the string has just caught changes the layout only a little).
-    let bends: Vec<(f64, f64)> = (1..string.len() - 1)
-        .map(|i| {
-            let (u, v) = (string[i] - string[i - 1], string[i + 1] - string[i]);
-            let turn = cross(u, v).atan2(u.dot(&v)).abs();
-            (cum[i], (turn / CORNER_TURN).min(1.0))
-        })
-        .collect();
-    // Station estimates for the taper (it must not depend on σ): the zigzag
-    // spreads the links evenly over the string.
-    let station = |k: usize| total * k as f64 / n as f64;
-    // (Over fewer links on short arms, which have few to spare.)
-    let (end_links, corner_links) = (
-        TAPER_LINKS.min(n as f64 / 10.0),
-        CORNER_LINKS.min(n as f64 / 10.0),
-    );
-    let taper: Vec<f64> = (0..=n)
-        .map(|k| {
-            let ends = (k.min(n - k) as f64 / end_links).min(1.0);
-            let s = station(k);
-            bends.iter().fold(ends, |f, &(at, depth)| {
-                let near = (1.0 - (s - at).abs() / (corner_links * mean)).max(0.0);
-                f.min(1.0 - depth * near)
-            })
-        })
-        .collect();
-    let half = |k: usize, sigma: f64| {
-        if k == 0 || k == n {
-            0.0
-        } else {
-            0.5 * links[k - 1].min(links[k]) * taper[k] * sigma
-        }
-    };
-    let advance = |sigma: f64| -> f64 {
-        (0..n)
-            .map(|k| {
-                let lateral = half(k, sigma) + half(k + 1, sigma);
-                (links[k] * links[k] - lateral * lateral).max(0.0).sqrt()
-            })
-            .sum()
-    };
+    // corner the string has just caught changes the layout only a little);
+    // it also tapers over the first and last links (`ZigzagShape`).
+    let links = robot.links();
+    let shape = ZigzagShape::new(robot, taut, total)?;
+    let half = |k: usize, sigma: f64| shape.half(k, sigma);
+    let advance = |sigma: f64| shape.advance(sigma);
     if advance(1.0) > total {
         // Even the deepest zigzag leaves the arm too long for the string.
         return None;
@@ -456,7 +620,7 @@ pub(crate) fn laid_on_path(
     let obstacles = checker.obstacles();
     let corners = Corners::new(obstacles, MARGIN_LINKS * link);
     let string = Backbone::of_shape(path, &corners, obstacles);
-    let q = lay_along(robot, &string.points, ccd_config)?;
+    let q = lay_along(robot, checker, &string.points, ccd_config)?;
     (!checker.collides(&robot.joint_points(&q))).then_some(q)
 }
 
@@ -503,7 +667,7 @@ pub(crate) fn follow_backbone(
     let mut string = Backbone::of_shape(&robot.joint_points(start), &corners, obstacles);
     let mut points = Vec::with_capacity(n + 1);
     // The start laid along its string, unless it nearly is already.
-    if let Some(laid) = lay_along(robot, &string.points, ccd_config) {
+    if let Some(laid) = lay_along(robot, checker, &string.points, ccd_config) {
         robot.joint_points_into(&laid, &mut points);
         let moved = crate::cspace::metric::distance(robot, start, &laid);
         if moved > 1e-9 && !checker.collides(&points) && !settle(&mut chain, laid) {
@@ -539,7 +703,7 @@ pub(crate) fn follow_backbone(
         if extended.length() > robot.reach() {
             return (chain, Some(BackboneFailure::OutOfReach));
         }
-        let accepted = lay_along(robot, &extended.points, ccd_config).filter(|q| {
+        let accepted = lay_along(robot, checker, &extended.points, ccd_config).filter(|q| {
             robot.joint_points_into(q, &mut points);
             !checker.collides(&points)
         });
