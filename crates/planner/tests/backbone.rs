@@ -7,8 +7,8 @@
 //! the goal, the start the one given.
 
 use planner::{
-    CollisionChecker, CollisionOptions, Planner, PlannerOptions, PlanningContext, Problem, Query,
-    Robot, Scene, Stage, Stop,
+    CollisionChecker, CollisionOptions, PlannerOptions, PlanningContext, Problem, Query, Robot,
+    Scene, Stage, Stop,
 };
 
 fn corridor(links: usize) -> (Scene, Problem) {
