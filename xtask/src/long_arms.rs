@@ -55,10 +55,11 @@ pub struct LongArmArgs {
     /// Time limit per run in OMPL's worlds, seconds.
     #[arg(long, default_value_t = 10.0)]
     time_limit: f64,
-    /// Iterations of the c-space search per run: a cap above what the time
-    /// limit allows (OMPL's planners have none), so that the limit decides.
-    #[arg(long, default_value_t = 1_000_000)]
-    iterations: usize,
+    /// Iterations of the c-space search per run (default: none, the time
+    /// limit decides, as OMPL's planners have no cap; hgpp then tries its
+    /// proof of infeasibility before its fallback).
+    #[arg(long)]
+    iterations: Option<usize>,
     /// The paper's scenes whose arm is split (default: scenes/large-obstacle.ron
     /// and scenes/narrow-passage.ron).
     #[arg(long = "scene")]
@@ -111,7 +112,7 @@ pub fn run(args: &LongArmArgs) -> Result<()> {
     let splits: Vec<usize> = args.split.iter().map(|&n| n as usize).collect();
     let names: Vec<&str> = args.planners.iter().map(|e| e.name).collect();
     let options = PlannerOptions {
-        rrt_iterations: Some(args.iterations),
+        rrt_iterations: args.iterations,
         ..PlannerOptions::default()
     };
     let scene_files = if args.scenes.is_empty() {
@@ -312,7 +313,7 @@ fn command(args: &LongArmArgs) -> String {
             .join(",")
     };
     format!(
-        "cargo xtask long-arms --planners {} --worlds {} --links {} --seeds {} --time-limit {} --iterations {} --split {} --trials {} --seed {} --trial-time-limit {} --draw-links {}{}",
+        "cargo xtask long-arms --planners {} --worlds {} --links {} --seeds {} --time-limit {}{} --split {} --trials {} --seed {} --trial-time-limit {} --draw-links {}{}",
         args.planners
             .iter()
             .map(|e| e.name)
@@ -322,7 +323,8 @@ fn command(args: &LongArmArgs) -> String {
         list(&args.links),
         args.seeds,
         args.time_limit,
-        args.iterations,
+        args.iterations
+            .map_or_else(String::new, |n| format!(" --iterations {n}")),
         list(&args.split),
         args.trials,
         args.seed,

@@ -126,14 +126,7 @@ fn draw_bars(
     let (top, bottom) = (50.0, 80.0 + extra);
     let plot_w = w - left - right;
     let plot_h = h - top - bottom;
-    let mut s = format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">
-<rect width="{w}" height="{h}" fill="white"/>
-<text x="{}" y="28" {FONT} font-size="16" text-anchor="middle">{}</text>
-"#,
-        w / 2.0,
-        escape(title)
-    );
+    let mut s = chart_open(w, h, title);
     // Axis and ticks.
     for (v, at) in scale.ticks() {
         let y = top + plot_h - plot_h * at;
@@ -376,14 +369,7 @@ pub fn line_chart_loglog(
             top + plot_h - plot_h * ya.position(p.y),
         )
     };
-    let mut s = format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">
-<rect width="{w}" height="{h}" fill="white"/>
-<text x="{}" y="28" {FONT} font-size="16" text-anchor="middle">{}</text>
-"#,
-        w / 2.0,
-        escape(title)
-    );
+    let mut s = chart_open(w, h, title);
     for (v, label) in ya.ticks() {
         let y = top + plot_h - plot_h * ya.position(v);
         let colour = if label.is_empty() { "#f0f0f0" } else { "#ddd" };
@@ -594,6 +580,19 @@ fn viridis(t: f64) -> String {
         mix(a.0, b.0),
         mix(a.1, b.1),
         mix(a.2, b.2)
+    )
+}
+
+/// A chart's opening: the SVG element `w` × `h`, a white ground and the
+/// title centred at the top.
+fn chart_open(w: f64, h: f64, title: &str) -> String {
+    format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">
+<rect width="{w}" height="{h}" fill="white"/>
+<text x="{}" y="28" {FONT} font-size="16" text-anchor="middle">{}</text>
+"#,
+        w / 2.0,
+        escape(title)
     )
 }
 
