@@ -6,7 +6,7 @@
 //! an explicit count (`PlannerOptions::rrt_iterations`) caps it either way.
 //!
 //! The problem: the 30-link arm straight along OMPL's planar-manipulator
-//! corridor (`fixtures::corridor`, the scene of `evaluate::corridors`),
+//! corridor (`fixtures::corridor`, the scene of `evaluate::long_arms`),
 //! self-collision on, to the goal up in the slot. On the seed below,
 //! RRT-Connect fails within the old cap of 20,000 iterations and solves
 //! with more. No time is asserted: the deadline is generous, only there to

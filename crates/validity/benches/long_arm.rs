@@ -1,6 +1,6 @@
 //! Checks on long arms: one collision check and three certified motions of
 //! an arm of n = 10, 100 and 1000 links in OMPL's planar-manipulator
-//! corridor (`fixtures::corridor`, the scene of `evaluate::corridors`),
+//! corridor (`fixtures::corridor`, the scene of `evaluate::long_arms`),
 //! thin links, self-collision on.
 //!
 //! The arm starts straight along the channel floor (every joint 0). The
