@@ -29,7 +29,7 @@ use geometry::{ObstacleSet, Point, Segment, Vector2};
 use scene::{Robot, wrap};
 use validity::{Certificate, CollisionChecker, MotionValidator};
 
-use crate::certified_frame::Chain;
+use crate::chain::Chain;
 use crate::cspace::ik::{CcdConfig, ccd};
 use crate::cspace::path::{cumulative_lengths, point_at};
 use crate::plan::Stage;

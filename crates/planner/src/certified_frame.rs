@@ -12,14 +12,15 @@ use geometry::Point;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use scene::{Query, Robot, wrap};
-use validity::{CollisionChecker, MotionCertificate};
+use validity::CollisionChecker;
 
 use crate::backbone::laid_on_path;
+pub(crate) use crate::chain::Chain;
 use crate::cspace::ik::{CcdConfig, ccd, finish_laid, free_ik, laid_along, sampled_ik};
 use crate::cspace::rrt::{RrtOutcome, Sampler};
 use crate::engine::{Engine, streams};
 use crate::gpp::PathClass;
-use crate::plan::{Motion, Plan, PlanFailure, Stage};
+use crate::plan::{Plan, PlanFailure, Stage};
 use crate::problem::{Problem, QueryError, Start};
 use validity::{InfeasibilityProof, prove_infeasible};
 
@@ -59,29 +60,6 @@ const START_GA_RUNS: usize = 12;
 pub(crate) const PROOF_GRID: usize = 256;
 /// Iterations of the c-space search that bridges one motion in a repair.
 pub(crate) const REPAIR_ITERATIONS: usize = 150;
-
-/// A chain of configurations, each motion certified, with the stage that
-/// made it.
-pub(crate) struct Chain {
-    pub(crate) configurations: Vec<Vec<f64>>,
-    pub(crate) motions: Vec<Motion>,
-}
-
-impl Chain {
-    pub(crate) fn new(start: Vec<f64>) -> Self {
-        Chain {
-            configurations: vec![start],
-            motions: Vec::new(),
-        }
-    }
-    pub(crate) fn last(&self) -> &[f64] {
-        self.configurations.last().expect("a chain has a start")
-    }
-    pub(crate) fn push(&mut self, q: Vec<f64>, certificate: MotionCertificate, stage: Stage) {
-        self.configurations.push(q);
-        self.motions.push(Motion { certificate, stage });
-    }
-}
 
 /// What a certified planner's search is given: the checked query, its start
 /// configuration, samplers of goal and further start configurations, the

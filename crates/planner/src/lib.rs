@@ -75,6 +75,7 @@
 
 mod backbone;
 mod certified_frame;
+mod chain;
 mod context;
 mod cspace;
 mod engine;
