@@ -192,20 +192,26 @@ fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
         .install(f)
 }
 
+/// `run` on a pool of `threads` threads, given the lineup of both
+/// certified planners held to 300 ms a run.
+fn with_lineup<T: Send>(threads: usize, run: impl FnOnce(&Lineup<'_>) -> T + Send) -> T {
+    let planners = ["hgpp", "rrt-connect"].map(|n| planner::planner_entry(n).unwrap());
+    on_threads(threads, || {
+        run(&Lineup {
+            planners: &planners,
+            options: &Default::default(),
+            time_limit: Some(std::time::Duration::from_millis(300)),
+        })
+    })
+}
+
 #[test]
 fn world_runs_come_in_the_same_order_on_one_and_two_threads() {
-    let planners = ["hgpp", "rrt-connect"].map(|n| planner::planner_entry(n).unwrap());
-    let limit = Some(std::time::Duration::from_millis(300));
     let run = |threads| {
-        on_threads(threads, || {
-            let lineup = Lineup {
-                planners: &planners,
-                options: &Default::default(),
-                time_limit: limit,
-            };
+        with_lineup(threads, |lineup| {
             run_worlds(
                 &[(World::Corridor, 10), (World::Constricted, 10)],
-                &lineup,
+                lineup,
                 0..2,
             )
             .unwrap()
@@ -259,16 +265,9 @@ fn world_runs_come_in_the_same_order_on_one_and_two_threads() {
 #[test]
 fn split_runs_come_in_the_same_order_on_one_and_two_threads() {
     let s = scene("large-obstacle");
-    let planners = ["hgpp", "rrt-connect"].map(|n| planner::planner_entry(n).unwrap());
-    let limit = Some(std::time::Duration::from_millis(300));
     let run = |threads| {
-        on_threads(threads, || {
-            let lineup = Lineup {
-                planners: &planners,
-                options: &Default::default(),
-                time_limit: limit,
-            };
-            run_split(&s, &[6, 12], &lineup, 0..3, 1, &|| {}).unwrap()
+        with_lineup(threads, |lineup| {
+            run_split(&s, &[6, 12], lineup, 0..3, 1, &|| {}).unwrap()
         })
     };
     let one = run(1);

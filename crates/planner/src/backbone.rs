@@ -13,8 +13,10 @@
 //! corner it swings onto is wrapped). The arm is then laid along the
 //! string: joint k at its share of the string's length, alternately either
 //! side, so that the length the string does not need (the arm's reach
-//! minus the string's length) is taken up by a zigzag, and the last
-//! joints close onto the target by CCD. Consecutive layouts differ little
+//! minus the string's length) is taken up by a zigzag (where a zigzag is
+//! not enough, the string first meanders into the free space beside it),
+//! and a damped least-squares step closes the last gap to the target.
+//! Consecutive layouts differ little
 //! (the string and the zigzag change continuously), so each motion is
 //! short and, with the heading bound of the certificate (which sees links
 //! sliding along themselves barely move), cheap to certify.
@@ -23,7 +25,9 @@
 //! motion does not certify is halved, a step that certifies lets the next
 //! grow. The follower fails where the string gets longer than the arm (the
 //! class is out of the arm's reach), where a step falls below the smallest
-//! allowed, or at the deadline.
+//! allowed, or at the deadline. A start *point* gets the arm laid along
+//! its own string (`laid_on_path`), so the follower starts without a
+//! settling motion.
 
 use geometry::{ObstacleSet, Point, Segment, Vector2};
 use scene::{Robot, wrap};
@@ -287,9 +291,11 @@ fn cross(u: Vector2<f64>, v: Vector2<f64>) -> f64 {
     u.x * v.y - u.y * v.x
 }
 
-/// The arm laid along `string` (base first, ending at the target), closed
-/// onto the target by CCD. `None` if the string is longer than the arm can
-/// follow, or CCD does not close the gap.
+/// The arm laid along `string` (base first, ending at the target), its
+/// spare length taken up by a zigzag or, where a zigzag of depth
+/// [`SIGMA_MAX`] is not enough, by a meander of the string first; closed
+/// onto the target by damped least squares (then CCD). `None` if the
+/// string is longer than the arm, or the gap does not close.
 pub(crate) fn lay_along(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
