@@ -180,11 +180,14 @@ fn advance(motion: &mut Interpolation<'_>, checker: &CollisionChecker<'_>) -> Mo
     let clearances = Clearances::new(checker, n);
     let mut tree = clearances.self_by_tree.then(ChainTree::default);
     let mut until = vec![0.0_f64; clearances.count()];
-    // A bound is renewed once half its step has passed, not only when it
-    // ends: renewing early is sound (the new bound holds from t on), and it
+    // A long arm's bound is renewed once half its step has passed, not only
+    // when it ends: renewing early is sound (the new bound holds from t on), and it
     // keeps the bounds of a long arm in step, so that the arm is placed a
     // few times per motion, not once for each of its links' bounds.
     let mut halfway = vec![0.0_f64; clearances.count()];
+    // (Short arms place the whole arm cheaply: they renew a bound only when
+    // it ends, which costs fewer clearances.)
+    let renewal = if n > PAIRWISE_LINKS { 0.5 } else { 1.0 };
     let mut min_clearance = f64::INFINITY;
     let mut t = 0.0_f64;
     let budget = max_steps(n);
@@ -221,7 +224,7 @@ fn advance(motion: &mut Interpolation<'_>, checker: &CollisionChecker<'_>) -> Mo
                 };
             }
             *end = t + step;
-            *half = t + 0.5 * step;
+            *half = t + renewal * step;
         }
         let next = until.iter().fold(f64::INFINITY, |m, &u| m.min(u));
         if next > 1.0 {
