@@ -88,6 +88,15 @@ pub(crate) struct Corners {
 }
 
 impl Corners {
+    /// The corners of `obstacles` at the follower's margin for `robot`
+    /// ([`MARGIN_LINKS`] mean link lengths).
+    pub(crate) fn for_arm(robot: &Robot, obstacles: &ObstacleSet) -> Self {
+        Corners::new(
+            obstacles,
+            MARGIN_LINKS * (robot.reach() / robot.dof() as f64),
+        )
+    }
+
     /// The corners of `obstacles` at `margin`.
     pub(crate) fn new(obstacles: &ObstacleSet, margin: f64) -> Self {
         let mut vertices = Vec::new();
@@ -137,7 +146,7 @@ impl Backbone {
 
     /// Its length.
     pub(crate) fn length(&self) -> f64 {
-        self.points.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+        polyline_length(&self.points)
     }
 
     /// The string extended to `p` (the end effector's next position, a
@@ -302,7 +311,7 @@ pub(crate) fn lay_along(
     string: &[Point],
     ccd_config: &CcdConfig,
 ) -> Option<Vec<f64>> {
-    let total: f64 = string.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let total = polyline_length(string);
     let fits = |carrier: &[Point], length: f64| {
         zigzag_advance(robot, string, carrier, SIGMA_MAX).is_some_and(|a| a <= length)
     };
@@ -622,36 +631,17 @@ pub(crate) fn laid_on_path(
     path: &[Point],
     ccd_config: &CcdConfig,
 ) -> Option<Vec<f64>> {
-    let link = robot.reach() / robot.dof() as f64;
     let obstacles = checker.obstacles();
-    let corners = Corners::new(obstacles, MARGIN_LINKS * link);
+    let corners = Corners::for_arm(robot, obstacles);
     let string = Backbone::of_shape(path, &corners, obstacles);
     let q = lay_along(robot, checker, &string.points, ccd_config)?;
     (!checker.collides(&robot.joint_points(&q))).then_some(q)
 }
 
-/// The length of the string the arm would end with after following `path`
-/// from `start`: longer than the arm's reach means the class is out of its
-/// reach, whatever the follower tries.
-pub(crate) fn final_string_length(
-    robot: &Robot,
-    checker: &CollisionChecker<'_>,
-    start: &[f64],
-    path: &[Point],
-) -> f64 {
-    let link = robot.reach() / robot.dof() as f64;
-    let obstacles = checker.obstacles();
-    let corners = Corners::new(obstacles, MARGIN_LINKS * link);
-    let mut string = Backbone::of_shape(&robot.joint_points(start), &corners, obstacles);
-    for &p in path.iter().skip(1) {
-        string.extend_to(p, &corners, obstacles);
-    }
-    string.length()
-}
-
 /// Follows `path` (from the end effector's start to the goal) from the
 /// start configuration `start` with the backbone: the certified chain as far
-/// as it got and, if it stopped short, why.
+/// as it got and, if it stopped short, why (at once, with the start alone,
+/// where the string the arm would end with is longer than the arm).
 ///
 /// The start configuration need not lie along its own string (a start found
 /// by inverse kinematics is bent its own way): the arm is first laid along
@@ -668,9 +658,18 @@ pub(crate) fn follow_backbone(
     let n = robot.dof();
     let link = robot.reach() / n as f64;
     let obstacles = checker.obstacles();
-    let corners = Corners::new(obstacles, MARGIN_LINKS * link);
+    let corners = Corners::for_arm(robot, obstacles);
     let mut chain = Chain::new(start.to_vec());
     let mut string = Backbone::of_shape(&robot.joint_points(start), &corners, obstacles);
+    // The string the arm would end with: longer than the arm means the
+    // class is out of its reach, whatever the follower tries.
+    let mut last = string.clone();
+    for &p in path.iter().skip(1) {
+        last.extend_to(p, &corners, obstacles);
+    }
+    if last.length() > robot.reach() {
+        return (chain, Some(BackboneFailure::OutOfReach));
+    }
     let mut points = Vec::with_capacity(n + 1);
     // The start laid along its string, unless it nearly is already.
     if let Some(laid) = lay_along(robot, checker, &string.points, ccd_config) {

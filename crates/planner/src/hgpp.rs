@@ -16,7 +16,7 @@ use rand::Rng;
 use scene::{Robot, Scene};
 use validity::{Certificate, CollisionChecker, MotionValidator};
 
-use crate::backbone::{BACKBONE_CLASSES, BackboneFailure, final_string_length, follow_backbone};
+use crate::backbone::{BACKBONE_CLASSES, BackboneFailure, follow_backbone};
 use crate::certified_frame::{
     CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, REPAIR_ITERATIONS, Search,
     TRACK_SPACING, certified_chain,
@@ -384,13 +384,6 @@ impl Engine<'_> {
     ) -> (Chain, ClassAttempt) {
         let cfg = &self.config;
         if robot.dof() >= LONG_ARM_LINKS {
-            if final_string_length(robot, checker, start, &class.path) > robot.reach() {
-                // Out of the arm's reach in this class: the arm would end
-                // on a string longer than itself.
-                let mut attempt = self.backbone_attempt(k, class, &Chain::new(start.to_vec()));
-                attempt.failure = Some(LmpFailure::OutOfReach { goal: 0 });
-                return (Chain::new(start.to_vec()), attempt);
-            }
             // Long arms: the backbone follower, the start settled onto its
             // string by hgpp's repair.
             let mut settle = |chain: &mut Chain, q: Vec<f64>| {
@@ -440,19 +433,12 @@ impl Engine<'_> {
         };
         for (g, &goal) in goals.iter().enumerate() {
             let previous = chain.last().to_vec();
-            // Long arms track the arm laid along the free space from the
-            // base (a family of shapes that changes little from goal to
-            // goal); short ones by CCD from the previous configuration.
-            let laid = (robot.dof() >= LONG_ARM_LINKS)
-                .then(|| self.laid_along_path(robot, checker, goal, Some(&previous)))
-                .flatten();
+            // Short arms track by CCD from the previous configuration
+            // (long ones never get here: the backbone follows their class).
             let mut q = previous.clone();
-            let reached = laid.is_none()
-                && ccd(robot, goal, &mut q, &cfg.ccd) < cfg.ccd.tolerance
+            let reached = ccd(robot, goal, &mut q, &cfg.ccd) < cfg.ccd.tolerance
                 && !checker.collides(&robot.joint_points(&q));
-            let q = if let Some(laid) = laid {
-                laid
-            } else if reached {
+            let q = if reached {
                 q
             } else {
                 // Near the previous configuration (small motions). Where
