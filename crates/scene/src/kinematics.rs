@@ -78,6 +78,28 @@ impl Robot {
             .collect()
     }
 
+    /// `path` with its angles unwrapped: the first configuration as given,
+    /// each next one the previous plus [`Self::joint_steps`] to it, so that
+    /// plain linear interpolation of consecutive configurations (as
+    /// `numpy.interp` or a joint-trajectory controller does it) is exactly
+    /// the motion the planners certify. Limited joints are unchanged
+    /// (their step is already the direct one).
+    pub fn unwrapped(&self, path: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let mut out: Vec<Vec<f64>> = Vec::with_capacity(path.len());
+        for (k, q) in path.iter().enumerate() {
+            let next = match out.last() {
+                None => q.clone(),
+                Some(prev) => prev
+                    .iter()
+                    .zip(self.joint_steps(&path[k - 1], q))
+                    .map(|(a, d)| a + d)
+                    .collect(),
+            };
+            out.push(next);
+        }
+        out
+    }
+
     /// Whether every limited joint of `angles` is within its limit (free
     /// joints may take any angle). A configuration is in the arm's joint
     /// space iff this holds; limited joints are compared unwrapped.
@@ -142,6 +164,29 @@ mod tests {
         assert!((pts[1] - Point::new(1.0, 4.0)).norm() < 1e-12);
         assert!((pts[2] - Point::new(4.0, 4.0)).norm() < 1e-12);
         assert!((r.end_effector(&[FRAC_PI_2, -FRAC_PI_2]) - pts[2]).norm() < 1e-12);
+    }
+
+    #[test]
+    fn unwrapped_paths_interpolate_linearly_the_shorter_way_round() {
+        use std::f64::consts::PI;
+        let r = Robot::builder(Point::new(0.0, 0.0), vec![1.0, 1.0])
+            .joint_limits(vec![f64::INFINITY, 2.0])
+            .build()
+            .unwrap();
+        // Joint 1 crosses ±π twice; joint 2 is limited and moves directly.
+        let path = vec![
+            vec![PI - 0.1, 1.5],
+            vec![-PI + 0.1, -1.5],
+            vec![PI - 0.2, 0.0],
+        ];
+        let u = r.unwrapped(&path);
+        assert!((u[1][0] - (PI + 0.1)).abs() < 1e-12, "{u:?}");
+        assert!((u[2][0] - (PI - 0.2)).abs() < 1e-12, "{u:?}");
+        assert_eq!([u[1][1], u[2][1]], [-1.5, 0.0]);
+        // Each unwrapped angle is the given one up to whole turns.
+        for (a, b) in u.iter().flatten().zip(path.iter().flatten()) {
+            assert!(angle_difference(*a, *b).abs() < 1e-12);
+        }
     }
 }
 
