@@ -322,6 +322,16 @@ impl Engine<'_> {
             plan.time = t0.elapsed();
             return Ok(plan);
         }
+        // The cheapest proof first: an end point beyond the arm's reach
+        // round the obstacles (microseconds; the start IK that would fail
+        // there costs a fifth of a second).
+        if planner.proves_infeasibility
+            && let Some(failure) = self.beyond_reach(robot, query, start_is_a_point)
+        {
+            plan.fail(failure);
+            plan.time = t0.elapsed();
+            return Ok(plan);
+        }
         let start = match start {
             Some(q) => q.to_vec(),
             None => match self.thorough_ik(
@@ -341,12 +351,18 @@ impl Engine<'_> {
                 }
             },
         };
-        // The first goal configuration thoroughly, further ones quickly.
-        let mut goals_found = 0;
+        // The first goal configuration thoroughly (one GA run a call, at
+        // most as many as the start gets), further ones quickly. A goal no
+        // IK reaches is asked for again and again by the search while it
+        // has none: unbounded, the GA runs made a failing assembly query
+        // cost 1.1 s (64 of them) instead of 0.2 s.
+        let (mut goals_found, mut thorough_calls) = (0, 0);
         let mut sample_goal = |rng: &mut rand_chacha::ChaCha8Rng| {
-            let effort = match goals_found {
-                0 => IkEffort::Thorough { ga_runs: 1 },
-                _ => IkEffort::Quick,
+            let effort = if goals_found == 0 && thorough_calls < START_GA_RUNS {
+                thorough_calls += 1;
+                IkEffort::Thorough { ga_runs: 1 }
+            } else {
+                IkEffort::Quick
             };
             let q = self
                 .thorough_ik(robot, &checker, query.goal, effort, rng)
@@ -424,6 +440,31 @@ impl Engine<'_> {
             },
             None => PlanFailure::SearchFailed,
         }
+    }
+
+    /// The proof that the goal (or, for a start point, the start) is
+    /// beyond the arm's reach round the obstacles
+    /// ([`validity::geodesic_from_base`]), when it is.
+    fn beyond_reach(
+        &self,
+        robot: &Robot,
+        query: &Query,
+        start_is_a_point: bool,
+    ) -> Option<PlanFailure> {
+        let tolerance = self.config.reach_tolerance();
+        let ends = [(query.goal, "goal"), (query.start, "start")];
+        ends.into_iter()
+            .take(if start_is_a_point { 2 } else { 1 })
+            .find_map(|(p, point)| {
+                let distance =
+                    validity::geodesic_from_base(self.scene, robot.base(), p, tolerance)?;
+                // The same rounding slack as the straight-line reach check.
+                (distance > robot.reach() * (1.0 + 1e-9)).then_some(PlanFailure::BeyondReach {
+                    point,
+                    distance,
+                    reach: robot.reach(),
+                })
+            })
     }
 
     /// hgpp's proof that `query` has no motion, from `start` when the query

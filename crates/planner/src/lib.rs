@@ -58,7 +58,9 @@
 //! - [`prove_infeasible`], [`InfeasibilityProof`], [`DEFAULT_GRID`]: a cell
 //!   decomposition of the first two joints that finds no connected way from
 //!   the start to the goal; [`cell_map`], [`CellMap`], [`Cell`] for the
-//!   cells themselves.
+//!   cells themselves; [`geodesic_from_base`], the cheaper bound that an
+//!   end point beyond the reach round the obstacles gives
+//!   ([`PlanFailure::BeyondReach`]).
 //!
 //! The two levels
 //! - [`GlobalPlanner`], [`GppConfig`], [`Search`], [`ClassSearch`],
@@ -118,5 +120,5 @@ pub use scene::{
 pub use validity::{
     self, Cell, CellMap, Collision, CollisionChecker, CollisionOptions, DEFAULT_GRID,
     InfeasibilityProof, MotionCertificate, MotionValidator, cell_map, certify_motion,
-    prove_infeasible,
+    geodesic_from_base, prove_infeasible,
 };

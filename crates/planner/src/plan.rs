@@ -100,6 +100,21 @@ pub enum PlanFailure {
         /// Connected sets of free cells.
         components: usize,
     },
+    /// No collision-free motion exists: the start or the goal is farther
+    /// round the obstacles from the base than the arm reaches
+    /// ([`validity::geodesic_from_base`]), found before any inverse
+    /// kinematics.
+    #[error(
+        "no collision-free motion exists: the {point} is at least {distance:.3} from the base round the obstacles, beyond the arm's reach {reach}"
+    )]
+    BeyondReach {
+        /// `"start"` or `"goal"`.
+        point: &'static str,
+        /// The lower bound on its distance round the obstacles.
+        distance: f64,
+        /// The arm's reach.
+        reach: f64,
+    },
 }
 
 impl PlanFailure {
@@ -112,6 +127,7 @@ impl PlanFailure {
             PlanFailure::TimeLimit => "time-limit",
             PlanFailure::SearchFailed => "search-failed",
             PlanFailure::Infeasible { .. } => "infeasible",
+            PlanFailure::BeyondReach { .. } => "beyond-reach",
         }
     }
 }

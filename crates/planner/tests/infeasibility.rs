@@ -211,9 +211,10 @@ fn proving_before_the_fallback_changes_no_outcome() {
         );
         if !plans[0].solved() {
             assert!(
-                plans
-                    .iter()
-                    .all(|p| matches!(p.failure(), Some(PlanFailure::Infeasible { .. }))),
+                plans.iter().all(|p| matches!(
+                    p.failure(),
+                    Some(PlanFailure::Infeasible { .. } | PlanFailure::BeyondReach { .. })
+                )),
                 "{:?}",
                 plans[0].failure()
             );
@@ -295,4 +296,86 @@ fn regression_a_proof_at_the_planners_loosest_tolerance_keeps_its_goal_configura
         prove_infeasible(&scene, &robot, &query, Some(&q), DEFAULT_GRID, loosest),
         None
     );
+}
+
+/// The reach bound round the obstacles never exceeds a free path's length:
+/// for random free configurations of the bundled scenes' arms from random
+/// bases, the polyline of the arm itself (free, from the base to the end
+/// effector) is at least as long as the bound to its end effector.
+#[test]
+fn the_reach_bound_is_below_every_free_arm_to_the_point() {
+    use planner::geodesic_from_base;
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut checked = 0;
+    for name in ["narrow-passage", "large-obstacle"] {
+        let scene = Scene::load(fixtures::scene_file(name)).unwrap();
+        let ws = scene.workspace();
+        for _ in 0..200 {
+            let base = pt(
+                rng.random_range(0.5..ws.width - 0.5),
+                rng.random_range(0.5..ws.height - 0.5),
+            );
+            if scene.obstacles().contains(base) {
+                continue;
+            }
+            let robot = scene.robot().on_base(base);
+            let q = random_free(&scene, &robot, &mut rng);
+            let tip = robot.end_effector(&q);
+            let bound = geodesic_from_base(&scene, base, tip, 0.0).unwrap();
+            assert!(
+                bound <= robot.reach() + 1e-9,
+                "{name}: base {base:?}, {q:?}: bound {bound} beyond the arm {}",
+                robot.reach()
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 300, "{checked}");
+}
+
+/// A goal 14 from the base in a straight line but behind a wall the arm
+/// must go round (at least 22 of its reach 15): hgpp fails at once with
+/// the reach proof, before any inverse kinematics, and no sampled free
+/// configuration of the arm comes near the goal.
+#[test]
+fn proves_a_goal_beyond_the_reach_round_a_wall() {
+    use planner::{Hgpp, PlanFailure, Planner};
+    let scene = Scene::new(
+        "wall",
+        Workspace::new(40.0, 30.0),
+        vec![Polygon::rectangle(19.0, 2.0, 21.0, 28.0).unwrap()],
+        Robot::new(pt(13.0, 15.0), vec![5.0, 5.0, 5.0]).unwrap(),
+        Some(Query {
+            start: pt(8.0, 15.0),
+            goal: pt(27.0, 15.0),
+        }),
+    )
+    .unwrap();
+    let robot = scene.robot().clone();
+    let plan = Hgpp::for_scene(&scene)
+        .unwrap()
+        .plan_query(&robot, &scene.query().unwrap(), 1)
+        .unwrap();
+    match plan.failure() {
+        Some(PlanFailure::BeyondReach {
+            point,
+            distance,
+            reach,
+        }) => {
+            assert_eq!(*point, "goal");
+            assert!(*distance > 20.0 && *reach == 15.0, "{distance} {reach}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(plan.total_generations(), 0, "no IK ran");
+    // Independently: no free configuration among many puts the tip near
+    // the goal.
+    let checker = CollisionChecker::for_robot(&scene, &robot, CollisionOptions::default());
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let goal = pt(27.0, 15.0);
+    for _ in 0..20_000 {
+        let q = random_free(&scene, &robot, &mut rng);
+        assert!(!checker.collides(&robot.joint_points(&q)));
+        assert!((robot.end_effector(&q) - goal).norm() > 1.0, "{q:?}");
+    }
 }

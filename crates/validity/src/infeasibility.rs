@@ -1,6 +1,9 @@
 //! Proofs that a query has no collision-free motion: when one is found, no
 //! planner can solve the query, however long it runs.
 //!
+//! The cheapest ([`geodesic_from_base`]): a start or goal farther round the
+//! obstacles from the base than the arm's reach. Then the cell map:
+//!
 //! The proof looks at the arm's first two joints only. Every valid
 //! configuration keeps links 1 and 2 out of the obstacles and inside the
 //! workspace, and the links beyond joint 2 form a free polyline from joint
@@ -66,6 +69,31 @@ pub fn prove_infeasible(
     tolerance: f64,
 ) -> Option<InfeasibilityProof> {
     cell_map(scene, robot, query, start, grid, tolerance)?.proof()
+}
+
+/// Obstacle corners up to which [`geodesic_from_base`] builds its field:
+/// the corner graph is dense (corners² × obstacles segment tests), a few
+/// milliseconds at this size and microseconds on the paper's scenes.
+pub const GEODESIC_MAX_CORNERS: usize = 256;
+
+/// A lower bound on how far round the obstacles `point` (any point within
+/// `tolerance` of it) is from `base`; `None` when no bound is made: an
+/// obstacle is not convex, or the scene has more than
+/// [`GEODESIC_MAX_CORNERS`] corners.
+///
+/// Every link of an arm lies in free space, so its whole chain is a free
+/// polyline from the base to the end effector, no longer than its reach:
+/// a point whose bound exceeds the reach is one no configuration reaches,
+/// and a query with that start or goal has no motion, whatever the
+/// thickness, limits or self-collision of the arm (the cheapest proof of
+/// infeasibility, tried before any inverse kinematics).
+pub fn geodesic_from_base(scene: &Scene, base: Point, point: Point, tolerance: f64) -> Option<f64> {
+    let polygons = scene.obstacles().polygons();
+    let corners: usize = polygons.iter().map(|p| p.vertices().len()).sum();
+    if corners > GEODESIC_MAX_CORNERS {
+        return None;
+    }
+    Some(GeodesicField::around(polygons, point, tolerance)?.lower_bound(base, 0.0))
 }
 
 /// What the decomposition says of one cell of the first two joints.

@@ -281,6 +281,11 @@ pub struct PreparedTask<'t> {
     ctx: PlanningContext,
     /// The longest reach of any assembly.
     pub longest_reach: f64,
+    /// Per query, lower bounds on how far its start and its goal are from
+    /// the base round the obstacles (`validity::geodesic_from_base`, at
+    /// the longest arm's tolerance, the loosest); zero where no bound is
+    /// made.
+    around: Vec<[f64; 2]>,
 }
 
 /// Why a task could not be made ready ([`PreparedTask::new`]).
@@ -408,18 +413,28 @@ impl<'t> PreparedTask<'t> {
             longest_reach,
             &pairs,
         );
+        let tolerance = HgppConfig::for_robot(scene, &robot).reach_tolerance();
+        let around = queries
+            .iter()
+            .map(|q| {
+                [q.start, q.goal]
+                    .map(|p| planner::geodesic_from_base(scene, base, p, tolerance).unwrap_or(0.0))
+            })
+            .collect();
         Ok(PreparedTask {
             task,
             catalogue,
             queries,
             ctx,
             longest_reach,
+            around,
         })
     }
 
     /// Which queries `a` may reach, by the cheap bounds: both points no
-    /// farther from the base than its reach, and no nearer than its longest
-    /// link less the rest.
+    /// farther from the base than its reach, straight or round the
+    /// obstacles (an arm is a free polyline from its base), and no nearer
+    /// than its longest link less the rest.
     pub fn in_reach(&self, a: &Assembly) -> Vec<bool> {
         let base = self.task.scene.robot().base();
         let reach = a.reach(self.catalogue);
@@ -433,10 +448,11 @@ impl<'t> PreparedTask<'t> {
         let inner = (2.0 * longest - reach - tolerance).max(0.0);
         self.queries
             .iter()
-            .map(|q| {
-                [q.start, q.goal].iter().all(|p| {
+            .zip(&self.around)
+            .map(|(q, around)| {
+                [q.start, q.goal].iter().zip(around).all(|(p, &round)| {
                     let d = (*p - base).norm();
-                    d <= reach * (1.0 + 1e-9) && d >= inner
+                    d <= reach * (1.0 + 1e-9) && d >= inner && round <= reach * (1.0 + 1e-9)
                 })
             })
             .collect()
