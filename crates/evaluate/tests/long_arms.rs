@@ -283,3 +283,48 @@ fn split_runs_come_in_the_same_order_on_one_and_two_threads() {
         assert_eq!(r.record.trial, one[k % 6].record.trial);
     }
 }
+
+/// hgpp follows a long arm's classes in parallel where a thread is idle:
+/// the plan is the same on one and on two threads (the constricted world,
+/// where the shortest class fails and the second wins, and the corridor,
+/// where the shortest wins), and every motion is free when re-checked by
+/// sampling.
+#[test]
+fn parallel_classes_give_the_same_plan_on_one_and_two_threads() {
+    use evaluate::long_arms::plan_world;
+    use planner::PlannerOptions;
+    use planner::validity::motion_is_free;
+    let entry = planner::planner_entry("hgpp").unwrap();
+    let options = PlannerOptions::default();
+    for (world, links) in [(World::Constricted, 40), (World::Corridor, 40)] {
+        for seed in 0..3 {
+            let plan = |threads| {
+                on_threads(threads, || {
+                    let (scene, _, plan) =
+                        plan_world(world, links, entry, &options, None, seed).unwrap();
+                    (scene, plan.unwrap())
+                })
+            };
+            let (scene, one) = plan(1);
+            let (_, two) = plan(2);
+            assert!(one.certified(), "{world:?}-{links} seed {seed}");
+            assert_eq!(one.configurations, two.configurations);
+            assert_eq!(one.class_index, two.class_index);
+            let attempts = |p: &planner::Plan| -> Vec<_> {
+                p.attempts
+                    .iter()
+                    .map(|a| (a.class_index, a.goals_reached, a.failure.clone()))
+                    .collect()
+            };
+            assert_eq!(attempts(&one), attempts(&two));
+            if world == World::Constricted {
+                assert_eq!(one.class_index, Some(1), "the second class wins");
+            }
+            let robot = scene.robot();
+            let checker = CollisionChecker::for_robot(&scene, robot, CollisionOptions::default());
+            for w in one.configurations.windows(2) {
+                assert!(motion_is_free(robot, &checker, &w[0], &w[1], 0.002));
+            }
+        }
+    }
+}

@@ -37,7 +37,6 @@ use crate::chain::Chain;
 use crate::cspace::ik::{CcdConfig, ccd};
 use crate::cspace::path::{cumulative_lengths, point_at};
 use crate::plan::Stage;
-use crate::problem::Stop;
 
 /// Classes hgpp follows with the backbone before its fallback.
 pub(crate) const BACKBONE_CLASSES: usize = 6;
@@ -646,13 +645,15 @@ pub(crate) fn laid_on_path(
 /// The start configuration need not lie along its own string (a start found
 /// by inverse kinematics is bent its own way): the arm is first laid along
 /// it, and `settle` connects the start to that layout (hgpp's repair).
+/// `stop` is asked before each step (the query's deadline, or a lower
+/// class having succeeded meanwhile).
 pub(crate) fn follow_backbone(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
     start: &[f64],
     path: &[Point],
     ccd_config: &CcdConfig,
-    stop: &Stop,
+    stop: &dyn Fn() -> bool,
     settle: &mut dyn FnMut(&mut Chain, Vec<f64>) -> bool,
 ) -> (Chain, Option<BackboneFailure>) {
     let n = robot.dof();
@@ -689,7 +690,7 @@ pub(crate) fn follow_backbone(
     };
     let (mut tau, mut step) = (0.0_f64, FIRST_STEP_LINKS * link);
     while tau < total {
-        if stop.expired() {
+        if stop() {
             return (chain, Some(BackboneFailure::Stopped));
         }
         if step < MIN_STEP_LINKS * link {

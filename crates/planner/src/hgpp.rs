@@ -12,6 +12,8 @@
 //! configuration the classes reached, toward goal configurations sampled by
 //! IK, with samples pulled along the shortest class's workspace path.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use rand::Rng;
 use scene::{Robot, Scene};
 use validity::{Certificate, CollisionChecker, MotionValidator};
@@ -24,7 +26,7 @@ use crate::certified_frame::{
 use crate::context::PlanningContext;
 use crate::cspace::ik::{CcdConfig, ccd, near_ik};
 use crate::cspace::rrt::{RrtConfig, RrtProblem, rrt_connect};
-use crate::engine::{Engine, Settings};
+use crate::engine::{Engine, Settings, streams};
 use crate::gpp::{GppConfig, PathClass};
 use crate::lmp::{self, LmpConfig, LmpFailure};
 use crate::plan::Policy;
@@ -163,6 +165,22 @@ struct ClassesTried {
     classes: Vec<PathClass>,
 }
 
+/// What every class run of a long arm's query shares
+/// ([`Engine::follow_backbones`]).
+struct ClassRuns<'a, 'c> {
+    robot: &'a Robot,
+    checker: &'a CollisionChecker<'c>,
+    start: &'a [f64],
+    /// Classes to try at most.
+    tries: usize,
+    /// The lowest class that has succeeded so far (`usize::MAX`: none).
+    won: &'a AtomicUsize,
+    /// The seed of the classes' random streams.
+    seed: u64,
+    /// When the query began.
+    t0: std::time::Instant,
+}
+
 /// hgpp's search, for the certified frame.
 const HGPP: CertifiedPlanner = CertifiedPlanner {
     search: |engine, search, plan| engine.hgpp_search(search, plan),
@@ -290,6 +308,52 @@ impl Engine<'_> {
             best: Chain::new(s.start.clone()),
             classes: Vec::new(),
         };
+        if robot.dof() >= LONG_ARM_LINKS {
+            // Long arms: the classes followed in parallel where a thread is
+            // idle, the lowest that succeeds winning.
+            let mut next = || {
+                let class = match (&mut cached, &mut stream) {
+                    (Some(c), _) => c.next(),
+                    (None, Some(st)) => st.next(),
+                    (None, None) => None,
+                }?;
+                Some((class, stream.as_ref().map_or(0, |st| st.expansions())))
+            };
+            let won = AtomicUsize::new(usize::MAX);
+            let seed = s.rng.next_u64();
+            let runs = self.follow_backbones(
+                &ClassRuns {
+                    robot,
+                    checker: s.checker,
+                    start: s.start,
+                    tries,
+                    won: &won,
+                    seed,
+                    t0: s.t0,
+                },
+                0,
+                &mut next,
+            );
+            // Every class up to the lowest that succeeded ran (no class
+            // below the winner is given up for another); those after it are
+            // dropped, so the plan is the same on any number of threads.
+            let last = won.into_inner();
+            for (class, expansions, run) in runs.into_iter().take(last.saturating_add(1)) {
+                let (chain, attempt) =
+                    run.expect("no class up to the lowest that succeeded is given up");
+                let solved = attempt.failure.is_none();
+                tried.classes.push(class);
+                plan.attempts.push(attempt);
+                plan.gpp_expansions = expansions;
+                if solved {
+                    tried.solved = Some(chain);
+                } else if chain.configurations.len() > tried.best.configurations.len() {
+                    tried.best = chain;
+                }
+            }
+            plan.classes_found = tried.classes.len();
+            return Ok(tried);
+        }
         for k in 0..tries {
             if self.stop.expired() {
                 break;
@@ -371,6 +435,90 @@ impl Engine<'_> {
         })
     }
 
+    /// Follows the classes from class `k` on (pulled from `next` with the
+    /// class stream's expansions after each) with the backbone, each on its
+    /// own random stream: class `k` here while the classes after it are
+    /// offered to idle threads (`rayon::join`: on a busy pool they run
+    /// after it, and are skipped once it has succeeded). A class is given
+    /// up as soon as a lower one has succeeded. The runs in class order, a
+    /// class skipped as `None`.
+    fn follow_backbones(
+        &self,
+        runs: &ClassRuns<'_, '_>,
+        k: usize,
+        next: &mut (dyn FnMut() -> Option<(PathClass, u64)> + Send),
+    ) -> Vec<(PathClass, u64, Option<(Chain, ClassAttempt)>)> {
+        let beaten = || runs.won.load(Ordering::Relaxed) < k;
+        if k >= runs.tries || self.stop.expired() || beaten() {
+            return Vec::new();
+        }
+        let Some((class, expansions)) = next() else {
+            return Vec::new();
+        };
+        let (this, rest) = rayon::join(
+            || {
+                let mut rng = streams::class_attempt(runs.seed, k, 0);
+                let give_up = || self.stop.expired() || beaten();
+                let (chain, mut attempt) = self.follow_backbone_class(
+                    runs.robot,
+                    runs.checker,
+                    runs.start,
+                    k,
+                    &class,
+                    &give_up,
+                    &mut rng,
+                );
+                attempt.finished_after = runs.t0.elapsed();
+                if attempt.failure.is_none() {
+                    runs.won.fetch_min(k, Ordering::Relaxed);
+                }
+                Some((chain, attempt))
+            },
+            || self.follow_backbones(runs, k + 1, next),
+        );
+        let mut out = vec![(class, expansions, this)];
+        out.extend(rest);
+        out
+    }
+
+    /// Follows class `k` from `start` with the backbone follower, the start
+    /// settled onto its string by hgpp's repair; stops when `give_up` says.
+    #[allow(clippy::too_many_arguments)]
+    fn follow_backbone_class<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        start: &[f64],
+        k: usize,
+        class: &PathClass,
+        give_up: &dyn Fn() -> bool,
+        rng: &mut R,
+    ) -> (Chain, ClassAttempt) {
+        let cfg = &self.config;
+        let mut settle = |chain: &mut Chain, q: Vec<f64>| {
+            self.connect(robot, checker, chain, q, cfg.repair_depth, &mut *rng)
+        };
+        let (chain, failure) = follow_backbone(
+            robot,
+            checker,
+            start,
+            &class.path,
+            &cfg.ccd,
+            give_up,
+            &mut settle,
+        );
+        let mut attempt = self.backbone_attempt(k, class, &chain);
+        attempt.failure = failure.map(|f| match f {
+            BackboneFailure::OutOfReach => LmpFailure::OutOfReach {
+                goal: chain.configurations.len() - 1,
+            },
+            BackboneFailure::Stuck | BackboneFailure::Stopped => LmpFailure::BlockedMotion {
+                goal: chain.configurations.len() - 1,
+            },
+        });
+        (chain, attempt)
+    }
+
     /// Follows class `k` from `start` with CCD tracking and certified,
     /// repaired motions; the chain as far as it got, and the attempt.
     fn follow_certified<R: Rng + ?Sized>(
@@ -383,36 +531,6 @@ impl Engine<'_> {
         rng: &mut R,
     ) -> (Chain, ClassAttempt) {
         let cfg = &self.config;
-        if robot.dof() >= LONG_ARM_LINKS {
-            // Long arms: the backbone follower, the start settled onto its
-            // string by hgpp's repair.
-            let mut settle = |chain: &mut Chain, q: Vec<f64>| {
-                self.connect(robot, checker, chain, q, cfg.repair_depth, &mut *rng)
-            };
-            let (chain, failure) = follow_backbone(
-                robot,
-                checker,
-                start,
-                &class.path,
-                &cfg.ccd,
-                self.stop,
-                &mut settle,
-            );
-            {
-                let mut attempt = self.backbone_attempt(k, class, &chain);
-                attempt.failure = failure.map(|f| match f {
-                    BackboneFailure::OutOfReach => LmpFailure::OutOfReach {
-                        goal: chain.configurations.len() - 1,
-                    },
-                    BackboneFailure::Stuck | BackboneFailure::Stopped => {
-                        LmpFailure::BlockedMotion {
-                            goal: chain.configurations.len() - 1,
-                        }
-                    }
-                });
-                return (chain, attempt);
-            }
-        }
         // Goals a fraction of a link apart, whatever the scene's units (the
         // paper's spacing, (w + h) / l, is not a length).
         let spacing = TRACK_SPACING * robot.reach() / robot.dof() as f64;
