@@ -165,6 +165,11 @@ struct ClassesTried {
     classes: Vec<PathClass>,
 }
 
+/// One class of a long arm's query: the class, the class stream's
+/// expansions once it was pulled, and its run (`None`: skipped, a lower
+/// class having succeeded first).
+type ClassRun = (PathClass, u64, Option<(Chain, ClassAttempt)>);
+
 /// What every class run of a long arm's query shares
 /// ([`Engine::follow_backbones`]).
 struct ClassRuns<'a, 'c> {
@@ -447,7 +452,7 @@ impl Engine<'_> {
         runs: &ClassRuns<'_, '_>,
         k: usize,
         next: &mut (dyn FnMut() -> Option<(PathClass, u64)> + Send),
-    ) -> Vec<(PathClass, u64, Option<(Chain, ClassAttempt)>)> {
+    ) -> Vec<ClassRun> {
         let beaten = || runs.won.load(Ordering::Relaxed) < k;
         if k >= runs.tries || self.stop.expired() || beaten() {
             return Vec::new();
