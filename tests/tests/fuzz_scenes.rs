@@ -1,5 +1,5 @@
 //! A fuzz target for the scene loader, as a proptest generator of mutated
-//! and nested scene texts (no nightly toolchain needed): every command
+//! and nested scene texts, RON and JSON (no nightly toolchain needed): every command
 //! loads scenes, so `hgpp check` on hostile text must never panic or
 //! abort, must exit 0 or 1, must give a `file:line:col:` for every problem
 //! of a file it could read, and must stay within a memory bound.
@@ -33,7 +33,15 @@ const SEED_TEXT: &str = r#"// a scene
 )
 "#;
 
-/// Fragments that mean something to RON or to the validator.
+/// The same scene as JSON, as `json.dump` writes it.
+const SEED_JSON: &str = r#"{"name": "fuzz", "workspace": {"width": 40.0, "height": 30.0},
+ "obstacles": [[[10.0, 10.0], [20.0, 10.0], [20.0, 20.0], [10.0, 20.0]],
+               [[25.0, 2.0], [30.0, 2.0], [30.0, 8.0]]],
+ "robot": {"base": [5.0, 2.0], "links": [5.0, 5.0, 5.0], "thickness": null},
+ "query": {"start": [2.0, 25.0], "goal": [30.0, 25.0], "start_config": null}}
+"#;
+
+/// Fragments that mean something to RON, JSON or the validator.
 const FRAGMENTS: &[&str] = &[
     "(",
     ")",
@@ -78,6 +86,12 @@ const FRAGMENTS: &[&str] = &[
     "true",
     "(1.0, 2.0)",
     "[(0.0,0.0)]",
+    "null",
+    "[1.0, 2.0]",
+    "[[0.0,0.0]]",
+    "\"links\": ",
+    "\\u0041",
+    "{\"a\": 1}",
 ];
 
 /// One edit of a text.
@@ -170,11 +184,12 @@ proptest! {
 
     #[test]
     fn hostile_scene_texts_get_a_clear_error_never_a_crash(
-        edits in prop::collection::vec(edit(), 1..8)
+        edits in prop::collection::vec(edit(), 1..8),
+        json in any::<bool>(),
     ) {
-        let text = apply(SEED_TEXT, &edits);
+        let text = apply(if json { SEED_JSON } else { SEED_TEXT }, &edits);
         let dir = temp_dir("fuzz");
-        let file = dir.join("scene.ron");
+        let file = dir.join(if json { "scene.json" } else { "scene.ron" });
         std::fs::write(&file, &text).unwrap();
         ALLOCATOR.reset_peak_usage();
         let before = ALLOCATOR.current_usage();

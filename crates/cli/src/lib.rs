@@ -18,6 +18,7 @@ use planner::Scene;
 
 mod assemble;
 mod commands;
+mod input;
 use commands::{graph, plan};
 
 #[derive(Parser, Debug)]
@@ -35,13 +36,15 @@ struct Cli {
 enum Command {
     /// Validate scene files and print a summary of each.
     Check {
-        /// Scene files (RON).
+        /// Scene files: RON, or JSON if the name ends in .json; `-` reads
+        /// standard input (JSON if it starts with `{`).
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
     },
     /// Draw a scene as SVG, optionally with the arm in a configuration.
     Render {
-        /// Scene file (RON).
+        /// Scene file: RON, or JSON if the name ends in .json; `-` reads
+        /// standard input (JSON if it starts with `{`).
         scene: PathBuf,
         /// Output SVG file.
         #[arg(short, long)]
@@ -53,7 +56,8 @@ enum Command {
     /// Draw the global planner's Fig. 1 (free links, visibility graph, class
     /// paths) or print it as JSON.
     Graph {
-        /// Scene file (RON).
+        /// Scene file: RON, or JSON if the name ends in .json; `-` reads
+        /// standard input (JSON if it starts with `{`).
         scene: PathBuf,
         /// Start point `x,y` (default: the scene's query).
         #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
@@ -126,7 +130,8 @@ enum Command {
 /// Arguments of `hgpp plan`.
 #[derive(clap::Args, Debug)]
 pub(crate) struct PlanArgs {
-    /// Scene file (RON).
+    /// Scene file: RON, or JSON if the name ends in .json; `-` reads
+    /// standard input (JSON if it starts with `{`).
     pub(crate) scene: PathBuf,
     /// Robot base `x,y` (default: the scene's).
     #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
@@ -478,13 +483,13 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
 }
 
 pub(crate) fn load(path: &Path) -> Result<Scene> {
-    Scene::load(path).with_context(|| format!("invalid scene {}", path.display()))
+    input::load_scene(path).with_context(|| format!("invalid scene {}", path.display()))
 }
 
 fn check(paths: &[PathBuf], io: &mut Io<'_>) -> Result<()> {
     let mut failed = 0usize;
     for path in paths {
-        match Scene::load(path) {
+        match input::load_scene(path) {
             Ok(scene) => print_summary(path, &scene, io.out)?,
             Err(e) => {
                 writeln!(io.err, "{e}")?;

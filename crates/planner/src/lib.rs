@@ -113,7 +113,7 @@ pub use report::INTERPOLATION;
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use scene::{
     self, MAX_COORDINATE, MAX_SCENE_BYTES, PointProblem, Position, Query, Robot, RobotError, Scene,
-    SceneError, SceneProblem, SourceMap, read_input_text,
+    SceneError, SceneFormat, SceneProblem, SourceMap, read_input_text,
 };
 pub use validity::{
     self, Cell, CellMap, Collision, CollisionChecker, CollisionOptions, DEFAULT_GRID,

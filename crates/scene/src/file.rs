@@ -1,7 +1,11 @@
-//! Scene files: the RON format (serde stays in this module), reading input
-//! files within a size cap, and the one validation that [`Scene::new`] and
-//! the loaders share. Every problem is reported with the file, the line and
-//! column of the offending value, and what is wrong.
+//! Scene files: the RON and JSON formats (serde stays in this module),
+//! reading input files within a size cap, and the one validation that
+//! [`Scene::new`] and the loaders share. Every problem is reported with the
+//! file, the line and column of the offending value, and what is wrong.
+//!
+//! JSON is the shape `json.dump` writes: points as `[x, y]`, optional
+//! fields absent or `null`. It is read into the same structs as RON (the
+//! JSON ones only add `null` for absent), so both run one validation.
 
 use std::path::{Path, PathBuf};
 
@@ -217,6 +221,108 @@ fn absent_point() -> (f64, f64) {
     (f64::NAN, f64::NAN)
 }
 
+// The JSON form: the same fields, each optional one also `null` (as Python's
+// `None` dumps), read into the RON structs above.
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JsonSceneFile {
+    name: String,
+    workspace: WorkspaceFile,
+    #[serde(default)]
+    obstacles: Option<Vec<Vec<JsonPoint>>>,
+    robot: JsonRobotFile,
+    #[serde(default)]
+    query: Option<JsonQueryFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JsonRobotFile {
+    base: JsonPoint,
+    links: Vec<f64>,
+    #[serde(default)]
+    thickness: Option<Vec<f64>>,
+    #[serde(default)]
+    joint_limits: Option<Vec<f64>>,
+    #[serde(default)]
+    self_collision: Option<bool>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JsonQueryFile {
+    #[serde(default)]
+    start: Option<JsonPoint>,
+    goal: JsonPoint,
+    #[serde(default)]
+    start_config: Option<Vec<f64>>,
+}
+
+/// A point `[x, y]`. Its own type so that a point of three numbers is
+/// "invalid length 3, expected a point [x, y]" (a tuple's error is serde_json's
+/// "trailing characters").
+struct JsonPoint(f64, f64);
+
+impl<'de> Deserialize<'de> for JsonPoint {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = JsonPoint;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a point [x, y]")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<JsonPoint, A::Error> {
+                let mut xy = Vec::with_capacity(2);
+                while let Some(v) = seq.next_element::<f64>()? {
+                    xy.push(v);
+                }
+                match xy[..] {
+                    [x, y] => Ok(JsonPoint(x, y)),
+                    _ => Err(serde::de::Error::invalid_length(xy.len(), &self)),
+                }
+            }
+        }
+        d.deserialize_seq(Visitor)
+    }
+}
+
+impl From<JsonPoint> for (f64, f64) {
+    fn from(JsonPoint(x, y): JsonPoint) -> Self {
+        (x, y)
+    }
+}
+
+impl From<JsonSceneFile> for SceneFile {
+    fn from(j: JsonSceneFile) -> Self {
+        SceneFile {
+            name: j.name,
+            workspace: j.workspace,
+            obstacles: j
+                .obstacles
+                .unwrap_or_default()
+                .into_iter()
+                .map(|o| o.into_iter().map(Into::into).collect())
+                .collect(),
+            robot: RobotFile {
+                base: j.robot.base.into(),
+                links: j.robot.links,
+                thickness: j.robot.thickness,
+                joint_limits: j.robot.joint_limits,
+                self_collision: j.robot.self_collision.unwrap_or(false),
+            },
+            query: j.query.map(|q| QueryFile {
+                start: q.start.map_or_else(absent_point, Into::into),
+                goal: q.goal.into(),
+                start_config: q.start_config,
+            }),
+        }
+    }
+}
+
 // ---- Loading and validation --------------------------------------------------
 
 impl Scene {
@@ -262,7 +368,8 @@ impl Scene {
         }
     }
 
-    /// Reads and validates the scene file at `path`.
+    /// Reads and validates the scene file at `path`: JSON if its name ends
+    /// in `.json` (any case), RON otherwise ([`SceneFormat::of_path`]).
     ///
     /// At most [`MAX_SCENE_BYTES`] are read: a longer file (or a device
     /// such as `/dev/zero`) is an error, not a read until memory runs out.
@@ -275,22 +382,59 @@ impl Scene {
                 message: e.to_string(),
             }],
         })?;
-        Scene::parse(&text, path)
+        let format = SceneFormat::of_path(path);
+        let why = match format {
+            SceneFormat::Json => "read as JSON: the file name ends in .json",
+            SceneFormat::Ron => "read as RON: the file name does not end in .json",
+        };
+        Scene::parse_format(&text, path, format, why)
     }
 
-    /// Parses and validates scene text; `file` names it in errors.
+    /// Parses and validates RON scene text; `file` names it in errors.
     pub fn parse(text: &str, file: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        Scene::parse_format(text, file, SceneFormat::Ron, "read as RON")
+    }
+
+    /// Parses and validates JSON scene text (the shape `json.dump` writes;
+    /// see the README's "Scene format"); `file` names it in errors.
+    pub fn parse_json(text: &str, file: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        Scene::parse_format(text, file, SceneFormat::Json, "read as JSON")
+    }
+
+    /// Parses and validates scene text in `format`; `file` names it in
+    /// errors, and `why` (which format was assumed, and why) ends the
+    /// message of a text that does not parse.
+    pub fn parse_format(
+        text: &str,
+        file: impl AsRef<Path>,
+        format: SceneFormat,
+        why: &str,
+    ) -> Result<Scene, SceneError> {
         let file = file.as_ref().to_path_buf();
-        let raw: SceneFile = ron::from_str(text).map_err(|e| SceneError {
+        let syntax_error = |position: Position, message: String| SceneError {
             file: Some(file.clone()),
             problems: vec![SceneProblem {
-                position: Some(Position {
-                    line: e.span.start.line,
-                    col: e.span.start.col,
-                }),
-                message: ron_message(&e.code, SCENE_FILE_NAMES),
+                position: Some(position),
+                message: format!("{message} ({why})"),
             }],
-        })?;
+        };
+        let raw: SceneFile = match format {
+            SceneFormat::Ron => ron::from_str(text).map_err(|e| {
+                syntax_error(
+                    Position {
+                        line: e.span.start.line,
+                        col: e.span.start.col,
+                    },
+                    ron_message(&e.code, SCENE_FILE_NAMES),
+                )
+            })?,
+            SceneFormat::Json => serde_json::from_str::<JsonSceneFile>(text)
+                .map_err(|e| {
+                    let (position, message) = json_error(text, &e);
+                    syntax_error(position, message)
+                })?
+                .into(),
+        };
         let map = SourceMap::build(text);
         let mut problems = Vec::new();
         let mut report = |path: &str, message: String| {
@@ -308,6 +452,69 @@ impl Scene {
             }),
         }
     }
+}
+
+/// The format of a scene text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SceneFormat {
+    /// RON, the format of the bundled scenes.
+    Ron,
+    /// JSON, as `json.dump` writes it.
+    Json,
+}
+
+impl SceneFormat {
+    /// The format a file's name says: JSON for `.json` (any case), RON
+    /// for anything else.
+    pub fn of_path(path: &Path) -> SceneFormat {
+        match path.extension() {
+            Some(e) if e.eq_ignore_ascii_case("json") => SceneFormat::Json,
+            _ => SceneFormat::Ron,
+        }
+    }
+
+    /// The format a nameless text (standard input) seems to be in: JSON if
+    /// it starts with `{` (a RON scene starts with `(`, a comment or a
+    /// struct name), RON otherwise.
+    pub fn sniff(text: &str) -> SceneFormat {
+        if text.trim_start().starts_with('{') {
+            SceneFormat::Json
+        } else {
+            SceneFormat::Ron
+        }
+    }
+
+    /// The format's name, as messages write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            SceneFormat::Ron => "RON",
+            SceneFormat::Json => "JSON",
+        }
+    }
+}
+
+/// A JSON error's place and message. serde_json appends the place to its
+/// message ("… at line 3 column 7"); the place is taken apart instead, to
+/// be written as `file:line:col:` like every other problem.
+fn json_error(text: &str, e: &serde_json::Error) -> (Position, String) {
+    use serde_json::error::Category;
+    let mut position = Position {
+        line: e.line().max(1),
+        col: e.column().max(1),
+    };
+    // A value of the wrong type is reported at its last character: point
+    // at its first, as for RON and the validation's problems.
+    if e.classify() == Category::Data {
+        position = crate::source_map::value_start(text, position).unwrap_or(position);
+    }
+    let full = e.to_string();
+    let suffix = format!(" at line {} column {}", e.line(), e.column());
+    let message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
+    let kind = match e.classify() {
+        Category::Syntax | Category::Eof => "invalid JSON: ",
+        _ => "",
+    };
+    (position, format!("{kind}{message}"))
 }
 
 /// A scene before validation, whether read from a file or given in code.

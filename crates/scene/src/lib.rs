@@ -46,7 +46,7 @@ mod robot;
 mod source_map;
 
 pub use angles::{angle_difference, wrap};
-pub use file::{InputError, SceneError, SceneProblem, read_input_text, ron_message};
+pub use file::{InputError, SceneError, SceneFormat, SceneProblem, read_input_text, ron_message};
 pub use format::fmt_num;
 pub use kinematics::sin_cos_fast;
 pub use limits::{MAX_COORDINATE, MAX_LINKS, MAX_NAME_CHARS, MAX_SCENE_BYTES};

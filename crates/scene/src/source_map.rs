@@ -1,10 +1,11 @@
-//! Positions of values inside a RON document, for error messages.
+//! Positions of values inside a RON or JSON document, for error messages.
 //!
-//! ron reports line:column for syntax errors only. Validation happens after
+//! ron and serde_json report line:column for syntax errors only. Validation happens after
 //! deserialisation, when positions are gone, so this module re-reads the text
 //! and records where each value starts, keyed by its path: `robot.base`,
 //! `obstacles[2][1]`, `query.start`. `Some(..)` and named structs are
-//! transparent. The scanner is best effort: on text it does not understand it
+//! transparent; a JSON object's quoted keys name its fields as RON's
+//! identifiers do. The scanner is best effort: on text it does not understand it
 //! simply records less, and callers fall back to the enclosing path.
 
 use std::collections::HashMap;
@@ -59,6 +60,9 @@ enum Tok {
     Comma,
     Colon,
     Ident(String),
+    /// A double-quoted string, with its text (escapes left as written):
+    /// a JSON object's key.
+    Str(String),
     Scalar,
 }
 
@@ -129,6 +133,7 @@ fn tokenize(text: &str) -> Vec<(Tok, Position)> {
             out.push((Tok::Scalar, here));
         } else if c == '"' || c == '\'' {
             step(&mut i, &mut line, &mut col);
+            let from = i;
             while i < chars.len() && chars[i] != c {
                 if chars[i] == '\\' {
                     step(&mut i, &mut line, &mut col);
@@ -137,10 +142,18 @@ fn tokenize(text: &str) -> Vec<(Tok, Position)> {
                     step(&mut i, &mut line, &mut col);
                 }
             }
+            let text: String = chars[from..i].iter().collect();
             if i < chars.len() {
                 step(&mut i, &mut line, &mut col);
             }
-            out.push((Tok::Scalar, here));
+            out.push((
+                if c == '"' {
+                    Tok::Str(text)
+                } else {
+                    Tok::Scalar
+                },
+                here,
+            ));
         } else if matches!(c, '(' | '[' | '{') {
             step(&mut i, &mut line, &mut col);
             out.push((Tok::Open(c), here));
@@ -172,6 +185,33 @@ fn tokenize(text: &str) -> Vec<(Tok, Position)> {
         }
     }
     out
+}
+
+/// Where the value that ends at `end` starts (`end` inside its last token):
+/// that token's start, or for a closing bracket its opening one's. For
+/// parsers that report a bad value where they finished reading it
+/// (serde_json).
+pub(crate) fn value_start(text: &str, end: Position) -> Option<Position> {
+    let tokens = tokenize(text);
+    let at = |p: Position| (p.line, p.col);
+    let last = tokens.iter().rposition(|(_, p)| at(*p) <= at(end))?;
+    if tokens[last].0 != Tok::Close {
+        return Some(tokens[last].1);
+    }
+    let mut depth = 0usize;
+    for (tok, pos) in tokens[..=last].iter().rev() {
+        match tok {
+            Tok::Close => depth += 1,
+            Tok::Open(_) => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(*pos);
+                }
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
 /// If `rest` opens a raw string (`r"`, `r#"`, `r##"`, …), its hash count.
@@ -290,7 +330,7 @@ impl Parser<'_> {
                 _ if is_struct || open == '{' => {
                     // `key: value`; for maps the key is any value.
                     let key = match self.peek(0) {
-                        Some(Tok::Ident(k)) => k.clone(),
+                        Some(Tok::Ident(k) | Tok::Str(k)) => k.clone(),
                         _ => format!("{index}"),
                     };
                     let start = self.i;
@@ -349,6 +389,19 @@ mod tests {
             m.find("obstacles[0][7]"),
             Some(Position { line: 4, col: 5 })
         );
+    }
+
+    #[test]
+    fn json_keys_name_fields_as_ron_identifiers_do() {
+        let text = "{\n  \"name\": \"x\",\n  \"obstacles\": [[[1.0, 2.0], [3.0, 4.0]]],\n  \"query\": {\"start\": [1, 1], \"goal\": null}\n}";
+        let m = SourceMap::build(text);
+        assert_eq!(m.find("name"), Some(Position { line: 2, col: 11 }));
+        assert_eq!(
+            m.find("obstacles[0][1]"),
+            Some(Position { line: 3, col: 30 })
+        );
+        assert_eq!(m.find("query.start"), Some(Position { line: 4, col: 22 }));
+        assert_eq!(m.find("query.goal"), Some(Position { line: 4, col: 38 }));
     }
 
     #[test]
