@@ -95,7 +95,7 @@ fn a_plan_serializes_to_the_json_of_the_command_line() {
         .unwrap()
         .plan_query(s.robot(), &s.query().unwrap(), 3)
         .unwrap();
-    let mut lib = serde_json::to_value(&plan).unwrap();
+    let mut lib = serde_json::to_value(plan.json(s.robot())).unwrap();
     // The command line adds what the plan does not know.
     for (key, value) in [
         ("scene", "large-obstacle"),

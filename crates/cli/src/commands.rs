@@ -338,7 +338,7 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         writeln!(
             io.out,
             "{}",
-            plan_json(&scene, &plan, args.seed, entry.name, policy)
+            plan_json(&scene, &robot, &plan, args.seed, entry.name, policy)
         )?;
     } else {
         print_plan(&plan, io)?;
@@ -347,16 +347,18 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
 }
 
 /// The plan as one JSON object (see the README for the fields): the plan's
-/// own serialization ([`Plan`] implements `Serialize`), with the scene's
-/// name, the seed, the planner and the policy, which the plan does not know.
+/// own serialization ([`Plan::json`], angles unwrapped for `robot`), with
+/// the scene's name, the seed, the planner and the policy, which the plan
+/// does not know.
 pub(crate) fn plan_json(
     scene: &Scene,
+    robot: &planner::Robot,
     plan: &Plan,
     seed: u64,
     planner: &str,
     policy: Policy,
 ) -> Value {
-    let mut value = serde_json::to_value(plan).expect("a plan serializes to JSON");
+    let mut value = serde_json::to_value(plan.json(robot)).expect("a plan serializes to JSON");
     value["scene"] = json!(scene.name());
     value["seed"] = json!(seed);
     value["planner"] = json!(planner);

@@ -47,8 +47,8 @@
 //! - [`Problem`], [`Start`], [`Stop`], [`QueryError`]: what to plan, when to
 //!   stop, why a problem is refused.
 //! - [`Plan`], [`Outcome`], [`Stage`], [`Motion`], [`ClassAttempt`],
-//!   [`PlanFailure`]: what a query gave (serializes to the command line's
-//!   JSON with serde; [`INTERPOLATION`]).
+//!   [`PlanFailure`]: what a query gave; [`Plan::json`] ([`PlanJson`]) is
+//!   the command line's JSON, its angles unwrapped ([`INTERPOLATION`]).
 //! - [`StartIk`], [`PreparedQuery`]: the paper's start IK
 //!   ([`Paper::solve_start`], the trial protocol's reachability test) and a
 //!   query made ready for the local planner ([`Paper::prepare`],
@@ -109,7 +109,7 @@ pub use plan::{ClassAttempt, Motion, Outcome, Plan, PlanFailure, Policy, Stage};
 pub use planners::{Planner, PlannerEntry, PlannerOptions, PlannerSpecs};
 pub use problem::{Problem, QueryError, Start, Stop};
 pub use registry::{REGISTRY, UnknownPlanner, parse_planner_name, planner_entry, registry};
-pub use report::INTERPOLATION;
+pub use report::{INTERPOLATION, PlanJson};
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use scene::{
     self, MAX_COORDINATE, MAX_SCENE_BYTES, PointProblem, Position, Query, Robot, RobotError, Scene,

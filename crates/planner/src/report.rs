@@ -1,16 +1,24 @@
 //! A plan as JSON (serde): the fields `hgpp plan --json` prints, so a
-//! library user gets the command line's output. The command adds only what
-//! the plan does not know: the scene's name, the seed, the planner's name
-//! and the policy. Serde stays at this edge: `Plan` itself holds plain
-//! values, and this view borrows them.
+//! library user gets the command line's output ([`Plan::json`]). The command
+//! adds only what the plan does not know: the scene's name, the seed, the
+//! planner's name and the policy. Serde stays at this edge: `Plan` itself
+//! holds plain values, and this view borrows them.
+//!
+//! The configurations are written unwrapped ([`Robot::unwrapped`]): a plan
+//! keeps its angles wrapped and its motions go each free joint the shorter
+//! way round, which plain linear interpolation of wrapped angles (numpy's,
+//! a joint-trajectory controller's) does not; unwrapped, it does exactly.
+//! Which joints are free is the robot's, so the view is built with it.
 
 use serde::Serialize as Derive;
 use serde::ser::{Serialize, Serializer};
 
+use scene::Robot;
+
 use crate::plan::{ClassAttempt, Motion, Plan};
 
-/// How a motion between two configurations is to be interpolated.
-pub const INTERPOLATION: &str = "straight in joint space, each joint the shorter way round";
+/// How a motion between two configurations of the JSON is to be interpolated.
+pub const INTERPOLATION: &str = "linear in joint space: each joint moves at a constant rate from one configuration's angle to the next one's (the angles are unwrapped, not wrapped to (-pi, pi], so this is the certified motion)";
 
 #[derive(Derive)]
 struct PlanView<'p> {
@@ -22,7 +30,7 @@ struct PlanView<'p> {
     base: [f64; 2],
     start: [f64; 2],
     goal: [f64; 2],
-    configurations: &'p [Vec<f64>],
+    configurations: Vec<Vec<f64>>,
     end_effector: Vec<[f64; 2]>,
     path: Vec<[f64; 2]>,
     class_index: Option<usize>,
@@ -91,8 +99,24 @@ impl<'p> AttemptView<'p> {
     }
 }
 
-impl Serialize for Plan {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+/// A plan as `hgpp plan --json` writes it, for the robot that made it
+/// ([`Plan::json`]).
+#[derive(Clone, Copy, Debug)]
+pub struct PlanJson<'p> {
+    plan: &'p Plan,
+    robot: &'p Robot,
+}
+
+impl Plan {
+    /// The plan's JSON view (it implements `Serialize`): its configurations
+    /// unwrapped for `robot`, the arm it was planned for, so that linear
+    /// interpolation of consecutive ones is the certified motion.
+    pub fn json<'p>(&'p self, robot: &'p Robot) -> PlanJson<'p> {
+        PlanJson { plan: self, robot }
+    }
+
+    /// The fields of the JSON, with `configurations` as given.
+    fn view(&self, configurations: Vec<Vec<f64>>) -> PlanView<'_> {
         PlanView {
             solved: self.solved(),
             stage: self.stage().map(|s| s.name()),
@@ -102,7 +126,7 @@ impl Serialize for Plan {
             base: xy(self.base),
             start: xy(self.query.start),
             goal: xy(self.query.goal),
-            configurations: &self.configurations,
+            configurations,
             end_effector: self.end_effector.iter().map(|p| xy(*p)).collect(),
             path: self.path.iter().map(|p| xy(*p)).collect(),
             class_index: self.class_index,
@@ -118,6 +142,13 @@ impl Serialize for Plan {
             joint_variation: &self.joint_variation,
             continuous_valid: self.continuous_valid,
         }
-        .serialize(serializer)
+    }
+}
+
+impl Serialize for PlanJson<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let (plan, robot) = (self.plan, self.robot);
+        plan.view(robot.unwrapped(&plan.configurations))
+            .serialize(serializer)
     }
 }
