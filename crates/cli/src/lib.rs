@@ -19,6 +19,7 @@ use planner::Scene;
 mod assemble;
 mod commands;
 mod input;
+mod verify;
 use commands::{graph, plan};
 
 #[derive(Parser, Debug)]
@@ -88,6 +89,10 @@ enum Command {
     },
     /// Plan the scene's query (or the one given) and report, draw or animate it.
     Plan(PlanArgs),
+    /// Re-check a path, hgpp's or another tool's: every configuration, the
+    /// start and goal, and every motion (certified and sampled). Exit 0 if
+    /// all pass, 1 if a check fails, 2 if the input cannot be used.
+    Verify(verify::VerifyArgs),
     /// Rank the assemblies of a module catalogue for a task: the Pareto
     /// front of (success, cost), written to a folder; resumable, shardable.
     Assemble {
@@ -396,7 +401,10 @@ fn output_clash(command: &Command) -> Option<String> {
                 .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
                 .collect(),
         ),
-        Command::Check { .. } | Command::Assemble { .. } | Command::MergeAssemblies { .. } => {
+        Command::Check { .. }
+        | Command::Verify(_)
+        | Command::Assemble { .. }
+        | Command::MergeAssemblies { .. } => {
             return None;
         }
     };
@@ -434,7 +442,7 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
             scene,
             output,
             config,
-        } => render(&scene, &output, config.as_deref()).map(|()| 0),
+        } => render(&scene, &output, config.as_deref(), io).map(|()| 0),
         Command::Graph {
             scene,
             start,
@@ -460,6 +468,7 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
         )
         .map(|()| 0),
         Command::Plan(args) => plan(&args, io),
+        Command::Verify(args) => verify::verify(&args, io),
         Command::Assemble {
             task,
             catalogue,
@@ -554,7 +563,7 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>) -> Result<()> {
+fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>, io: &mut Io<'_>) -> Result<()> {
     let scene = load(scene_path)?;
     if let Some(c) = config {
         if c.len() != scene.robot().dof() {
@@ -569,7 +578,19 @@ fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>) -> Result<()
             bail!("--config angle {} is not finite", k + 1);
         }
     }
-    let svg = drawing::render_scene(&scene, config);
+    // The configuration is checked as `hgpp verify` checks one: colliding
+    // links are drawn red, and each collision is said.
+    let colliding = match config {
+        Some(c) => {
+            let (links, lines) = verify::configuration_collisions(&scene, scene.robot(), c);
+            for line in &lines {
+                writeln!(io.err, "warning: --config collides: {line}")?;
+            }
+            links
+        }
+        None => Vec::new(),
+    };
+    let svg = drawing::render_scene_marked(&scene, config, &colliding);
     write_file(output, &svg)
 }
 

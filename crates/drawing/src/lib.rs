@@ -22,7 +22,8 @@
 //!
 //! Scenes, graphs and plans
 //! - [`render_scene`], [`render_scene_titled`]: the scene (workspace,
-//!   obstacles, base, query), optionally with the arm in a configuration.
+//!   obstacles, base, query), optionally with the arm in a configuration;
+//!   [`render_scene_marked`] draws its colliding links red.
 //! - [`graph_figure`]: the paper's Fig. 1: free links, the visibility graph
 //!   and, with a query, each homotopy class's shortest path.
 //! - [`plan_figure`], [`plan_html`]: a plan as a Fig. 8-style SVG, and as a
@@ -49,4 +50,4 @@ pub use charts::{
     BarGroup, LinePoint, LineSeries, bar_chart, bar_chart_log, heat_map, line_chart_loglog,
 };
 pub use figures::{cell_map_figure, graph_figure, plan_figure, plan_html};
-pub use svg::{escape as escape_xml, render_scene, render_scene_titled};
+pub use svg::{escape as escape_xml, render_scene, render_scene_marked, render_scene_titled};

@@ -17,6 +17,9 @@ pub mod palette {
     pub const FREE: &str = "#fbfaf7";
     /// Arm links.
     pub const ARM: &str = "#d1495b";
+    /// Links that collide (`hgpp render --config`): a bright red halo,
+    /// apart from the arm's own crimson.
+    pub const COLLIDING: &str = "#ff0000";
     /// Start marker.
     pub const START: &str = "#2e86ab";
     /// Goal marker.
@@ -264,6 +267,36 @@ pub fn render_scene(scene: &Scene, config: Option<&[f64]>) -> String {
 /// [`render_scene`] with `title` under the drawing instead of the scene's
 /// name.
 pub fn render_scene_titled(scene: &Scene, config: Option<&[f64]>, title: &str) -> String {
+    render_scene_titled_marked(scene, config, &[], title)
+}
+
+/// [`render_scene`] with the links `colliding` (numbered from 0, from the
+/// base) of the configuration drawn red over the arm, and a note of them.
+pub fn render_scene_marked(scene: &Scene, config: Option<&[f64]>, colliding: &[usize]) -> String {
+    let title = match (config, colliding) {
+        (Some(_), []) => format!("{} (configuration shown)", scene.name()),
+        (Some(_), links) => format!(
+            "{} (configuration shown; link{} {} collide{}, in red)",
+            scene.name(),
+            if links.len() == 1 { "" } else { "s" },
+            links
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", "),
+            if links.len() == 1 { "s" } else { "" },
+        ),
+        (None, _) => scene.name().to_string(),
+    };
+    render_scene_titled_marked(scene, config, colliding, &title)
+}
+
+fn render_scene_titled_marked(
+    scene: &Scene,
+    config: Option<&[f64]>,
+    colliding: &[usize],
+    title: &str,
+) -> String {
     let mut svg = scene_canvas(scene, 640.0);
     if let Some(q) = scene.query() {
         draw_query(&mut svg, q.start, q.goal);
@@ -272,7 +305,17 @@ pub fn render_scene_titled(scene: &Scene, config: Option<&[f64]>, title: &str) -
         // Wrapped first: the fast sine's range reduction holds for moderate
         // angles only (1e300 rad gave `inf` coordinates).
         let theta: Vec<f64> = theta.iter().map(|&a| planner::scene::wrap(a)).collect();
-        draw_arm(&mut svg, &scene.robot().joint_points(&theta), 1.0);
+        let points = scene.robot().joint_points(&theta);
+        draw_arm(&mut svg, &points, 1.0);
+        for &k in colliding.iter().filter(|&&k| k + 1 < points.len()) {
+            svg.polyline(
+                &points[k..k + 2],
+                &format!(
+                    r#"class="colliding-link" stroke="{}" stroke-width="9" stroke-linecap="round" opacity="0.55""#,
+                    palette::COLLIDING
+                ),
+            );
+        }
     }
     draw_base(&mut svg, scene.robot().base());
     let h = svg.drawing_height_px();

@@ -179,6 +179,32 @@ impl<'a> CollisionChecker<'a> {
         if !self.collides(points) {
             return None;
         }
+        // The collision test and this account of it disagree only where the
+        // thin-link chain test and the per-obstacle one round differently.
+        Some(
+            self.each_collision(points)
+                .first()
+                .copied()
+                .unwrap_or(Collision::Unexplained),
+        )
+    }
+
+    /// Every collision of the arm through `points`, in the order of
+    /// [`Self::explain`]: for each link from the base out, the wall it
+    /// reaches or else the first obstacle it touches, then every pair of
+    /// non-adjacent links that touch (when self-collision is checked). The
+    /// links to mark in a picture. Empty when the arm is free (and, rarely,
+    /// when only the tolerance's edge collides: see [`Collision::Unexplained`]).
+    pub fn explain_all(&self, points: &[Point]) -> Vec<Collision> {
+        if !self.collides(points) {
+            return Vec::new();
+        }
+        self.each_collision(points)
+    }
+
+    /// [`Self::explain_all`] without the collision test first.
+    fn each_collision(&self, points: &[Point]) -> Vec<Collision> {
+        let mut found = Vec::new();
         for (link, w) in points.windows(2).enumerate() {
             let r = if self.thin {
                 0.0
@@ -187,7 +213,8 @@ impl<'a> CollisionChecker<'a> {
             };
             let ends = if self.thin { &w[1..] } else { w };
             if ends.iter().any(|p| self.near_wall(*p, r)) {
-                return Some(Collision::Wall { link });
+                found.push(Collision::Wall { link });
+                continue;
             }
             let segment = Segment::new(w[0], w[1]);
             let hit = self.obstacles.polygons().iter().position(|o| {
@@ -199,8 +226,11 @@ impl<'a> CollisionChecker<'a> {
                 }
             });
             if let Some(obstacle) = hit {
-                return Some(Collision::Obstacle { link, obstacle });
+                found.push(Collision::Obstacle { link, obstacle });
             }
+        }
+        if !self.options.self_collision {
+            return found;
         }
         let n = points.len().saturating_sub(1);
         for i in 0..n {
@@ -213,16 +243,14 @@ impl<'a> CollisionChecker<'a> {
                     geometry::segment_distance(&a, &b) <= self.link_radius(i) + self.link_radius(j)
                 };
                 if touch {
-                    return Some(Collision::Links {
+                    found.push(Collision::Links {
                         first: i,
                         second: j,
                     });
                 }
             }
         }
-        // The collision test and this account of it disagree only where the
-        // thin-link chain test and the per-obstacle one round differently.
-        Some(Collision::Unexplained)
+        found
     }
 
     /// Whether `p` lies within `r` (and EPS) of a workspace wall.

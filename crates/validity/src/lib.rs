@@ -28,6 +28,10 @@
 //! - [`motion_is_free`], [`continuous_valid`], [`mean_joint_variation`]:
 //!   the sampled check of one motion and of a path, and the paper's joint
 //!   variation.
+//! - [`check_path`], [`PathCheck`], [`PathFailure`], [`PathEnds`],
+//!   [`configuration_problem`], [`ConfigurationProblem`], [`certify_linear`],
+//!   [`MAX_ANGLE`]: the independent re-check of a whole path, interpolated
+//!   linearly, whoever planned it (`hgpp verify`).
 
 mod certify;
 mod chain_tree;
@@ -35,6 +39,7 @@ mod collision;
 mod infeasibility;
 mod motion;
 mod validator;
+mod verify;
 
 pub use certify::{MAX_STEPS, MIN_STEP, MotionCertificate, certify_motion};
 pub use collision::{Collision, CollisionChecker, CollisionOptions};
@@ -44,4 +49,8 @@ pub use infeasibility::{
 pub use motion::{continuous_valid, mean_joint_variation, motion_is_free};
 pub use validator::{
     Certificate, MotionCheck, MotionValidator, Sampled, SweptRegion, swept_vertex,
+};
+pub use verify::{
+    ConfigurationProblem, MAX_ANGLE, PathCheck, PathEnds, PathFailure, certify_linear, check_path,
+    configuration_problem,
 };
