@@ -18,6 +18,8 @@ use planner::Scene;
 
 mod assemble;
 mod commands;
+mod input;
+mod verify;
 use commands::{graph, plan};
 
 #[derive(Parser, Debug)]
@@ -35,13 +37,15 @@ struct Cli {
 enum Command {
     /// Validate scene files and print a summary of each.
     Check {
-        /// Scene files (RON).
+        /// Scene files: RON, or JSON if the name ends in .json; `-` reads
+        /// standard input (JSON if it starts with `{`).
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
     },
     /// Draw a scene as SVG, optionally with the arm in a configuration.
     Render {
-        /// Scene file (RON).
+        /// Scene file: RON, or JSON if the name ends in .json; `-` reads
+        /// standard input (JSON if it starts with `{`).
         scene: PathBuf,
         /// Output SVG file.
         #[arg(short, long)]
@@ -53,7 +57,8 @@ enum Command {
     /// Draw the global planner's Fig. 1 (free links, visibility graph, class
     /// paths) or print it as JSON.
     Graph {
-        /// Scene file (RON).
+        /// Scene file: RON, or JSON if the name ends in .json; `-` reads
+        /// standard input (JSON if it starts with `{`).
         scene: PathBuf,
         /// Start point `x,y` (default: the scene's query).
         #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
@@ -84,6 +89,10 @@ enum Command {
     },
     /// Plan the scene's query (or the one given) and report, draw or animate it.
     Plan(PlanArgs),
+    /// Re-check a path, hgpp's or another tool's: every configuration, the
+    /// start and goal, and every motion (certified and sampled). Exit 0 if
+    /// all pass, 1 if a check fails, 2 if the input cannot be used.
+    Verify(verify::VerifyArgs),
     /// Rank the assemblies of a module catalogue for a task: the Pareto
     /// front of (success, cost), written to a folder; resumable, shardable.
     Assemble {
@@ -126,7 +135,8 @@ enum Command {
 /// Arguments of `hgpp plan`.
 #[derive(clap::Args, Debug)]
 pub(crate) struct PlanArgs {
-    /// Scene file (RON).
+    /// Scene file: RON, or JSON if the name ends in .json; `-` reads
+    /// standard input (JSON if it starts with `{`).
     pub(crate) scene: PathBuf,
     /// Robot base `x,y` (default: the scene's).
     #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
@@ -391,7 +401,10 @@ fn output_clash(command: &Command) -> Option<String> {
                 .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
                 .collect(),
         ),
-        Command::Check { .. } | Command::Assemble { .. } | Command::MergeAssemblies { .. } => {
+        Command::Check { .. }
+        | Command::Verify(_)
+        | Command::Assemble { .. }
+        | Command::MergeAssemblies { .. } => {
             return None;
         }
     };
@@ -429,7 +442,7 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
             scene,
             output,
             config,
-        } => render(&scene, &output, config.as_deref()).map(|()| 0),
+        } => render(&scene, &output, config.as_deref(), io).map(|()| 0),
         Command::Graph {
             scene,
             start,
@@ -455,6 +468,7 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
         )
         .map(|()| 0),
         Command::Plan(args) => plan(&args, io),
+        Command::Verify(args) => verify::verify(&args, io),
         Command::Assemble {
             task,
             catalogue,
@@ -478,13 +492,13 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
 }
 
 pub(crate) fn load(path: &Path) -> Result<Scene> {
-    Scene::load(path).with_context(|| format!("invalid scene {}", path.display()))
+    input::load_scene(path).with_context(|| format!("invalid scene {}", path.display()))
 }
 
 fn check(paths: &[PathBuf], io: &mut Io<'_>) -> Result<()> {
     let mut failed = 0usize;
     for path in paths {
-        match Scene::load(path) {
+        match input::load_scene(path) {
             Ok(scene) => print_summary(path, &scene, io.out)?,
             Err(e) => {
                 writeln!(io.err, "{e}")?;
@@ -549,7 +563,7 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>) -> Result<()> {
+fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>, io: &mut Io<'_>) -> Result<()> {
     let scene = load(scene_path)?;
     if let Some(c) = config {
         if c.len() != scene.robot().dof() {
@@ -564,7 +578,19 @@ fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>) -> Result<()
             bail!("--config angle {} is not finite", k + 1);
         }
     }
-    let svg = drawing::render_scene(&scene, config);
+    // The configuration is checked as `hgpp verify` checks one: colliding
+    // links are drawn red, and each collision is said.
+    let colliding = match config {
+        Some(c) => {
+            let (links, lines) = verify::configuration_collisions(&scene, scene.robot(), c);
+            for line in &lines {
+                writeln!(io.err, "warning: --config collides: {line}")?;
+            }
+            links
+        }
+        None => Vec::new(),
+    };
+    let svg = drawing::render_scene_marked(&scene, config, &colliding);
     write_file(output, &svg)
 }
 
