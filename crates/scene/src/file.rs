@@ -200,6 +200,34 @@ struct RobotFile {
     joint_limits: Option<Vec<f64>>,
     #[serde(default)]
     self_collision: bool,
+    #[serde(default)]
+    max_joint_velocity: JointRates,
+    #[serde(default)]
+    max_joint_acceleration: JointRates,
+}
+
+/// A speed or acceleration limit: one number for every joint, or a list
+/// of one per joint (absent: an empty list, the default).
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum JointRates {
+    Every(f64),
+    PerJoint(Vec<f64>),
+}
+
+impl Default for JointRates {
+    fn default() -> Self {
+        JointRates::PerJoint(Vec::new())
+    }
+}
+
+impl JointRates {
+    fn into_vec(self) -> Vec<f64> {
+        match self {
+            JointRates::Every(v) => vec![v],
+            JointRates::PerJoint(v) => v,
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -357,6 +385,8 @@ impl SceneFile {
                 .thickness(self.robot.thickness.unwrap_or_default())
                 .joint_limits(self.robot.joint_limits.unwrap_or_default())
                 .self_collision(self.robot.self_collision)
+                .max_joint_velocity(self.robot.max_joint_velocity.into_vec())
+                .max_joint_acceleration(self.robot.max_joint_acceleration.into_vec())
                 .build(),
             start_config: self.query.as_ref().and_then(|q| {
                 let given = (!q.start.0.is_nan()).then(|| pt(q.start));

@@ -18,7 +18,10 @@
 //!   end-effector query, why a point is not free.
 //! - [`Robot`], [`RobotBuilder`], [`RobotError`], [`RobotProblem`],
 //!   [`MAX_LINKS`]: the arm, checked when built; its kinematics
-//!   ([`Robot::joint_points`], [`Robot::end_effector`], [`Robot::joint_step`]).
+//!   ([`Robot::joint_points`], [`Robot::end_effector`], [`Robot::joint_step`]);
+//!   its speed and acceleration limits ([`Robot::max_velocity`],
+//!   [`Robot::max_acceleration`], [`DEFAULT_MAX_JOINT_VELOCITY`],
+//!   [`DEFAULT_MAX_JOINT_ACCELERATION`]) for trajectories.
 //! - [`angle_difference`], [`wrap`], [`sin_cos_fast`]: angles on the circle
 //!   and the one sine/cosine of the forward kinematics.
 //! - [`SceneError`], [`SceneProblem`], [`Position`], [`SourceMap`],
@@ -51,5 +54,8 @@ pub use format::fmt_num;
 pub use kinematics::sin_cos_fast;
 pub use limits::{MAX_COORDINATE, MAX_LINKS, MAX_NAME_CHARS, MAX_SCENE_BYTES};
 pub use model::{PointProblem, Query, Scene};
-pub use robot::{Robot, RobotBuilder, RobotError, RobotProblem};
+pub use robot::{
+    DEFAULT_MAX_JOINT_ACCELERATION, DEFAULT_MAX_JOINT_VELOCITY, Robot, RobotBuilder, RobotError,
+    RobotProblem,
+};
 pub use source_map::{Position, SourceMap};

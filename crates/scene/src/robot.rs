@@ -21,7 +21,17 @@ pub struct Robot {
     pub(crate) thickness: Vec<f64>,
     pub(crate) joint_limits: Vec<f64>,
     pub(crate) self_collision: bool,
+    /// Speed limits of the joints (rad/s): empty (the default), one for
+    /// every joint, or one per joint. Only trajectories read them.
+    pub(crate) max_joint_velocity: Vec<f64>,
+    /// Acceleration limits of the joints (rad/s²), given as the speeds are.
+    pub(crate) max_joint_acceleration: Vec<f64>,
 }
+
+/// A joint's speed limit when the scene gives none, in rad/s.
+pub const DEFAULT_MAX_JOINT_VELOCITY: f64 = 1.0;
+/// A joint's acceleration limit when the scene gives none, in rad/s².
+pub const DEFAULT_MAX_JOINT_ACCELERATION: f64 = 2.0;
 
 /// The optional parameters of a [`Robot`] before it is checked:
 /// `Robot::builder(base, links).thickness(..).joint_limits(..).build()`.
@@ -49,6 +59,20 @@ impl RobotBuilder {
     /// Whether non-adjacent links must not touch each other.
     pub fn self_collision(mut self, on: bool) -> Self {
         self.robot.self_collision = on;
+        self
+    }
+
+    /// Joint speed limits in rad/s for trajectories: one value for every
+    /// joint, or one per joint (empty: [`DEFAULT_MAX_JOINT_VELOCITY`]).
+    pub fn max_joint_velocity(mut self, limits: Vec<f64>) -> Self {
+        self.robot.max_joint_velocity = limits;
+        self
+    }
+
+    /// Joint acceleration limits in rad/s², as [`Self::max_joint_velocity`]
+    /// (empty: [`DEFAULT_MAX_JOINT_ACCELERATION`]).
+    pub fn max_joint_acceleration(mut self, limits: Vec<f64>) -> Self {
+        self.robot.max_joint_acceleration = limits;
         self
     }
 
@@ -125,6 +149,29 @@ pub enum RobotProblem {
         /// Its limit.
         limit: f64,
     },
+    /// A speed or acceleration limit that is not positive and finite.
+    #[error("{}: {field} must be positive and finite, found {}", joint.map_or("every joint".to_string(), |j| format!("joint {j}")), fmt_num(*value))]
+    BadRate {
+        /// `max_joint_velocity` or `max_joint_acceleration`.
+        field: &'static str,
+        /// The joint, when the list gives one per joint.
+        joint: Option<usize>,
+        /// The value given.
+        value: f64,
+    },
+    /// A list of speed or acceleration limits with neither one value nor
+    /// one per joint.
+    #[error(
+        "the robot has {joints} joints but {values} values in {field}: give one number, or one per joint"
+    )]
+    WrongRateCount {
+        /// `max_joint_velocity` or `max_joint_acceleration`.
+        field: &'static str,
+        /// The number of joints.
+        joints: usize,
+        /// The number of values given.
+        values: usize,
+    },
 }
 
 impl RobotProblem {
@@ -140,6 +187,14 @@ impl RobotProblem {
                 format!("robot.thickness[{link}]")
             }
             RobotProblem::BadLimit { joint, .. } => format!("robot.joint_limits[{joint}]"),
+            RobotProblem::BadRate {
+                field,
+                joint: Some(j),
+                ..
+            } => format!("robot.{field}[{j}]"),
+            RobotProblem::BadRate { field, .. } | RobotProblem::WrongRateCount { field, .. } => {
+                format!("robot.{field}")
+            }
         }
     }
 }
@@ -170,6 +225,8 @@ impl Robot {
                 thickness: Vec::new(),
                 joint_limits: Vec::new(),
                 self_collision: false,
+                max_joint_velocity: Vec::new(),
+                max_joint_acceleration: Vec::new(),
             },
         }
     }
@@ -213,6 +270,8 @@ impl Robot {
             thickness: self.thickness.iter().take(m).copied().collect(),
             joint_limits: self.joint_limits.iter().take(m).copied().collect(),
             self_collision: self.self_collision,
+            max_joint_velocity: take_rates(&self.max_joint_velocity, m),
+            max_joint_acceleration: take_rates(&self.max_joint_acceleration, m),
         }
     }
 
@@ -244,6 +303,20 @@ impl Robot {
             Some(&l) if l < std::f64::consts::PI => l,
             _ => f64::INFINITY,
         }
+    }
+
+    /// The speed limit of joint `k` in rad/s, positive and finite.
+    pub fn max_velocity(&self, k: usize) -> f64 {
+        rate(&self.max_joint_velocity, k, DEFAULT_MAX_JOINT_VELOCITY)
+    }
+
+    /// The acceleration limit of joint `k` in rad/s², positive and finite.
+    pub fn max_acceleration(&self, k: usize) -> f64 {
+        rate(
+            &self.max_joint_acceleration,
+            k,
+            DEFAULT_MAX_JOINT_ACCELERATION,
+        )
     }
 
     /// Whether any joint has a limit.
@@ -285,6 +358,27 @@ impl Robot {
                 });
             }
         }
+        for (field, values) in [
+            ("max_joint_velocity", &self.max_joint_velocity),
+            ("max_joint_acceleration", &self.max_joint_acceleration),
+        ] {
+            if values.len() > 1 && values.len() != n {
+                out.push(RobotProblem::WrongRateCount {
+                    field,
+                    joints: n,
+                    values: values.len(),
+                });
+            }
+            for (joint, &value) in values.iter().enumerate().take(MAX_LINKS) {
+                if !(value.is_finite() && value > 0.0) {
+                    out.push(RobotProblem::BadRate {
+                        field,
+                        joint: (values.len() > 1).then_some(joint),
+                        value,
+                    });
+                }
+            }
+        }
         for (link, &width) in self.thickness.iter().enumerate().take(MAX_LINKS) {
             if !(width.is_finite() && width >= 0.0) {
                 out.push(RobotProblem::BadWidth { link, width });
@@ -298,6 +392,24 @@ impl Robot {
             }
         }
         out
+    }
+}
+
+/// The rates of the first `m` joints: a single value holds for all.
+fn take_rates(rates: &[f64], m: usize) -> Vec<f64> {
+    if rates.len() == 1 {
+        rates.to_vec()
+    } else {
+        rates.iter().take(m).copied().collect()
+    }
+}
+
+/// Joint `k`'s rate from a list of none (`default`), one or one per joint.
+fn rate(rates: &[f64], k: usize, default: f64) -> f64 {
+    match rates {
+        [] => default,
+        [one] => *one,
+        many => many[k],
     }
 }
 
@@ -335,5 +447,40 @@ mod tests {
         assert!(r.joint_limit(0).is_infinite());
         assert_eq!(r.joint_limit(1), 1.0);
         assert!(r.has_joint_limits());
+    }
+
+    #[test]
+    fn speed_and_acceleration_limits_take_one_value_or_one_per_joint() {
+        let base = Point::new(0.0, 0.0);
+        let r = Robot::builder(base, vec![1.0, 1.0, 1.0])
+            .max_joint_velocity(vec![0.5])
+            .max_joint_acceleration(vec![1.0, 2.0, 3.0])
+            .build()
+            .unwrap();
+        assert_eq!([r.max_velocity(0), r.max_velocity(2)], [0.5, 0.5]);
+        assert_eq!(r.max_acceleration(1), 2.0);
+        let plain = Robot::new(base, vec![1.0]).unwrap();
+        assert_eq!(plain.max_velocity(0), DEFAULT_MAX_JOINT_VELOCITY);
+        assert_eq!(plain.max_acceleration(0), DEFAULT_MAX_JOINT_ACCELERATION);
+        let e = Robot::builder(base, vec![1.0, 1.0, 1.0])
+            .max_joint_velocity(vec![0.0])
+            .max_joint_acceleration(vec![1.0, f64::INFINITY])
+            .build()
+            .unwrap_err();
+        let fields: Vec<String> = e.problems.iter().map(RobotProblem::field).collect();
+        assert_eq!(
+            fields,
+            [
+                "robot.max_joint_velocity",
+                "robot.max_joint_acceleration",
+                "robot.max_joint_acceleration[1]"
+            ],
+            "{e}"
+        );
+        assert!(
+            e.to_string()
+                .contains("every joint: max_joint_velocity must be positive and finite, found 0"),
+            "{e}"
+        );
     }
 }
