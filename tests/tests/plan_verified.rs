@@ -304,7 +304,7 @@ fn svg_and_html_outputs_are_written() {
     assert_eq!(out.status, 0, "{}", out.stderr);
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     let page = std::fs::read_to_string(&html).unwrap();
-    assert!(page.contains("<input id=\"slider\"") && page.contains("const frames"));
+    assert!(page.contains("<input id=\"slider\"") && page.contains("const configurations"));
 }
 
 #[test]

@@ -275,8 +275,8 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         .robot()
         .on_base(args.base.unwrap_or(scene.robot().base()));
     let policy = match args.policy {
-        PolicyArg::All => Policy::AllClasses,
-        PolicyArg::Shortest => Policy::ShortestOnly,
+        None | Some(PolicyArg::All) => Policy::AllClasses,
+        Some(PolicyArg::Shortest) => Policy::ShortestOnly,
     };
     let entry = args.planner;
     let mutation = match args.mutation {
@@ -332,15 +332,20 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         )?;
     }
     if let Some(path) = &args.html {
-        write_file(path, &drawing::plan_html(&scene, &robot, &plan))?;
+        let speed = args.speed.unwrap_or(drawing::DEFAULT_ANIMATION_SPEED);
+        write_file(
+            path,
+            &drawing::plan_html_at_speed(&scene, &robot, &plan, speed),
+        )?;
     }
+    crate::trajectory::write(args, &robot, &plan, io)?;
     if args.json {
         writeln!(
             io.out,
             "{}",
             plan_json(&scene, &plan, args.seed, entry.name, policy)
         )?;
-    } else {
+    } else if !crate::trajectory::to_stdout(args) {
         print_plan(&plan, io)?;
     }
     Ok(if plan.solved() { 0 } else { EXIT_NOT_SOLVED })

@@ -18,6 +18,7 @@ use planner::Scene;
 
 mod assemble;
 mod commands;
+mod trajectory;
 use commands::{graph, plan};
 
 #[derive(Parser, Debug)]
@@ -160,15 +161,32 @@ pub(crate) struct PlanArgs {
     /// iterations (default: no cap, the search runs until the time limit).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000_000))]
     pub(crate) iterations: Option<u32>,
-    /// Which homotopy classes to try (the paper's planner).
-    #[arg(long, value_enum, default_value_t = PolicyArg::All)]
-    pub(crate) policy: PolicyArg,
+    /// Which homotopy classes to try (default: all); only the paper's
+    /// planner reads it, so it is an error with another.
+    #[arg(long, value_enum)]
+    pub(crate) policy: Option<PolicyArg>,
     /// Draw the plan (Fig. 8 style) into this SVG file.
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
-    /// Write a self-contained page animating the plan.
+    /// Write a self-contained page that plays the certified motion.
     #[arg(long)]
     pub(crate) html: Option<PathBuf>,
+    /// The animation's joint speed in rad/s: the fastest joint of each
+    /// motion turns at it (default 1).
+    #[arg(long, requires = "html", value_parser = trajectory::parse_speed, allow_hyphen_values = true)]
+    pub(crate) speed: Option<f64>,
+    /// Write the plan as a trajectory sampled every DT seconds, under the
+    /// scene robot's joint speed and acceleration limits (to stdout unless
+    /// --trajectory-out gives a file).
+    #[arg(long, value_name = "DT", value_parser = trajectory::parse_period, allow_hyphen_values = true)]
+    pub(crate) trajectory: Option<f64>,
+    /// The trajectory's format: csv (time, positions, velocities,
+    /// accelerations) or ros-json (a trajectory_msgs/JointTrajectory).
+    #[arg(long, value_enum, requires = "trajectory", default_value_t = trajectory::TrajectoryFormat::Csv)]
+    pub(crate) trajectory_format: trajectory::TrajectoryFormat,
+    /// Write the trajectory to this file instead of stdout.
+    #[arg(long, value_name = "FILE", requires = "trajectory")]
+    pub(crate) trajectory_out: Option<PathBuf>,
     /// Print exactly one JSON object with the plan.
     #[arg(long)]
     pub(crate) json: bool,
@@ -321,7 +339,11 @@ where
         }
     };
     let mut ctx = Io { out, err, started };
-    if let Some(clash) = output_clash(&cli.command) {
+    let plan_problem = match &cli.command {
+        Command::Plan(args) => trajectory::usage_problem(args),
+        _ => None,
+    };
+    if let Some(clash) = output_clash(&cli.command).or(plan_problem) {
         let _ = writeln!(ctx.err, "error: {clash}");
         return 2;
     }
@@ -386,10 +408,14 @@ fn output_clash(command: &Command) -> Option<String> {
         ),
         Command::Plan(args) => (
             &args.scene,
-            [("--svg", &args.svg), ("--html", &args.html)]
-                .into_iter()
-                .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
-                .collect(),
+            [
+                ("--svg", &args.svg),
+                ("--html", &args.html),
+                ("--trajectory-out", &args.trajectory_out),
+            ]
+            .into_iter()
+            .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
+            .collect(),
         ),
         Command::Check { .. } | Command::Assemble { .. } | Command::MergeAssemblies { .. } => {
             return None;

@@ -1,8 +1,6 @@
 //! The product's pictures: the paper's Fig. 1 (free links, visibility graph,
 //! class paths), Fig. 8-style planned motions, and an animated HTML page.
 
-use std::fmt::Write as _;
-
 use geometry::Point;
 use planner::{CellMap, ClassSearch, GlobalPlanner, Plan, Robot, Scene, Stage};
 
@@ -240,8 +238,41 @@ fn draw_trace(s: &mut Svg, robot: &Robot, plan: &Plan, width: f64, opacity: f64)
     }
 }
 
-/// A self-contained HTML page animating the plan, with play, pause and a slider.
+/// The joint speed at which [`plan_html`] plays a plan, in rad/s.
+pub const DEFAULT_ANIMATION_SPEED: f64 = 1.0;
+
+/// A self-contained HTML page animating the plan, with play, pause and a
+/// slider, at [`DEFAULT_ANIMATION_SPEED`] (see [`plan_html_at_speed`]).
 pub fn plan_html(scene: &Scene, robot: &Robot, plan: &Plan) -> String {
+    plan_html_at_speed(scene, robot, plan, DEFAULT_ANIMATION_SPEED)
+}
+
+/// When a plan played at `speed` rad/s reaches each configuration, in
+/// seconds from the start: each motion takes as long as its largest joint
+/// step needs at that speed (the certified motion moves every joint at a
+/// constant rate, so the fastest joint turns at `speed`).
+pub fn animation_times(robot: &Robot, configurations: &[Vec<f64>], speed: f64) -> Vec<f64> {
+    let mut t = 0.0;
+    let mut out = Vec::with_capacity(configurations.len());
+    for (k, q) in configurations.iter().enumerate() {
+        if k > 0 {
+            let step = robot
+                .joint_steps(&configurations[k - 1], q)
+                .iter()
+                .fold(0.0, |m: f64, d| m.max(d.abs()));
+            t += step / speed;
+        }
+        out.push(t);
+    }
+    out
+}
+
+/// A self-contained HTML page that plays the plan's certified motion
+/// smoothly: the arm interpolated linearly in the unwrapped joint angles
+/// (exactly the certified motion), its fastest joint turning at `speed`
+/// rad/s (positive and finite), with play, pause and a slider over time.
+pub fn plan_html_at_speed(scene: &Scene, robot: &Robot, plan: &Plan, speed: f64) -> String {
+    assert!(speed.is_finite() && speed > 0.0, "speed must be positive");
     let mut s = scene_canvas(scene, 700.0);
     if !plan.path.is_empty() {
         s.polyline(
@@ -256,24 +287,26 @@ pub fn plan_html(scene: &Scene, robot: &Robot, plan: &Plan) -> String {
         r#"<polyline id="arm" points="" fill="none" stroke="{}" stroke-width="4" stroke-linejoin="round" stroke-linecap="round"/>"#,
         palette::ARM
     ));
-    let mut frames = String::from("[");
-    for (i, c) in plan.configurations.iter().enumerate() {
-        if i > 0 {
-            frames.push(',');
-        }
-        frames.push('"');
-        for (k, p) in robot.joint_points(c).iter().enumerate() {
-            let (x, y) = s.to_px(*p);
-            if k > 0 {
-                frames.push(' ');
-            }
-            let _ = write!(frames, "{x:.2},{y:.2}");
-        }
-        frames.push('"');
-    }
-    frames.push(']');
+    let configurations = robot.unwrapped(&plan.configurations);
+    let times = animation_times(robot, &configurations, speed);
+    let list = |xs: &[f64]| {
+        let items: Vec<String> = xs.iter().map(|x| format!("{x}")).collect();
+        format!("[{}]", items.join(","))
+    };
+    let configs_js = format!(
+        "[{}]",
+        configurations
+            .iter()
+            .map(|q| list(q))
+            .collect::<Vec<_>>()
+            .join(",")
+    );
+    // World to pixels: x' = x0 + x·scale, y' = y0 − y·scale.
+    let (x0, y0) = s.to_px(Point::new(0.0, 0.0));
+    let scale = s.to_px(Point::new(1.0, 0.0)).0 - x0;
+    let base = robot.base();
     let title = svg::escape(&format!("hgpp: {}", scene.name()));
-    let n = plan.configurations.len();
+    let n = configurations.len();
     let svg_doc = s.finish();
     format!(
         r#"<!DOCTYPE html>
@@ -283,27 +316,65 @@ pub fn plan_html(scene: &Scene, robot: &Robot, plan: &Plan) -> String {
 </head><body>
 <h2>{title}</h2>
 <div id="controls"><button id="play">Pause</button>
-<input id="slider" type="range" min="0" max="{max}" value="0">
-<span id="label">configuration 0 / {max}</span></div>
+<input id="slider" type="range" min="0" max="1000" value="0">
+<span id="label">configuration 1 / {n}</span></div>
 {svg_doc}
 <script>
-const frames = {frames};
+// The certified motion: straight lines between the unwrapped configurations,
+// reached at these times (the fastest joint at {speed} rad/s).
+const configurations = {configs_js};
+const times = {times_js};
+const links = {links_js};
+const base = [{bx}, {by}], px = [{x0}, {y0}, {scale}];
+const total = times[times.length - 1] || 0;
 const arm = document.getElementById('arm');
 const slider = document.getElementById('slider');
 const label = document.getElementById('label');
 const button = document.getElementById('play');
-let i = 0, playing = frames.length > 1;
-function show(k) {{ i = k; arm.setAttribute('points', frames[k] || ''); slider.value = k;
-  label.textContent = 'configuration ' + k + ' / ' + (frames.length - 1); }}
-slider.addEventListener('input', e => {{ playing = false; button.textContent = 'Play'; show(+e.target.value); }});
+let t = 0, playing = total > 0, last = null;
+function pose(t) {{
+  let k = 0;
+  while (k + 1 < times.length - 1 && times[k + 1] <= t) k++;
+  if (times.length < 2) return [0, configurations[0] || []];
+  const span = times[k + 1] - times[k];
+  const u = span > 0 ? Math.min(1, Math.max(0, (t - times[k]) / span)) : 1;
+  const a = configurations[k], b = configurations[k + 1];
+  return [u >= 1 ? k + 1 : k, a.map((x, j) => x + u * (b[j] - x))];
+}}
+function show(time) {{
+  t = Math.min(Math.max(time, 0), total);
+  const [k, q] = pose(t);
+  let x = base[0], y = base[1], phi = 0;
+  const pts = [(px[0] + x * px[2]).toFixed(2) + ',' + (px[1] - y * px[2]).toFixed(2)];
+  q.forEach((theta, j) => {{ phi += theta; x += links[j] * Math.cos(phi); y += links[j] * Math.sin(phi);
+    pts.push((px[0] + x * px[2]).toFixed(2) + ',' + (px[1] - y * px[2]).toFixed(2)); }});
+  arm.setAttribute('points', pts.join(' '));
+  slider.value = total > 0 ? Math.round(1000 * t / total) : 0;
+  label.textContent = 'configuration ' + (k + 1) + ' / ' + configurations.length + ' · ' + t.toFixed(2) + ' / ' + total.toFixed(2) + ' s';
+}}
+function frame(now) {{
+  if (playing) {{
+    if (last !== null) show(t + (now - last) / 1000);
+    last = now;
+    if (t >= total) {{ playing = false; button.textContent = 'Play'; }}
+  }} else last = null;
+  requestAnimationFrame(frame);
+}}
+slider.addEventListener('input', e => {{ playing = false; button.textContent = 'Play'; show(total * e.target.value / 1000); }});
 button.addEventListener('click', () => {{ playing = !playing; button.textContent = playing ? 'Pause' : 'Play';
-  if (playing && i >= frames.length - 1) show(0); }});
-setInterval(() => {{ if (playing) {{ if (i < frames.length - 1) show(i + 1); else {{ playing = false; button.textContent = 'Play'; }} }} }}, 120);
-show(0);
+  if (playing && t >= total) show(0); }});
+// `page.html#t=2.5` opens paused at 2.5 s.
+const at = /^#t=([0-9.]+)$/.exec(location.hash);
+if (at) {{ playing = false; button.textContent = 'Play'; }}
+show(at ? +at[1] : 0);
+requestAnimationFrame(frame);
 </script>
 </body></html>
 "#,
-        max = n.saturating_sub(1),
+        times_js = list(&times),
+        links_js = list(robot.links()),
+        bx = base.x,
+        by = base.y,
     )
 }
 

@@ -25,8 +25,10 @@
 //!   obstacles, base, query), optionally with the arm in a configuration.
 //! - [`graph_figure`]: the paper's Fig. 1: free links, the visibility graph
 //!   and, with a query, each homotopy class's shortest path.
-//! - [`plan_figure`], [`plan_html`]: a plan as a Fig. 8-style SVG, and as a
-//!   self-contained HTML page animating it.
+//! - [`plan_figure`], [`plan_html`], [`plan_html_at_speed`]: a plan as a
+//!   Fig. 8-style SVG, and as a self-contained HTML page that plays its
+//!   certified motion smoothly ([`animation_times`], at
+//!   [`DEFAULT_ANIMATION_SPEED`] or a given joint speed).
 //! - [`cell_map_figure`]: an infeasibility proof's cells on the torus of the
 //!   first two joints.
 //!
@@ -48,5 +50,8 @@ mod svg;
 pub use charts::{
     BarGroup, LinePoint, LineSeries, bar_chart, bar_chart_log, heat_map, line_chart_loglog,
 };
-pub use figures::{cell_map_figure, graph_figure, plan_figure, plan_html};
+pub use figures::{
+    DEFAULT_ANIMATION_SPEED, animation_times, cell_map_figure, graph_figure, plan_figure,
+    plan_html, plan_html_at_speed,
+};
 pub use svg::{escape as escape_xml, render_scene, render_scene_titled};

@@ -349,5 +349,6 @@ fn lerp(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
 
 /// `(b - a)` times `f`: a rate of the path parameter as joint rates.
 fn scaled(a: &[f64], b: &[f64], f: f64) -> Vec<f64> {
-    a.iter().zip(b).map(|(x, y)| f * (y - x)).collect()
+    // (+ 0.0 turns −0.0 into 0.0: a joint at rest reads 0, not -0.)
+    a.iter().zip(b).map(|(x, y)| f * (y - x) + 0.0).collect()
 }
