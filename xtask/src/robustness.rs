@@ -191,7 +191,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
             scene: &scene,
             args,
             threads,
-            config: &config,
+            planner_config: planner_config_json(args, &options),
             wall,
         };
         write_outputs(&out, &run, &planners, &records, &summaries)?;
@@ -324,33 +324,57 @@ fn print_table(scene: &Scene, summaries: &[Summary], wall: f64) {
     print_rows(summaries);
     if let Some((short, all, t)) = paper_figures(scene.name()) {
         println!(
-            "  {:<12} {:>10} {:>10} {:>10} {:>8.1}ms {:>10}   (Java, 2.6 GHz Core i5; shortest {short}/1000)",
+            "  {:<w$} {:>10} {:>10} {:>10} {:>8.1}ms {:>10}   (Java, 2.6 GHz Core i5; shortest {short}/1000)",
             "the paper",
             format!("{all}/1000"),
             "-",
             "-",
             t * 1e3,
-            "-"
+            "-",
+            w = name_width(summaries)
         );
     }
     println!("  wall time {wall:.1} s");
 }
 
+/// A planner's name in the table (the paper's two policies as
+/// `paper-shortest` and `paper-all`).
+fn table_name(s: &Summary) -> String {
+    match s.planner.as_str() {
+        "shortest" | "all" => format!("paper-{}", s.planner),
+        other => other.to_string(),
+    }
+}
+
+/// The width of the table's first column: its longest name, at least 12.
+fn name_width(summaries: &[Summary]) -> usize {
+    summaries
+        .iter()
+        .map(|s| table_name(s).chars().count())
+        .chain([12, "the paper".len()])
+        .max()
+        .unwrap_or(12)
+}
+
 /// The header and one row per planner: solved, certified, times, failures.
 pub fn print_rows(summaries: &[Summary]) {
-    println!(
-        "  {:<12} {:>10} {:>10} {:>10} {:>10} {:>10}   failures",
+    for line in table_lines(summaries) {
+        println!("{line}");
+    }
+}
+
+/// The lines [`print_rows`] prints, every column in line.
+fn table_lines(summaries: &[Summary]) -> Vec<String> {
+    let w = name_width(summaries);
+    let mut lines = vec![format!(
+        "  {:<w$} {:>10} {:>10} {:>10} {:>10} {:>10}   failures",
         "planner", "solved", "certified", "median", "mean", "p95"
-    );
+    )];
     for s in summaries {
         let failures: Vec<String> = s.failures.iter().map(|(k, v)| format!("{k} {v}")).collect();
-        let name = match s.planner.as_str() {
-            "shortest" | "all" => format!("paper-{}", s.planner),
-            other => other.to_string(),
-        };
-        println!(
-            "  {:<12} {:>10} {:>10} {:>8.2}ms {:>8.2}ms {:>8.2}ms   {}",
-            name,
+        lines.push(format!(
+            "  {:<w$} {:>10} {:>10} {:>8.2}ms {:>8.2}ms {:>8.2}ms   {}",
+            table_name(s),
             format!("{}/{}", s.solved, s.trials),
             format!("{}/{}", s.certified, s.solved),
             s.median_time_s * 1e3,
@@ -361,8 +385,9 @@ pub fn print_rows(summaries: &[Summary]) {
             } else {
                 failures.join(", ")
             }
-        );
+        ));
     }
+    lines
 }
 
 /// What one scene's run was: for the files that describe it.
@@ -371,8 +396,38 @@ struct RunInfo<'a> {
     scene: &'a Scene,
     args: &'a RobustnessArgs,
     threads: usize,
-    config: &'a PaperConfig,
+    /// How the planners were configured, as plain JSON.
+    planner_config: Value,
     wall: f64,
+}
+
+/// The planners' configuration as plain JSON: what each planner was run
+/// with, from the options every one of them was made from.
+fn planner_config_json(args: &RobustnessArgs, options: &PlannerOptions) -> Value {
+    let planners: Vec<Value> = args
+        .planners
+        .iter()
+        .map(|entry| {
+            let paper = entry.name == "paper";
+            json!({
+                "name": entry.name,
+                // The paper's planner runs as the paper runs it, unbounded;
+                // it reports both policies from one run of all classes.
+                "time_limit_s": if paper { Value::Null } else { json!(args.time_limit) },
+                "policies": if paper { json!(["shortest", "all"]) } else { Value::Null },
+                "certified": entry.specs.certified,
+            })
+        })
+        .collect();
+    json!({
+        "planners": planners,
+        "class_attempts": options.class_attempts,
+        "rrt_iterations": options.rrt_iterations,
+        "mutation": args.mutation,
+        "base_mutation_rate": planner::DEFAULT_BASE_MUTATION,
+        "distal_mutation_rate": planner::DEFAULT_DISTAL_MUTATION,
+        "continuous_motion": args.continuous,
+    })
 }
 
 fn write_outputs(
@@ -405,9 +460,9 @@ fn write_outputs(
             args.mutation,
             args.time_limit,
             args.planners.iter().map(|p| p.name).collect::<Vec<_>>().join(","),
-            if args.continuous { " --continuous" } else { "" }
+            rerun_flags(args, out)
         ),
-        "planner_config": format!("{:?}", run.config),
+        "planner_config": run.planner_config,
         "wall_time_s": run.wall,
         "summaries": summaries.iter().map(Summary::to_json).collect::<Vec<_>>(),
         "version": env!("CARGO_PKG_VERSION"),
@@ -423,8 +478,42 @@ fn write_outputs(
     let log = evaluate::benchmark_log(&log_header(run), planners, records)
         .context("cannot write the OMPL log")?;
     write(&out.join("benchmark.log"), &log)?;
-    check_with_ompl(out, args.trials);
+    let names: Vec<String> = planners
+        .iter()
+        .map(|p| evaluate::ompl_planner_name(p))
+        .collect();
+    check_with_ompl(out, &names, args.trials);
     Ok(())
+}
+
+/// The optional flags of the run, as the `rerun` command repeats them.
+fn rerun_flags(args: &RobustnessArgs, out: &Path) -> String {
+    let mut flags = String::new();
+    if args.continuous {
+        flags.push_str(" --continuous");
+    }
+    // The folder this scene's files went to (with several scenes, the
+    // scene's own under the one given).
+    if args.out.is_some() {
+        flags.push_str(&format!(" --out {}", out.display()));
+    }
+    if let Some(limit) = args.rerun_unsolved {
+        flags.push_str(&format!(" --rerun-unsolved {limit}"));
+    }
+    flags
+}
+
+/// This machine's memory in MB (`MemTotal` of /proc/meminfo), the only
+/// bound on a run's memory; 0 where it cannot be read.
+fn machine_memory_mb() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|m| {
+            m.lines()
+                .find_map(|l| l.strip_prefix("MemTotal:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        })
+        .map_or(0.0, |kb| (kb / 1024.0).floor())
 }
 
 /// The OMPL log's header: the run, this machine, now.
@@ -441,21 +530,25 @@ fn log_header(run: &RunInfo<'_>) -> evaluate::ompl_log::Experiment {
         cpu: format!("{} threads", run.threads),
         date_unix_s,
         seed: run.args.seed,
-        time_limit_s: 600.0,
-        memory_limit_mb: 24576.0,
+        // The limit of the time-bounded planners (the paper's runs
+        // unbounded, as the setup line says); no memory limit is set, so
+        // the machine's memory is the bound.
+        time_limit_s: run.args.time_limit,
+        memory_limit_mb: machine_memory_mb(),
         run_count: run.args.trials,
         total_time_s: run.wall,
         version: format!("hgpp {}", env!("CARGO_PKG_VERSION")),
         setup: format!(
-            "scene {}; trials drawn as in the paper: random free base, start and goal reachable by one GA inverse-kinematics run",
-            run.scene.name()
+            "scene {}; trials drawn as in the paper: random free base, start and goal reachable by one GA inverse-kinematics run; time limit {} s per query for every planner but paper, which runs unbounded as in the paper; no memory limit but the machine's",
+            run.scene.name(),
+            run.args.time_limit
         ),
     }
 }
 /// If OMPL's `ompl_benchmark_statistics` is installed (`pip install ompl`),
 /// turns the log into a Planner Arena database and checks its contents with
 /// xtask/ompl_check.py; otherwise says how to.
-fn check_with_ompl(out: &Path, trials: usize) {
+fn check_with_ompl(out: &Path, planners: &[String], trials: usize) {
     use std::process::Command;
     let log = out.join("benchmark.log");
     let db = out.join("benchmark.db");
@@ -471,7 +564,11 @@ fn check_with_ompl(out: &Path, trials: usize) {
             let check = Command::new("python3")
                 .arg(root().join("xtask/ompl_check.py"))
                 .arg(&db)
-                .args(["--planners", "hgpp-shortest", "hgpp-all", "--runs"])
+                // The planners this run wrote, not a fixed pair (a run
+                // without the paper's has no hgpp-shortest).
+                .arg("--planners")
+                .args(planners)
+                .arg("--runs")
                 .arg(trials.to_string())
                 .output();
             match check {
@@ -555,4 +652,81 @@ pub fn redraw_docs_chart() -> Result<()> {
         runs.push((name, sums));
     }
     write(&root().join("docs/figures/robustness.svg"), &chart(&runs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regression_the_paper_shortest_row_was_two_columns_out_of_line() {
+        let summaries: Vec<Summary> = ["shortest", "all", "hgpp", "rrt-connect"]
+            .iter()
+            .map(|p| Summary::of(p, &[]))
+            .collect();
+        let lines = table_lines(&summaries);
+        assert!(lines[1].contains("paper-shortest"), "{lines:?}");
+        // Every column ends where the header's does: the end of each
+        // whitespace-separated field of the first six.
+        let ends = |line: &str| -> Vec<usize> {
+            let b = line.as_bytes();
+            (1..b.len())
+                .filter(|&i| b[i - 1] != b' ' && b[i] == b' ')
+                .take(6)
+                .collect()
+        };
+        let header = ends(&lines[0]);
+        for line in &lines[1..] {
+            // The name's end differs (names are left-aligned): compare the
+            // right-aligned columns after it.
+            assert_eq!(ends(line)[1..], header[1..], "{line}\n{}", lines[0]);
+        }
+    }
+
+    #[test]
+    fn regression_benchmark_log_stated_600_seconds_and_24576_mb() {
+        use clap::Parser;
+        #[derive(clap::Parser)]
+        struct Cli {
+            #[command(flatten)]
+            args: RobustnessArgs,
+        }
+        let cli = Cli::try_parse_from([
+            "robustness",
+            "--time-limit",
+            "2",
+            "--planners",
+            "hgpp,rrt-connect",
+            "--out",
+            "somewhere",
+        ])
+        .unwrap();
+        let scene = load(&root().join("scenes/large-obstacle.ron")).unwrap();
+        let options = PlannerOptions::default();
+        let run = RunInfo {
+            file: Path::new("scenes/large-obstacle.ron"),
+            scene: &scene,
+            args: &cli.args,
+            threads: 2,
+            planner_config: planner_config_json(&cli.args, &options),
+            wall: 1.0,
+        };
+        let header = log_header(&run);
+        assert_eq!(header.time_limit_s, 2.0);
+        // No memory limit is set: the machine's memory is stated.
+        let meminfo = std::fs::read_to_string("/proc/meminfo").unwrap_or_default();
+        if meminfo.contains("MemTotal:") {
+            assert!(header.memory_limit_mb > 0.0 && header.memory_limit_mb != 24576.0);
+        }
+        // params.json's planner_config is JSON naming the planners run, and
+        // the rerun command keeps --out.
+        let names: Vec<&str> = run.planner_config["planners"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, ["hgpp", "rrt-connect"]);
+        assert!(rerun_flags(&cli.args, Path::new("somewhere")).contains("--out somewhere"));
+    }
 }

@@ -23,7 +23,7 @@
 //!   obstacles: building the global planner, the first class, a plan.
 //! - [`assembly`]: the assembly search: rank module assemblies for a task
 //!   by success and cost, in parallel and in shards, resumable.
-//! - the function [`benchmark_log`]: records as an OMPL benchmark log (through the
+//! - the functions [`benchmark_log`], [`ompl_planner_name`]: records as an OMPL benchmark log (through the
 //!   `ompl-log` crate), for Planner Arena.
 //!
 //! It uses only the public APIs of the planner and of the `drawing` crate
@@ -59,7 +59,7 @@ pub mod scaling;
 pub mod summary;
 pub mod trials;
 
-pub use ompl::benchmark_log;
+pub use ompl::{benchmark_log, ompl_planner_name};
 pub use run::{
     Contender, Contenders, HierarchicalContender, PlannerContender, Record, TrialOutcome,
     rerun_trials, run_trials,

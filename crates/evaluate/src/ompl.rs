@@ -29,7 +29,7 @@ pub fn benchmark_log(
     let blocks: Vec<PlannerBlock> = planners
         .iter()
         .map(|name| PlannerBlock {
-            name: format!("hgpp-{name}"),
+            name: ompl_planner_name(name),
             params: vec![("planner".into(), name.clone())],
             properties: properties.clone(),
             runs: records
@@ -40,6 +40,11 @@ pub fn benchmark_log(
         })
         .collect();
     ompl_log::write_log(experiment, &blocks)
+}
+
+/// The name of `planner`'s block in a benchmark log: `hgpp-<name>`.
+pub fn ompl_planner_name(planner: &str) -> String {
+    format!("hgpp-{planner}")
 }
 
 /// One run's values, in the order of the properties above.
