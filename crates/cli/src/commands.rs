@@ -70,6 +70,24 @@ pub(crate) fn graph(
     };
     if let Some(out) = output {
         write_file(out, &graph_svg(&scene, &gpp, query, search.as_ref()))?;
+        let classes = match &search {
+            Some(s) => format!(
+                ", the shortest paths of {} homotopy classes",
+                s.classes.len()
+            ),
+            None => String::new(),
+        };
+        // With --json, stdout holds the JSON alone.
+        let said = format!(
+            "wrote {}: the free links and visibility graph of {}{classes}",
+            out.display(),
+            scene.name()
+        );
+        if json {
+            writeln!(io.err, "{said}")?;
+        } else {
+            writeln!(io.out, "{said}")?;
+        }
     }
     if json {
         let value = graph_json(&scene, &gpp, query, search.as_ref())?;

@@ -25,7 +25,8 @@ use commands::{graph, plan};
 #[command(
     name = "hgpp",
     version,
-    about = "Hierarchical genetic path planner for redundant planar arms"
+    about = "Hierarchical genetic path planner for redundant planar arms",
+    after_help = EXIT_STATUS_HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -394,6 +395,13 @@ impl Io<'_> {
 /// typically give a query.
 pub const DEFAULT_PLAN_TIME_LIMIT: &str = "10";
 
+/// The exit statuses, as `hgpp --help` lists them.
+const EXIT_STATUS_HELP: &str = "Exit status:
+  0  success
+  1  an error: a bad scene or query, a file that cannot be read or written
+  2  a usage error: bad arguments or options that do not go together
+  3  `hgpp plan` ran but found no motion";
+
 /// Exit status of `hgpp plan` when planning ran but found no motion.
 pub const EXIT_NOT_SOLVED: u8 = 3;
 
@@ -455,7 +463,7 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
             scene,
             output,
             config,
-        } => render(&scene, &output, config.as_deref()).map(|()| 0),
+        } => render(&scene, &output, config.as_deref(), io).map(|()| 0),
         Command::Graph {
             scene,
             start,
@@ -548,6 +556,7 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
         s.robot().dof(),
         s.robot().reach()
     )?;
+    writeln!(out, "  arm        {}", arm_summary(s.robot()))?;
     match s.query() {
         Some(q) => {
             let reach = s.robot().reach();
@@ -575,7 +584,49 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>) -> Result<()> {
+/// The arm's modules in one line: widths, joint limits, self-collision,
+/// and the speed and acceleration limits of its trajectories.
+fn arm_summary(robot: &planner::Robot) -> String {
+    let list = |xs: Vec<String>| xs.join(", ");
+    let n = robot.dof();
+    let widths = if robot.has_thickness() {
+        format!(
+            "link widths {}",
+            list(robot.thickness().iter().map(|w| w.to_string()).collect())
+        )
+    } else {
+        "thin links".to_string()
+    };
+    let limits = if robot.has_joint_limits() {
+        let each = (0..n).map(|k| match robot.joint_limit(k) {
+            l if l.is_finite() => format!("±{l}"),
+            _ => "free".to_string(),
+        });
+        format!("joint limits {} rad", list(each.collect()))
+    } else {
+        "free joints".to_string()
+    };
+    let rates = |f: &dyn Fn(usize) -> f64| {
+        let all: Vec<f64> = (0..n).map(f).collect();
+        if all.iter().all(|&x| x == all[0]) {
+            all[0].to_string()
+        } else {
+            list(all.iter().map(|x| x.to_string()).collect())
+        }
+    };
+    format!(
+        "{widths}; {limits}; self-collision {}; joint speed ≤ {} rad/s, acceleration ≤ {} rad/s²",
+        if robot.self_collision() {
+            "checked"
+        } else {
+            "not checked"
+        },
+        rates(&|k| robot.max_velocity(k)),
+        rates(&|k| robot.max_acceleration(k)),
+    )
+}
+
+fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>, io: &mut Io<'_>) -> Result<()> {
     let scene = load(scene_path)?;
     if let Some(c) = config {
         if c.len() != scene.robot().dof() {
@@ -591,7 +642,19 @@ fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>) -> Result<()
         }
     }
     let svg = drawing::render_scene(&scene, config);
-    write_file(output, &svg)
+    write_file(output, &svg)?;
+    writeln!(
+        io.out,
+        "wrote {}: {}{}",
+        output.display(),
+        scene.name(),
+        if config.is_some() {
+            ", the arm in the given configuration"
+        } else {
+            ""
+        }
+    )?;
+    Ok(())
 }
 
 pub(crate) fn write_file(path: &Path, contents: &str) -> Result<()> {

@@ -79,10 +79,11 @@ fn base_graph(gpp: &GlobalPlanner) -> (Vec<Point>, Vec<(usize, usize)>) {
 /// Fig. 1 (c): the shortest path of each homotopy class, with a legend.
 pub fn classes_panel(scene: &Scene, search: &ClassSearch, start: Point, goal: Point) -> Svg {
     let mut s = scene_canvas(scene, PANEL_PX);
-    let shown = search.classes.len().min(palette::SERIES.len());
+    // As many as have a colour of their own.
+    let shown = search.classes.len().min(palette::CLASSES.len());
     // Longest first so that the shortest is drawn on top.
     for (k, class) in search.classes.iter().enumerate().take(shown).rev() {
-        let colour = palette::SERIES[k % palette::SERIES.len()];
+        let colour = palette::CLASSES[k];
         let width = if k == 0 { 3.2 } else { 2.0 };
         s.polyline(
             &class.path,
@@ -100,14 +101,18 @@ pub fn classes_panel(scene: &Scene, search: &ClassSearch, start: Point, goal: Po
         h + 10.0,
         13.0,
         &format!(
-            "(c) {} homotopy classes within {:.0} (shortest {} shown)",
+            "(c) {} homotopy classes within {:.0} ({})",
             search.classes.len(),
             search.cutoff,
-            shown
+            if shown == search.classes.len() {
+                "all shown".to_string()
+            } else {
+                format!("shortest {shown} shown")
+            }
         ),
     );
     for (k, class) in search.classes.iter().enumerate().take(shown) {
-        let colour = palette::SERIES[k % palette::SERIES.len()];
+        let colour = palette::CLASSES[k];
         let y = h + 30.0 + 20.0 * k as f64;
         s.raw(&format!(
             r#"<rect x="14" y="{:.1}" width="22" height="6" fill="{colour}"/>"#,

@@ -25,6 +25,14 @@ pub mod palette {
     pub const SERIES: [&str; 8] = [
         "#e76f51", "#2a9d8f", "#8e44ad", "#f4a261", "#264653", "#e9c46a", "#1d3557", "#c1121f",
     ];
+    /// One colour per homotopy class drawn, shortest first: every two at
+    /// least 20 apart in CIE76 ΔE (SERIES has near twins: its 5th and 7th
+    /// are both navy), so no two classes shown look alike.
+    pub const CLASSES: [&str; 20] = [
+        "#e76f51", "#2a9d8f", "#8e44ad", "#264653", "#e9c46a", "#c1121f", "#0067a5", "#8db600",
+        "#e68fac", "#654522", "#f38400", "#a1caf1", "#5a189a", "#008856", "#dcd300", "#882d17",
+        "#b3446c", "#848482", "#111111", "#00b4d8",
+    ];
 }
 
 /// An SVG document over a world rectangle `[0, width] × [0, height]` with y up.
