@@ -301,3 +301,30 @@ fn regression_hostile_catalogues_and_tasks_are_refused_at_once() {
     assert_eq!(o.status, 1);
     assert!(o.stderr.contains("queries; at most"), "{}", o.stderr);
 }
+
+#[test]
+fn regression_assemblies_jsonl_printed_costs_as_3_5999999999999996_and_times_as_minus_zero() {
+    let dir = temp_dir("assembly_tidy_numbers");
+    assemble(&dir, &["--shard", "1/7"]);
+    let text = std::fs::read_to_string(dir.join("assemblies.jsonl")).unwrap();
+    let records: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    // Assemblies that planned nothing (out of reach) have an empty time sum.
+    assert!(
+        records.iter().any(|r| r["tried"] == 0),
+        "the shard has an assembly that planned nothing"
+    );
+    assert!(
+        !text.contains("-0.0"),
+        "a negative zero in assemblies.jsonl"
+    );
+    for r in &records {
+        // Module costs are short decimals: their sum prints in at most 12
+        // significant digits, not as the nearest double's 17.
+        let cost = r["cost"].as_f64().unwrap();
+        let short: f64 = format!("{cost:.11e}").parse().unwrap();
+        assert_eq!(cost, short, "cost {cost} of {}", r["modules"]);
+    }
+}

@@ -346,7 +346,7 @@ pub fn assemble(
             &mut |r| {
                 // One line per record, flushed: an interruption loses at most
                 // the assemblies in flight.
-                writeln!(file, "{}", r.to_json(queries))?;
+                writeln!(file, "{}", record_json(r, queries))?;
                 file.flush()
             },
             progress,
@@ -450,6 +450,34 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
     write_outputs(out, &prepared, &records, spec.seed, &run)
 }
 
+/// A cost as written: 12 significant digits, so that a sum of decimal
+/// module costs prints as the decimal it is (3.6, not 3.5999999999999996).
+fn written_cost(cost: f64) -> f64 {
+    format!("{cost:.11e}").parse().unwrap_or(cost)
+}
+
+/// A record's line of assemblies.jsonl: its JSON with the cost as
+/// written, and no negative zeros (the time of an assembly that planned
+/// nothing is an empty sum, which in floating point is −0.0).
+fn record_json(r: &AssemblyRecord, queries: usize) -> Value {
+    let mut value = r.to_json(queries);
+    if let Some(cost) = value["cost"].as_f64() {
+        value["cost"] = json!(written_cost(cost));
+    }
+    positive_zeros(&mut value);
+    value
+}
+
+/// `value` with every −0.0 made 0.0.
+fn positive_zeros(value: &mut Value) {
+    match value {
+        Value::Number(x) if x.as_f64() == Some(0.0) && x.is_f64() => *value = json!(0.0),
+        Value::Array(items) => items.iter_mut().for_each(positive_zeros),
+        Value::Object(fields) => fields.values_mut().for_each(positive_zeros),
+        _ => {}
+    }
+}
+
 /// Whether two records of one assembly say the same, wall times aside.
 fn same_result(a: &AssemblyRecord, b: &AssemblyRecord) -> bool {
     let strip = |r: &AssemblyRecord| {
@@ -484,6 +512,17 @@ fn write_outputs(
     run: &Value,
 ) -> Result<Value> {
     let n = prepared.queries.len();
+    // Ranked, summarised and written with the costs as written, so that a
+    // resumed run (its costs read back) ranks exactly as a fresh one.
+    let records: Vec<AssemblyRecord> = records
+        .iter()
+        .cloned()
+        .map(|mut r| {
+            r.cost = written_cost(r.cost);
+            r
+        })
+        .collect();
+    let records = &records[..];
     let required = prepared.task.required_success;
     let (front, rest) = rank(records, n, required);
     let index: std::collections::HashMap<usize, &AssemblyRecord> =
@@ -522,7 +561,7 @@ fn write_outputs(
     write(&dir.join("summary.json"), pretty(&summary))?;
     let mut lines = String::new();
     for r in records {
-        lines.push_str(&r.to_json(n).to_string());
+        lines.push_str(&record_json(r, n).to_string());
         lines.push('\n');
     }
     write(&dir.join(RECORDS), lines)?;
