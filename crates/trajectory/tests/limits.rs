@@ -205,15 +205,21 @@ fn a_plan_across_the_wrap_moves_the_shorter_way_round() {
     assert!((first - (v / a + 1.0 / v)).abs() < 1e-12, "{first}");
 }
 
+/// The error of a refused trajectory (not `unwrap_err`, which would print
+/// an accepted trajectory's millions of numbers).
+fn refused(result: Result<Trajectory, TrajectoryError>) -> TrajectoryError {
+    match result {
+        Ok(t) => panic!("accepted, with {} samples", t.times.len()),
+        Err(e) => e,
+    }
+}
+
 #[test]
 fn a_bad_period_or_path_is_an_error() {
     let robot = Robot::new(Point::new(0.0, 0.0), vec![1.0, 1.0]).unwrap();
     let plan = vec![vec![0.0, 0.0], vec![1.0, 1.0]];
-    // (`.err()`, not `unwrap_err`: a trajectory's Debug is millions of numbers.)
     for period in [0.0, -0.1, f64::NAN, f64::INFINITY, 1e-9] {
-        let e = Trajectory::along(&robot, &plan, period)
-            .err()
-            .expect("an error");
+        let e = refused(Trajectory::along(&robot, &plan, period));
         assert!(matches!(e, TrajectoryError::BadPeriod(_)), "{e}");
         assert!(e.to_string().contains("sample period"), "{e}");
     }
@@ -221,9 +227,7 @@ fn a_bad_period_or_path_is_an_error() {
         Trajectory::along(&robot, &[], 0.1).err(),
         Some(TrajectoryError::EmptyPath)
     );
-    let e = Trajectory::along(&robot, &[vec![0.0, 0.0], vec![1.0]], 0.1)
-        .err()
-        .expect("an error");
+    let e = refused(Trajectory::along(&robot, &[vec![0.0, 0.0], vec![1.0]], 0.1));
     assert!(
         e.to_string()
             .contains("configuration 1 needs 2 finite angles"),
@@ -231,9 +235,7 @@ fn a_bad_period_or_path_is_an_error() {
     );
     // A period that would give too many samples is refused, not allocated.
     let long = [vec![0.0], vec![1000.0]];
-    let e = Trajectory::through(&long, &[1.0], &[1.0], 1e-6)
-        .err()
-        .expect("an error");
+    let e = refused(Trajectory::through(&long, &[1.0], &[1.0], 1e-6));
     assert!(matches!(e, TrajectoryError::TooManySamples { .. }), "{e}");
 }
 
