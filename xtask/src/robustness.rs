@@ -575,9 +575,11 @@ fn check_with_ompl(out: &Path, planners: &[String], trials: usize) {
                 Ok(c) if c.status.success() => {
                     println!("OMPL's ompl_benchmark_statistics read the log into {shown}")
                 }
+                // The problems are on stderr: show them, not only the counts.
                 Ok(c) => println!(
-                    "warning: the OMPL database {shown} fails its check:\n{}",
-                    String::from_utf8_lossy(&c.stdout)
+                    "warning: the OMPL database {shown} fails its check:\n{}{}",
+                    String::from_utf8_lossy(&c.stdout),
+                    String::from_utf8_lossy(&c.stderr)
                 ),
                 Err(e) => println!("note: cannot run python3 to check {shown}: {e}"),
             }
