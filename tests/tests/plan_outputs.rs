@@ -275,3 +275,25 @@ fn regression_the_html_animation_jumped_between_raw_configurations() {
         }
     }
 }
+
+#[test]
+fn an_unsolved_plan_has_no_trajectory() {
+    // The paper's planner given only the class above the obstacle fails.
+    let out = hgpp(&[
+        "plan",
+        scene("large-obstacle").to_str().unwrap(),
+        "--planner",
+        "paper",
+        "--max-classes",
+        "1",
+        "--trajectory",
+        "0.1",
+    ]);
+    assert_eq!(out.status, 3, "{}", out.stderr);
+    assert_eq!(out.stdout, "");
+    assert!(
+        out.stderr.contains("no trajectory: the plan is not solved"),
+        "{}",
+        out.stderr
+    );
+}
