@@ -19,6 +19,7 @@ use planner::Scene;
 mod assemble;
 mod commands;
 mod input;
+mod trajectory;
 mod verify;
 use commands::{graph, plan};
 
@@ -26,7 +27,8 @@ use commands::{graph, plan};
 #[command(
     name = "hgpp",
     version,
-    about = "Hierarchical genetic path planner for redundant planar arms"
+    about = "Hierarchical genetic path planner for redundant planar arms",
+    after_help = EXIT_STATUS_HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -170,15 +172,32 @@ pub(crate) struct PlanArgs {
     /// iterations (default: no cap, the search runs until the time limit).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000_000))]
     pub(crate) iterations: Option<u32>,
-    /// Which homotopy classes to try (the paper's planner).
-    #[arg(long, value_enum, default_value_t = PolicyArg::All)]
-    pub(crate) policy: PolicyArg,
+    /// Which homotopy classes to try (default: all); only the paper's
+    /// planner reads it, so it is an error with another.
+    #[arg(long, value_enum)]
+    pub(crate) policy: Option<PolicyArg>,
     /// Draw the plan (Fig. 8 style) into this SVG file.
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
-    /// Write a self-contained page animating the plan.
+    /// Write a self-contained page that plays the certified motion.
     #[arg(long)]
     pub(crate) html: Option<PathBuf>,
+    /// The animation's joint speed in rad/s: the fastest joint of each
+    /// motion turns at it (default 1).
+    #[arg(long, requires = "html", value_parser = trajectory::parse_speed, allow_hyphen_values = true)]
+    pub(crate) speed: Option<f64>,
+    /// Write the plan as a trajectory sampled every DT seconds, under the
+    /// scene robot's joint speed and acceleration limits (to stdout unless
+    /// --trajectory-out gives a file).
+    #[arg(long, value_name = "DT", value_parser = trajectory::parse_period, allow_hyphen_values = true)]
+    pub(crate) trajectory: Option<f64>,
+    /// The trajectory's format: csv (time, positions, velocities,
+    /// accelerations) or ros-json (a trajectory_msgs/JointTrajectory).
+    #[arg(long, value_enum, requires = "trajectory", default_value_t = trajectory::TrajectoryFormat::Csv)]
+    pub(crate) trajectory_format: trajectory::TrajectoryFormat,
+    /// Write the trajectory to this file instead of stdout.
+    #[arg(long, value_name = "FILE", requires = "trajectory")]
+    pub(crate) trajectory_out: Option<PathBuf>,
     /// Print exactly one JSON object with the plan.
     #[arg(long)]
     pub(crate) json: bool,
@@ -331,7 +350,11 @@ where
         }
     };
     let mut ctx = Io { out, err, started };
-    if let Some(clash) = output_clash(&cli.command) {
+    let plan_problem = match &cli.command {
+        Command::Plan(args) => trajectory::usage_problem(args),
+        _ => None,
+    };
+    if let Some(clash) = output_clash(&cli.command).or(plan_problem) {
         let _ = writeln!(ctx.err, "error: {clash}");
         return 2;
     }
@@ -382,6 +405,14 @@ impl Io<'_> {
 /// typically give a query.
 pub const DEFAULT_PLAN_TIME_LIMIT: &str = "10";
 
+/// The exit statuses, as `hgpp --help` lists them.
+const EXIT_STATUS_HELP: &str = "Exit status:
+  0  success
+  1  an error: a bad scene or query, a file that cannot be read or written
+  2  a usage error: bad arguments or options that do not go together
+  3  `hgpp plan` ran but found no motion
+`hgpp verify`: 0 the plan passes every check, 1 a check fails, 2 its input cannot be used";
+
 /// Exit status of `hgpp plan` when planning ran but found no motion.
 pub const EXIT_NOT_SOLVED: u8 = 3;
 
@@ -396,10 +427,14 @@ fn output_clash(command: &Command) -> Option<String> {
         ),
         Command::Plan(args) => (
             &args.scene,
-            [("--svg", &args.svg), ("--html", &args.html)]
-                .into_iter()
-                .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
-                .collect(),
+            [
+                ("--svg", &args.svg),
+                ("--html", &args.html),
+                ("--trajectory-out", &args.trajectory_out),
+            ]
+            .into_iter()
+            .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
+            .collect(),
         ),
         Command::Check { .. }
         | Command::Verify(_)
@@ -536,6 +571,7 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
         s.robot().dof(),
         s.robot().reach()
     )?;
+    writeln!(out, "  arm        {}", arm_summary(s.robot()))?;
     match s.query() {
         Some(q) => {
             let reach = s.robot().reach();
@@ -561,6 +597,48 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
         None => writeln!(out, "  query      none")?,
     }
     Ok(())
+}
+
+/// The arm's modules in one line: widths, joint limits, self-collision,
+/// and the speed and acceleration limits of its trajectories.
+fn arm_summary(robot: &planner::Robot) -> String {
+    let list = |xs: Vec<String>| xs.join(", ");
+    let n = robot.dof();
+    let widths = if robot.has_thickness() {
+        format!(
+            "link widths {}",
+            list(robot.thickness().iter().map(|w| w.to_string()).collect())
+        )
+    } else {
+        "thin links".to_string()
+    };
+    let limits = if robot.has_joint_limits() {
+        let each = (0..n).map(|k| match robot.joint_limit(k) {
+            l if l.is_finite() => format!("±{l}"),
+            _ => "free".to_string(),
+        });
+        format!("joint limits {} rad", list(each.collect()))
+    } else {
+        "free joints".to_string()
+    };
+    let rates = |f: &dyn Fn(usize) -> f64| {
+        let all: Vec<f64> = (0..n).map(f).collect();
+        if all.iter().all(|&x| x == all[0]) {
+            all[0].to_string()
+        } else {
+            list(all.iter().map(|x| x.to_string()).collect())
+        }
+    };
+    format!(
+        "{widths}; {limits}; self-collision {}; joint speed ≤ {} rad/s, acceleration ≤ {} rad/s²",
+        if robot.self_collision() {
+            "checked"
+        } else {
+            "not checked"
+        },
+        rates(&|k| robot.max_velocity(k)),
+        rates(&|k| robot.max_acceleration(k)),
+    )
 }
 
 fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>, io: &mut Io<'_>) -> Result<()> {
@@ -591,7 +669,19 @@ fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>, io: &mut Io<
         None => Vec::new(),
     };
     let svg = drawing::render_scene_marked(&scene, config, &colliding);
-    write_file(output, &svg)
+    write_file(output, &svg)?;
+    writeln!(
+        io.out,
+        "wrote {}: {}{}",
+        output.display(),
+        scene.name(),
+        if config.is_some() {
+            ", the arm in the given configuration"
+        } else {
+            ""
+        }
+    )?;
+    Ok(())
 }
 
 pub(crate) fn write_file(path: &Path, contents: &str) -> Result<()> {

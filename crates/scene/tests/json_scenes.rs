@@ -65,7 +65,8 @@ fn json_with_every_ron_field_matches_ron() {
         r#"(name: "full", workspace: (width: 40.0, height: 30.0),
             obstacles: [[(10.0, 10.0), (20.0, 10.0), (20.0, 20.0), (10.0, 20.0)]],
             robot: (base: (5.0, 2.0), links: [5.0, 5.0, 5.0], thickness: Some([0.4, 0.3, 0.2]),
-                    joint_limits: Some([3.0, 2.0, 2.0]), self_collision: true),
+                    joint_limits: Some([3.0, 2.0, 2.0]), self_collision: true,
+                    max_joint_velocity: [1.5, 1.0, 0.5], max_joint_acceleration: 3.0),
             query: Some((goal: (30.0, 5.0), start_config: Some([1.5, 0.1, 0.1]))))"#,
         "full.ron",
     )
@@ -74,13 +75,16 @@ fn json_with_every_ron_field_matches_ron() {
         r#"{"name": "full", "workspace": {"width": 40, "height": 30},
             "obstacles": [[[10, 10], [20, 10], [20, 20], [10, 20]]],
             "robot": {"base": [5, 2], "links": [5, 5, 5], "thickness": [0.4, 0.3, 0.2],
-                      "joint_limits": [3, 2, 2], "self_collision": true},
+                      "joint_limits": [3, 2, 2], "self_collision": true,
+                      "max_joint_velocity": [1.5, 1, 0.5], "max_joint_acceleration": 3},
             "query": {"goal": [30, 5], "start_config": [1.5, 0.1, 0.1]}}"#,
         "full.json",
     )
     .unwrap();
     same_scene(&ron, &json);
     assert!(json.robot().self_collision() && json.robot().has_thickness());
+    assert_eq!(json.robot().max_velocity(2), 0.5);
+    assert_eq!(json.robot().max_acceleration(1), 3.0);
 }
 
 /// The one line of `e`, asserted to name `file:line:col:` and each needle.
