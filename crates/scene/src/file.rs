@@ -9,6 +9,7 @@ use geometry::{ObstacleSet, Point, Polygon, PolygonError, Workspace, polygons_ov
 use serde::Deserialize;
 
 use crate::angles::wrap;
+use crate::data::SceneData;
 use crate::format::{fmt_num, fmt_point};
 use crate::limits::{MAX_COORDINATE, MAX_NAME_CHARS, MAX_SCENE_BYTES};
 use crate::model::{Query, Scene, free_point_problem};
@@ -304,6 +305,64 @@ impl Scene {
             Some(scene) if problems.is_empty() => Ok(scene),
             _ => Err(SceneError {
                 file: Some(file),
+                problems,
+            }),
+        }
+    }
+}
+
+impl Scene {
+    /// Builds a scene from plain values with exactly the validation of a
+    /// scene file ([`Scene::parse`]): the same checks and messages, without
+    /// positions. A start or start configuration needs a goal.
+    pub fn from_data(data: SceneData) -> Result<Scene, SceneError> {
+        let mut problems = Vec::new();
+        let mut report = |_: &str, message| {
+            problems.push(SceneProblem {
+                position: None,
+                message,
+            })
+        };
+        let query = match (data.goal, data.start, &data.start_config) {
+            (Some(goal), start, _) => Some(Query {
+                // Without a start point, the start configuration's end
+                // effector is the start (filled in by the validation).
+                start: start.unwrap_or(Point::new(f64::NAN, f64::NAN)),
+                goal,
+            }),
+            (None, None, None) => None,
+            (None, _, _) => {
+                report("query.goal", "the query needs a goal".into());
+                None
+            }
+        };
+        let parts = SceneParts {
+            name: data.name,
+            width: data.workspace.0,
+            height: data.workspace.1,
+            obstacles: data
+                .obstacles
+                .into_iter()
+                .map(|vertices| ObstacleInput {
+                    polygon: Polygon::new(vertices.clone()),
+                    vertices,
+                })
+                .collect(),
+            base: data.base,
+            links: data.links.len(),
+            robot: Robot::builder(data.base, data.links)
+                .thickness(data.thickness)
+                .joint_limits(data.joint_limits)
+                .self_collision(data.self_collision)
+                .build(),
+            start_config: query.and(data.start_config).map(|c| (c, data.start)),
+            query,
+        };
+        let scene = validate(parts, &mut report);
+        match scene {
+            Some(scene) if problems.is_empty() => Ok(scene),
+            _ => Err(SceneError {
+                file: None,
                 problems,
             }),
         }

@@ -15,7 +15,8 @@
 //!
 //! # The public surface
 //! - [`Scene`], [`Query`], [`PointProblem`]: the validated scene, an
-//!   end-effector query, why a point is not free.
+//!   end-effector query, why a point is not free; [`SceneData`], a scene as
+//!   plain values ([`Scene::from_data`], validated as files are).
 //! - [`Robot`], [`RobotBuilder`], [`RobotError`], [`RobotProblem`],
 //!   [`MAX_LINKS`]: the arm, checked when built; its kinematics
 //!   ([`Robot::joint_points`], [`Robot::end_effector`], [`Robot::joint_step`]).
@@ -37,6 +38,7 @@
 //! ```
 
 mod angles;
+mod data;
 mod file;
 mod format;
 mod kinematics;
@@ -46,6 +48,7 @@ mod robot;
 mod source_map;
 
 pub use angles::{angle_difference, wrap};
+pub use data::SceneData;
 pub use file::{InputError, SceneError, SceneProblem, read_input_text, ron_message};
 pub use format::fmt_num;
 pub use kinematics::sin_cos_fast;
