@@ -124,3 +124,23 @@ def test_the_gil_is_released_while_checking(root):
     enter, exit_ = window["enter"], window["exit"]
     middle = [t for t in stamps if enter + 0.2 * (exit_ - enter) < t < exit_ - 0.2 * (exit_ - enter)]
     assert len(middle) > 10
+
+
+def test_is_free_agrees_with_the_planners_start_check(root):
+    # The planner refuses a start configuration that collides (its own
+    # check, which names the link and obstacle): is_free must say the same.
+    scene = hgpp.Scene.load(root / "examples" / "modular-arm.ron")
+    scene.plan(seed=1)  # builds the global planner, so the next plans check the start at once
+    rng = np.random.default_rng(23)
+    configs = rng.uniform(-np.pi, np.pi, (4000, scene.dof)) * 0.5
+    free = scene.is_free(configs)
+    picked = np.concatenate([np.flatnonzero(free)[:15], np.flatnonzero(~free)[:15]])
+    assert len(picked) == 30
+    goal = scene.goal
+    for q, is_free in zip(configs[picked], free[picked]):
+        try:
+            scene.plan(start_config=q, goal=goal, time_limit=0.001)
+            refused = False
+        except hgpp.QueryError as e:
+            refused = "start" in str(e)
+        assert refused == (not is_free), (q, str(is_free))
