@@ -130,7 +130,7 @@ def without_times(value):
 def test_to_json_is_what_hgpp_plan_json_prints(root):
     binary = hgpp_binary(root)
     if binary is None:
-        pytest.skip("no hgpp binary in target/ (cargo build -p hgpp-cli makes one; .ci/run has it)")
+        pytest.skip("no hgpp binary in target/ (cargo build --release -p hgpp-cli makes one; .ci/run does)")
     path = root / "scenes" / "narrow-passage.ron"
     ours = json.loads(hgpp.Scene.load(path).plan(seed=2).to_json())
     out = subprocess.run([binary, "plan", path, "--json", "--seed", "2"], capture_output=True, text=True, check=True)
