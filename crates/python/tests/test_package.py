@@ -37,7 +37,8 @@ def test_the_stubs_name_what_the_module_has():
 def test_the_readme_example_runs(root):
     readme = (root / "README.md").read_text()
     blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
-    assert blocks, "README.md has a Python example"
+    blocks = [b for b in blocks if "import hgpp" in b]
+    assert blocks, "README.md has a Python example of the package"
     example = blocks[0]
     assert len(example.strip().splitlines()) <= 12
     out = subprocess.run([sys.executable, "-c", example], cwd=root, capture_output=True, text=True, timeout=300)
