@@ -153,6 +153,7 @@ fn the_paper_refuses_a_start_configuration_by_name() {
         robot: s.robot().clone(),
         start: Start::Configuration(vec![0.1; 6]),
         goal: s.query().unwrap().goal,
+        goal_configuration: None,
     };
     let e = paper.plan(&problem, &Stop::never(), 1).unwrap_err();
     assert_eq!(

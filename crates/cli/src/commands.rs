@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use planner::Point;
 use planner::{
     GlobalPlanner, GppConfig, LmpConfig, MutationKind, Plan, PlannerOptions, PlanningContext,
-    Policy, Problem, Query, Scene, Search, Stop,
+    Policy, Problem, Query, Scene, Search, Start, Stop,
 };
 use serde_json::{Value, json};
 
@@ -288,10 +288,16 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     // global planner took comes off the planner's own limit.
     let t0 = std::time::Instant::now();
     let scene = load(&args.scene)?;
-    let query = query_of(&scene, &args.scene, args.start, args.goal)?;
     let robot = scene
         .robot()
         .on_base(args.base.unwrap_or(scene.robot().base()));
+    let goal_config = crate::goal_config::of_plan(args, &scene, &robot);
+    let query = query_of(
+        &scene,
+        &args.scene,
+        args.start,
+        args.goal.or(goal_config.as_ref().map(|g| g.point)),
+    )?;
     let policy = match args.policy {
         None | Some(PolicyArg::All) => Policy::AllClasses,
         Some(PolicyArg::Shortest) => Policy::ShortestOnly,
@@ -335,9 +341,13 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
                 }
                 _ => None,
             };
-            let problem = match start_config {
-                Some(q) => Problem::from_configuration(robot.clone(), q, query.goal),
-                None => Problem::from_query(robot.clone(), query),
+            let problem = match (start_config, goal_config) {
+                (start, Some(g)) => {
+                    let start = start.map_or(Start::Point(query.start), Start::Configuration);
+                    Problem::to_configuration(robot.clone(), start, g.angles)
+                }
+                (Some(q), None) => Problem::from_configuration(robot.clone(), q, query.goal),
+                (None, None) => Problem::from_query(robot.clone(), query),
             };
             planner.plan(&problem, &Stop::at_optional(deadline), args.seed)
         }

@@ -18,6 +18,7 @@ use planner::Scene;
 
 mod assemble;
 mod commands;
+mod goal_config;
 mod input;
 mod trajectory;
 mod verify;
@@ -149,6 +150,11 @@ pub(crate) struct PlanArgs {
     /// Goal point `x,y` (default: the scene's query).
     #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
     pub(crate) goal: Option<Point>,
+    /// End in this joint configuration `θ1,…,θn` (radians) instead of at a
+    /// goal point (not with `--goal`, nor with `--planner paper`); default:
+    /// the scene's `goal_config`, when no `--goal` is given.
+    #[arg(long, value_parser = parse_angles, allow_hyphen_values = true, conflicts_with = "goal")]
+    pub(crate) goal_config: Option<Angles>,
     /// Seed of every random choice.
     #[arg(long, default_value_t = 1)]
     pub(crate) seed: u64,

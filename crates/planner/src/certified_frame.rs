@@ -74,6 +74,9 @@ pub(crate) struct Search<'s, 'r> {
     pub(crate) t0: Instant,
     pub(crate) other_starts: Option<Sampler<'r, ChaCha8Rng>>,
     pub(crate) sample_goal: Sampler<'r, ChaCha8Rng>,
+    /// The goal configuration the plan must end in, if any (`sample_goal`
+    /// then gives it, once, and nothing else).
+    pub(crate) goal_configuration: Option<&'s [f64]>,
     pub(crate) proof: &'s OnceCell<Option<InfeasibilityProof>>,
     pub(crate) rng: &'s mut ChaCha8Rng,
 }
@@ -104,18 +107,25 @@ impl Engine<'_> {
         planner: CertifiedPlanner,
     ) -> Result<Plan, QueryError> {
         let robot = &problem.robot;
+        // A goal configuration is checked first, and its end effector is
+        // the goal point.
+        let goal_configuration = match &problem.goal_configuration {
+            Some(q) => Some(self.check_goal_configuration(robot, q)?),
+            None => None,
+        };
+        let goal = goal_configuration
+            .as_deref()
+            .map_or(problem.goal, |q| robot.end_effector(q));
+        let goal_configuration = goal_configuration.as_deref();
         match &problem.start {
             Start::Point(p) => {
-                let query = Query {
-                    start: *p,
-                    goal: problem.goal,
-                };
+                let query = Query { start: *p, goal };
                 self.check_query(robot, &query)?;
-                self.plan_certified(robot, &query, None, seed, planner)
+                self.plan_certified(robot, &query, None, goal_configuration, seed, planner)
             }
             Start::Configuration(q) => {
-                let (query, start) = self.check_start_configuration(robot, q, problem.goal)?;
-                self.plan_certified(robot, &query, Some(&start), seed, planner)
+                let (query, start) = self.check_start_configuration(robot, q, goal)?;
+                self.plan_certified(robot, &query, Some(&start), goal_configuration, seed, planner)
             }
         }
     }
@@ -306,6 +316,7 @@ impl Engine<'_> {
         robot: &Robot,
         query: &Query,
         start: Option<&[f64]>,
+        goal_configuration: Option<&[f64]>,
         seed: u64,
         planner: CertifiedPlanner,
     ) -> Result<Plan, QueryError> {
@@ -315,6 +326,7 @@ impl Engine<'_> {
         let checker = CollisionChecker::for_robot(self.scene, robot, cfg.lmp.collision);
         let mut rng = streams::certified(seed);
         let mut plan = Plan::new(robot.base(), *query);
+        plan.goal_configuration = goal_configuration.map(<[f64]>::to_vec);
         let start_is_a_point = start.is_none();
         // Out of time already (building the global planner took it all).
         if self.stop.expired() {
@@ -357,7 +369,12 @@ impl Engine<'_> {
         // has none: unbounded, the GA runs made a failing assembly query
         // cost 1.1 s (64 of them) instead of 0.2 s.
         let (mut goals_found, mut thorough_calls) = (0, 0);
+        // A goal configuration is the only goal root: given once.
+        let mut goal_root = goal_configuration.map(<[f64]>::to_vec);
         let mut sample_goal = |rng: &mut rand_chacha::ChaCha8Rng| {
+            if goal_configuration.is_some() {
+                return goal_root.take();
+            }
             let effort = if goals_found == 0 && thorough_calls < START_GA_RUNS {
                 thorough_calls += 1;
                 IkEffort::Thorough { ga_runs: 1 }
@@ -392,6 +409,7 @@ impl Engine<'_> {
                 t0,
                 other_starts,
                 sample_goal: &mut sample_goal,
+                goal_configuration,
                 proof: &proof,
                 rng: &mut rng,
             },

@@ -147,6 +147,7 @@ pub(crate) const ENTRY: PlannerEntry = PlannerEntry {
         certified: true,
         proves_infeasibility: true,
         accepts_start_configuration: true,
+        accepts_goal_configuration: true,
         uses_policy: false,
         workspace_guided: true,
     },
@@ -237,8 +238,27 @@ impl Engine<'_> {
     fn hgpp_search(&self, mut s: Search<'_, '_>, plan: &mut Plan) -> Result<Found, QueryError> {
         let tried = self.follow_classes(&mut s, plan)?;
         let cfg = &self.config;
-        if let Some(chain) = tried.solved {
-            let stage = if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
+        // With a goal configuration, the classes' chain ends at the goal
+        // point; it must end at the configuration.
+        let solved = match (tried.solved, s.goal_configuration) {
+            (Some(chain), Some(goal)) => match self.finish_at_goal_configuration(&mut s, chain, goal) {
+                Some(chain) => Some(chain),
+                None => {
+                    return Ok(Found {
+                        chain: None,
+                        stage: Stage::Fallback,
+                        path: Vec::new(),
+                    });
+                }
+            },
+            (solved, _) => solved,
+        };
+        if let Some(chain) = solved {
+            // (Fallback motions only where the c-space search joined the
+            // classes' chain to a goal configuration.)
+            let stage = if chain.motions.iter().any(|m| m.stage == Stage::Fallback) {
+                Stage::Fallback
+            } else if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
                 Stage::Repair
             } else if chain.motions.iter().any(|m| m.stage == Stage::Backbone) {
                 Stage::Backbone
@@ -395,7 +415,7 @@ impl Engine<'_> {
     /// configurations. Guided by the first class's path, except for long
     /// arms: on the 30-link corridor (10 s, seeds 5 to 14) the guided search
     /// solved 2 of 10 seeds, the unguided one 9 (docs/performance.md).
-    fn fallback(
+    pub(crate) fn fallback(
         &self,
         s: &mut Search<'_, '_>,
         best: &Chain,
@@ -608,7 +628,7 @@ impl Engine<'_> {
     /// Appends a certified way from the chain's last configuration to `q`:
     /// the straight motion, or halves of it (depth permitting), or a short
     /// c-space search. `false` if none was found.
-    fn connect<R: Rng + ?Sized>(
+    pub(crate) fn connect<R: Rng + ?Sized>(
         &self,
         robot: &Robot,
         checker: &CollisionChecker<'_>,

@@ -81,6 +81,7 @@ mod chain;
 mod context;
 mod cspace;
 mod engine;
+mod goal_configuration;
 mod gpp;
 mod hgpp;
 mod lmp;

@@ -129,6 +129,7 @@ pub(crate) const ENTRY: PlannerEntry = PlannerEntry {
         certified: false,
         proves_infeasibility: false,
         accepts_start_configuration: false,
+        accepts_goal_configuration: false,
         uses_policy: true,
         workspace_guided: true,
     },
@@ -233,6 +234,12 @@ impl Planner for Paper {
                 planner: ENTRY.name,
             });
         };
+        // The paper's pipeline plans to an end-effector goal only.
+        if problem.goal_configuration.is_some() {
+            return Err(QueryError::GoalConfigurationNotAccepted {
+                planner: ENTRY.name,
+            });
+        }
         let query = Query {
             start,
             goal: problem.goal,

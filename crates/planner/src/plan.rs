@@ -188,6 +188,10 @@ pub struct Plan {
     pub base: Point,
     /// The query.
     pub query: Query,
+    /// The joint configuration the plan was to end in (wrapped into one turn
+    /// per joint), when the goal was one; the query's goal is its end
+    /// effector.
+    pub goal_configuration: Option<Vec<f64>>,
     /// Joint angles (radians, relative) from the start to the goal; for a
     /// failed plan, those of the last attempt as far as it got.
     pub configurations: Vec<Vec<f64>>,
@@ -274,6 +278,7 @@ impl Plan {
             outcome: Outcome::Unsolved(PlanFailure::AllClassesFailed),
             base,
             query,
+            goal_configuration: None,
             configurations: Vec::new(),
             end_effector: Vec::new(),
             path: Vec::new(),

@@ -22,6 +22,9 @@ pub struct PlannerSpecs {
     pub proves_infeasibility: bool,
     /// It accepts [`Start::Configuration`].
     pub accepts_start_configuration: bool,
+    /// Whether it plans to a goal configuration
+    /// ([`crate::Problem::goal_configuration`]); else it refuses one.
+    pub accepts_goal_configuration: bool,
     /// It reads [`PlannerOptions::policy`] (which classes to try).
     pub uses_policy: bool,
     /// It follows the global planner's classes (workspace guidance).

@@ -22,15 +22,21 @@ pub enum Start {
 }
 
 /// A motion-planning problem: an arm (its base may differ from the
-/// scene's), where it starts, and the end-effector goal.
+/// scene's), where it starts, and the end-effector goal, or the joint
+/// configuration the arm must end in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
     /// The arm.
     pub robot: Robot,
     /// Where it starts.
     pub start: Start,
-    /// Where the end effector must end.
+    /// Where the end effector must end (with a goal configuration, its end
+    /// effector: the planners take it from the configuration).
     pub goal: Point,
+    /// The joint configuration (relative angles, radians) the arm must end
+    /// in, if any: the certified planners end exactly there; the paper's
+    /// refuses it.
+    pub goal_configuration: Option<Vec<f64>>,
 }
 
 impl Problem {
@@ -40,6 +46,7 @@ impl Problem {
             robot,
             start: Start::Point(query.start),
             goal: query.goal,
+            goal_configuration: None,
         }
     }
 
@@ -49,6 +56,26 @@ impl Problem {
             robot,
             start: Start::Configuration(start),
             goal,
+            goal_configuration: None,
+        }
+    }
+
+    /// From `start` to the joint configuration `goal_config`; the goal point
+    /// is its end effector (NaN while the configuration is malformed: the
+    /// planners check it first, and refuse it with its [`QueryError`]).
+    pub fn to_configuration(robot: Robot, start: Start, goal_config: Vec<f64>) -> Self {
+        let well_formed =
+            goal_config.len() == robot.dof() && goal_config.iter().all(|a| a.is_finite());
+        let goal = if well_formed {
+            robot.end_effector(&goal_config)
+        } else {
+            Point::new(f64::NAN, f64::NAN)
+        };
+        Problem {
+            robot,
+            start,
+            goal,
+            goal_configuration: Some(goal_config),
         }
     }
 }
@@ -189,4 +216,39 @@ pub enum QueryError {
     /// The global planner could not answer the query.
     #[error("the global planner cannot answer the query")]
     Gpp(#[source] GppError),
+    /// A goal configuration with another number of angles than joints.
+    #[error("the goal configuration has {angles} angles but the robot has {joints} joints")]
+    GoalAngles {
+        /// Angles given.
+        angles: usize,
+        /// The robot's joints.
+        joints: usize,
+    },
+    /// An angle of the goal configuration is NaN or infinite.
+    #[error("angle {joint} of the goal configuration is not finite")]
+    GoalNotFinite {
+        /// The joint.
+        joint: usize,
+    },
+    /// An angle of the goal configuration is beyond its joint's limit.
+    #[error("the goal configuration turns joint {joint} to {angle}, beyond its limit ±{limit}")]
+    GoalBeyondLimit {
+        /// The joint.
+        joint: usize,
+        /// Its angle (wrapped into one turn).
+        angle: f64,
+        /// Its limit.
+        limit: f64,
+    },
+    /// The goal configuration collides.
+    #[error("the goal configuration collides: {0}")]
+    GoalCollides(Collision),
+    /// The planner takes only an end-effector goal.
+    #[error(
+        "the {planner} planner plans to an end-effector goal only: give a goal point, or use another planner"
+    )]
+    GoalConfigurationNotAccepted {
+        /// The planner's name.
+        planner: &'static str,
+    },
 }

@@ -30,6 +30,9 @@ struct PlanView<'p> {
     base: [f64; 2],
     start: [f64; 2],
     goal: [f64; 2],
+    /// Absent (not `null`) for a point goal: that JSON is as before.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    goal_config: Option<Vec<f64>>,
     configurations: Vec<Vec<f64>>,
     end_effector: Vec<[f64; 2]>,
     path: Vec<[f64; 2]>,
@@ -116,7 +119,7 @@ impl Plan {
     }
 
     /// The fields of the JSON, with `configurations` as given.
-    fn view(&self, configurations: Vec<Vec<f64>>) -> PlanView<'_> {
+    fn view(&self, configurations: Vec<Vec<f64>>, goal_config: Option<Vec<f64>>) -> PlanView<'_> {
         PlanView {
             solved: self.solved(),
             stage: self.stage().map(|s| s.name()),
@@ -126,6 +129,7 @@ impl Plan {
             base: xy(self.base),
             start: xy(self.query.start),
             goal: xy(self.query.goal),
+            goal_config,
             configurations,
             end_effector: self.end_effector.iter().map(|p| xy(*p)).collect(),
             path: self.path.iter().map(|p| xy(*p)).collect(),
@@ -148,7 +152,14 @@ impl Plan {
 impl Serialize for PlanJson<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let (plan, robot) = (self.plan, self.robot);
-        plan.view(robot.unwrapped(&plan.configurations))
+        // The goal configuration as the plan ends in it, unwrapped like the
+        // configurations (the last of them, when solved).
+        let configurations = robot.unwrapped(&plan.configurations);
+        let goal_config = plan.goal_configuration.as_ref().map(|g| {
+            let last = configurations.last().filter(|_| plan.solved());
+            last.cloned().unwrap_or_else(|| g.clone())
+        });
+        plan.view(configurations, goal_config)
             .serialize(serializer)
     }
 }

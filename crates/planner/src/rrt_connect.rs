@@ -93,6 +93,7 @@ pub(crate) const ENTRY: PlannerEntry = PlannerEntry {
         certified: true,
         proves_infeasibility: false,
         accepts_start_configuration: true,
+        accepts_goal_configuration: true,
         uses_policy: false,
         workspace_guided: false,
     },

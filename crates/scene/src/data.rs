@@ -31,10 +31,12 @@ pub struct SceneData {
     pub self_collision: bool,
     /// The default query's start point (optional with a start configuration).
     pub start: Option<Point>,
-    /// The default query's goal (needed for any query).
+    /// The default query's goal (optional with a goal configuration).
     pub goal: Option<Point>,
     /// The default query's start configuration.
     pub start_config: Option<Vec<f64>>,
+    /// The default query's goal configuration.
+    pub goal_config: Option<Vec<f64>>,
 }
 
 #[cfg(test)]

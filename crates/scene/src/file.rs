@@ -241,9 +241,13 @@ struct QueryFile {
     /// Optional when `start_config` is given (NaN marks it absent).
     #[serde(default = "absent_point")]
     start: (f64, f64),
+    /// Optional when `goal_config` is given (NaN marks it absent).
+    #[serde(default = "absent_point")]
     goal: (f64, f64),
     #[serde(default)]
     start_config: Option<Vec<f64>>,
+    #[serde(default)]
+    goal_config: Option<Vec<f64>>,
 }
 
 fn absent_point() -> (f64, f64) {
@@ -287,9 +291,12 @@ struct JsonRobotFile {
 struct JsonQueryFile {
     #[serde(default)]
     start: Option<JsonPoint>,
-    goal: JsonPoint,
+    #[serde(default)]
+    goal: Option<JsonPoint>,
     #[serde(default)]
     start_config: Option<Vec<f64>>,
+    #[serde(default)]
+    goal_config: Option<Vec<f64>>,
 }
 
 /// A point `[x, y]`. Its own type so that a point of three numbers is
@@ -351,8 +358,9 @@ impl From<JsonSceneFile> for SceneFile {
             },
             query: j.query.map(|q| QueryFile {
                 start: q.start.map_or_else(absent_point, Into::into),
-                goal: q.goal.into(),
+                goal: q.goal.map_or_else(absent_point, Into::into),
                 start_config: q.start_config,
+                goal_config: q.goal_config,
             }),
         }
     }
@@ -386,6 +394,7 @@ impl Scene {
             robot: Ok(robot),
             query,
             start_config: None,
+            goal_config: None,
         };
         let mut problems = Vec::new();
         let scene = validate(parts, &mut |_: &str, message| {
@@ -540,15 +549,17 @@ impl Scene {
                 message,
             })
         };
-        let query = match (data.goal, data.start, &data.start_config) {
-            (Some(goal), start, _) => Some(Query {
-                // Without a start point, the start configuration's end
-                // effector is the start (filled in by the validation).
-                start: start.unwrap_or(Point::new(f64::NAN, f64::NAN)),
-                goal,
+        let absent = Point::new(f64::NAN, f64::NAN);
+        let has_goal = data.goal.is_some() || data.goal_config.is_some();
+        let query = match (has_goal, data.start, &data.start_config) {
+            // Without a start (goal) point, the start (goal) configuration's
+            // end effector is the start (goal), filled in by the validation.
+            (true, start, _) => Some(Query {
+                start: start.unwrap_or(absent),
+                goal: data.goal.unwrap_or(absent),
             }),
-            (None, None, None) => None,
-            (None, _, _) => {
+            (false, None, None) => None,
+            (false, _, _) => {
                 report("query.goal", "the query needs a goal".into());
                 None
             }
@@ -573,6 +584,7 @@ impl Scene {
                 .self_collision(data.self_collision)
                 .build(),
             start_config: query.and(data.start_config).map(|c| (c, data.start)),
+            goal_config: query.and(data.goal_config).map(|c| (c, data.goal)),
             query,
         };
         let scene = validate(parts, &mut report);
@@ -624,6 +636,8 @@ struct SceneParts {
     query: Option<Query>,
     /// A start configuration, and the start point the file gave beside it.
     start_config: Option<(Vec<f64>, Option<Point>)>,
+    /// A goal configuration, and the goal point the file gave beside it.
+    goal_config: Option<(Vec<f64>, Option<Point>)>,
 }
 
 /// One obstacle as given: its vertices in the given order (for error
@@ -663,6 +677,10 @@ impl SceneFile {
             start_config: self.query.as_ref().and_then(|q| {
                 let given = (!q.start.0.is_nan()).then(|| pt(q.start));
                 q.start_config.clone().map(|c| (c, given))
+            }),
+            goal_config: self.query.as_ref().and_then(|q| {
+                let given = (!q.goal.0.is_nan()).then(|| pt(q.goal));
+                q.goal_config.clone().map(|c| (c, given))
             }),
             query: self.query.map(|q| Query {
                 // Without a start point, the start configuration's end
@@ -727,7 +745,26 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
         );
         ok = false;
     }
-    if let Some(q) = query.as_ref().filter(|q| !q.start.x.is_nan()) {
+    let mut goal_config = None;
+    if let (Some((angles, given)), Some(q)) = (raw.goal_config, query.as_mut()) {
+        match crate::goal_config::check(angles, given, raw.links, robot.as_ref(), ok, report) {
+            Some((angles, tip)) => {
+                q.goal = tip;
+                goal_config = Some(angles);
+            }
+            None => ok = false,
+        }
+    } else if query.as_ref().is_some_and(|q| q.goal.x.is_nan()) {
+        report(
+            "query",
+            "the query needs a goal point or a goal configuration".into(),
+        );
+        ok = false;
+    }
+    if let Some(q) = query
+        .as_ref()
+        .filter(|q| !q.start.x.is_nan() && !q.goal.x.is_nan())
+    {
         for (field, p) in [("start", q.start), ("goal", q.goal)] {
             if let Some(m) = ws.and_then(|ws| free_point_problem(&ws, indexed(), p)) {
                 report(&format!("query.{field}"), format!("the query {field} {m}"));
@@ -738,6 +775,7 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
     let ws = ws.filter(|_| ok)?;
     Some(Scene {
         start_config,
+        goal_config,
         name: raw.name,
         workspace: ws,
         obstacles: ObstacleSet::new(polygons.into_iter().map(|(_, p)| p).collect()),

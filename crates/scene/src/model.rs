@@ -22,6 +22,7 @@ pub struct Scene {
     pub(crate) robot: Robot,
     pub(crate) query: Option<Query>,
     pub(crate) start_config: Option<Vec<f64>>,
+    pub(crate) goal_config: Option<Vec<f64>>,
 }
 
 impl Scene {
@@ -55,6 +56,12 @@ impl Scene {
     /// effector.
     pub fn start_config(&self) -> Option<&[f64]> {
         self.start_config.as_deref()
+    }
+
+    /// The joint configuration the default query must end in, when the file
+    /// gives one (`goal_config`); the query's goal is then its end effector.
+    pub fn goal_config(&self) -> Option<&[f64]> {
+        self.goal_config.as_deref()
     }
 }
 impl Scene {
