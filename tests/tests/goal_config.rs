@@ -90,7 +90,10 @@ fn plans_to_goal_configurations_end_there_with_every_motion_certified() {
                     );
                 }
             }
-            assert!(solved >= 2, "{name}, {planner_name}: solved only {solved} of 4");
+            assert!(
+                solved >= 2,
+                "{name}, {planner_name}: solved only {solved} of 4"
+            );
         }
     }
 }
@@ -136,9 +139,17 @@ fn the_binary_refuses_bad_goal_configurations_by_name() {
     let text: Vec<String> = colliding.iter().map(|a| a.to_string()).collect();
     let out = plan_to(&text.join(","), &[]);
     assert_eq!(out.status, 1, "{out:?}");
-    assert!(out.stderr.contains("the goal configuration collides"), "{}", out.stderr);
+    assert!(
+        out.stderr.contains("the goal configuration collides"),
+        "{}",
+        out.stderr
+    );
     let collision = checker.explain(&robot.joint_points(&colliding)).unwrap();
-    assert!(out.stderr.contains(&collision.to_string()), "{}", out.stderr);
+    assert!(
+        out.stderr.contains(&collision.to_string()),
+        "{}",
+        out.stderr
+    );
     assert!(out.stderr.contains("link"), "{}", out.stderr);
 
     let out = plan_to("0.1,0.2", &[]);
@@ -209,9 +220,16 @@ fn a_scene_goal_config_loads_and_its_errors_carry_line_and_column() {
         start.x, start.y
     ));
     let e = Scene::parse(&text, "goal.ron").unwrap_err().to_string();
-    let line = text.lines().position(|l| l.contains("goal_config")).unwrap() + 1;
+    let line = text
+        .lines()
+        .position(|l| l.contains("goal_config"))
+        .unwrap()
+        + 1;
     assert!(e.contains(&format!("goal.ron:{line}:")), "{e}");
-    assert!(e.contains("the goal configuration needs 6 finite angles"), "{e}");
+    assert!(
+        e.contains("the goal configuration needs 6 finite angles"),
+        "{e}"
+    );
 
     // A goal point that disagrees with the configuration: both named.
     let text = with_query(&format!(
@@ -219,14 +237,19 @@ fn a_scene_goal_config_loads_and_its_errors_carry_line_and_column() {
         start.x, start.y
     ));
     let e = Scene::parse(&text, "goal.ron").unwrap_err().to_string();
-    assert!(e.contains("is not where the goal configuration puts"), "{e}");
+    assert!(
+        e.contains("is not where the goal configuration puts"),
+        "{e}"
+    );
     assert!(e.contains("(1, 1)"), "{e}");
 
     // The JSON twin.
     let json = r#"{"name": "j", "workspace": {"width": 10, "height": 10},
 "robot": {"base": [5, 5], "links": [1, 1], "joint_limits": [1, 1]},
 "query": {"start": [7, 5], "goal_config": [0.5, 1.5]}}"#;
-    let e = Scene::parse_json(json, "goal.json").unwrap_err().to_string();
+    let e = Scene::parse_json(json, "goal.json")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("goal.json:3:"), "{e}");
     assert!(e.contains("turns joint 1 to 1.5, beyond its limit"), "{e}");
 }

@@ -125,7 +125,14 @@ impl Engine<'_> {
             }
             Start::Configuration(q) => {
                 let (query, start) = self.check_start_configuration(robot, q, goal)?;
-                self.plan_certified(robot, &query, Some(&start), goal_configuration, seed, planner)
+                self.plan_certified(
+                    robot,
+                    &query,
+                    Some(&start),
+                    goal_configuration,
+                    seed,
+                    planner,
+                )
             }
         }
     }

@@ -56,7 +56,14 @@ impl Engine<'_> {
     ) -> Option<Chain> {
         let reached = chain.configurations.len();
         let depth = self.config.repair_depth;
-        if self.connect(s.robot, s.checker, &mut chain, goal.to_vec(), depth, &mut *s.rng) {
+        if self.connect(
+            s.robot,
+            s.checker,
+            &mut chain,
+            goal.to_vec(),
+            depth,
+            &mut *s.rng,
+        ) {
             return Some(chain);
         }
         chain.configurations.truncate(reached);

@@ -241,16 +241,18 @@ impl Engine<'_> {
         // With a goal configuration, the classes' chain ends at the goal
         // point; it must end at the configuration.
         let solved = match (tried.solved, s.goal_configuration) {
-            (Some(chain), Some(goal)) => match self.finish_at_goal_configuration(&mut s, chain, goal) {
-                Some(chain) => Some(chain),
-                None => {
-                    return Ok(Found {
-                        chain: None,
-                        stage: Stage::Fallback,
-                        path: Vec::new(),
-                    });
+            (Some(chain), Some(goal)) => {
+                match self.finish_at_goal_configuration(&mut s, chain, goal) {
+                    Some(chain) => Some(chain),
+                    None => {
+                        return Ok(Found {
+                            chain: None,
+                            stage: Stage::Fallback,
+                            path: Vec::new(),
+                        });
+                    }
                 }
-            },
+            }
             (solved, _) => solved,
         };
         if let Some(chain) = solved {

@@ -159,7 +159,6 @@ impl Serialize for PlanJson<'_> {
             let last = configurations.last().filter(|_| plan.solved());
             last.cloned().unwrap_or_else(|| g.clone())
         });
-        plan.view(configurations, goal_config)
-            .serialize(serializer)
+        plan.view(configurations, goal_config).serialize(serializer)
     }
 }

@@ -153,6 +153,7 @@ impl Scene {
             start_config: start_config
                 .map(|c| arrays::vector(c, "start_config"))
                 .transpose()?,
+            goal_config: None,
         };
         planner::Scene::from_data(data)
             .map(Scene::of)
@@ -326,11 +327,12 @@ impl Scene {
     }
 
     /// Plans a motion from `start` (an end-effector point) or
-    /// `start_config` (joint angles) to the end-effector point `goal`;
-    /// missing ends are the scene's query's. `time_limit` (seconds, or
+    /// `start_config` (joint angles) to the end-effector point `goal` or
+    /// the joint configuration `goal_config`; missing ends are the scene's
+    /// query's. `time_limit` (seconds, or
     /// None for none) covers building the global planner on the first plan.
     /// The same seed gives the same plan. The GIL is released meanwhile.
-    #[pyo3(signature = (*, start=None, start_config=None, goal=None, planner="hgpp", time_limit=Some(10.0), seed=1))]
+    #[pyo3(signature = (*, start=None, start_config=None, goal=None, goal_config=None, planner="hgpp", time_limit=Some(10.0), seed=1))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
         &self,
@@ -338,6 +340,7 @@ impl Scene {
         start: Option<&Bound<'_, PyAny>>,
         start_config: Option<&Bound<'_, PyAny>>,
         goal: Option<&Bound<'_, PyAny>>,
+        goal_config: Option<&Bound<'_, PyAny>>,
         planner: &str,
         time_limit: Option<f64>,
         seed: u64,
@@ -359,8 +362,23 @@ impl Scene {
                 "give either start (a point) or start_config (joint angles), not both",
             ));
         }
+        if goal.is_some() && goal_config.is_some() {
+            return Err(QueryError::new_err(
+                "give either goal (a point) or goal_config (joint angles), not both",
+            ));
+        }
         let query = self.scene.query();
+        // The scene's goal configuration when the goal is the scene's too,
+        // as `hgpp plan` does.
+        let goal_config = match (goal_config, goal) {
+            (Some(c), _) => Some(arrays::vector(c, "goal_config")?),
+            (None, None) if entry.specs.accepts_goal_configuration => {
+                self.scene.goal_config().map(<[f64]>::to_vec)
+            }
+            _ => None,
+        };
         let goal = match goal {
+            _ if goal_config.is_some() => planner::Point::new(f64::NAN, f64::NAN),
             Some(g) => arrays::point(g, "goal")?,
             None => query.map(|q| q.goal).ok_or_else(|| {
                 QueryError::new_err("the scene has no default query: give goal=(x, y)")
@@ -381,6 +399,14 @@ impl Scene {
         };
         let robot = self.robot().clone();
         let problem = match (start_config, start) {
+            (Some(q), _) if goal_config.is_some() => {
+                let start = planner::Start::Configuration(q);
+                Problem::to_configuration(robot.clone(), start, goal_config.unwrap_or_default())
+            }
+            (None, Some(p)) if goal_config.is_some() => {
+                let start = planner::Start::Point(p);
+                Problem::to_configuration(robot.clone(), start, goal_config.unwrap_or_default())
+            }
             (Some(q), _) => Problem::from_configuration(robot.clone(), q, goal),
             (None, Some(start)) => Problem::from_query(robot.clone(), Query { start, goal }),
             (None, None) => {
@@ -401,7 +427,10 @@ impl Scene {
                     };
                     Ok(Ok(planner::Plan::out_of_time(
                         robot.base(),
-                        Query { start, goal },
+                        Query {
+                            start,
+                            goal: problem.goal,
+                        },
                         t0.elapsed(),
                     )))
                 }

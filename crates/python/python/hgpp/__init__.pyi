@@ -146,6 +146,7 @@ class Scene:
         start: Optional[_Point] = None,
         start_config: Optional[npt.ArrayLike] = None,
         goal: Optional[_Point] = None,
+        goal_config: Optional[npt.ArrayLike] = None,
         planner: str = "hgpp",
         time_limit: Optional[float] = 10.0,
         seed: int = 1,
