@@ -36,6 +36,8 @@ struct Cli {
     command: Command,
 }
 
+// One command is parsed per run: the size of its largest variant costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Validate scene files and print a summary of each.
