@@ -731,7 +731,15 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
     let mut query = raw.query;
     let mut start_config = None;
     if let (Some((angles, given)), Some(q)) = (raw.start_config, query.as_mut()) {
-        match check_start_config(angles, given, raw.links, robot.as_ref(), ok, report) {
+        match check_end_config(
+            "start",
+            angles,
+            given,
+            raw.links,
+            robot.as_ref(),
+            ok,
+            report,
+        ) {
             Some((angles, tip)) => {
                 q.start = tip;
                 start_config = Some(angles);
@@ -747,7 +755,7 @@ fn validate(raw: SceneParts, report: &mut impl FnMut(&str, String)) -> Option<Sc
     }
     let mut goal_config = None;
     if let (Some((angles, given)), Some(q)) = (raw.goal_config, query.as_mut()) {
-        match crate::goal_config::check(angles, given, raw.links, robot.as_ref(), ok, report) {
+        match check_end_config("goal", angles, given, raw.links, robot.as_ref(), ok, report) {
             Some((angles, tip)) => {
                 q.goal = tip;
                 goal_config = Some(angles);
@@ -897,11 +905,15 @@ fn check_obstacles(
     polygons
 }
 
-/// Checks a start configuration against the robot (`links` as given; the
-/// robot itself when valid) and the start point given beside it. With
+/// Checks an end configuration of the query (`end`: "start" or "goal",
+/// the field `query.{end}_config`) against the robot (`links` as given;
+/// the robot itself when valid) and the point given beside it. With
 /// everything else valid (`ok`), gives the configuration and its end
-/// effector, the query's start.
-fn check_start_config(
+/// effector, the query's point at that end: a point given beside it must
+/// be there, up to rounding (the two name one end, and the planner starts
+/// or ends at the configuration).
+fn check_end_config(
+    end: &str,
     angles: Vec<f64>,
     given: Option<Point>,
     links: usize,
@@ -909,11 +921,12 @@ fn check_start_config(
     ok: bool,
     report: &mut impl FnMut(&str, String),
 ) -> Option<(Vec<f64>, Point)> {
+    let field = format!("query.{end}_config");
     if angles.len() != links || angles.iter().any(|a| !a.is_finite()) {
         report(
-            "query.start_config",
+            &field,
             format!(
-                "the start configuration needs {links} finite angles (one per link), found {}",
+                "the {end} configuration needs {links} finite angles (one per link), found {}",
                 angles.len()
             ),
         );
@@ -922,9 +935,9 @@ fn check_start_config(
     let robot = robot?;
     if let Some(k) = (0..angles.len()).find(|&k| wrap(angles[k]).abs() > robot.joint_limit(k)) {
         report(
-            "query.start_config",
+            &field,
             format!(
-                "the start configuration turns joint {k} to {}, beyond its limit ±{}",
+                "the {end} configuration turns joint {k} to {}, beyond its limit ±{}",
                 fmt_num(angles[k]),
                 fmt_num(robot.joint_limit(k))
             ),
@@ -938,9 +951,9 @@ fn check_start_config(
     match given {
         Some(p) if (p - tip).norm() > 1e-6 => {
             report(
-                "query.start",
+                &format!("query.{end}"),
                 format!(
-                    "the query start {} is not where the start configuration puts the end effector, {}",
+                    "the query {end} {} is not where the {end} configuration puts the end effector, {}",
                     fmt_point(p),
                     fmt_point(tip)
                 ),

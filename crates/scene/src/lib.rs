@@ -44,7 +44,6 @@ mod angles;
 mod data;
 mod file;
 mod format;
-mod goal_config;
 mod kinematics;
 mod limits;
 mod model;
