@@ -545,7 +545,7 @@ fn a_scene_query_may_give_a_start_configuration() {
     let out = hgpp(&["check", bad.to_str().unwrap()]);
     assert_eq!(out.status, 1);
     assert!(
-        out.stderr.contains("bad.ron:14:") && out.stderr.contains("needs 6 finite angles"),
+        out.stderr.contains("bad.ron:14:") && out.stderr.contains("needs 6 angles"),
         "{}",
         out.stderr
     );

@@ -111,7 +111,9 @@ pub(crate) fn worker_pool(threads: Option<u32>) -> Result<(usize, rayon::ThreadP
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .context("cannot start the worker threads")?;
+        .with_context(|| {
+            format!("cannot start {threads} worker threads; give fewer with --threads")
+        })?;
     Ok((threads, pool))
 }
 

@@ -85,7 +85,17 @@ pub(crate) fn assemble(
     };
     let mut reporter = Reporter::new();
     let err = &mut *io.err;
-    let outcome = assembly::assemble(&spec, out, &mut |p| reporter.report(p, err))?;
+    let outcome =
+        assembly::assemble(&spec, out, &mut |p| reporter.report(p, err)).map_err(|e| {
+            let threads = matches!(e, assembly::AssemblyError::Threads(_));
+            let e = anyhow::Error::from(e);
+            match spec.threads.filter(|_| threads) {
+                Some(n) => e.context(format!(
+                    "--threads {n}: the system would not start {n} worker threads; give fewer"
+                )),
+                None => e,
+            }
+        })?;
     if let Some(bar) = reporter.bar {
         bar.finish();
     }

@@ -14,7 +14,8 @@ pub(crate) fn is_stdin(path: &Path) -> bool {
     path.as_os_str() == "-"
 }
 
-/// All of standard input as UTF-8 text, at most [`MAX_SCENE_BYTES`].
+/// All of standard input as UTF-8 text, at most [`MAX_SCENE_BYTES`],
+/// without a leading byte-order mark.
 pub(crate) fn read_stdin() -> Result<String, String> {
     let mut bytes = Vec::new();
     std::io::stdin()
@@ -28,12 +29,15 @@ pub(crate) fn read_stdin() -> Result<String, String> {
             MAX_SCENE_BYTES >> 20
         ));
     }
-    String::from_utf8(bytes).map_err(|e| {
-        format!(
-            "standard input is not UTF-8 text (byte {} is invalid)",
-            e.utf8_error().valid_up_to()
-        )
-    })
+    // A byte-order mark is dropped, as from a file.
+    String::from_utf8(bytes)
+        .map(planner::scene::without_bom)
+        .map_err(|e| {
+            format!(
+                "standard input is not UTF-8 text (byte {} is invalid)",
+                e.utf8_error().valid_up_to()
+            )
+        })
 }
 
 /// The scene at `path`, or on standard input for `-`: JSON if it starts

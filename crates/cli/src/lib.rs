@@ -19,6 +19,7 @@ use planner::Scene;
 mod assemble;
 mod commands;
 mod input;
+mod streams;
 mod trajectory;
 mod verify;
 use commands::{graph, plan};
@@ -166,7 +167,7 @@ pub(crate) struct PlanArgs {
     pub(crate) planner: &'static planner::PlannerEntry,
     /// Start from this joint configuration `θ1,…,θn` (radians) instead of a
     /// start point (not with `--planner paper`).
-    #[arg(long, value_parser = parse_angles, allow_hyphen_values = true)]
+    #[arg(long, value_parser = parse_angles, allow_hyphen_values = true, conflicts_with = "start")]
     pub(crate) start_config: Option<Angles>,
     /// Cap the c-space search (RRT-Connect; hgpp's fallback) at this many
     /// iterations (default: no cap, the search runs until the time limit).
@@ -261,7 +262,10 @@ fn parse_rates(s: &str) -> std::result::Result<(f64, f64), String> {
     let p = parse_point(s).map_err(|_| format!("expected `base,distal` rates, found `{s}`"))?;
     for r in [p.x, p.y] {
         if !(0.0..=1.0).contains(&r) {
-            return Err(format!("mutation rates lie in [0, 1], found {r}"));
+            return Err(format!(
+                "mutation rates lie in [0, 1], found {}",
+                planner::scene::fmt_num(r)
+            ));
         }
     }
     Ok((p.x, p.y))
@@ -302,14 +306,26 @@ fn parse_cutoff(s: &str) -> std::result::Result<f64, String> {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Angles(pub(crate) Vec<f64>);
 
+/// Joint angles `θ1,…,θn`: finite, and at most [`planner::scene::MAX_START_ANGLE`]
+/// either way, the rule of a scene's `start_config` too.
 fn parse_angles(s: &str) -> std::result::Result<Angles, String> {
     s.split(',')
-        .map(|v| {
-            v.trim()
+        .enumerate()
+        .map(|(k, v)| {
+            let v = v.trim();
+            let a = v
                 .parse::<f64>()
                 .ok()
                 .filter(|f| f.is_finite())
-                .ok_or_else(|| format!("`{}` is not a finite angle", v.trim()))
+                .ok_or_else(|| format!("angle {k}, `{v}`, is not a finite angle"))?;
+            if a.abs() > planner::scene::MAX_START_ANGLE {
+                return Err(format!(
+                    "angle {k} is {}; start angles are at most {} rad either way",
+                    planner::scene::fmt_num(a),
+                    planner::scene::fmt_num(planner::scene::MAX_START_ANGLE)
+                ));
+            }
+            Ok(a)
         })
         .collect::<std::result::Result<Vec<f64>, String>>()
         .map(Angles)
@@ -349,7 +365,14 @@ where
             return u8::try_from(e.exit_code()).unwrap_or(2);
         }
     };
-    let mut ctx = Io { out, err, started };
+    // Every error of the normal output names it (`hgpp plan --json >
+    // /dev/full`): "cannot write standard output: No space left on device".
+    let mut out = streams::Named::new(out, "standard output");
+    let mut ctx = Io {
+        out: &mut out,
+        err,
+        started,
+    };
     let plan_problem = match &cli.command {
         Command::Plan(args) => trajectory::usage_problem(args),
         _ => None,
@@ -358,7 +381,13 @@ where
         let _ = writeln!(ctx.err, "error: {clash}");
         return 2;
     }
-    match dispatch(cli, &mut ctx) {
+    // What is still buffered is written before the status is final: a
+    // failure to write it is an error like any other.
+    let result = dispatch(cli, &mut ctx).and_then(|status| {
+        ctx.out.flush()?;
+        Ok(status)
+    });
+    match result {
         Ok(status) => status,
         // The reader went away (`hgpp plan ... | head`): stop quietly, as
         // command-line tools do.
@@ -686,8 +715,7 @@ fn render(scene_path: &Path, output: &Path, config: Option<&[f64]>, io: &mut Io<
 
 pub(crate) fn write_file(path: &Path, contents: &str) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create directory {}", dir.display()))?;
+        streams::create_folder(dir)?;
     }
     std::fs::write(path, contents).with_context(|| format!("cannot write {}", path.display()))
 }

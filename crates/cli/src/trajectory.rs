@@ -62,6 +62,12 @@ pub(crate) fn usage_problem(args: &PlanArgs) -> Option<String> {
             args.planner.name
         ));
     }
+    if args.start_config.is_some() && !args.planner.specs.accepts_start_configuration {
+        return Some(format!(
+            "--start-config does not apply to --planner {}: it solves the start's inverse kinematics itself (give --start, or another planner)",
+            args.planner.name
+        ));
+    }
     if args.json && args.trajectory.is_some() && args.trajectory_out.is_none() {
         return Some(
             "--json and --trajectory both print to stdout: give --trajectory-out FILE".into(),

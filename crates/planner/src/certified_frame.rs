@@ -138,6 +138,12 @@ impl Engine<'_> {
         if let Some(k) = start.iter().position(|a| !a.is_finite()) {
             return Err(QueryError::StartNotFinite { joint: k });
         }
+        if let Some(k) = start.iter().position(|a| a.abs() > scene::MAX_START_ANGLE) {
+            return Err(QueryError::StartAngleTooLarge {
+                joint: k,
+                angle: start[k],
+            });
+        }
         // One turn per joint: the same configuration, and the forward
         // kinematics' range reduction holds for moderate angles only.
         let start: Vec<f64> = start.iter().map(|&a| wrap(a)).collect();

@@ -132,8 +132,15 @@ impl PlanningContext {
     }
 
     /// Checks a query for `robot` before planning: its base, start and goal
-    /// free, the start and goal within its reach.
-    pub fn check_query(&self, robot: &Robot, query: &Query) -> Result<(), QueryError> {
+    /// free, the start and goal within its reach plus `tolerance` (how
+    /// close the planner's inverse kinematics must come to a point: the
+    /// arm stretched toward a point just beyond its reach ends within it).
+    pub fn check_query(
+        &self,
+        robot: &Robot,
+        query: &Query,
+        tolerance: f64,
+    ) -> Result<(), QueryError> {
         let ck = |p: Point, what: &'static str| {
             self.scene
                 .check_free_point(p)
@@ -145,11 +152,12 @@ impl PlanningContext {
             let distance = (p - robot.base()).norm();
             // A relative slack of 1e-9 for rounding: the tip of a straight
             // arm lies at the reach, computed two ways.
-            if distance > robot.reach() * (1.0 + 1e-9) {
+            if distance > (robot.reach() + tolerance) * (1.0 + 1e-9) {
                 return Err(QueryError::OutOfReach {
                     what,
                     distance,
                     reach: robot.reach(),
+                    tolerance,
                 });
             }
         }

@@ -208,7 +208,8 @@ impl<'c> Engine<'c> {
             .cached_classes(&self.config.gpp, start, goal, arm_length)
     }
 
-    /// Checks a query for `robot` before planning: the context's checks,
+    /// Checks a query for `robot` before planning: the context's checks
+    /// (the reach with the tolerance the planner's IK and proofs allow),
     /// and a joint count the GA's configuration (mutation rates per joint)
     /// is sized for; other link lengths are fine.
     pub(crate) fn check_query(&self, robot: &Robot, query: &Query) -> Result<(), QueryError> {
@@ -219,7 +220,8 @@ impl<'c> Engine<'c> {
                 configured,
             });
         }
-        self.ctx.check_query(robot, query)
+        self.ctx
+            .check_query(robot, query, self.config.reach_tolerance())
     }
 
     /// The one entry point for the inverse kinematics at a start point:

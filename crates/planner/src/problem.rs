@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use geometry::Point;
-use scene::{PointProblem, Query, Robot};
+use scene::{PointProblem, Query, Robot, fmt_num};
 use validity::Collision;
 
 use crate::gpp::GppError;
@@ -130,9 +130,14 @@ pub enum QueryError {
         /// Why.
         problem: PointProblem,
     },
-    /// A query point is farther from the base than the arm reaches.
+    /// A query point is farther from the base than the arm reaches, by
+    /// more than the planner's goal tolerance (within it, the arm
+    /// stretched toward the point counts as there).
     #[error(
-        "the {what} is out of reach: it is {distance:.3} from the base, and the arm reaches {reach}"
+        "the {what} is out of reach: it is {} from the base, and the arm reaches {} (within {} of it)",
+        fmt_num(round3(*distance)),
+        fmt_num(*reach),
+        fmt_num(*tolerance)
     )]
     OutOfReach {
         /// Which point.
@@ -141,6 +146,8 @@ pub enum QueryError {
         distance: f64,
         /// The arm's reach.
         reach: f64,
+        /// How close the planner must come to the point.
+        tolerance: f64,
     },
     /// The robot has another joint count than the planner was configured for.
     #[error("the robot has {robot} joints but the planner is configured for {configured}")]
@@ -164,8 +171,25 @@ pub enum QueryError {
         /// The joint.
         joint: usize,
     },
+    /// An angle of the start configuration larger than
+    /// [`scene::MAX_START_ANGLE`] either way (the scene's rule too).
+    #[error(
+        "angle {joint} of the start configuration is {}; start angles are at most {} rad either way",
+        fmt_num(*angle),
+        fmt_num(scene::MAX_START_ANGLE)
+    )]
+    StartAngleTooLarge {
+        /// The joint.
+        joint: usize,
+        /// Its angle as given.
+        angle: f64,
+    },
     /// An angle of the start configuration is beyond its joint's limit.
-    #[error("the start configuration turns joint {joint} to {angle}, beyond its limit ±{limit}")]
+    #[error(
+        "the start configuration turns joint {joint} to {}, beyond its limit ±{}",
+        fmt_num(*angle),
+        fmt_num(*limit)
+    )]
     StartBeyondLimit {
         /// The joint.
         joint: usize,
@@ -189,4 +213,13 @@ pub enum QueryError {
     /// The global planner could not answer the query.
     #[error("the global planner cannot answer the query")]
     Gpp(#[source] GppError),
+}
+
+/// `x` rounded to three decimals, as a distance is shown.
+fn round3(x: f64) -> f64 {
+    if x.abs() < 1e12 {
+        (x * 1e3).round() / 1e3
+    } else {
+        x
+    }
 }

@@ -14,9 +14,9 @@ use serde::Deserialize;
 
 use crate::angles::wrap;
 use crate::format::{fmt_num, fmt_point};
-use crate::limits::{MAX_COORDINATE, MAX_NAME_CHARS, MAX_SCENE_BYTES};
+use crate::limits::{MAX_COORDINATE, MAX_NAME_CHARS, MAX_SCENE_BYTES, MAX_START_ANGLE};
 use crate::model::{Query, Scene, free_point_problem};
-use crate::robot::{Robot, RobotError};
+use crate::robot::{Robot, RobotError, RobotProblem};
 use crate::source_map::{Position, SourceMap};
 
 /// One problem found in a scene.
@@ -93,7 +93,9 @@ pub enum InputError {
 }
 
 /// Reads the text of an input file (a scene, or another RON file validated
-/// the same way): at most [`MAX_SCENE_BYTES`], and UTF-8.
+/// the same way): at most [`MAX_SCENE_BYTES`], and UTF-8. A leading
+/// byte-order mark (which some Windows editors write) is dropped, so that
+/// the text parses and its line:column places stay those of the editor.
 pub fn read_input_text(path: &Path) -> Result<String, InputError> {
     use std::io::Read;
     let file = std::fs::File::open(path).map_err(InputError::Io)?;
@@ -104,9 +106,19 @@ pub fn read_input_text(path: &Path) -> Result<String, InputError> {
     if bytes.len() as u64 > MAX_SCENE_BYTES {
         return Err(InputError::TooLarge);
     }
-    String::from_utf8(bytes).map_err(|e| InputError::NotUtf8 {
-        byte: e.utf8_error().valid_up_to(),
-    })
+    String::from_utf8(bytes)
+        .map(without_bom)
+        .map_err(|e| InputError::NotUtf8 {
+            byte: e.utf8_error().valid_up_to(),
+        })
+}
+
+/// `text` without a leading byte-order mark (U+FEFF), if it has one.
+pub fn without_bom(text: String) -> String {
+    match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_owned(),
+        None => text,
+    }
 }
 
 /// A RON error's message in the file's own terms: ron names the Rust type
@@ -445,6 +457,8 @@ impl Scene {
         why: &str,
     ) -> Result<Scene, SceneError> {
         let file = file.as_ref().to_path_buf();
+        // A byte-order mark is no part of the scene (see `read_input_text`).
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let syntax_error = |position: Position, message: String| SceneError {
             file: Some(file.clone()),
             problems: vec![SceneProblem {
@@ -574,6 +588,40 @@ struct ObstacleInput {
     polygon: Result<Polygon, PolygonError>,
 }
 
+impl RobotFile {
+    /// The robot. An empty list of widths or limits means "none" to
+    /// [`Robot::builder`], but in a file `Some([])` for an arm with links
+    /// is a list of the wrong length, as any other would be.
+    fn build(self) -> Result<Robot, RobotError> {
+        let links = self.links.len();
+        let empty: Vec<RobotProblem> = [
+            ("thickness", &self.thickness),
+            ("joint_limits", &self.joint_limits),
+        ]
+        .into_iter()
+        .filter(|(_, list)| links > 0 && list.as_ref().is_some_and(Vec::is_empty))
+        .map(|(field, _)| RobotProblem::WrongCount {
+            field,
+            links,
+            values: 0,
+        })
+        .collect();
+        let robot = Robot::builder(Point::new(self.base.0, self.base.1), self.links)
+            .thickness(self.thickness.unwrap_or_default())
+            .joint_limits(self.joint_limits.unwrap_or_default())
+            .self_collision(self.self_collision)
+            .max_joint_velocity(self.max_joint_velocity.into_vec())
+            .max_joint_acceleration(self.max_joint_acceleration.into_vec())
+            .build();
+        if empty.is_empty() {
+            return robot;
+        }
+        let mut problems = robot.err().map(|e| e.problems).unwrap_or_default();
+        problems.extend(empty);
+        Err(RobotError { problems })
+    }
+}
+
 impl SceneFile {
     fn into_parts(self) -> SceneParts {
         let pt = |(x, y): (f64, f64)| Point::new(x, y);
@@ -594,13 +642,7 @@ impl SceneFile {
                 .collect(),
             base: pt(self.robot.base),
             links: self.robot.links.len(),
-            robot: Robot::builder(pt(self.robot.base), self.robot.links)
-                .thickness(self.robot.thickness.unwrap_or_default())
-                .joint_limits(self.robot.joint_limits.unwrap_or_default())
-                .self_collision(self.robot.self_collision)
-                .max_joint_velocity(self.robot.max_joint_velocity.into_vec())
-                .max_joint_acceleration(self.robot.max_joint_acceleration.into_vec())
-                .build(),
+            robot: self.robot.build(),
             start_config: self.query.as_ref().and_then(|q| {
                 let given = (!q.start.0.is_nan()).then(|| pt(q.start));
                 q.start_config.clone().map(|c| (c, given))
@@ -812,14 +854,37 @@ fn check_start_config(
     ok: bool,
     report: &mut impl FnMut(&str, String),
 ) -> Option<(Vec<f64>, Point)> {
-    if angles.len() != links || angles.iter().any(|a| !a.is_finite()) {
+    if angles.len() != links {
         report(
             "query.start_config",
             format!(
-                "the start configuration needs {links} finite angles (one per link), found {}",
+                "the start configuration needs {links} angles (one per link), found {}",
                 angles.len()
             ),
         );
+        return None;
+    }
+    // The same rule as `--start-config` on the command line.
+    let mut angles_ok = true;
+    for (k, &a) in angles.iter().enumerate() {
+        let problem = if !a.is_finite() {
+            format!(
+                "joint {k}'s start angle is not finite, found {}",
+                fmt_num(a)
+            )
+        } else if a.abs() > MAX_START_ANGLE {
+            format!(
+                "joint {k}'s start angle is {}; start angles are at most {} rad either way",
+                fmt_num(a),
+                fmt_num(MAX_START_ANGLE)
+            )
+        } else {
+            continue;
+        };
+        report(&format!("query.start_config[{k}]"), problem);
+        angles_ok = false;
+    }
+    if !angles_ok {
         return None;
     }
     let robot = robot?;

@@ -25,9 +25,10 @@
 //! - [`angle_difference`], [`wrap`], [`sin_cos_fast`]: angles on the circle
 //!   and the one sine/cosine of the forward kinematics.
 //! - [`SceneError`], [`SceneProblem`], [`Position`], [`SourceMap`],
-//!   [`read_input_text`], [`InputError`], [`ron_message`]: scene files and
+//!   [`read_input_text`], [`without_bom`], [`InputError`], [`ron_message`]: scene files and
 //!   other RON files validated the same way.
-//! - [`MAX_COORDINATE`], [`MAX_SCENE_BYTES`], [`MAX_NAME_CHARS`]: the limits.
+//! - [`MAX_COORDINATE`], [`MAX_SCENE_BYTES`], [`MAX_NAME_CHARS`],
+//!   [`MAX_START_ANGLE`]: the limits.
 //!
 //! ```
 //! use scene::{Robot, Scene};
@@ -49,10 +50,12 @@ mod robot;
 mod source_map;
 
 pub use angles::{angle_difference, wrap};
-pub use file::{InputError, SceneError, SceneFormat, SceneProblem, read_input_text, ron_message};
+pub use file::{
+    InputError, SceneError, SceneFormat, SceneProblem, read_input_text, ron_message, without_bom,
+};
 pub use format::fmt_num;
 pub use kinematics::sin_cos_fast;
-pub use limits::{MAX_COORDINATE, MAX_LINKS, MAX_NAME_CHARS, MAX_SCENE_BYTES};
+pub use limits::{MAX_COORDINATE, MAX_LINKS, MAX_NAME_CHARS, MAX_SCENE_BYTES, MAX_START_ANGLE};
 pub use model::{PointProblem, Query, Scene};
 pub use robot::{
     DEFAULT_MAX_JOINT_ACCELERATION, DEFAULT_MAX_JOINT_VELOCITY, Robot, RobotBuilder, RobotError,

@@ -12,7 +12,7 @@
 //! that both are the same.
 
 use geometry::Point;
-use scene::Robot;
+use scene::{Robot, fmt_num};
 
 use crate::certify::{MotionCertificate, certify_motion};
 use crate::collision::{Collision, CollisionChecker};
@@ -54,7 +54,7 @@ pub enum ConfigurationProblem {
     },
     /// An angle is more than [`MAX_ANGLE`] from zero: forward kinematics
     /// is exact only within a range.
-    #[error("joint {joint}'s angle {angle} is more than {MAX_ANGLE} rad from 0")]
+    #[error("joint {joint}'s angle {} is more than {} rad from 0", fmt_num(*angle), fmt_num(MAX_ANGLE))]
     TooLarge {
         /// The joint (from 0).
         joint: usize,
@@ -62,7 +62,7 @@ pub enum ConfigurationProblem {
         angle: f64,
     },
     /// A limited joint is beyond its limit.
-    #[error("joint {joint} is at {angle} rad, beyond its limit ±{limit}")]
+    #[error("joint {joint} is at {} rad, beyond its limit ±{}", fmt_num(*angle), fmt_num(*limit))]
     BeyondLimit {
         /// The joint (from 0).
         joint: usize,

@@ -5,6 +5,7 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use planner::scene::fmt_num;
 use planner::{Point, Position, Query, Scene, SourceMap};
 use serde::Deserialize;
 
@@ -252,7 +253,7 @@ fn check_module_values(k: usize, m: &ModuleFile, report: &mut impl FnMut(&str, S
             &at("length"),
             format!(
                 "module {k}: the length must be positive and at most 2e4, found {}",
-                m.length
+                fmt_num(m.length)
             ),
         );
     }
@@ -261,7 +262,7 @@ fn check_module_values(k: usize, m: &ModuleFile, report: &mut impl FnMut(&str, S
             &at("cost"),
             format!(
                 "module {k}: the cost must be in [0, {MAX_COST:e}], found {}",
-                m.cost
+                fmt_num(m.cost)
             ),
         );
     }
@@ -270,7 +271,10 @@ fn check_module_values(k: usize, m: &ModuleFile, report: &mut impl FnMut(&str, S
     {
         report(
             &at("joint_limit"),
-            format!("module {k}: the joint limit must be a positive angle in radians, found {l}"),
+            format!(
+                "module {k}: the joint limit must be a positive angle in radians, found {}",
+                fmt_num(l)
+            ),
         );
     }
     if let Some(w) = m.thickness
@@ -278,7 +282,10 @@ fn check_module_values(k: usize, m: &ModuleFile, report: &mut impl FnMut(&str, S
     {
         report(
             &at("thickness"),
-            format!("module {k}: the thickness must be finite and not negative, found {w}"),
+            format!(
+                "module {k}: the thickness must be finite and not negative, found {}",
+                fmt_num(w)
+            ),
         );
     }
     if m.max_count == Some(0) {
@@ -447,7 +454,10 @@ fn check_required_success(required_success: f64, report: &mut impl FnMut(&str, S
     if !(required_success > 0.0 && required_success <= 1.0) {
         report(
             "required_success",
-            format!("required_success must be in (0, 1], found {required_success}"),
+            format!(
+                "required_success must be in (0, 1], found {}",
+                fmt_num(required_success)
+            ),
         );
     }
 }
@@ -457,7 +467,10 @@ fn check_time_limit(time_limit: f64, report: &mut impl FnMut(&str, String)) {
     if !(time_limit > 0.0 && time_limit <= 3600.0) {
         report(
             "time_limit",
-            format!("time_limit must be in (0, 3600] seconds, found {time_limit}"),
+            format!(
+                "time_limit must be in (0, 3600] seconds, found {}",
+                fmt_num(time_limit)
+            ),
         );
     }
 }

@@ -176,11 +176,23 @@ fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<()> {
     })
 }
 
-/// Creates the folder `path` (and its parents).
+/// Creates the folder `path` (and its parents). Where a file is in the
+/// way the error says which, not only the system's "File exists".
 fn create_dir(path: &Path) -> Result<()> {
-    std::fs::create_dir_all(path).map_err(|source| AssemblyError::Create {
-        path: path.to_path_buf(),
-        source,
+    std::fs::create_dir_all(path).map_err(|source| {
+        let blocker = path
+            .ancestors()
+            .find(|a| !a.as_os_str().is_empty() && a.exists() && !a.is_dir());
+        AssemblyError::Create {
+            path: path.to_path_buf(),
+            source: match blocker {
+                Some(file) => std::io::Error::new(
+                    source.kind(),
+                    format!("{} exists and is not a folder", file.display()),
+                ),
+                None => source,
+            },
+        }
     })
 }
 
