@@ -604,9 +604,12 @@ fn print_summary(path: &Path, s: &Scene, out: &mut dyn Write) -> Result<()> {
     match s.query() {
         Some(q) => {
             let reach = s.robot().reach();
+            // Out of reach as the planners refuse it: beyond the reach plus
+            // the goal tolerance, within which the stretched arm ends.
+            let tolerance = planner::HgppConfig::for_robot(s, s.robot()).reach_tolerance();
             let note = |p: Point| {
                 let d = (p - s.robot().base()).norm();
-                if d <= reach {
+                if d <= (reach + tolerance) * (1.0 + 1e-9) {
                     format!("{d:.2} from the base")
                 } else {
                     format!("{d:.2} from the base: OUT OF REACH")
