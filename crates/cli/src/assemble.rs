@@ -77,8 +77,8 @@ pub(crate) fn assemble(
     io: &mut Io<'_>,
 ) -> Result<u8> {
     let spec = RunSpec {
-        task: std::path::absolute(task)?,
-        catalogue: std::path::absolute(catalogue)?,
+        task: absolute(task)?,
+        catalogue: absolute(catalogue)?,
         seed,
         shard,
         threads,
@@ -109,6 +109,12 @@ pub(crate) fn assemble(
     }
     print_summary(&outcome.summary, out, json, io)?;
     Ok(0)
+}
+
+/// `path` made absolute; the error names it (the working folder may be gone).
+fn absolute(path: &Path) -> Result<PathBuf> {
+    use anyhow::Context;
+    std::path::absolute(path).with_context(|| format!("cannot resolve {}", path.display()))
 }
 
 /// `hgpp merge-assemblies`.
