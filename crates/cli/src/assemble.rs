@@ -77,15 +77,25 @@ pub(crate) fn assemble(
     io: &mut Io<'_>,
 ) -> Result<u8> {
     let spec = RunSpec {
-        task: std::path::absolute(task)?,
-        catalogue: std::path::absolute(catalogue)?,
+        task: absolute(task)?,
+        catalogue: absolute(catalogue)?,
         seed,
         shard,
         threads,
     };
     let mut reporter = Reporter::new();
     let err = &mut *io.err;
-    let outcome = assembly::assemble(&spec, out, &mut |p| reporter.report(p, err))?;
+    let outcome =
+        assembly::assemble(&spec, out, &mut |p| reporter.report(p, err)).map_err(|e| {
+            let threads = matches!(e, assembly::AssemblyError::Threads(_));
+            let e = anyhow::Error::from(e);
+            match spec.threads.filter(|_| threads) {
+                Some(n) => e.context(format!(
+                    "--threads {n}: the system would not start {n} worker threads; give fewer"
+                )),
+                None => e,
+            }
+        })?;
     if let Some(bar) = reporter.bar {
         bar.finish();
     }
@@ -99,6 +109,12 @@ pub(crate) fn assemble(
     }
     print_summary(&outcome.summary, out, json, io)?;
     Ok(0)
+}
+
+/// `path` made absolute; the error names it (the working folder may be gone).
+fn absolute(path: &Path) -> Result<PathBuf> {
+    use anyhow::Context;
+    std::path::absolute(path).with_context(|| format!("cannot resolve {}", path.display()))
 }
 
 /// `hgpp merge-assemblies`.
