@@ -227,7 +227,7 @@ fn a_scene_goal_config_loads_and_its_errors_carry_line_and_column() {
         + 1;
     assert!(e.contains(&format!("goal.ron:{line}:")), "{e}");
     assert!(
-        e.contains("the goal configuration needs 6 finite angles"),
+        e.contains("the goal configuration needs 6 angles"),
         "{e}"
     );
 
