@@ -226,10 +226,7 @@ fn a_scene_goal_config_loads_and_its_errors_carry_line_and_column() {
         .unwrap()
         + 1;
     assert!(e.contains(&format!("goal.ron:{line}:")), "{e}");
-    assert!(
-        e.contains("the goal configuration needs 6 angles"),
-        "{e}"
-    );
+    assert!(e.contains("the goal configuration needs 6 angles"), "{e}");
 
     // A goal point that disagrees with the configuration: both named.
     let text = with_query(&format!(
