@@ -85,7 +85,10 @@ pub(crate) fn assemble(
     };
     let mut reporter = Reporter::new();
     let err = &mut *io.err;
-    let outcome = assembly::assemble(&spec, out, &mut |p| reporter.report(p, err))?;
+    let outcome = match assembly::assemble(&spec, out, &mut |p| reporter.report(p, err)) {
+        Ok(outcome) => outcome,
+        Err(e) => return usage_error(e, io),
+    };
     if let Some(bar) = reporter.bar {
         bar.finish();
     }
@@ -106,9 +109,36 @@ pub(crate) fn merge(dirs: &[PathBuf], out: &Path, json: bool, io: &mut Io<'_>) -
     if dirs.iter().any(|d| crate::same_file(d, out)) {
         bail!("--out {} is one of the folders merged", out.display());
     }
-    let summary = assembly::merge(dirs, out)?;
+    let summary = match assembly::merge(dirs, out) {
+        Ok(summary) => summary,
+        Err(e) => return usage_error(e, io),
+    };
     print_summary(&summary, out, json, io)?;
     Ok(0)
+}
+
+/// An output over an input is a usage error (exit 2), as `render` and
+/// `plan` treat it; any other error is returned.
+fn usage_error(e: assembly::AssemblyError, io: &mut Io<'_>) -> Result<u8> {
+    if matches!(e, assembly::AssemblyError::OutputIsInput { .. }) {
+        writeln!(io.err, "error: {e}")?;
+        return Ok(2);
+    }
+    Err(e.into())
+}
+
+/// Warns when outcomes hit the task's time limit: which ones do depends on
+/// the machine's speed and load (and the threads), so the result may too.
+fn warn_of_time_limits(summary: &serde_json::Value, io: &mut Io<'_>) -> Result<()> {
+    let hit = summary["time_limit_outcomes"].as_u64().unwrap_or(0);
+    if hit > 0 {
+        writeln!(
+            io.err,
+            "assemble: warning: {hit} query outcomes hit the task's time limit ({} s): this result may depend on the machine (its speed, its load, --threads); a longer time_limit makes it reproducible",
+            summary["time_limit_s"]
+        )?;
+    }
+    Ok(())
 }
 
 fn print_summary(
@@ -117,6 +147,7 @@ fn print_summary(
     json: bool,
     io: &mut Io<'_>,
 ) -> Result<()> {
+    warn_of_time_limits(summary, io)?;
     if json {
         writeln!(io.out, "{}", serde_json::to_string_pretty(summary)?)?;
         return Ok(());

@@ -238,9 +238,36 @@ fn check_module_name(
             ),
         );
     }
+    if let Some(c) = name.chars().find(|&c| is_invisible_format(c)) {
+        report(
+            &at,
+            format!(
+                "module {k}: the name holds U+{:04X}, an invisible direction or zero-width character (it would make the name print as another)",
+                c as u32
+            ),
+        );
+    }
     if !names.insert(name.to_string()) {
         report(&at, format!("module {k}: the name {name:?} is used twice"));
     }
+}
+
+/// Whether `c` is an invisible format character that changes how the text
+/// around it prints: direction marks, embeddings, overrides and isolates,
+/// zero-width spaces and joiners, the soft hyphen, the byte-order mark and
+/// the interlinear annotation marks.
+fn is_invisible_format(c: char) -> bool {
+    matches!(
+        c as u32,
+        0x00AD
+            | 0x061C
+            | 0x180E
+            | 0x200B..=0x200F
+            | 0x202A..=0x202E
+            | 0x2060..=0x206F
+            | 0xFEFF
+            | 0xFFF9..=0xFFFB
+    )
 }
 
 /// Reports a module's length, cost, joint limit, thickness or cap out of
@@ -292,15 +319,17 @@ fn check_module_values(k: usize, m: &ModuleFile, report: &mut impl FnMut(&str, S
 /// The module a catalogue file's entry describes, its defaults filled in (a
 /// joint limit of π or more turns freely).
 fn module_of(m: ModuleFile) -> Module {
+    // `+ 0.0` makes a −0.0 (which the range checks pass) 0.0: it would
+    // print as -0 and sort before 0, against the documented tie-break.
     Module {
         name: m.name,
         length: m.length,
-        cost: m.cost,
+        cost: m.cost + 0.0,
         joint_limit: match m.joint_limit {
             Some(l) if l < std::f64::consts::PI => l,
             _ => f64::INFINITY,
         },
-        thickness: m.thickness.unwrap_or(0.0),
+        thickness: m.thickness.unwrap_or(0.0) + 0.0,
         max_count: m.max_count.unwrap_or(usize::MAX),
     }
 }

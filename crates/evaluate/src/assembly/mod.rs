@@ -13,6 +13,10 @@
 //! - [`output`]: the output folder: records appended as they come (resume),
 //!   the summary, `front.csv`, `front.svg`, the best assembly's motions,
 //!   and the merge of shard folders.
+//! - [`folder`]: the output folder's safety: its lock, writes that never
+//!   follow a planted link, outputs never over inputs.
+//! - `readback`: the run file and the records read back from a folder,
+//!   checked against the catalogue and the task before they are trusted.
 //!
 //! The global planner is built once per task and its class searches are
 //! shared by every assembly ([`planner::Planner::share_classes`]). The same
@@ -22,8 +26,10 @@
 //! cannot be on the front. (A query that reaches the task's `time_limit`
 //! makes its outcome depend on the machine; records say `time-limit` then.)
 
+pub mod folder;
 pub mod inputs;
 pub mod output;
+mod readback;
 pub mod search;
 
 pub use inputs::{Catalogue, InputError, Module, RandomQueries, Task};

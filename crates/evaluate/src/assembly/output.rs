@@ -10,10 +10,10 @@ use std::path::{Path, PathBuf};
 use drawing::escape_xml as escape;
 use serde_json::{Value, json};
 
+use super::folder;
 use super::inputs::{Catalogue, InputError, Task};
-use super::search::{
-    AssemblyRecord, PrepareError, PreparedTask, Progress, Shard, Stop, enumerate, rank,
-};
+use super::readback::{RecordCheck, RunFile, query_count};
+use super::search::{AssemblyRecord, PrepareError, PreparedTask, Progress, Shard, Stop, rank};
 
 /// Why an assembly search or a merge of its shards failed.
 #[derive(Debug, thiserror::Error)]
@@ -74,15 +74,83 @@ pub enum AssemblyError {
     },
     /// The output folder holds a run of other inputs, seed or shard.
     #[error(
-        "{} holds a run of other inputs, seed or shard ({}); give another --out or remove it",
+        "{} holds a run of other inputs, seed or shard (the {field} differs from its {RUN}); give another --out, or remove {} and {} to start afresh",
         dir.display(),
-        run.display()
+        run.display(),
+        dir.join(RECORDS).display()
     )]
     OtherRun {
         /// The folder.
         dir: PathBuf,
         /// Its run file.
         run: PathBuf,
+        /// What differs: `task`, `scene`, `catalogue`, `seed` or `shard`.
+        field: &'static str,
+    },
+    /// A run file that is not one (empty, not JSON, or a field missing or
+    /// out of range).
+    #[error(
+        "{}: {problem}; give another --out, or remove it and the {RECORDS} beside it to start afresh",
+        path.display()
+    )]
+    BadRunFile {
+        /// The run file.
+        path: PathBuf,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// Records without the run file that says which run they are of.
+    #[error(
+        "{} holds assembly records but no {RUN}: they may be of any run; give another --out, or remove {} to start afresh",
+        dir.display(),
+        records.display()
+    )]
+    RecordsWithoutRun {
+        /// The folder.
+        dir: PathBuf,
+        /// Its records file.
+        records: PathBuf,
+    },
+    /// A record that disagrees with the catalogue or the task.
+    #[error("{}:{line}: {problem}", path.display())]
+    BadRecord {
+        /// The records file.
+        path: PathBuf,
+        /// The line, from 1.
+        line: usize,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// Another run holds the output folder's lock.
+    #[error(
+        "{} is in use by another run{} (its lock, {}, is held); wait for it to end or give another --out",
+        dir.display(),
+        holder.map(|p| format!(" (process {p})")).unwrap_or_default(),
+        dir.join(super::folder::LOCK).display()
+    )]
+    Busy {
+        /// The folder.
+        dir: PathBuf,
+        /// The process holding the lock, if its file says.
+        holder: Option<u32>,
+    },
+    /// An output file that is a symbolic link.
+    #[error("{} is a symbolic link: outputs are not written through links (remove it)", path.display())]
+    Link {
+        /// The link.
+        path: PathBuf,
+    },
+    /// An output that would be written over an input (a usage error).
+    #[error(
+        "--out {} would overwrite the input {}: give another --out",
+        dir.display(),
+        input.display()
+    )]
+    OutputIsInput {
+        /// The output folder.
+        dir: PathBuf,
+        /// The input.
+        input: PathBuf,
     },
     /// A merge of no folder.
     #[error("no folders to merge")]
@@ -96,17 +164,8 @@ pub enum AssemblyError {
         #[source]
         source: std::io::Error,
     },
-    /// A run file that is not JSON.
-    #[error("{}: not JSON", path.display())]
-    NotJson {
-        /// The run file.
-        path: PathBuf,
-        /// The parser's complaint.
-        #[source]
-        source: serde_json::Error,
-    },
     /// A folder to merge that ran other inputs than the first.
-    #[error("{} is a run of other inputs than {} ({field} differs)", dir.display(), first.display())]
+    #[error("{} is a run of other inputs than {} (the {field} differs)", dir.display(), first.display())]
     OtherInputs {
         /// The folder.
         dir: PathBuf,
@@ -168,9 +227,9 @@ pub enum AssemblyError {
 
 type Result<T, E = AssemblyError> = std::result::Result<T, E>;
 
-/// Writes `contents` to `path`.
+/// Writes `contents` to `path` (never through a link there).
 fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<()> {
-    std::fs::write(path, contents).map_err(|source| AssemblyError::Write {
+    folder::write_file(path, contents.as_ref()).map_err(|source| AssemblyError::Write {
         path: path.to_path_buf(),
         source,
     })
@@ -225,26 +284,30 @@ fn fingerprint(path: &Path) -> Result<String> {
     Ok(format!("{h:016x}"))
 }
 
-fn run_json(spec: &RunSpec, task: &Task) -> Result<Value> {
-    Ok(json!({
-        "task": spec.task.display().to_string(),
-        "catalogue": spec.catalogue.display().to_string(),
-        "fingerprint": {
-            "task": fingerprint(&spec.task)?,
-            "scene": fingerprint(&task.scene_file)?,
-            "catalogue": fingerprint(&spec.catalogue)?,
-        },
-        "seed": spec.seed,
-        "shard": [spec.shard.index, spec.shard.count],
-    }))
+/// The run file of `spec` on `task`.
+fn run_file(spec: &RunSpec, task: &Task) -> Result<RunFile> {
+    Ok(RunFile {
+        task: spec.task.clone(),
+        catalogue: spec.catalogue.clone(),
+        fingerprint: [
+            fingerprint(&spec.task)?,
+            fingerprint(&task.scene_file)?,
+            fingerprint(&spec.catalogue)?,
+        ],
+        seed: spec.seed,
+        shard: spec.shard,
+    })
 }
 
-/// Reads the records of a folder; a last line cut short by an interrupted
-/// write is dropped (with `repair`, the file is rewritten without it).
-fn read_records(dir: &Path, repair: bool) -> Result<Vec<AssemblyRecord>> {
+/// Reads the records of a folder, each checked by `check`; a last line
+/// cut short by an interrupted write is dropped (with `repair`, the file
+/// is rewritten without it).
+fn read_records(dir: &Path, repair: bool, check: &RecordCheck<'_>) -> Result<Vec<AssemblyRecord>> {
     let path = dir.join(RECORDS);
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        return Ok(Vec::new());
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(source) => return Err(AssemblyError::Read { path, source }),
     };
     let mut records = Vec::new();
     let mut good = String::new();
@@ -254,7 +317,15 @@ fn read_records(dir: &Path, repair: bool) -> Result<Vec<AssemblyRecord>> {
             .ok()
             .and_then(|v| AssemblyRecord::from_json(&v));
         match parsed {
-            Some(r) => {
+            Some(mut r) => {
+                if let Err(problem) = check.check(&mut r) {
+                    let line = k + 1;
+                    return Err(AssemblyError::BadRecord {
+                        path,
+                        line,
+                        problem,
+                    });
+                }
                 records.push(r);
                 good.push_str(line);
                 good.push('\n');
@@ -292,6 +363,39 @@ pub struct AssembleOutcome {
     pub resumed: usize,
 }
 
+/// Makes `dir` ready for the outputs of the run `run` of `inputs`: created,
+/// locked, with no output over an input or through a link, and no run
+/// file or records of another run. Returns the lock and whether the folder
+/// holds no run yet.
+fn claim_folder(dir: &Path, inputs: &[&Path], run: &RunFile) -> Result<(folder::FolderLock, bool)> {
+    create_dir(dir)?;
+    folder::refuse_outputs_over_inputs(dir, inputs)?;
+    let lock = folder::lock(dir)?;
+    folder::refuse_links(dir)?;
+    let run_path = dir.join(RUN);
+    let fresh = match RunFile::read(&run_path)? {
+        Some(old) => {
+            if let Some(field) = old.differs(run) {
+                return Err(AssemblyError::OtherRun {
+                    dir: dir.to_path_buf(),
+                    run: run_path,
+                    field,
+                });
+            }
+            false
+        }
+        None => true,
+    };
+    let records = dir.join(RECORDS);
+    if fresh && std::fs::metadata(&records).is_ok_and(|m| m.len() > 0) {
+        return Err(AssemblyError::RecordsWithoutRun {
+            dir: dir.to_path_buf(),
+            records,
+        });
+    }
+    Ok((lock, fresh))
+}
+
 /// Runs (or resumes) the search of `spec` into `dir`, and writes its files.
 pub fn assemble(
     spec: &RunSpec,
@@ -300,29 +404,26 @@ pub fn assemble(
 ) -> Result<AssembleOutcome> {
     let task = Task::load(&spec.task)?;
     let catalogue = Catalogue::load(&spec.catalogue)?;
-    create_dir(dir)?;
-    let run = run_json(spec, &task)?;
-    let run_path = dir.join(RUN);
-    if let Ok(text) = std::fs::read_to_string(&run_path) {
-        let old: Value = serde_json::from_str(&text).unwrap_or(Value::Null);
-        if old != run {
-            return Err(AssemblyError::OtherRun {
-                dir: dir.to_path_buf(),
-                run: run_path,
-            });
-        }
-    } else {
-        write(&run_path, pretty(&run))?;
-    }
-    let done = read_records(dir, true)?;
+    let run = run_file(spec, &task)?;
+    let inputs = [spec.task.as_path(), &task.scene_file, &spec.catalogue];
+    let (_lock, fresh) = claim_folder(dir, &inputs, &run)?;
+    let check = RecordCheck::new(&catalogue, query_count(&task), spec.shard);
+    let done = read_records(dir, true, &check)?;
+    drop(check);
     let resumed = done.len();
     let prepared = PreparedTask::new(&task, &catalogue)?;
+    // Written once the task is prepared: a preparation that fails leaves
+    // no run file (and no records) behind to block the folder.
+    if fresh {
+        write(&dir.join(RUN), pretty(&run.to_json()))?;
+    }
     let queries = prepared.queries.len();
     let records_path = dir.join(RECORDS);
     let written = |source| AssemblyError::Write {
         path: records_path.clone(),
         source,
     };
+    folder::refuse_link(&records_path)?;
     let mut file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
@@ -352,7 +453,7 @@ pub fn assemble(
             progress,
         )
         .map_err(written)?;
-    let summary = write_outputs(dir, &prepared, &records, spec.seed, &run)?;
+    let summary = write_outputs(dir, &prepared, &records, spec.seed, &run.to_json())?;
     Ok(AssembleOutcome { summary, resumed })
 }
 
@@ -365,35 +466,43 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
     let mut runs = Vec::new();
     for d in dirs {
         let path = d.join(RUN);
-        let text =
-            std::fs::read_to_string(&path).map_err(|source| AssemblyError::NotAnOutputFolder {
-                dir: d.clone(),
-                source,
-            })?;
-        let v: Value = serde_json::from_str(&text)
-            .map_err(|source| AssemblyError::NotJson { path, source })?;
-        runs.push(v);
+        match RunFile::read(&path) {
+            Ok(Some(run)) => runs.push(run),
+            Ok(None) => {
+                return Err(AssemblyError::NotAnOutputFolder {
+                    dir: d.clone(),
+                    source: std::io::ErrorKind::NotFound.into(),
+                });
+            }
+            Err(AssemblyError::Read { source, .. }) => {
+                return Err(AssemblyError::NotAnOutputFolder {
+                    dir: d.clone(),
+                    source,
+                });
+            }
+            Err(e) => return Err(e),
+        }
     }
     let first = &runs[0];
     for (d, r) in dirs.iter().zip(&runs) {
-        for field in ["task", "catalogue", "fingerprint", "seed"] {
-            if r[field] != first[field] {
-                return Err(AssemblyError::OtherInputs {
-                    dir: d.clone(),
-                    first: dirs[0].clone(),
-                    field,
-                });
-            }
+        // The shard aside, the same run: inputs by content, not by path.
+        let other_shard = RunFile {
+            shard: first.shard,
+            ..r.clone()
+        };
+        if let Some(field) = first.differs(&other_shard) {
+            return Err(AssemblyError::OtherInputs {
+                dir: d.clone(),
+                first: dirs[0].clone(),
+                field,
+            });
         }
     }
-    let count = first["shard"][1].as_u64().unwrap_or(0) as usize;
-    let mut seen = vec![false; count + 1];
+    let count = first.shard.count;
+    let mut seen = std::collections::BTreeSet::new();
     for (d, r) in dirs.iter().zip(&runs) {
-        let (i, n) = (
-            r["shard"][0].as_u64().unwrap_or(0) as usize,
-            r["shard"][1].as_u64().unwrap_or(0) as usize,
-        );
-        if n != count || i == 0 || i > n {
+        let Shard { index: i, count: n } = r.shard;
+        if n != count {
             return Err(AssemblyError::ForeignShard {
                 dir: d.clone(),
                 index: i,
@@ -401,7 +510,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
                 split: count,
             });
         }
-        if std::mem::replace(&mut seen[i], true) {
+        if !seen.insert(i) {
             return Err(AssemblyError::RepeatedShard {
                 dir: d.clone(),
                 index: i,
@@ -409,26 +518,36 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
             });
         }
     }
-    if let Some(index) = (1..=count).find(|&i| !seen[i]) {
+    // At most one more index to look at than there are folders.
+    if let Some(index) = (1..=count).find(|i| !seen.contains(i)) {
         return Err(AssemblyError::MissingShard { index, count });
     }
     let spec = RunSpec {
-        task: PathBuf::from(first["task"].as_str().unwrap_or_default()),
-        catalogue: PathBuf::from(first["catalogue"].as_str().unwrap_or_default()),
-        seed: first["seed"].as_u64().unwrap_or(0),
+        task: first.task.clone(),
+        catalogue: first.catalogue.clone(),
+        seed: first.seed,
         shard: Shard::ALL,
         threads: None,
     };
     let task = Task::load(&spec.task)?;
     let catalogue = Catalogue::load(&spec.catalogue)?;
-    let run = run_json(&spec, &task)?;
-    if run["fingerprint"] != first["fingerprint"] {
+    let run = run_file(&spec, &task)?;
+    if run.fingerprint != first.fingerprint {
         return Err(AssemblyError::InputsChanged);
     }
-    let mut records = Vec::new();
+    let mut inputs = vec![spec.task.as_path(), &task.scene_file, &spec.catalogue];
     for d in dirs {
-        records.extend(read_records(d, false)?);
+        inputs.push(d.as_path());
     }
+    let (_lock, _) = claim_folder(out, &inputs, &run)?;
+    let mut check = RecordCheck::new(&catalogue, query_count(&task), Shard::ALL);
+    let expected = check.assemblies();
+    let mut records = Vec::new();
+    for (d, r) in dirs.iter().zip(&runs) {
+        check.for_shard(r.shard);
+        records.extend(read_records(d, false, &check)?);
+    }
+    drop(check);
     records.sort_by_key(|r| r.assembly.id);
     for w in records.windows(2) {
         if w[0].assembly.id == w[1].assembly.id && !same_result(&w[0], &w[1]) {
@@ -437,22 +556,20 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value> {
         }
     }
     records.dedup_by_key(|r| r.assembly.id);
-    let expected = enumerate(&catalogue).len();
     if records.len() != expected {
         return Err(AssemblyError::Unfinished {
             records: records.len(),
             expected,
         });
     }
-    create_dir(out)?;
-    write(&out.join(RUN), pretty(&run))?;
     let prepared = PreparedTask::new(&task, &catalogue)?;
-    write_outputs(out, &prepared, &records, spec.seed, &run)
+    write(&out.join(RUN), pretty(&run.to_json()))?;
+    write_outputs(out, &prepared, &records, spec.seed, &run.to_json())
 }
 
 /// A cost as written: 12 significant digits, so that a sum of decimal
 /// module costs prints as the decimal it is (3.6, not 3.5999999999999996).
-fn written_cost(cost: f64) -> f64 {
+pub(crate) fn written_cost(cost: f64) -> f64 {
     format!("{cost:.11e}").parse().unwrap_or(cost)
 }
 
@@ -475,6 +592,26 @@ fn positive_zeros(value: &mut Value) {
         Value::Array(items) => items.iter_mut().for_each(positive_zeros),
         Value::Object(fields) => fields.values_mut().for_each(positive_zeros),
         _ => {}
+    }
+}
+
+/// The failure kind of an outcome that hit the time limit.
+const TIME_LIMIT_FAILURE: &str = "time-limit";
+
+/// `text` as one CSV field: quoted per RFC 4180 when it holds a quote, a
+/// comma or a line break, and with a leading `=`, `+`, `-`, `@`, tab or
+/// carriage return made text by a `'` (a spreadsheet would run it as a
+/// formula).
+fn csv_field(text: &str) -> String {
+    let text = if text.starts_with(['=', '+', '-', '@', '\t', '\r']) {
+        format!("'{text}")
+    } else {
+        text.to_owned()
+    };
+    if text.contains(['"', ',', '\n', '\r', '\'']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text
     }
 }
 
@@ -534,7 +671,12 @@ fn write_outputs(
         json!({ "id": id, "modules": r.name, "cost": r.cost, "links": r.links.len() })
     }));
     let count = |s: Stop| records.iter().filter(|r| r.stop == s).count();
-    let summary = json!({
+    let time_limited = records
+        .iter()
+        .flat_map(|r| &r.outcomes)
+        .filter(|o| o.failure.as_deref() == Some(TIME_LIMIT_FAILURE))
+        .count();
+    let mut summary = json!({
         "task": run["task"],
         "catalogue": run["catalogue"],
         "seed": seed,
@@ -544,6 +686,10 @@ fn write_outputs(
         })).collect::<Vec<_>>(),
         "assemblies": records.len(),
         "out_of_reach": count(Stop::OutOfReach),
+        // Outcomes that hit the task's time limit: with any, the result
+        // may depend on the machine (its speed, its load, the threads).
+        "time_limit_outcomes": time_limited,
+        "time_limit_s": prepared.task.time_limit,
         "front": front,
         "ranking": ranking,
         "best": front.first().map(|&id| front_entry(by_id(id), n)),
@@ -558,6 +704,7 @@ fn write_outputs(
             "planning_s": records.iter().map(|r| r.time_ms()).sum::<f64>() / 1e3,
         },
     });
+    positive_zeros(&mut summary);
     write(&dir.join("summary.json"), pretty(&summary))?;
     let mut lines = String::new();
     for r in records {
@@ -573,7 +720,7 @@ fn write_outputs(
             "{},{},{},{},{},{},{},{},{:.6}",
             k + 1,
             id,
-            r.name,
+            csv_field(&r.name),
             r.links.len(),
             r.cost,
             r.success(n),
@@ -583,6 +730,7 @@ fn write_outputs(
         );
     }
     write(&dir.join("front.csv"), csv)?;
+    folder::remove_best_queries(dir)?;
     write(
         &dir.join("front.svg"),
         front_chart(

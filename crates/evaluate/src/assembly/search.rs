@@ -524,7 +524,8 @@ impl<'t> PreparedTask<'t> {
         let required = self.task.required_success;
         let reachable = self.in_reach(a);
         let in_reach = reachable.iter().filter(|&&r| r).count();
-        if (in_reach as f64) / (n as f64) + 1e-12 < required {
+        let needed = required_solved(required, n);
+        if in_reach < needed {
             // Too few queries in reach to meet the requirement: not planned.
             record.stop = Stop::OutOfReach;
             return record;
@@ -535,7 +536,7 @@ impl<'t> PreparedTask<'t> {
         let stop_at = |record: &AssemblyRecord, k: usize| {
             let still = reachable[k..].iter().filter(|&&r| r).count();
             let upper = (record.solved() + still) as f64 / n as f64;
-            if upper + 1e-12 < required {
+            if record.solved() + still < needed {
                 Some(Stop::BelowRequired)
             } else if dominated(record.cost, upper, front) {
                 Some(Stop::Dominated)
@@ -605,8 +606,8 @@ impl<'t> PreparedTask<'t> {
         });
         let mine: Vec<Assembly> = keyed.into_iter().map(|(_, a)| a).collect();
         let mut records = done;
-        let meets =
-            |r: &AssemblyRecord| r.stop == Stop::Completed && r.success(n) + 1e-12 >= required;
+        let needed = required_solved(required, n);
+        let meets = |r: &AssemblyRecord| r.stop == Stop::Completed && r.solved() >= needed;
         // What early rejection compares with: the (cost, success) of the
         // completed assemblies that meet the requirement, only those no
         // other of them matches or beats (they answer `dominated` the same).
@@ -665,6 +666,25 @@ impl<'t> PreparedTask<'t> {
     }
 }
 
+/// The fewest of `queries` queries an assembly must solve to meet
+/// `required` (a fraction in (0, 1]): the least k with k / queries ≥
+/// required, both in floating point and with no tolerance (1e-13 of one
+/// query needs one solved, not the 0 a tolerance of 1e-12 admitted). The
+/// quotient is rounded as `required` was, so k of n meets the decimal
+/// k / n written out (0.1 of 10 is 1, 0.7 of 10 is 7).
+pub fn required_solved(required: f64, queries: usize) -> usize {
+    let n = queries.max(1) as f64;
+    let meets = |k: usize| k as f64 / n >= required;
+    let mut k = ((required * n).ceil().max(0.0) as usize).min(queries + 1);
+    while k > 0 && meets(k - 1) {
+        k -= 1;
+    }
+    while k <= queries && !meets(k) {
+        k += 1;
+    }
+    k
+}
+
 /// Whether an assembly of `cost` that can still reach at most `upper`
 /// success is beaten by one of `front`: as cheap or cheaper, at least as
 /// successful, and strictly better in one.
@@ -716,9 +736,10 @@ fn outcome_of(robot: &Robot, plan: &Plan, time_ms: f64) -> QueryOutcome {
 /// member beats them), so this is the same however the records were split
 /// between shards or threads.
 pub fn rank(records: &[AssemblyRecord], queries: usize, required: f64) -> (Vec<usize>, Vec<usize>) {
+    let needed = required_solved(required, queries);
     let eligible: Vec<&AssemblyRecord> = records
         .iter()
-        .filter(|r| r.stop == Stop::Completed && r.success(queries) + 1e-12 >= required)
+        .filter(|r| r.stop == Stop::Completed && r.solved() >= needed)
         .collect();
     let mut front: Vec<&AssemblyRecord> = eligible
         .iter()
@@ -909,6 +930,24 @@ mod tests {
             e.to_string(),
             "random query 0: no point the longest assembly reaches turned up in 2000 draws"
         );
+    }
+
+    #[test]
+    fn regression_required_success_1e_13_admitted_0_of_1_solved() {
+        assert_eq!(required_solved(1e-13, 1), 1);
+        assert_eq!(required_solved(1e-13, 10_000), 1);
+        assert_eq!(required_solved(0.7, 10), 7);
+        assert_eq!(required_solved(0.1, 10), 1);
+        assert_eq!(required_solved(0.6, 5), 3);
+        assert_eq!(required_solved(1.0, 5), 5);
+        assert_eq!(required_solved(0.5, 3), 2);
+        assert_eq!(required_solved(0.34, 3), 2);
+        for n in 1..300usize {
+            for k in 1..=n {
+                // k of n written as the decimal k / n: exactly k needed.
+                assert_eq!(required_solved(k as f64 / n as f64, n), k, "{k}/{n}");
+            }
+        }
     }
 
     #[test]
