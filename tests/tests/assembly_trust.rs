@@ -421,6 +421,8 @@ fn regression_outputs_never_overwrite_the_task_catalogue_or_scene() {
     ok(assemble(task, &catalogue, &b, &["--seed", "9"]));
     let o = hgpp(&["merge-assemblies", s(&a), "--out", s(&b)]);
     refused(&o, 1, &["holds a run of other inputs"]);
+    let o = hgpp(&["merge-assemblies", s(&a), "--out", s(&a)]);
+    refused(&o, 2, &["is one of the folders merged"]);
     let c = dir.join("c");
     std::fs::create_dir_all(&c).unwrap();
     std::fs::write(c.join("best-query-77.svg"), "stale").unwrap();

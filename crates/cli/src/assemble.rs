@@ -4,7 +4,7 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use evaluate::assembly::{self, Progress, RunSpec, Shard};
 
 use crate::Io;
@@ -107,7 +107,12 @@ pub(crate) fn assemble(
 /// `hgpp merge-assemblies`.
 pub(crate) fn merge(dirs: &[PathBuf], out: &Path, json: bool, io: &mut Io<'_>) -> Result<u8> {
     if dirs.iter().any(|d| crate::same_file(d, out)) {
-        bail!("--out {} is one of the folders merged", out.display());
+        writeln!(
+            io.err,
+            "error: --out {} is one of the folders merged: give another --out",
+            out.display()
+        )?;
+        return Ok(2);
     }
     let summary = match assembly::merge(dirs, out) {
         Ok(summary) => summary,

@@ -96,10 +96,22 @@ fn records_that_are_not_records_or_that_disagree_stop_a_resumed_run() {
         e.to_string(),
         format!("{}:1: not an assembly record", records.display())
     );
-    // Two records of one assembly that say different things.
+    // A record whose cost is not the catalogue's.
     let dearer = lines[0].replace("\"cost\":1.0", "\"cost\":2.0");
     assert_ne!(dearer, lines[0]);
     std::fs::write(&records, format!("{}\n{dearer}\n", lines[0])).unwrap();
+    let e = run(&inputs, Shard::ALL, &out).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}:2: assembly 0: the cost 2.0 is not its cost, 1.0",
+            records.display()
+        )
+    );
+    // Two records of one assembly that say different things.
+    let other = lines[0].replace("\"stopped\":\"out-of-reach\"", "\"stopped\":\"dominated\"");
+    assert_ne!(other, lines[0]);
+    std::fs::write(&records, format!("{}\n{other}\n", lines[0])).unwrap();
     let e = run(&inputs, Shard::ALL, &out).unwrap_err();
     assert_eq!(
         e.to_string(),
@@ -121,9 +133,10 @@ fn records_that_are_not_records_or_that_disagree_stop_a_resumed_run() {
     assert_eq!(
         e.to_string(),
         format!(
-            "{} holds a run of other inputs, seed or shard ({}); give another --out or remove it",
+            "{} holds a run of other inputs, seed or shard (the seed differs from its run.json); give another --out, or remove {} and {} to start afresh",
             out.display(),
-            out.join("run.json").display()
+            out.join("run.json").display(),
+            out.join("assemblies.jsonl").display()
         )
     );
 }
@@ -192,19 +205,21 @@ fn merges_of_folders_that_do_not_fit_together_are_refused() {
     assert_eq!(
         message(&[&one, &forged]),
         format!(
-            "{} is a run of other inputs than {} (seed differs)",
+            "{} is a run of other inputs than {} (the seed differs)",
             forged.display(),
             one.display()
         )
     );
     // A run file that is not JSON, and none at all.
     std::fs::write(forged.join("run.json"), "not JSON").unwrap();
-    let e = merge_of(&[&one, &forged]).unwrap_err();
-    assert_eq!(
-        e.to_string(),
-        format!("{}: not JSON", forged.join("run.json").display())
+    let e = merge_of(&[&one, &forged]).unwrap_err().to_string();
+    assert!(
+        e.starts_with(&format!(
+            "{}: not JSON: expected ident at line 1 column 2; ",
+            forged.join("run.json").display()
+        )),
+        "{e}"
     );
-    assert!(e.source().is_some_and(|s| s.is::<serde_json::Error>()));
     std::fs::remove_file(forged.join("run.json")).unwrap();
     let e = merge_of(&[&one, &forged]).unwrap_err();
     assert_eq!(
@@ -222,15 +237,16 @@ fn merges_of_folders_that_do_not_fit_together_are_refused() {
         message(&[&one, &forged]),
         "the shards hold 1 of the 2 assemblies: a shard did not finish (rerun it to resume)"
     );
-    // The second shard holding the first's record, saying another thing.
+    // The second shard holding the first's record.
     let first = read(&one.join("assemblies.jsonl"));
-    let dearer = first.replace("\"cost\":1.0", "\"cost\":2.0");
-    assert_ne!(dearer, first);
     let records = forged.join("assemblies.jsonl");
-    std::fs::write(&records, read(&two.join("assemblies.jsonl")) + &dearer).unwrap();
+    std::fs::write(&records, read(&two.join("assemblies.jsonl")) + &first).unwrap();
     assert_eq!(
         message(&[&one, &forged]),
-        "assembly 0 has records in two folders that disagree"
+        format!(
+            "{}:2: assembly 0 is not in shard 2/2, the folder's",
+            records.display()
+        )
     );
     // The catalogue edited since the shards ran.
     let catalogue = read(&inputs.1).replace("cost: 1.0", "cost: 1.5");

@@ -586,3 +586,44 @@ pub(crate) fn for_each_sequence(c: &Catalogue, visit: &mut dyn FnMut(&[usize]) -
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly::search::enumerate;
+
+    #[test]
+    fn regression_negative_zero_cost_sorted_before_zero_against_the_tie_break() {
+        let c = Catalogue::parse(
+            "(modules: [(name: \"z\", length: 5.0, cost: -0.0), (name: \"p\", length: 5.0, cost: 0.0)], min_modules: 4, max_modules: 5)",
+            "c.ron",
+        )
+        .unwrap();
+        assert!(c.modules[0].cost.is_sign_positive());
+        let all = enumerate(&c);
+        let cost = |seq: &[usize]| all.iter().find(|a| a.modules == seq).unwrap().cost(&c);
+        // Five z (once −0.0) and four with a p (0.0) cost the same: the
+        // tie-break by fewer modules decides, as documented.
+        assert_eq!(
+            cost(&[0, 0, 0, 0, 0]).total_cmp(&cost(&[0, 0, 0, 1])),
+            std::cmp::Ordering::Equal
+        );
+    }
+
+    #[test]
+    fn regression_names_with_direction_or_zero_width_characters_are_refused() {
+        for name in ["a\u{202E}b", "a\u{200B}b", "\u{2067}a", "a\u{FEFF}"] {
+            let text = format!(
+                "(modules: [(name: \"{name}\", length: 5.0, cost: 1.0)], min_modules: 1, max_modules: 1)"
+            );
+            let e = Catalogue::parse(&text, "c.ron").unwrap_err();
+            assert!(
+                e.to_string().contains("c.ron:1:") && e.to_string().contains("zero-width"),
+                "{e}"
+            );
+        }
+        let fine =
+            "(modules: [(name: \"é→ü\", length: 5.0, cost: 1.0)], min_modules: 1, max_modules: 1)";
+        assert!(Catalogue::parse(fine, "c.ron").is_ok());
+    }
+}
