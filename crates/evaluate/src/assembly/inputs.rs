@@ -239,9 +239,36 @@ fn check_module_name(
             ),
         );
     }
+    if let Some(c) = name.chars().find(|&c| is_invisible_format(c)) {
+        report(
+            &at,
+            format!(
+                "module {k}: the name holds U+{:04X}, an invisible direction or zero-width character (it would make the name print as another)",
+                c as u32
+            ),
+        );
+    }
     if !names.insert(name.to_string()) {
         report(&at, format!("module {k}: the name {name:?} is used twice"));
     }
+}
+
+/// Whether `c` is an invisible format character that changes how the text
+/// around it prints: direction marks, embeddings, overrides and isolates,
+/// zero-width spaces and joiners, the soft hyphen, the byte-order mark and
+/// the interlinear annotation marks.
+fn is_invisible_format(c: char) -> bool {
+    matches!(
+        c as u32,
+        0x00AD
+            | 0x061C
+            | 0x180E
+            | 0x200B..=0x200F
+            | 0x202A..=0x202E
+            | 0x2060..=0x206F
+            | 0xFEFF
+            | 0xFFF9..=0xFFFB
+    )
 }
 
 /// Reports a module's length, cost, joint limit, thickness or cap out of
@@ -299,15 +326,17 @@ fn check_module_values(k: usize, m: &ModuleFile, report: &mut impl FnMut(&str, S
 /// The module a catalogue file's entry describes, its defaults filled in (a
 /// joint limit of π or more turns freely).
 fn module_of(m: ModuleFile) -> Module {
+    // `+ 0.0` makes a −0.0 (which the range checks pass) 0.0: it would
+    // print as -0 and sort before 0, against the documented tie-break.
     Module {
         name: m.name,
         length: m.length,
-        cost: m.cost,
+        cost: m.cost + 0.0,
         joint_limit: match m.joint_limit {
             Some(l) if l < std::f64::consts::PI => l,
             _ => f64::INFINITY,
         },
-        thickness: m.thickness.unwrap_or(0.0),
+        thickness: m.thickness.unwrap_or(0.0) + 0.0,
         max_count: m.max_count.unwrap_or(usize::MAX),
     }
 }
@@ -568,5 +597,46 @@ pub(crate) fn for_each_sequence(c: &Catalogue, visit: &mut dyn FnMut(&[usize]) -
         if !extend(c, len, &mut Vec::with_capacity(len), &mut counts, visit) {
             return;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly::search::enumerate;
+
+    #[test]
+    fn regression_negative_zero_cost_sorted_before_zero_against_the_tie_break() {
+        let c = Catalogue::parse(
+            "(modules: [(name: \"z\", length: 5.0, cost: -0.0), (name: \"p\", length: 5.0, cost: 0.0)], min_modules: 4, max_modules: 5)",
+            "c.ron",
+        )
+        .unwrap();
+        assert!(c.modules[0].cost.is_sign_positive());
+        let all = enumerate(&c);
+        let cost = |seq: &[usize]| all.iter().find(|a| a.modules == seq).unwrap().cost(&c);
+        // Five z (once −0.0) and four with a p (0.0) cost the same: the
+        // tie-break by fewer modules decides, as documented.
+        assert_eq!(
+            cost(&[0, 0, 0, 0, 0]).total_cmp(&cost(&[0, 0, 0, 1])),
+            std::cmp::Ordering::Equal
+        );
+    }
+
+    #[test]
+    fn regression_names_with_direction_or_zero_width_characters_are_refused() {
+        for name in ["a\u{202E}b", "a\u{200B}b", "\u{2067}a", "a\u{FEFF}"] {
+            let text = format!(
+                "(modules: [(name: \"{name}\", length: 5.0, cost: 1.0)], min_modules: 1, max_modules: 1)"
+            );
+            let e = Catalogue::parse(&text, "c.ron").unwrap_err();
+            assert!(
+                e.to_string().contains("c.ron:1:") && e.to_string().contains("zero-width"),
+                "{e}"
+            );
+        }
+        let fine =
+            "(modules: [(name: \"é→ü\", length: 5.0, cost: 1.0)], min_modules: 1, max_modules: 1)";
+        assert!(Catalogue::parse(fine, "c.ron").is_ok());
     }
 }
