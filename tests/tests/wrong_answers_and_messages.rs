@@ -123,7 +123,8 @@ fn item18_an_output_that_cannot_be_a_folder_names_it_and_the_problem() {
     let out = assemble(Path::new("/proc/self/fd"));
     assert_eq!(out.status, 1);
     assert!(
-        out.stderr.contains("cannot write /proc/self/fd/run.json"),
+        // The lock is the first file written there.
+        out.stderr.contains("cannot write /proc/self/fd/run.lock"),
         "{}",
         out.stderr
     );
@@ -134,7 +135,7 @@ fn item18_an_output_that_cannot_be_a_folder_names_it_and_the_problem() {
     assert_eq!(out.status, 1);
     assert!(
         out.stderr.contains(&format!(
-            "cannot write {}",
+            "cannot read {}",
             jd.join("assemblies.jsonl").display()
         )) && out.stderr.contains("Is a directory"),
         "{}",

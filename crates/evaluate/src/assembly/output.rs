@@ -399,7 +399,7 @@ fn claim_folder(dir: &Path, inputs: &[&Path], run: &RunFile) -> Result<(folder::
         None => true,
     };
     let records = dir.join(RECORDS);
-    if fresh && std::fs::metadata(&records).is_ok_and(|m| m.len() > 0) {
+    if fresh && std::fs::metadata(&records).is_ok_and(|m| !m.is_dir() && m.len() > 0) {
         return Err(AssemblyError::RecordsWithoutRun {
             dir: dir.to_path_buf(),
             records,
