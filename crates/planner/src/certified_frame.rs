@@ -178,8 +178,16 @@ impl Engine<'_> {
         let tolerance = self.config.ccd.tolerance;
         let ga_runs = match effort {
             IkEffort::Quick => {
-                return sampled_ik(robot, checker, point, QUICK_IK_ATTEMPTS, tolerance, rng)
-                    .ok_or(f64::INFINITY);
+                return sampled_ik(
+                    robot,
+                    checker,
+                    point,
+                    QUICK_IK_ATTEMPTS,
+                    tolerance,
+                    &self.stop,
+                    rng,
+                )
+                .ok_or(f64::INFINITY);
             }
             IkEffort::Thorough { ga_runs } => ga_runs,
         };
@@ -192,7 +200,15 @@ impl Engine<'_> {
         {
             return Ok(q);
         }
-        if let Some(q) = sampled_ik(robot, checker, point, SAMPLED_IK_ATTEMPTS, tolerance, rng) {
+        if let Some(q) = sampled_ik(
+            robot,
+            checker,
+            point,
+            SAMPLED_IK_ATTEMPTS,
+            tolerance,
+            &self.stop,
+            rng,
+        ) {
             return Ok(q);
         }
         if let Some(q) = self.laid_along_path(robot, checker, point, None) {
@@ -201,7 +217,7 @@ impl Engine<'_> {
         if self.stop.expired() {
             return Err(f64::INFINITY);
         }
-        if let Some(q) = free_ik(robot, checker, point, None, &quick, rng) {
+        if let Some(q) = free_ik(robot, checker, point, None, &quick, &self.stop, rng) {
             return Ok(q);
         }
         let mut best = f64::INFINITY;

@@ -365,7 +365,7 @@ impl Engine<'_> {
             }
             (&fresh.angles, fresh.population.clone())
         };
-        let run = lmp::follow_path(
+        let run = lmp::follow_path_while(
             self.scene,
             &prepared.robot,
             &class.path,
@@ -373,6 +373,7 @@ impl Engine<'_> {
             initial,
             &cfg.lmp,
             &mut rng,
+            &mut || !self.stop.expired(),
         );
         record.goals = run.goals.len();
         record.goals_reached = run.goals_reached;

@@ -15,6 +15,12 @@ use scene::Robot;
 use scene::wrap;
 use validity::CollisionChecker;
 
+use crate::problem::Stop;
+
+/// Attempts between two looks at the clock: a look costs tens of
+/// nanoseconds, an attempt up to a hundred microseconds.
+const STOP_CHECK_EVERY: usize = 8;
+
 /// Parameters of the CCD solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CcdConfig {
@@ -104,12 +110,17 @@ pub fn free_ik<R: Rng + ?Sized>(
     target: Point,
     near: Option<&[f64]>,
     config: &CcdConfig,
+    stop: &Stop,
     rng: &mut R,
 ) -> Option<Vec<f64>> {
     let n = robot.dof();
     let mut q = vec![0.0; n];
     let mut points = Vec::with_capacity(n + 1);
     for attempt in 0..=config.restarts {
+        // A restart with thick links costs a millisecond: watch the clock.
+        if attempt % STOP_CHECK_EVERY == 0 && stop.expired() {
+            return None;
+        }
         match (attempt, near) {
             (0, Some(start)) => q.copy_from_slice(start),
             (0, None) => continue,
@@ -144,6 +155,7 @@ pub fn sampled_ik<R: Rng + ?Sized>(
     target: Point,
     attempts: usize,
     tolerance: f64,
+    stop: &Stop,
     rng: &mut R,
 ) -> Option<Vec<f64>> {
     let n = robot.dof();
@@ -175,7 +187,14 @@ pub fn sampled_ik<R: Rng + ?Sized>(
         .collect();
     let mut q = vec![0.0; n];
     let mut points = Vec::with_capacity(n + 1);
-    'attempt: for _ in 0..attempts {
+    'attempt: for attempt in 0..attempts {
+        // Thick links make an attempt cost up to a hundred microseconds, so
+        // 3000 of them overran short limits: the clock every few attempts
+        // (stopping only cuts the loop short, so without a deadline nothing
+        // changes).
+        if attempt % STOP_CHECK_EVERY == 0 && stop.expired() {
+            return None;
+        }
         // The proximal links one by one, each joint redrawn a few times
         // while its link collides: near a wall or an obstacle most random
         // angles fail, and one bad joint should not waste the others.
@@ -485,8 +504,16 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         let q = s.query().unwrap();
         for target in [q.start, q.goal] {
-            let sol = free_ik(s.robot(), &c, target, None, &CcdConfig::default(), &mut rng)
-                .expect("a solution");
+            let sol = free_ik(
+                s.robot(),
+                &c,
+                target,
+                None,
+                &CcdConfig::default(),
+                &Stop::never(),
+                &mut rng,
+            )
+            .expect("a solution");
             let tip = s.robot().end_effector(&sol);
             assert!((tip - target).norm() < 1e-4);
             assert!(!c.collides(&s.robot().joint_points(&sol)));
@@ -511,7 +538,8 @@ mod tests {
         let mut shapes = Vec::new();
         for target in [q.start, q.goal] {
             for _ in 0..20 {
-                let sol = sampled_ik(s.robot(), &c, target, 3000, 1e-6, &mut rng).expect("free IK");
+                let sol = sampled_ik(s.robot(), &c, target, 3000, 1e-6, &Stop::never(), &mut rng)
+                    .expect("free IK");
                 let points = s.robot().joint_points(&sol);
                 assert!((points[points.len() - 1] - target).norm() < 1e-9);
                 // Re-checked link by link against the obstacles' polygons.
@@ -540,13 +568,53 @@ mod tests {
         assert!(far > 1.0, "largest joint distance between solutions {far}");
     }
 
+    /// Issue 20 item 7: with thick links an attempt of the sampled IK or a
+    /// CCD restart costs up to a millisecond, and 3000 of them ran past
+    /// short time limits. A stop that has expired ends both at once (where
+    /// they otherwise solve), and a stop that never expires changes nothing.
+    #[test]
+    fn thick_links_time_limit_the_iks_stop_at_the_deadline() {
+        use std::sync::Arc;
+        use std::sync::atomic::AtomicBool;
+        let s = narrow_passage();
+        let c = CollisionChecker::new(&s, CollisionOptions::default());
+        let target = s.query().unwrap().start;
+        let stopped = Stop::never().with_cancel(Arc::new(AtomicBool::new(true)));
+        let ccd_config = CcdConfig {
+            restarts: 100,
+            ..CcdConfig::default()
+        };
+        let seeded = || rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let sampled =
+            |stop: &Stop| sampled_ik(s.robot(), &c, target, 3000, 1e-6, stop, &mut seeded());
+        let free = |stop: &Stop| {
+            free_ik(
+                s.robot(),
+                &c,
+                target,
+                None,
+                &ccd_config,
+                stop,
+                &mut seeded(),
+            )
+        };
+        let (a, b) = (sampled(&Stop::never()), free(&Stop::never()));
+        assert!(a.is_some() && b.is_some());
+        let far = Stop::after(std::time::Duration::from_secs(3600));
+        assert_eq!(sampled(&far), a);
+        assert_eq!(free(&far), b);
+        assert_eq!(sampled(&stopped), None);
+        assert_eq!(free(&stopped), None);
+    }
+
     #[test]
     fn near_ik_moves_the_joints_less_than_a_fresh_solution() {
         let s = narrow_passage();
         let c = CollisionChecker::new(&s, CollisionOptions::default());
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let q = s.query().unwrap();
-        let from = sampled_ik(s.robot(), &c, q.start, 3000, 1e-9, &mut rng).unwrap();
+        let from =
+            sampled_ik(s.robot(), &c, q.start, 3000, 1e-9, &Stop::never(), &mut rng).unwrap();
         // A target a small step away from the start.
         let target = q.start + (q.goal - q.start).normalize() * 0.5;
         let near = near_ik(s.robot(), &c, target, &from, 1e-9, &mut rng).expect("a near solution");
@@ -613,7 +681,18 @@ mod tests {
         }
         // Random sampling finds nothing there.
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
-        assert!(sampled_ik(s.robot(), &c, goal, 3000, ccd_config.tolerance, &mut rng).is_none());
+        assert!(
+            sampled_ik(
+                s.robot(),
+                &c,
+                goal,
+                3000,
+                ccd_config.tolerance,
+                &Stop::never(),
+                &mut rng
+            )
+            .is_none()
+        );
     }
 
     #[test]

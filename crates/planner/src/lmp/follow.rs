@@ -7,7 +7,7 @@ use geometry::Point;
 use rand::Rng;
 
 use super::LmpConfig;
-use super::ik::{IkProblem, IkSolution, solve_ik};
+use super::ik::{IkProblem, IkSolution, solve_ik_while};
 use scene::{Robot, Scene};
 use validity::CollisionChecker;
 use validity::{MotionValidator, Sampled, motion_is_free, swept_vertex};
@@ -92,6 +92,12 @@ pub enum LmpFailure {
         /// Index of the goal along the path, from 0.
         goal: usize,
     },
+    /// The query's deadline passed while goal `goal` was being solved.
+    #[error("intermediate goal {goal}: the time limit was reached")]
+    TimeLimit {
+        /// Index of the goal along the path, from 0.
+        goal: usize,
+    },
     /// A retry of a class (see `PlannerConfig::class_attempts`) found no
     /// other start configuration to begin from.
     #[error("no other start configuration was found for a retry")]
@@ -113,6 +119,7 @@ impl LmpFailure {
             LmpFailure::SweptObstacle { .. } => "swept-obstacle",
             LmpFailure::BlockedMotion { .. } => "blocked-motion",
             LmpFailure::OutOfReach { .. } => "out-of-reach",
+            LmpFailure::TimeLimit { .. } => "time-limit",
             LmpFailure::NoStartConfiguration => "no-start-configuration",
             LmpFailure::GoalNotReached { .. } => "goal-not-reached",
         }
@@ -154,9 +161,35 @@ pub fn follow_path<R: Rng + ?Sized>(
     robot: &Robot,
     path: &[Point],
     start: &[f64],
+    population: Population,
+    config: &LmpConfig,
+    rng: &mut R,
+) -> LmpRun {
+    follow_path_while(
+        scene,
+        robot,
+        path,
+        start,
+        population,
+        config,
+        rng,
+        &mut || true,
+    )
+}
+
+/// [`follow_path`], cut short (failing with [`LmpFailure::TimeLimit`]) once
+/// `go_on()` is false: it is asked before every GA generation, so a run that
+/// is never cut is exactly `follow_path`'s.
+#[allow(clippy::too_many_arguments)]
+pub fn follow_path_while<R: Rng + ?Sized>(
+    scene: &Scene,
+    robot: &Robot,
+    path: &[Point],
+    start: &[f64],
     mut population: Population,
     config: &LmpConfig,
     rng: &mut R,
+    go_on: &mut dyn FnMut() -> bool,
 ) -> LmpRun {
     let checker = CollisionChecker::for_robot(scene, robot, config.collision);
     let goals = intermediate_goals(path, config.spacing);
@@ -178,7 +211,18 @@ pub fn follow_path<R: Rng + ?Sized>(
             population = Population::random(problem.domains(), config.population, rng)
                 .expect("valid domains and size");
         }
-        let sol = solve_ik(&problem, &mut population, config, rng);
+        let mut stopped = false;
+        let sol = solve_ik_while(&problem, &mut population, config, rng, &mut || {
+            let more = go_on();
+            stopped |= !more;
+            more
+        });
+        if stopped && !sol.reached {
+            run.generations_per_goal.push(sol.generations);
+            run.evaluations += sol.evaluations;
+            run.failure = Some(LmpFailure::TimeLimit { goal: k });
+            return run;
+        }
         run.generations_per_goal.push(sol.generations);
         run.evaluations += sol.evaluations;
         if sol.reached {
@@ -295,5 +339,73 @@ mod tests {
     fn a_path_of_whole_spacings_gets_one_goal_per_spacing() {
         let goals = intermediate_goals(&[pt(0.0, 0.0), pt(5.0, 0.0)], 2.5);
         assert_eq!(goals, vec![pt(2.5, 0.0), pt(5.0, 0.0)]);
+    }
+
+    /// Issue 20 item 7: the paper's local planner ran its GA to the end of
+    /// every goal whatever the deadline. Cut before its first generation, a
+    /// run fails with the time limit at goal 0; never cut, it is exactly
+    /// `follow_path`'s run.
+    #[test]
+    fn thick_links_time_limit_the_local_planner_stops_at_the_deadline() {
+        use crate::problem::Stop;
+        use rand::SeedableRng;
+        let scene = Scene::load(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/narrow-passage.ron"
+        ))
+        .unwrap();
+        let robot = scene.robot();
+        let config = LmpConfig::default_for(&scene);
+        let checker = CollisionChecker::for_robot(&scene, robot, config.collision);
+        let query = scene.query().unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let start = crate::cspace::ik::sampled_ik(
+            robot,
+            &checker,
+            query.start,
+            3000,
+            1e-6,
+            &Stop::never(),
+            &mut rng,
+        )
+        .expect("a free start");
+        let goal_problem = IkProblem::new(robot, checker, query.goal, config.v_max);
+        let population =
+            Population::random(goal_problem.domains(), config.population, &mut rng).unwrap();
+        let path = [query.start, query.goal];
+        let run = |go_on: &mut dyn FnMut() -> bool| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+            follow_path_while(
+                &scene,
+                robot,
+                &path,
+                &start,
+                population.clone(),
+                &config,
+                &mut rng,
+                go_on,
+            )
+        };
+        let cut = run(&mut || false);
+        assert_eq!(cut.failure, Some(LmpFailure::TimeLimit { goal: 0 }));
+        assert_eq!(cut.configurations, vec![start.clone()]);
+        assert_eq!(cut.generations_per_goal, vec![0]);
+        let mut asked = 0;
+        let uncut = run(&mut || {
+            asked += 1;
+            true
+        });
+        assert!(asked > 0, "the deadline is asked about");
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        let plain = follow_path(
+            &scene,
+            robot,
+            &path,
+            &start,
+            population.clone(),
+            &config,
+            &mut rng,
+        );
+        assert_eq!(uncut, plain);
     }
 }

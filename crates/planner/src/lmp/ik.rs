@@ -189,6 +189,7 @@ pub struct IkSolution {
 /// [`IkProblem`] floors the distance of colliding arms at the tolerance (see
 /// its docs), only a free arm can score below it, so stopping there means the
 /// goal is reached.
+#[cfg(test)]
 pub fn solve_ik<R: Rng + ?Sized>(
     problem: &IkProblem<'_>,
     population: &mut Population,

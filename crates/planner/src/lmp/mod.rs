@@ -21,7 +21,7 @@ mod ik;
 pub use follow::{LmpFailure, LmpRun};
 pub use ik::IkProblem;
 
-pub(crate) use follow::{follow_path, intermediate_goals};
+pub(crate) use follow::{follow_path, follow_path_while, intermediate_goals};
 pub(crate) use ik::solve_ik_while;
 pub(crate) use validity::{continuous_valid, mean_joint_variation};
 
