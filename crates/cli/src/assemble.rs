@@ -3,9 +3,10 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use anyhow::{Result, bail};
-use evaluate::assembly::{self, Progress, RunSpec, Shard};
+use evaluate::assembly::{self, PrepareStep, Progress, RunSpec, Shard};
 
 use crate::Io;
 
@@ -64,6 +65,51 @@ impl Reporter {
     }
 }
 
+/// Preparation's progress: a line as each step begins, and while random
+/// queries are drawn or classes searched, one per tenth or every few
+/// seconds, whichever comes first.
+struct PrepareReporter {
+    last: Option<(PrepareStep, Instant)>,
+}
+
+impl PrepareReporter {
+    /// At most this long between two lines of one step.
+    const EVERY: Duration = Duration::from_secs(5);
+
+    fn new() -> Self {
+        PrepareReporter { last: None }
+    }
+
+    fn report(&mut self, step: PrepareStep, err: &mut dyn std::io::Write) {
+        let (done, total, what) = match step {
+            PrepareStep::GlobalPlanner => {
+                let _ = writeln!(err, "assemble: building the global planner");
+                self.last = Some((step, Instant::now()));
+                return;
+            }
+            PrepareStep::RandomQueries { drawn, total } => (drawn, total, "random queries drawn"),
+            PrepareStep::ClassSearches { done, total } => (done, total, "class searches done"),
+        };
+        let tenth = |d: usize| (d * 10).checked_div(total).unwrap_or(10);
+        let same_kind = |a: PrepareStep| std::mem::discriminant(&a) == std::mem::discriminant(&step);
+        let due = match self.last {
+            Some((last, at)) if same_kind(last) => {
+                let last_done = match last {
+                    PrepareStep::RandomQueries { drawn, .. } => drawn,
+                    PrepareStep::ClassSearches { done, .. } => done,
+                    PrepareStep::GlobalPlanner => 0,
+                };
+                tenth(done) > tenth(last_done) || at.elapsed() >= Self::EVERY
+            }
+            _ => true,
+        };
+        if due {
+            let _ = writeln!(err, "assemble: {done}/{total} {what}");
+            self.last = Some((step, Instant::now()));
+        }
+    }
+}
+
 /// `hgpp assemble`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn assemble(
@@ -72,8 +118,8 @@ pub(crate) fn assemble(
     seed: u64,
     threads: Option<usize>,
     shard: Shard,
-    out: &Path,
-    json: bool,
+    (out, json): (&Path, bool),
+    prepare_time_limit: Option<Duration>,
     io: &mut Io<'_>,
 ) -> Result<u8> {
     let spec = RunSpec {
@@ -84,8 +130,17 @@ pub(crate) fn assemble(
         threads,
     };
     let mut reporter = Reporter::new();
-    let err = &mut *io.err;
-    let outcome = assembly::assemble(&spec, out, &mut |p| reporter.report(p, err))?;
+    let mut preparing = PrepareReporter::new();
+    let err = std::cell::RefCell::new(&mut *io.err);
+    let limit = prepare_time_limit
+        .unwrap_or_else(|| Duration::from_secs_f64(assembly::DEFAULT_PREPARE_TIME_LIMIT));
+    let outcome = assembly::assemble_with(
+        &spec,
+        out,
+        limit,
+        &mut |step| preparing.report(step, *err.borrow_mut()),
+        &mut |p| reporter.report(p, *err.borrow_mut()),
+    )?;
     if let Some(bar) = reporter.bar {
         bar.finish();
     }

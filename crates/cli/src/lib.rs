@@ -118,6 +118,11 @@ enum Command {
         /// Print summary.json.
         #[arg(long)]
         json: bool,
+        /// Give up preparing the task after this many seconds (building the
+        /// global planner, drawing the random queries, the class searches;
+        /// default 600). The task's time_limit bounds each plan.
+        #[arg(long, value_parser = parse_seconds, allow_hyphen_values = true)]
+        prepare_time_limit: Option<std::time::Duration>,
     },
     /// Merge the output folders of the shards of one `assemble` run into
     /// the unsharded result.
@@ -512,14 +517,15 @@ fn dispatch(cli: Cli, io: &mut Io<'_>) -> Result<u8> {
             shard,
             out,
             json,
+            prepare_time_limit,
         } => assemble::assemble(
             &task,
             &catalogue,
             seed,
             threads.map(usize::from),
             shard,
-            &out,
-            json,
+            (&out, json),
+            prepare_time_limit,
             io,
         ),
         Command::MergeAssemblies { dirs, out, json } => assemble::merge(&dirs, &out, json, io),

@@ -389,16 +389,14 @@ impl Decomposition {
         obstacles: &[Polygon],
         deadline: Option<std::time::Instant>,
     ) -> Result<Self, MaklinkError> {
-        validate(workspace, obstacles)?;
-        let mut builder = Builder::new(workspace, obstacles);
-        builder.deadline = deadline;
-        if builder.out_of_time() {
-            return Err(MaklinkError::TimeLimit);
-        }
+        validate(workspace, obstacles, deadline)?;
+        let mut builder = Builder::new(workspace, obstacles, deadline)?;
         builder.paper_pass();
         if builder.non_convex > 0 && !builder.out_of_time() {
             let second_pass = builder.fallback_candidates();
-            builder.select(second_pass);
+            if !builder.out_of_time() {
+                builder.select(second_pass);
+            }
         }
         if builder.timed_out {
             return Err(MaklinkError::TimeLimit);
@@ -467,8 +465,13 @@ impl Decomposition {
     }
 }
 
-/// Rejects scenes the algorithm's assumptions do not cover.
-fn validate(workspace: &Workspace, obstacles: &[Polygon]) -> Result<(), MaklinkError> {
+/// Rejects scenes the algorithm's assumptions do not cover (giving up once
+/// `deadline` has passed).
+fn validate(
+    workspace: &Workspace,
+    obstacles: &[Polygon],
+    deadline: Option<std::time::Instant>,
+) -> Result<(), MaklinkError> {
     let (w, h) = (workspace.width, workspace.height);
     if !(w.is_finite() && h.is_finite() && w > 4.0 * EPS && h > 4.0 * EPS) {
         return Err(MaklinkError::InvalidWorkspace {
@@ -482,6 +485,9 @@ fn validate(workspace: &Workspace, obstacles: &[Polygon]) -> Result<(), MaklinkE
         }
     }
     for i in 0..obstacles.len() {
+        if past(deadline) {
+            return Err(MaklinkError::TimeLimit);
+        }
         for j in (i + 1)..obstacles.len() {
             if polygons_overlap(&obstacles[i], &obstacles[j]) {
                 return Err(MaklinkError::ObstaclesOverlap {
@@ -492,6 +498,11 @@ fn validate(workspace: &Workspace, obstacles: &[Polygon]) -> Result<(), MaklinkE
         }
     }
     Ok(())
+}
+
+/// Whether `deadline` has passed.
+fn past(deadline: Option<std::time::Instant>) -> bool {
+    deadline.is_some_and(|d| std::time::Instant::now() > d)
 }
 
 struct Builder<'a> {
@@ -514,7 +525,15 @@ struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
-    fn new(workspace: &'a Workspace, obstacles: &'a [Polygon]) -> Self {
+    /// The nodes of `obstacles` in `workspace` and their free sectors; a
+    /// time-limit error once `deadline` has passed (a vertex's sectors scan
+    /// every vertex of the obstacles round it, so a polygon of 10⁵ vertices
+    /// takes seconds here).
+    fn new(
+        workspace: &'a Workspace,
+        obstacles: &'a [Polygon],
+        deadline: Option<std::time::Instant>,
+    ) -> Result<Self, MaklinkError> {
         let mut nodes: Vec<Node> = Vec::new();
         // Each vertex joins the first list whose point is within EPS of it.
         // The lists' points are bucketed in cells wider than EPS, so the
@@ -562,7 +581,10 @@ impl<'a> Builder<'a> {
                 near.iter().map(|&k| &obstacles[k]),
             ))
         };
-        for (p, list) in vertex_lists {
+        for (k, (p, list)) in vertex_lists.into_iter().enumerate() {
+            if k % 64 == 63 && past(deadline) {
+                return Err(MaklinkError::TimeLimit);
+            }
             nodes.push(Node::new(p, NodeKind::Vertices(list), free_at(p)));
         }
         let vertex_nodes = nodes.len();
@@ -575,7 +597,7 @@ impl<'a> Builder<'a> {
             .iter()
             .filter(|n| !n.is_convex())
             .count();
-        Builder {
+        let mut builder = Builder {
             workspace,
             obstacles,
             aabbs,
@@ -584,9 +606,13 @@ impl<'a> Builder<'a> {
             vertex_nodes,
             links: Vec::new(),
             non_convex,
-            deadline: None,
+            deadline,
             timed_out: false,
+        };
+        if builder.out_of_time() {
+            return Err(MaklinkError::TimeLimit);
         }
+        Ok(builder)
     }
 
     /// Whether the deadline has passed (and so the build stops).
@@ -807,6 +833,10 @@ impl<'a> Builder<'a> {
         for p in 0..self.vertex_nodes {
             if self.nodes[p].is_convex() {
                 continue;
+            }
+            // Each vertex pairs with every node: the clock every vertex.
+            if past(self.deadline) {
+                return out;
             }
             for q in 0..self.nodes.len() {
                 let key = (p.min(q), p.max(q));
@@ -1031,7 +1061,7 @@ mod tests {
         obstacles: &[Polygon],
         ring_wise: bool,
     ) -> Vec<([usize; 2], Segment)> {
-        let mut b = Builder::new(workspace, obstacles);
+        let mut b = Builder::new(workspace, obstacles, None).unwrap();
         if ring_wise {
             b.paper_pass();
         } else {

@@ -93,23 +93,50 @@ impl PlanningContext {
     /// kinematics asks for. Arms longer than `longest_arm`, other pairs and
     /// other GPP configurations search on their own.
     pub fn share_classes(&mut self, gpp: &GppConfig, longest_arm: f64, pairs: &[(Point, Point)]) {
+        self.share_classes_within(gpp, longest_arm, pairs, None, &mut |_| {});
+    }
+
+    /// [`Self::share_classes`], given up (sharing nothing, `false`) once
+    /// `deadline` has passed, with `progress` told how many pairs are done
+    /// after each. A search that finishes shares the same classes whatever
+    /// the deadline: the deadline only ends the whole, never cuts one
+    /// search short into the cache.
+    pub fn share_classes_within(
+        &mut self,
+        gpp: &GppConfig,
+        longest_arm: f64,
+        pairs: &[(Point, Point)],
+        deadline: Option<Instant>,
+        progress: &mut dyn FnMut(usize),
+    ) -> bool {
         let mut classes = HashMap::new();
-        for &(start, goal) in pairs {
-            let Ok(mut stream) = self.gpp.class_stream(start, goal, longest_arm, gpp, None) else {
+        for (k, &(start, goal)) in pairs.iter().enumerate() {
+            progress(k);
+            if deadline.is_some_and(|d| Instant::now() > d) {
+                return false;
+            }
+            let Ok(mut stream) = self.gpp.class_stream(start, goal, longest_arm, gpp, deadline)
+            else {
                 continue;
             };
             let found: Vec<PathClass> = stream.by_ref().take(CACHED_CLASSES).collect();
+            if deadline.is_some_and(|d| Instant::now() > d) {
+                // Possibly cut by the deadline: not what the search finds.
+                return false;
+            }
             // Cut short by a cap: a shorter arm's own search might find more.
             let complete = found.len() == CACHED_CLASSES || stream.stopped_by().is_none();
             if complete {
                 classes.insert(pair_key(start, goal), found);
             }
         }
+        progress(pairs.len());
         self.class_cache = Some(Arc::new(ClassCache {
             arm_length: longest_arm,
             gpp: *gpp,
             classes,
         }));
+        true
     }
 
     /// The first classes from `start` to `goal` for an arm of length

@@ -96,6 +96,12 @@ impl std::error::Error for InputError {}
 /// The most assemblies a catalogue may describe: beyond it, enumerating
 /// them alone takes too long to be what the user meant.
 pub const MAX_ASSEMBLIES: usize = 2_000_000;
+/// The most modules all assemblies of a catalogue may hold together
+/// (assemblies × modules): the search keeps every assembly and its record
+/// in memory, about 40 bytes a module, so this bounds it near a gigabyte.
+/// (1,914,133 assemblies of 62 to 64 modules, under [`MAX_ASSEMBLIES`],
+/// ran out of memory at 1.9 GB.)
+pub const MAX_ASSEMBLY_MODULES: usize = 20_000_000;
 /// The most modules one assembly may have.
 pub const MAX_MODULES: usize = 64;
 /// The most queries of a task.
@@ -183,6 +189,11 @@ impl Catalogue {
         {
             problems.push((map.find("max_modules"), message));
         }
+        if problems.is_empty()
+            && let Some(message) = too_many_modules(&catalogue)
+        {
+            problems.push((map.find("max_modules"), message));
+        }
         if problems.is_empty() {
             Ok(catalogue)
         } else {
@@ -191,6 +202,17 @@ impl Catalogue {
                 problems,
             })
         }
+    }
+
+    /// How many modules the catalogue's assemblies hold in all (the sum of
+    /// their lengths), counting up to a little over `cap`.
+    pub fn count_assembly_modules(&self, cap: usize) -> usize {
+        let mut count = 0usize;
+        for_each_sequence(self, &mut |seq| {
+            count += seq.len();
+            count <= cap
+        });
+        count
     }
 
     /// How many assemblies the catalogue describes, counting up to `cap`.
@@ -350,6 +372,19 @@ fn too_many_assemblies(catalogue: &Catalogue) -> Option<String> {
     (catalogue.count_assemblies(MAX_ASSEMBLIES + 1) > MAX_ASSEMBLIES).then(|| {
         format!(
             "the catalogue describes over {MAX_ASSEMBLIES} assemblies; lower max_modules or cap modules with max_count"
+        )
+    })
+}
+
+/// The problem of a catalogue whose assemblies hold more than
+/// [`MAX_ASSEMBLY_MODULES`] modules in all (the search's memory), if it
+/// has that problem.
+fn too_many_modules(catalogue: &Catalogue) -> Option<String> {
+    (catalogue.count_assembly_modules(MAX_ASSEMBLY_MODULES) > MAX_ASSEMBLY_MODULES).then(|| {
+        let assemblies = catalogue.count_assemblies(MAX_ASSEMBLIES + 1);
+        format!(
+            "the catalogue's {assemblies} assemblies of {} to {} modules hold over {MAX_ASSEMBLY_MODULES} modules in all, more than the search can keep in memory; lower max_modules or cap modules with max_count",
+            catalogue.min_modules, catalogue.max_modules
         )
     })
 }

@@ -27,7 +27,8 @@ pub mod output;
 pub mod search;
 
 pub use inputs::{Catalogue, InputError, Module, RandomQueries, Task};
-pub use output::{AssembleOutcome, AssemblyError, RunSpec, assemble, merge};
+pub use output::{AssembleOutcome, AssemblyError, RunSpec, assemble, assemble_with, merge};
 pub use search::{
-    Assembly, AssemblyRecord, PrepareError, PreparedTask, Progress, Shard, Stop, rank,
+    Assembly, AssemblyRecord, DEFAULT_PREPARE_TIME_LIMIT, PrepareError, PrepareStep, PreparedTask,
+    Progress, Shard, Stop, rank,
 };

@@ -6,13 +6,15 @@
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use drawing::escape_xml as escape;
 use serde_json::{Value, json};
 
 use super::inputs::{Catalogue, InputError, Task};
 use super::search::{
-    AssemblyRecord, PrepareError, PreparedTask, Progress, Shard, Stop, enumerate, rank,
+    AssemblyRecord, DEFAULT_PREPARE_TIME_LIMIT, PrepareError, PrepareStep, PreparedTask, Progress,
+    Shard, Stop, enumerate, rank,
 };
 
 /// Why an assembly search or a merge of its shards failed.
@@ -298,6 +300,19 @@ pub fn assemble(
     dir: &Path,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<AssembleOutcome> {
+    let limit = Duration::from_secs_f64(DEFAULT_PREPARE_TIME_LIMIT);
+    assemble_with(spec, dir, limit, &mut |_| {}, progress)
+}
+
+/// [`assemble`], its preparation ([`PreparedTask::prepare`]) bounded by
+/// `prepare_limit` and reported to `preparing`.
+pub fn assemble_with(
+    spec: &RunSpec,
+    dir: &Path,
+    prepare_limit: Duration,
+    preparing: &mut dyn FnMut(PrepareStep),
+    progress: &mut dyn FnMut(Progress),
+) -> Result<AssembleOutcome> {
     let task = Task::load(&spec.task)?;
     let catalogue = Catalogue::load(&spec.catalogue)?;
     create_dir(dir)?;
@@ -316,7 +331,7 @@ pub fn assemble(
     }
     let done = read_records(dir, true)?;
     let resumed = done.len();
-    let prepared = PreparedTask::new(&task, &catalogue)?;
+    let prepared = PreparedTask::prepare(&task, &catalogue, prepare_limit, preparing)?;
     let queries = prepared.queries.len();
     let records_path = dir.join(RECORDS);
     let written = |source| AssemblyError::Write {

@@ -1,7 +1,7 @@
 //! Enumerating assemblies, evaluating them on a task's queries with early
 //! rejection, and ranking them.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use planner::{
     Hgpp, HgppConfig, Paper, PaperConfig, Plan, Planner, PlanningContext, Policy, Problem, Query,
@@ -318,7 +318,46 @@ pub enum PrepareError {
         /// Points drawn for one of its ends.
         draws: usize,
     },
+    /// Preparing the task took longer than its bound.
+    #[error("preparing the task ran past its time limit of {limit} s while {step}")]
+    TimeLimit {
+        /// The bound, seconds.
+        limit: f64,
+        /// What it was doing.
+        step: &'static str,
+    },
 }
+
+/// How long preparing a task ([`PreparedTask::new`]) may take: building
+/// the global planner, drawing the random queries, the shared class
+/// searches. (The task's `time_limit` bounds each plan, not these.)
+pub const DEFAULT_PREPARE_TIME_LIMIT: f64 = 600.0;
+
+/// A step of [`PreparedTask::prepare`], for progress output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PrepareStep {
+    /// Building the global planner of the task's scene has begun.
+    GlobalPlanner,
+    /// `drawn` of `total` random queries are drawn.
+    RandomQueries {
+        /// Drawn so far.
+        drawn: usize,
+        /// To draw.
+        total: usize,
+    },
+    /// `done` of `total` shared class searches are done.
+    ClassSearches {
+        /// Done so far.
+        done: usize,
+        /// In all.
+        total: usize,
+    },
+}
+
+const STEP_GLOBAL_PLANNER: &str = "building the global planner";
+const STEP_RANDOM_QUERIES: &str = "drawing the random queries";
+const STEP_CLASS_SEARCHES: &str = "searching the queries' classes";
+const STEP_BOUNDS: &str = "bounding the queries' distances round the obstacles";
 
 /// Points drawn for one end of a random query before giving up.
 const RANDOM_QUERY_DRAWS: usize = 2000;
@@ -346,6 +385,31 @@ impl<'t> PreparedTask<'t> {
     /// and limits) reaches it. A point some assembly reaches lies in that
     /// disc; the test is of the longest, which reaches the most.
     pub fn new(task: &'t Task, catalogue: &'t Catalogue) -> Result<Self, PrepareError> {
+        Self::prepare(
+            task,
+            catalogue,
+            Duration::from_secs_f64(DEFAULT_PREPARE_TIME_LIMIT),
+            &mut |_| {},
+        )
+    }
+
+    /// [`Self::new`], given up with [`PrepareError::TimeLimit`] once `limit`
+    /// has passed (the global planner's build, every random draw, every
+    /// class search and bound checks the clock), reporting each step to
+    /// `progress`. A preparation that finishes is the same whatever the
+    /// limit.
+    pub fn prepare(
+        task: &'t Task,
+        catalogue: &'t Catalogue,
+        limit: Duration,
+        progress: &mut dyn FnMut(PrepareStep),
+    ) -> Result<Self, PrepareError> {
+        let deadline = Instant::now().checked_add(limit);
+        let out_of_time = |step: &'static str| PrepareError::TimeLimit {
+            limit: limit.as_secs_f64(),
+            step,
+        };
+        let expired = || deadline.is_some_and(|d| Instant::now() > d);
         let scene: &Scene = &task.scene;
         let all = enumerate(catalogue);
         let longest = all
@@ -367,7 +431,11 @@ impl<'t> PreparedTask<'t> {
                 id: longest.id,
                 source,
             })?;
-        let mut ctx = PlanningContext::new(scene.clone())?;
+        progress(PrepareStep::GlobalPlanner);
+        let mut ctx = match PlanningContext::new_within(scene.clone(), deadline) {
+            Err(planner::GppError::TimeLimit) => return Err(out_of_time(STEP_GLOBAL_PLANNER)),
+            built => built?,
+        };
         // The start IK of the longest arm decides which random queries count.
         let planner = Paper::new(
             ctx.clone(),
@@ -377,9 +445,20 @@ impl<'t> PreparedTask<'t> {
         if let Some(r) = task.random_queries {
             let mut rng = ChaCha8Rng::seed_from_u64(r.seed);
             for k in 0..r.count {
+                progress(PrepareStep::RandomQueries {
+                    drawn: k,
+                    total: r.count,
+                });
                 rng.set_stream(k as u64);
+                let mut timed_out = false;
                 let mut point = || -> Option<planner::Point> {
                     for _ in 0..RANDOM_QUERY_DRAWS {
+                        // A draw runs the GA once: milliseconds, so the
+                        // clock each time.
+                        if expired() {
+                            timed_out = true;
+                            return None;
+                        }
                         let (rad, phi) = (
                             longest_reach * rng.random_range(0.0f64..1.0).sqrt(),
                             rng.random_range(0.0..std::f64::consts::TAU),
@@ -394,7 +473,11 @@ impl<'t> PreparedTask<'t> {
                     }
                     None
                 };
-                let (Some(start), Some(goal)) = (point(), point()) else {
+                let (start, goal) = (point(), point());
+                if timed_out {
+                    return Err(out_of_time(STEP_RANDOM_QUERIES));
+                }
+                let (Some(start), Some(goal)) = (start, goal) else {
                     return Err(PrepareError::NoRandomQuery {
                         query: k,
                         draws: RANDOM_QUERY_DRAWS,
@@ -408,19 +491,38 @@ impl<'t> PreparedTask<'t> {
             .iter()
             .flat_map(|q| [(q.start, q.goal), (base, q.start), (base, q.goal)])
             .collect();
-        ctx.share_classes(
+        if let Some(r) = task.random_queries {
+            progress(PrepareStep::RandomQueries {
+                drawn: r.count,
+                total: r.count,
+            });
+        }
+        let searched = ctx.share_classes_within(
             &HgppConfig::for_robot(scene, &robot).gpp,
             longest_reach,
             &pairs,
+            deadline,
+            &mut |done| {
+                progress(PrepareStep::ClassSearches {
+                    done,
+                    total: pairs.len(),
+                })
+            },
         );
+        if !searched {
+            return Err(out_of_time(STEP_CLASS_SEARCHES));
+        }
         let tolerance = HgppConfig::for_robot(scene, &robot).reach_tolerance();
-        let around = queries
-            .iter()
-            .map(|q| {
+        let mut around = Vec::with_capacity(queries.len());
+        for q in &queries {
+            if expired() {
+                return Err(out_of_time(STEP_BOUNDS));
+            }
+            around.push(
                 [q.start, q.goal]
-                    .map(|p| planner::geodesic_from_base(scene, base, p, tolerance).unwrap_or(0.0))
-            })
-            .collect();
+                    .map(|p| planner::geodesic_from_base(scene, base, p, tolerance).unwrap_or(0.0)),
+            );
+        }
         Ok(PreparedTask {
             task,
             catalogue,
