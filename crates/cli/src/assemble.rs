@@ -91,7 +91,8 @@ impl PrepareReporter {
             PrepareStep::ClassSearches { done, total } => (done, total, "class searches done"),
         };
         let tenth = |d: usize| (d * 10).checked_div(total).unwrap_or(10);
-        let same_kind = |a: PrepareStep| std::mem::discriminant(&a) == std::mem::discriminant(&step);
+        let same_kind =
+            |a: PrepareStep| std::mem::discriminant(&a) == std::mem::discriminant(&step);
         let due = match self.last {
             Some((last, at)) if same_kind(last) => {
                 let last_done = match last {

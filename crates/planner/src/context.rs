@@ -115,7 +115,9 @@ impl PlanningContext {
             if deadline.is_some_and(|d| Instant::now() > d) {
                 return false;
             }
-            let Ok(mut stream) = self.gpp.class_stream(start, goal, longest_arm, gpp, deadline)
+            let Ok(mut stream) = self
+                .gpp
+                .class_stream(start, goal, longest_arm, gpp, deadline)
             else {
                 continue;
             };

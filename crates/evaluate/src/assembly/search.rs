@@ -518,10 +518,10 @@ impl<'t> PreparedTask<'t> {
             if expired() {
                 return Err(out_of_time(STEP_BOUNDS));
             }
-            around.push(
-                [q.start, q.goal]
-                    .map(|p| planner::geodesic_from_base(scene, base, p, tolerance).unwrap_or(0.0)),
-            );
+            around
+                .push([q.start, q.goal].map(|p| {
+                    planner::geodesic_from_base(scene, base, p, tolerance).unwrap_or(0.0)
+                }));
         }
         Ok(PreparedTask {
             task,
