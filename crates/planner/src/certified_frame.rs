@@ -184,7 +184,7 @@ impl Engine<'_> {
                     point,
                     QUICK_IK_ATTEMPTS,
                     tolerance,
-                    &self.stop,
+                    self.stop,
                     rng,
                 )
                 .ok_or(f64::INFINITY);
@@ -206,7 +206,7 @@ impl Engine<'_> {
             point,
             SAMPLED_IK_ATTEMPTS,
             tolerance,
-            &self.stop,
+            self.stop,
             rng,
         ) {
             return Ok(q);
@@ -217,7 +217,7 @@ impl Engine<'_> {
         if self.stop.expired() {
             return Err(f64::INFINITY);
         }
-        if let Some(q) = free_ik(robot, checker, point, None, &quick, &self.stop, rng) {
+        if let Some(q) = free_ik(robot, checker, point, None, &quick, self.stop, rng) {
             return Ok(q);
         }
         let mut best = f64::INFINITY;
