@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use drawing::escape_xml as escape;
 use serde_json::{Value, json};
@@ -13,7 +14,10 @@ use serde_json::{Value, json};
 use super::folder;
 use super::inputs::{Catalogue, InputError, Task};
 use super::readback::{RecordCheck, RunFile, query_count};
-use super::search::{AssemblyRecord, PrepareError, PreparedTask, Progress, Shard, Stop, rank};
+use super::search::{
+    AssemblyRecord, DEFAULT_PREPARE_TIME_LIMIT, PrepareError, PrepareStep, PreparedTask, Progress,
+    Shard, Stop, rank,
+};
 
 /// Why an assembly search or a merge of its shards failed.
 #[derive(Debug, thiserror::Error)]
@@ -414,6 +418,19 @@ pub fn assemble(
     dir: &Path,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<AssembleOutcome> {
+    let limit = Duration::from_secs_f64(DEFAULT_PREPARE_TIME_LIMIT);
+    assemble_with(spec, dir, limit, &mut |_| {}, progress)
+}
+
+/// [`assemble`], its preparation ([`PreparedTask::prepare`]) bounded by
+/// `prepare_limit` and reported to `preparing`.
+pub fn assemble_with(
+    spec: &RunSpec,
+    dir: &Path,
+    prepare_limit: Duration,
+    preparing: &mut dyn FnMut(PrepareStep),
+    progress: &mut dyn FnMut(Progress),
+) -> Result<AssembleOutcome> {
     let task = Task::load(&spec.task)?;
     let catalogue = Catalogue::load(&spec.catalogue)?;
     let run = run_file(spec, &task)?;
@@ -423,7 +440,7 @@ pub fn assemble(
     let done = read_records(dir, true, &check)?;
     drop(check);
     let resumed = done.len();
-    let prepared = PreparedTask::new(&task, &catalogue)?;
+    let prepared = PreparedTask::prepare(&task, &catalogue, prepare_limit, preparing)?;
     // Written once the task is prepared: a preparation that fails leaves
     // no run file (and no records) behind to block the folder.
     if fresh {
