@@ -91,7 +91,10 @@ impl Sector {
 ///
 /// At a vertex of an obstacle the obstacle blocks its interior angle; on the
 /// inside of one of its edges it blocks a half-plane. On a wall the outside
-/// half-plane is blocked; at a corner, three quadrants.
+/// half-plane is blocked; at a corner, three quadrants. Scans every vertex
+/// of every obstacle round `p`: the reference that tests hold
+/// [`blocked_sectors_near`] to.
+#[cfg(test)]
 pub(crate) fn blocked_sectors_at<'a>(
     p: Point,
     workspace: &Workspace,
@@ -113,6 +116,45 @@ pub(crate) fn blocked_sectors_at<'a>(
         } else if let Some(e) = poly.edges().find(|e| point_on_segment(p, e)) {
             // Interior on the left of a counter-clockwise edge.
             blocked.push(Sector::new(angle_of(e.direction()), PI));
+        }
+    }
+    blocked
+}
+
+/// [`blocked_sectors_at`] from the edges `near` (as (obstacle, edge),
+/// sorted) alone: the same sectors, in the same order, when `near` holds
+/// every edge within `EPS` of `p` (what [`crate::index::EdgeIndex`] gives).
+/// A scan of every vertex of every obstacle round `p` made the
+/// decomposition quadratic in a single large polygon's vertices.
+pub(crate) fn blocked_sectors_near(
+    p: Point,
+    workspace: &Workspace,
+    obstacles: &[Polygon],
+    near: &[(usize, usize)],
+) -> Vec<Sector> {
+    let mut blocked = Vec::new();
+    if let Some(free) = workspace_free_sector(p, workspace) {
+        blocked.push(Sector::new(free.end(), TAU - free.width));
+    }
+    for group in near.chunk_by(|a, b| a.0 == b.0) {
+        let poly = &obstacles[group[0].0];
+        let n = poly.len();
+        // A vertex within EPS of p ends an edge within EPS of p: the lowest
+        // such vertex is the one a scan of all would find first.
+        let vertex = group
+            .iter()
+            .flat_map(|&(_, i)| [i, (i + 1) % n])
+            .filter(|&i| (poly.vertex(i) - p).norm() <= EPS)
+            .min();
+        if let Some(i) = vertex {
+            let v = poly.vertex(i);
+            let start = angle_of(poly.vertex(i + 1) - v);
+            blocked.push(Sector::new(start, poly.interior_angle(i)));
+        } else if let Some(&(_, i)) = group
+            .iter()
+            .find(|&&(_, i)| point_on_segment(p, &poly.edge(i)))
+        {
+            blocked.push(Sector::new(angle_of(poly.edge(i).direction()), PI));
         }
     }
     blocked

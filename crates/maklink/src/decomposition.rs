@@ -79,14 +79,13 @@ use std::ops::ControlFlow;
 
 use geometry::tolerance::{ANGLE_EPS, EPS};
 use geometry::workspace::Wall;
-use geometry::{
-    Aabb, AabbGrid, Point, Polygon, Segment, SegmentIntersection, Workspace, polygons_overlap,
-};
+use geometry::{Point, Polygon, Segment, SegmentIntersection, Workspace, polygons_overlap};
 
-use crate::angles::{Sector, angle_of, blocked_sectors_at, free_sectors, normalize};
+use crate::angles::{Sector, angle_of, blocked_sectors_near, free_sectors, normalize};
 use crate::cells::{Cell, trace_cells};
 use crate::error::MaklinkError;
 use crate::free_space::FreeSpace;
+use crate::index::{EdgeIndex, LinkIndex, NodeIndex};
 
 /// One end of a free link.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -309,20 +308,59 @@ fn worth_trying_on(nodes: &[Node], from: usize, to: usize) -> bool {
 }
 
 /// Points bucketed in square cells of side `cell`: the points within `cell`
-/// of a point are in its cell and the eight around it.
+/// of a point are in its cell and the eight around it. Each point has a
+/// group (its obstacle), and a bucket lists its points by group, so that a
+/// query can pass over one group at the cost of a binary search.
 struct PointGrid {
     cell: f64,
-    buckets: std::collections::HashMap<(i64, i64), Vec<usize>>,
+    buckets: std::collections::HashMap<(i64, i64), Bucket>,
 }
 
+/// A grid cell's points, as (group, index), sorted.
+type Bucket = Vec<(Option<usize>, usize)>;
+
 impl PointGrid {
+    /// The grid of `points`, in no group.
     fn new(points: &[Point], cell: f64) -> Self {
-        let mut buckets: std::collections::HashMap<(i64, i64), Vec<usize>> =
+        Self::grouped(points, &vec![None; points.len()], cell)
+    }
+
+    /// The grid of `points`, point `k` in group `groups[k]` (if any).
+    fn grouped(points: &[Point], groups: &[Option<usize>], cell: f64) -> Self {
+        let mut buckets: std::collections::HashMap<(i64, i64), Bucket> =
             std::collections::HashMap::new();
         for (k, &p) in points.iter().enumerate() {
-            buckets.entry(Self::key(p, cell)).or_default().push(k);
+            buckets
+                .entry(Self::key(p, cell))
+                .or_default()
+                .push((groups[k], k));
+        }
+        for bucket in buckets.values_mut() {
+            bucket.sort_unstable();
         }
         PointGrid { cell, buckets }
+    }
+
+    /// The points in `p`'s cell and the eight around it, except those of
+    /// group `skip` (in no particular order).
+    fn near_outside(&self, p: Point, skip: Option<usize>, out: &mut Vec<usize>) {
+        out.clear();
+        let (i, j) = Self::key(p, self.cell);
+        for di in -1..=1 {
+            for dj in -1..=1 {
+                let Some(bucket) = self.buckets.get(&(i + di, j + dj)) else {
+                    continue;
+                };
+                let (from, to) = match skip {
+                    Some(_) => (
+                        bucket.partition_point(|&(g, _)| g < skip),
+                        bucket.partition_point(|&(g, _)| g <= skip),
+                    ),
+                    None => (0, 0),
+                };
+                out.extend(bucket[..from].iter().chain(&bucket[to..]).map(|&(_, k)| k));
+            }
+        }
     }
 
     fn key(p: Point, cell: f64) -> (i64, i64) {
@@ -337,11 +375,17 @@ impl PointGrid {
             .flat_map(|di| (-1..=1).map(move |dj| (i + di, j + dj)))
             .filter_map(|k| self.buckets.get(&k))
             .flatten()
-            .copied()
+            .map(|&(_, k)| k)
             .collect();
         out.sort_unstable();
         out.into_iter()
     }
+}
+
+/// The obstacle of the vertices `vs` of a node, when they are all of one.
+fn single_obstacle(vs: &[(usize, usize)]) -> Option<usize> {
+    let first = vs.first()?.0;
+    vs.iter().all(|&(o, _)| o == first).then_some(first)
 }
 
 fn wall_index(wall: Wall) -> usize {
@@ -393,10 +437,7 @@ impl Decomposition {
         let mut builder = Builder::new(workspace, obstacles, deadline)?;
         builder.paper_pass();
         if builder.non_convex > 0 && !builder.out_of_time() {
-            let second_pass = builder.fallback_candidates();
-            if !builder.out_of_time() {
-                builder.select(second_pass);
-            }
+            builder.fallback_pass();
         }
         if builder.timed_out {
             return Err(MaklinkError::TimeLimit);
@@ -508,14 +549,16 @@ fn past(deadline: Option<std::time::Instant>) -> bool {
 struct Builder<'a> {
     workspace: &'a Workspace,
     obstacles: &'a [Polygon],
-    /// Obstacle bounding boxes grown by `EPS`.
-    aabbs: Vec<Aabb>,
-    /// The boxes on a grid, for segment queries.
-    grid: AabbGrid,
+    /// The obstacles' edges, for point and segment queries.
+    edges: EdgeIndex,
     /// Vertex nodes first (`0..vertex_nodes`), then corners, then feet.
     nodes: Vec<Node>,
+    /// The nodes' points, for finding the node at a point.
+    node_index: NodeIndex,
     vertex_nodes: usize,
     links: Vec<LinkRecord>,
+    /// The selected links, for crossing tests.
+    link_index: LinkIndex,
     /// Number of vertex nodes that are not convex.
     non_convex: usize,
     /// Give up after this.
@@ -526,9 +569,7 @@ struct Builder<'a> {
 
 impl<'a> Builder<'a> {
     /// The nodes of `obstacles` in `workspace` and their free sectors; a
-    /// time-limit error once `deadline` has passed (a vertex's sectors scan
-    /// every vertex of the obstacles round it, so a polygon of 10⁵ vertices
-    /// takes seconds here).
+    /// time-limit error once `deadline` has passed.
     fn new(
         workspace: &'a Workspace,
         obstacles: &'a [Polygon],
@@ -539,46 +580,26 @@ impl<'a> Builder<'a> {
         // The lists' points are bucketed in cells wider than EPS, so the
         // candidates are in the vertex's cell and the eight around it.
         let mut vertex_lists: Vec<(Point, Vec<(usize, usize)>)> = Vec::new();
-        let cell = 64.0 * EPS;
-        let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
-        let mut buckets: std::collections::HashMap<(i64, i64), Vec<usize>> =
-            std::collections::HashMap::new();
+        let mut node_index = NodeIndex::default();
         for (k, poly) in obstacles.iter().enumerate() {
             for (i, &v) in poly.vertices().iter().enumerate() {
-                let (x, y) = key(v);
-                let first = (-1..=1)
-                    .flat_map(|dx| {
-                        (-1..=1).map(move |dy| (x.saturating_add(dx), y.saturating_add(dy)))
-                    })
-                    .filter_map(|c| buckets.get(&c))
-                    .flatten()
-                    .copied()
-                    .filter(|&l| (vertex_lists[l].0 - v).norm() <= EPS)
-                    .min();
-                match first {
+                match node_index.first_within(v) {
                     Some(l) => vertex_lists[l].1.push((k, i)),
                     None => {
-                        buckets.entry((x, y)).or_default().push(vertex_lists.len());
+                        node_index.push(v);
                         vertex_lists.push((v, vec![(k, i)]));
                     }
                 }
             }
         }
-        let aabbs: Vec<Aabb> = obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect();
-        let grid = AabbGrid::new(crate::free_space::workspace_box(workspace), &aabbs, 2.0);
-        // Only the obstacles whose boxes hold the point can block it.
+        let edges = EdgeIndex::new(workspace, obstacles);
+        // Only the edges near the point can block it.
         let free_at = |p: Point| {
-            let mut near: Vec<usize> = Vec::new();
-            let _ = grid.visit_box(&Aabb { min: p, max: p }, |k| {
-                near.push(k);
-                ControlFlow::<()>::Continue(())
-            });
-            near.sort_unstable();
-            near.dedup();
-            free_sectors(&blocked_sectors_at(
+            free_sectors(&blocked_sectors_near(
                 p,
                 workspace,
-                near.iter().map(|&k| &obstacles[k]),
+                obstacles,
+                &edges.near_point(p),
             ))
         };
         for (k, (p, list)) in vertex_lists.into_iter().enumerate() {
@@ -589,10 +610,12 @@ impl<'a> Builder<'a> {
         }
         let vertex_nodes = nodes.len();
         for (corner, (wall, _)) in workspace.corners().into_iter().zip(workspace.walls()) {
-            if !nodes.iter().any(|n| (n.point - corner).norm() <= EPS) {
+            if node_index.first_within(corner).is_none() {
+                node_index.push(corner);
                 nodes.push(Node::new(corner, NodeKind::Corner(wall), free_at(corner)));
             }
         }
+
         let non_convex = nodes[..vertex_nodes]
             .iter()
             .filter(|n| !n.is_convex())
@@ -600,11 +623,12 @@ impl<'a> Builder<'a> {
         let mut builder = Builder {
             workspace,
             obstacles,
-            aabbs,
-            grid,
+            edges,
             nodes,
+            node_index,
             vertex_nodes,
             links: Vec::new(),
+            link_index: LinkIndex::default(),
             non_convex,
             deadline,
             timed_out: false,
@@ -630,14 +654,16 @@ impl<'a> Builder<'a> {
         }
     }
 
+    /// The first node within `EPS` of `p`.
     fn find_node(&self, p: Point) -> Option<usize> {
-        self.nodes.iter().position(|n| (n.point - p).norm() <= EPS)
+        self.node_index.first_within(p)
     }
 
     /// Whether a link from node `from` to node `to` could ever be selected:
     /// it leaves both ends into free space and splits a reflex angle at one
     /// of them. Free angles only shrink as links are added, so a candidate
     /// failing this now fails it forever.
+    #[cfg(test)]
     fn worth_trying(&self, from: usize, to: usize) -> bool {
         worth_trying_on(&self.nodes, from, to)
     }
@@ -650,11 +676,25 @@ impl<'a> Builder<'a> {
     /// one sorted pass over all O(V²) pairs would give; but a cluttered
     /// scene, whose links are short, stops after the first rings, in time
     /// and memory about linear in the vertices.
+    ///
+    /// A pair is listed from its end that is not convex (the lower one if
+    /// both are not), and the grid passes over the vertices of that end's
+    /// own obstacle, which it may not link to: a ring costs about the
+    /// non-convex vertices times their neighbours on other obstacles, not
+    /// the square of a single large polygon's vertices.
     fn paper_pass(&mut self) {
         let initial = self.nodes.clone();
         let points: Vec<Point> = initial[..self.vertex_nodes]
             .iter()
             .map(|n| n.point)
+            .collect();
+        // A vertex may not link to the vertices of its own obstacle; one of
+        // several coinciding obstacles' vertices may link to any.
+        let groups: Vec<Option<usize>> = (0..self.vertex_nodes)
+            .map(|p| single_obstacle(self.obstacles_at(p)))
+            .collect();
+        let pending: Vec<usize> = (0..self.vertex_nodes)
+            .filter(|&p| !initial[p].is_convex())
             .collect();
         let (w, h) = (self.workspace.width, self.workspace.height);
         let longest = (w * w + h * h).sqrt() + 1.0;
@@ -665,16 +705,19 @@ impl<'a> Builder<'a> {
         }
         let mut lo = -1.0;
         let mut foot_keys: HashSet<(usize, usize)> = HashSet::new();
+        let mut near = Vec::new();
         loop {
-            let grid = PointGrid::new(&points, hi);
+            let grid = PointGrid::grouped(&points, &groups, hi);
             let mut ring = Vec::new();
-            for (p, &point) in points.iter().enumerate() {
+            for (k, &p) in pending.iter().enumerate() {
                 // A ring of a large scene lists for tens of milliseconds.
-                if p % 64 == 63 && self.out_of_time() {
+                if k % 64 == 63 && self.out_of_time() {
                     return;
                 }
-                let near = grid.near(point).filter(|&q| q > p);
-                self.candidates_from(&initial, p, near, (lo, hi), &mut foot_keys, &mut ring);
+                grid.near_outside(points[p], groups[p], &mut near);
+                // A pair of two non-convex ends is listed from the lower.
+                near.retain(|&q| q != p && (initial[q].is_convex() || q > p));
+                self.candidates_from(&initial, p, &near, (lo, hi), &mut foot_keys, &mut ring);
             }
             self.select(ring);
             if self.non_convex == 0 || hi >= longest || self.out_of_time() {
@@ -684,15 +727,16 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// The paper's candidates from vertex node `p` with lengths in
-    /// `(range.0, range.1]`: to the vertex nodes `qs` (each after `p`) of
-    /// another obstacle, and to its perpendicular feet on the walls. Judged
-    /// on `initial`, the nodes before any selection.
+    /// The paper's candidates from the non-convex vertex node `p` with
+    /// lengths in `(range.0, range.1]`: to the vertex nodes `qs` of another
+    /// obstacle (each pair named by its lower node first), and to its
+    /// perpendicular feet on the walls. Judged on `initial`, the nodes
+    /// before any selection.
     fn candidates_from(
         &self,
         initial: &[Node],
         p: usize,
-        qs: impl Iterator<Item = usize>,
+        qs: &[usize],
         (lo, hi): (f64, f64),
         foot_keys: &mut HashSet<(usize, usize)>,
         out: &mut Vec<Candidate>,
@@ -707,13 +751,14 @@ impl<'a> Builder<'a> {
                     && worth_trying_on(initial, a, b)
             }
         };
-        for q in qs {
-            let length = (initial[q].point - p_point).norm();
-            if in_range(length) && listed(p, q) {
+        for &q in qs {
+            let (a, b) = (p.min(q), p.max(q));
+            let length = (initial[b].point - initial[a].point).norm();
+            if in_range(length) && listed(a, b) {
                 out.push(Candidate {
                     length,
-                    from: p,
-                    to: Target::Node(q),
+                    from: a,
+                    to: Target::Node(b),
                 });
             }
         }
@@ -726,7 +771,8 @@ impl<'a> Builder<'a> {
             if length <= EPS || !in_range(length) {
                 continue;
             }
-            match initial.iter().position(|n| (n.point - foot).norm() <= EPS) {
+            // The first node there, if it was one before any selection.
+            match self.find_node(foot).filter(|&q| q < initial.len()) {
                 // The foot is an existing node: the candidate is a
                 // node-to-node one (possibly already listed as a pair).
                 Some(q) if q != p => {
@@ -822,7 +868,9 @@ impl<'a> Builder<'a> {
     }
 
     /// Candidates of the fallback pass: from every vertex that is still not
-    /// convex to every other node.
+    /// convex to every other node, all at once: the reference that tests
+    /// hold the ring-wise [`Self::fallback_pass`] to.
+    #[cfg(test)]
     fn fallback_candidates(&self) -> Vec<Candidate> {
         let mut out = Vec::new();
         let mut seen: HashSet<(usize, usize)> = self
@@ -833,10 +881,6 @@ impl<'a> Builder<'a> {
         for p in 0..self.vertex_nodes {
             if self.nodes[p].is_convex() {
                 continue;
-            }
-            // Each vertex pairs with every node: the clock every vertex.
-            if past(self.deadline) {
-                return out;
             }
             for q in 0..self.nodes.len() {
                 let key = (p.min(q), p.max(q));
@@ -852,6 +896,65 @@ impl<'a> Builder<'a> {
             }
         }
         out
+    }
+
+    /// The fallback pass: links from every vertex that is still not convex
+    /// to any other node, shortest first. Listed ring by ring of length like
+    /// [`Self::paper_pass`], judged on the nodes as they were before the
+    /// pass, so the links are those of one sorted pass over all pairs
+    /// ([`Self::fallback_candidates`]); a pocket's links are short, so the
+    /// pass stops after the first rings instead of pairing every vertex
+    /// with every node.
+    fn fallback_pass(&mut self) {
+        let initial = self.nodes.clone();
+        let points: Vec<Point> = initial.iter().map(|n| n.point).collect();
+        let pending: Vec<usize> = (0..self.vertex_nodes)
+            .filter(|&p| !initial[p].is_convex())
+            .collect();
+        let mut seen: HashSet<(usize, usize)> = self
+            .links
+            .iter()
+            .map(|l| (l.nodes[0].min(l.nodes[1]), l.nodes[0].max(l.nodes[1])))
+            .collect();
+        let (w, h) = (self.workspace.width, self.workspace.height);
+        let longest = (w * w + h * h).sqrt() + 1.0;
+        // Well below the nodes' spacing were they spread evenly: a pocket's
+        // vertices are close together.
+        let mut hi = (w * h / points.len().max(1) as f64).sqrt() / 8.0;
+        if !(hi.is_finite() && hi > 0.0) {
+            hi = longest;
+        }
+        let mut lo = -1.0;
+        loop {
+            let grid = PointGrid::new(&points, hi);
+            let mut ring = Vec::new();
+            for (k, &p) in pending.iter().enumerate() {
+                if k % 64 == 63 && self.out_of_time() {
+                    return;
+                }
+                for q in grid.near(points[p]) {
+                    let key = (p.min(q), p.max(q));
+                    if q == p || seen.contains(&key) {
+                        continue;
+                    }
+                    let length = (points[q] - points[p]).norm();
+                    if length <= lo || length > hi || !worth_trying_on(&initial, p, q) {
+                        continue;
+                    }
+                    seen.insert(key);
+                    ring.push(Candidate {
+                        length,
+                        from: p,
+                        to: Target::Node(q),
+                    });
+                }
+            }
+            self.select(ring);
+            if self.non_convex == 0 || hi >= longest || self.out_of_time() {
+                break;
+            }
+            (lo, hi) = (hi, (2.0 * hi).min(longest));
+        }
     }
 
     /// The selection pass over `candidates`, shortest first.
@@ -878,10 +981,10 @@ impl<'a> Builder<'a> {
                 continue;
             }
             let segment = Segment::new(from, to);
-            if self.crosses_selected(&segment)
-                || !self.touches_obstacles_only_at_ends(&segment)
-                || self.enters_an_obstacle(&segment)
-            {
+            // Both ends leave into free space, so a link that meets obstacle
+            // boundaries only at its ends stays out of every obstacle (the
+            // tests check each selected link against every interior).
+            if self.crosses_selected(&segment) || !self.touches_obstacles_only_at_ends(&segment) {
                 continue;
             }
             let to_node = match c.to {
@@ -895,13 +998,18 @@ impl<'a> Builder<'a> {
                     }
                     Some(_) => continue,
                     None => {
-                        let free =
-                            free_sectors(&blocked_sectors_at(p, self.workspace, self.obstacles));
+                        let free = free_sectors(&blocked_sectors_near(
+                            p,
+                            self.workspace,
+                            self.obstacles,
+                            &self.edges.near_point(p),
+                        ));
                         let node = Node::new(p, NodeKind::Foot(wall), free);
                         if !node.leaves_freely(backward) {
                             continue;
                         }
                         self.nodes.push(node);
+                        self.node_index.push(p);
                         self.nodes.len() - 1
                     }
                 },
@@ -920,6 +1028,7 @@ impl<'a> Builder<'a> {
                 self.non_convex -= 1;
             }
         }
+        self.link_index.insert(&segment, id);
         self.links.push(LinkRecord {
             nodes: [from, to],
             segment,
@@ -935,16 +1044,24 @@ impl<'a> Builder<'a> {
             let near = |p: Point| (x - p).norm() <= 2.0 * EPS;
             (near(s.a) || near(s.b)) && (near(l.a) || near(l.b))
         };
-        self.links.iter().filter(|l| !l.removed).any(|l| {
-            if !bb.intersects(&l.segment.aabb()) {
-                return false;
+        // Only the links near `s` can meet it.
+        let crossing = self.link_index.visit_near(s, |id| {
+            let l = &self.links[id];
+            if l.removed || !bb.intersects(&l.segment.aabb()) {
+                return ControlFlow::Continue(());
             }
-            match s.intersect(&l.segment) {
+            let meets = match s.intersect(&l.segment) {
                 SegmentIntersection::None => false,
                 SegmentIntersection::Touch(x) => !shared_end(x, &l.segment),
                 SegmentIntersection::Proper(_) | SegmentIntersection::Overlap(_) => true,
+            };
+            if meets {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
             }
-        })
+        });
+        crossing.is_break()
     }
 
     /// Whether `s` meets obstacle boundaries only at its two end points. With
@@ -952,39 +1069,16 @@ impl<'a> Builder<'a> {
     /// obstacle's interior: its open inside never meets a boundary, so it is
     /// wholly outside every obstacle.
     fn touches_obstacles_only_at_ends(&self, s: &Segment) -> bool {
-        let bb = s.aabb();
         let at_end = |x: Point| (x - s.a).norm() <= 2.0 * EPS || (x - s.b).norm() <= 2.0 * EPS;
-        let hit = self.grid.walk_segment(s, |k| {
-            if !self.aabbs[k].intersects(&bb) {
-                return ControlFlow::Continue(());
-            }
-            for e in self.obstacles[k].edges() {
-                match s.intersect(&e) {
-                    SegmentIntersection::None => {}
-                    SegmentIntersection::Touch(x) if at_end(x) => {}
-                    _ => return ControlFlow::Break(()),
-                }
-            }
-            ControlFlow::Continue(())
-        });
+        // Only the edges near `s` can meet it.
+        let hit =
+            self.edges
+                .walk_segment(s, |k, i| match s.intersect(&self.obstacles[k].edge(i)) {
+                    SegmentIntersection::None => ControlFlow::Continue(()),
+                    SegmentIntersection::Touch(x) if at_end(x) => ControlFlow::Continue(()),
+                    _ => ControlFlow::Break(()),
+                });
         hit.is_continue()
-    }
-
-    /// Whether `s` passes through an obstacle's interior. Implied false by
-    /// the two checks before it; kept as a direct test of the paper's rule
-    /// because it costs little (it runs only on candidates about to be
-    /// selected).
-    fn enters_an_obstacle(&self, s: &Segment) -> bool {
-        let bb = s.aabb();
-        self.grid
-            .walk_segment(s, |k| {
-                if self.aabbs[k].intersects(&bb) && self.obstacles[k].segment_enters_interior(s) {
-                    ControlFlow::Break(())
-                } else {
-                    ControlFlow::Continue(())
-                }
-            })
-            .is_break()
     }
 
     /// Step 3: visit links longest first (ties: selection order) and drop
@@ -1069,6 +1163,141 @@ mod tests {
             b.select(all);
         }
         b.links.iter().map(|l| (l.nodes, l.segment)).collect()
+    }
+
+    /// A star of `n` vertices, its radius alternating `r` and `r - 2`:
+    /// every other vertex a spike that no other obstacle or wall foot
+    /// reaches, so the fallback pass links it.
+    fn star(n: usize, centre: Point, r: f64) -> Polygon {
+        let vertices = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                let r = if k % 2 == 0 { r } else { r - 2.0 };
+                Point::new(centre.x + r * a.cos(), centre.y + r * a.sin())
+            })
+            .collect();
+        Polygon::new(vertices).unwrap()
+    }
+
+    /// Stars, a comb, and a star beside a box: scenes whose vertices the
+    /// paper's pass may leave unresolved.
+    fn fallback_scenes() -> Vec<(Workspace, Vec<Polygon>)> {
+        let ws = Workspace::new(67.0, 53.0);
+        let comb = {
+            let mut v = vec![Point::new(10.0, 10.0), Point::new(50.0, 10.0)];
+            for k in (0..10).rev() {
+                let x = 10.0 + 4.0 * k as f64;
+                v.push(Point::new(x + 3.0, 30.0));
+                v.push(Point::new(x + 3.0, 14.0));
+                v.push(Point::new(x + 1.0, 14.0));
+                v.push(Point::new(x + 1.0, 30.0));
+            }
+            v.truncate(v.len() - 1);
+            v.push(Point::new(10.0, 30.0));
+            Polygon::new(v).unwrap()
+        };
+        vec![
+            (ws, vec![star(40, Point::new(33.5, 26.5), 12.0)]),
+            (ws, vec![star(301, Point::new(33.5, 26.5), 12.0)]),
+            (ws, vec![comb]),
+            (
+                ws,
+                vec![
+                    star(90, Point::new(20.0, 26.5), 10.0),
+                    Polygon::rectangle(40.0, 20.0, 50.0, 30.0).unwrap(),
+                ],
+            ),
+        ]
+    }
+
+    /// The links after both passes, as node pairs and segments; the
+    /// fallback either ring-wise or one sorted pass over all pairs.
+    fn both_passes_links(
+        workspace: &Workspace,
+        obstacles: &[Polygon],
+        ring_wise: bool,
+    ) -> (usize, Vec<([usize; 2], Segment)>) {
+        let mut b = Builder::new(workspace, obstacles, None).unwrap();
+        b.paper_pass();
+        let unresolved = b.non_convex;
+        if ring_wise {
+            b.fallback_pass();
+        } else {
+            let all = b.fallback_candidates();
+            b.select(all);
+        }
+        assert_eq!(b.non_convex, 0);
+        let links = b.links.iter().map(|l| (l.nodes, l.segment)).collect();
+        (unresolved, links)
+    }
+
+    #[test]
+    fn the_ring_wise_fallback_selects_exactly_the_links_of_one_sorted_pass() {
+        let mut fallbacks = 0;
+        for (k, (ws, obstacles)) in fallback_scenes().iter().enumerate() {
+            let (unresolved, rings) = both_passes_links(ws, obstacles, true);
+            let (_, once) = both_passes_links(ws, obstacles, false);
+            fallbacks += usize::from(unresolved > 0);
+            assert_eq!(rings.len(), once.len(), "scene {k}");
+            for (a, b) in rings.iter().zip(&once) {
+                assert_eq!(a.0, b.0, "scene {k}");
+                assert_eq!((a.1.a, a.1.b), (b.1.a, b.1.b), "scene {k}");
+            }
+        }
+        // The large star and the star beside a box leave spikes for it.
+        assert!(fallbacks >= 2, "{fallbacks} scenes needed the fallback");
+    }
+
+    /// The sectors from the edges near a point are those of a scan of
+    /// every obstacle, at every node, at points on edges and walls, and at
+    /// random points (touching obstacles included).
+    #[test]
+    fn blocked_sectors_from_near_edges_are_those_of_a_scan_of_every_obstacle() {
+        use crate::angles::blocked_sectors_at;
+        let mut scenes = fallback_scenes();
+        scenes.push({
+            let s = fixtures::narrow_passage();
+            (s.workspace, s.obstacles)
+        });
+        // Touching rectangles, one against a wall.
+        scenes.push((
+            Workspace::new(40.0, 30.0),
+            vec![
+                Polygon::rectangle(0.0, 5.0, 10.0, 15.0).unwrap(),
+                Polygon::rectangle(10.0, 5.0, 20.0, 10.0).unwrap(),
+                Polygon::rectangle(20.0, 10.0, 30.0, 20.0).unwrap(),
+            ],
+        ));
+        scenes.push(fixtures::jittered_grid(60, 3));
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (k, (ws, obstacles)) in scenes.iter().enumerate() {
+            let edges = EdgeIndex::new(ws, obstacles);
+            let mut points: Vec<Point> = Vec::new();
+            for poly in obstacles {
+                for i in 0..poly.len() {
+                    points.push(poly.vertex(i));
+                    points.push(poly.edge(i).at(rnd()));
+                }
+            }
+            points.extend(ws.corners());
+            for _ in 0..200 {
+                points.push(Point::new(rnd() * ws.width, rnd() * ws.height));
+                points.push(Point::new(rnd() * ws.width, 0.0));
+            }
+            for p in points {
+                assert_eq!(
+                    blocked_sectors_near(p, ws, obstacles, &edges.near_point(p)),
+                    blocked_sectors_at(p, ws, obstacles),
+                    "scene {k}, point {p:?}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -40,6 +40,7 @@ pub mod decomposition;
 mod error;
 mod free_space;
 mod graph;
+mod index;
 
 pub use cells::Cell;
 pub use decomposition::{Decomposition, FreeLink, LinkEnd};

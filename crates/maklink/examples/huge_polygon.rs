@@ -1,0 +1,49 @@
+//! Times MAKLINK on one star-shaped polygon of N vertices (issue 20, item
+//! 8): `cargo run --release -p hgpp-maklink --example huge_polygon -- N...`.
+//! Prints, for each N, the decomposition's time, its links, and whether
+//! every vertex ended convex.
+
+use std::time::Instant;
+
+use geometry::{Point, Polygon, Workspace};
+use maklink::Decomposition;
+
+/// A star of `n` vertices round the middle of a 67 × 53 workspace, its
+/// radius alternating 12 and 10: every other vertex a spike.
+fn star(n: usize) -> Polygon {
+    let vertices = (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            let r = if k % 2 == 0 { 12.0 } else { 10.0 };
+            Point::new(33.5 + r * a.cos(), 26.5 + r * a.sin())
+        })
+        .collect();
+    Polygon::new(vertices).expect("a star is a simple polygon")
+}
+
+fn main() {
+    let sizes: Vec<usize> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse().expect("a vertex count"))
+        .collect();
+    let workspace = Workspace::new(67.0, 53.0);
+    for n in if sizes.is_empty() {
+        vec![1_000, 10_000]
+    } else {
+        sizes
+    } {
+        let t0 = Instant::now();
+        let polygon = star(n);
+        let made = t0.elapsed();
+        let t1 = Instant::now();
+        let d = Decomposition::build(&workspace, &[polygon]).expect("a valid scene");
+        let built = t1.elapsed();
+        println!(
+            "{n} vertices: polygon {:.3} s, decomposition {:.3} s, {} links, {} unresolved",
+            made.as_secs_f64(),
+            built.as_secs_f64(),
+            d.free_links().len(),
+            d.unresolved_vertices().len()
+        );
+    }
+}
