@@ -10,7 +10,9 @@ use planner::{
 };
 use serde_json::{Value, json};
 
-use crate::{EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PolicyArg, SearchArg, load, write_file};
+use crate::{
+    EXIT_NOT_SOLVED, Io, MutationArg, PlanArgs, PolicyArg, SearchArg, load_within, write_file,
+};
 
 fn xy(p: Point) -> Value {
     json!([p.x, p.y])
@@ -125,10 +127,9 @@ fn build_global_planner(
     limit: &GraphLimit<'_>,
 ) -> Result<(Scene, GlobalPlanner)> {
     let deadline = limit.deadline();
-    let scene = load(scene_path)?;
-    if deadline.is_some_and(|d| std::time::Instant::now() > d) {
+    let Some(scene) = load_within(scene_path, deadline)? else {
         return Err(limit.ran_out("while loading the scene", ""));
-    }
+    };
     let gpp = match GlobalPlanner::new_within(&scene, deadline) {
         Err(planner::GppError::TimeLimit) => {
             return Err(limit.ran_out(
@@ -287,7 +288,13 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     // --time-limit bounds the whole command: what loading and building the
     // global planner took comes off the planner's own limit.
     let t0 = std::time::Instant::now();
-    let scene = load(&args.scene)?;
+    let Some(scene) = load_within(&args.scene, Some(io.work_deadline(args.time_limit)))? else {
+        bail!(
+            "the time limit of {} s ran out while loading the scene {}",
+            planner::scene::fmt_num(args.time_limit.as_secs_f64()),
+            args.scene.display()
+        );
+    };
     let robot = scene
         .robot()
         .on_base(args.base.unwrap_or(scene.robot().base()));

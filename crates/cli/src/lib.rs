@@ -573,6 +573,41 @@ pub(crate) fn load(path: &Path) -> Result<Scene> {
     input::load_scene(path).with_context(|| format!("invalid scene {}", path.display()))
 }
 
+/// [`load`], given up once `deadline` has passed: `None` then. The
+/// largest scene a file may hold (16 MiB, some 4·10⁵ vertices) takes about
+/// a second to parse and check, and no step of the parser can be cut
+/// short, so loading runs on a thread of its own and is left unseen to
+/// finish as the command ends.
+pub(crate) fn load_within(
+    path: &Path,
+    deadline: Option<std::time::Instant>,
+) -> Result<Option<Scene>> {
+    let Some(deadline) = deadline else {
+        return load(path).map(Some);
+    };
+    let (send, receive) = std::sync::mpsc::channel();
+    let owned = path.to_path_buf();
+    let spawned = std::thread::Builder::new()
+        .name("load-scene".into())
+        .spawn(move || {
+            // The receiver is gone when the deadline passed: nothing to tell.
+            let _ = send.send(load(&owned));
+        });
+    if spawned.is_err() {
+        // No thread to spare: load here, and judge the time after.
+        let scene = load(path)?;
+        return Ok((std::time::Instant::now() <= deadline).then_some(scene));
+    }
+    let wait = deadline.saturating_duration_since(std::time::Instant::now());
+    match receive.recv_timeout(wait) {
+        Ok(loaded) => {
+            let scene = loaded?;
+            Ok((std::time::Instant::now() <= deadline).then_some(scene))
+        }
+        Err(_) => Ok(None),
+    }
+}
+
 fn check(paths: &[PathBuf], io: &mut Io<'_>) -> Result<()> {
     let mut failed = 0usize;
     for path in paths {

@@ -1,8 +1,11 @@
-//! Issue 20 item 8: a single polygon of 10⁵ vertices. Setting up the
-//! decomposition's nodes scans every vertex of the polygon for each vertex
-//! (quadratic: 28 s of a 5 s `graph --time-limit` went there), unwatched by
-//! the deadline. The deadline is the product's promise, so it is asserted,
-//! with a margin far above any machine's jitter; the speed is not.
+//! Issue 20 item 8: a single polygon of 10⁴ to 10⁵ vertices. The
+//! decomposition was quadratic in a single polygon's vertices (each
+//! vertex's sectors scanned every vertex, each candidate every edge and
+//! every link, and the fallback paired every vertex with every node) and
+//! unwatched by the deadline. The deadline is the product's promise, so it
+//! is asserted, with a margin far above any machine's jitter; the speed is
+//! measured by `cargo run --release -p hgpp-maklink --example
+//! huge_polygon` (docs/performance.md), not asserted.
 
 use std::time::{Duration, Instant};
 
@@ -20,6 +23,30 @@ fn star(n: usize) -> Polygon {
         })
         .collect();
     Polygon::new(vertices).expect("a star is a simple polygon")
+}
+
+/// Before the fix, 20,000 vertices took minutes (4,000 took 6.6 s in a
+/// release build); now this runs in seconds even unoptimised. The links
+/// are checked against the polygon by the geometry crate: a sample of
+/// them meets the polygon only at its ends and stays outside it.
+#[test]
+fn item8_a_polygon_of_20000_vertices_is_decomposed_with_every_vertex_convex() {
+    let workspace = Workspace::new(67.0, 53.0);
+    let polygon = star(20_000);
+    let d = Decomposition::build(&workspace, std::slice::from_ref(&polygon))
+        .expect("a valid scene decomposes");
+    assert!(d.unresolved_vertices().is_empty());
+    // Each of the 10,000 spikes needs a link; none is shared by more than two.
+    assert!(d.free_links().len() >= 5_000, "{}", d.free_links().len());
+    for link in d.free_links().iter().step_by(97) {
+        let s = link.segment;
+        assert!(!polygon.segment_enters_interior(&s), "{s:?} enters the polygon");
+        for e in polygon.edges() {
+            if let geometry::SegmentIntersection::Proper(x) = s.intersect(&e) {
+                panic!("{s:?} crosses the edge {e:?} at {x:?}");
+            }
+        }
+    }
 }
 
 #[test]

@@ -493,21 +493,28 @@ impl Scene {
                 })?
                 .into(),
         };
-        let map = SourceMap::build(text);
-        let mut problems = Vec::new();
-        let mut report = |path: &str, message: String| {
-            problems.push(SceneProblem {
-                position: map.find(path),
-                message,
-            });
-        };
+        // The problems with their fields' paths; the paths are placed in
+        // the text only when there is a problem (mapping a scene of 10⁵
+        // vertices takes longer than checking it).
+        let mut found: Vec<(String, String)> = Vec::new();
+        let mut report = |path: &str, message: String| found.push((path.to_owned(), message));
         let scene = validate(raw.into_parts(), &mut report);
         match scene {
-            Some(scene) if problems.is_empty() => Ok(scene),
-            _ => Err(SceneError {
-                file: Some(file),
-                problems,
-            }),
+            Some(scene) if found.is_empty() => Ok(scene),
+            _ => {
+                let map = SourceMap::build(text);
+                let problems = found
+                    .into_iter()
+                    .map(|(path, message)| SceneProblem {
+                        position: map.find(&path),
+                        message,
+                    })
+                    .collect();
+                Err(SceneError {
+                    file: Some(file),
+                    problems,
+                })
+            }
         }
     }
 }
