@@ -63,3 +63,49 @@ fn thick_links_time_limit_is_kept_by_every_planner() {
         }
     }
 }
+
+/// Issue 20 item 8, loading: a scene of one polygon of 3.6·10⁵ vertices
+/// (11 MB, under the 16 MiB cap) takes longer to load than a small
+/// `--time-limit` (about 1 s in a release build), and the limit was looked
+/// at only after it. Now `graph` and `plan` give up at the deadline while
+/// the scene is still loading.
+#[test]
+fn item8_a_huge_scene_still_loading_keeps_the_time_limit() {
+    let n = 360_000;
+    let star: Vec<geometry::Point> = (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            let r = if k % 2 == 0 { 12.0 } else { 10.0 };
+            geometry::Point::new(33.5 + r * a.cos(), 26.5 + r * a.sin())
+        })
+        .collect();
+    let file = hgpp_tests::write_scene(
+        "huge_scene_loading",
+        &geometry::Workspace::new(67.0, 53.0),
+        &[geometry::Polygon::new(star).unwrap()],
+        "(base: (3.0, 3.0), links: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0])",
+        "Some((start: (3.0, 40.0), goal: (60.0, 5.0)))",
+    );
+    let file = file.to_str().unwrap();
+    for command in [
+        vec!["graph", file, "--json", "--time-limit", "0.2"],
+        vec!["plan", file, "--time-limit", "0.2"],
+    ] {
+        let t0 = Instant::now();
+        let out = hgpp(&command);
+        let took = t0.elapsed();
+        assert_eq!(out.status, 1, "{command:?}: {}", out.stderr);
+        assert!(
+            out.stderr
+                .contains("the time limit of 0.2 s ran out while loading the scene"),
+            "{command:?}: {}",
+            out.stderr
+        );
+        assert!(out.stderr.contains(file), "{}", out.stderr);
+        // The margin is far above jitter, and below the loading time.
+        assert!(
+            took < Duration::from_millis(800),
+            "{command:?} took {took:?}"
+        );
+    }
+}

@@ -40,7 +40,10 @@ fn item8_a_polygon_of_20000_vertices_is_decomposed_with_every_vertex_convex() {
     assert!(d.free_links().len() >= 5_000, "{}", d.free_links().len());
     for link in d.free_links().iter().step_by(97) {
         let s = link.segment;
-        assert!(!polygon.segment_enters_interior(&s), "{s:?} enters the polygon");
+        assert!(
+            !polygon.segment_enters_interior(&s),
+            "{s:?} enters the polygon"
+        );
         for e in polygon.edges() {
             if let geometry::SegmentIntersection::Proper(x) = s.intersect(&e) {
                 panic!("{s:?} crosses the edge {e:?} at {x:?}");
