@@ -1,9 +1,10 @@
 //! Issue 20 item 7: `--time-limit` with thick links. The start's inverse
 //! kinematics (3000 sampled attempts, 100 CCD restarts) and the paper's
 //! local planner ran unwatched, and a 0.05 s limit took 1.4 s. The limit
-//! is the product's promise, so the test asserts it, with a margin far
-//! above any machine's jitter (the issue's criterion is 20% + 50 ms; the
-//! figures are in docs/performance.md); the speed is not asserted.
+//! is the product's promise, so the test asserts it, at the issue's
+//! criterion (20% + 50 ms) for the planners and with a wider margin for
+//! loading (the figures are in docs/performance.md); the speed is not
+//! asserted.
 
 use std::time::{Duration, Instant};
 
@@ -56,8 +57,11 @@ fn thick_links_time_limit_is_kept_by_every_planner() {
                 "{planner} seed {seed}: {}",
                 out.stderr
             );
+            // The issue's criterion, 20% + 50 ms: before the fix these
+            // took 125 to 190 ms in the test build (1.4 s in the issue),
+            // now about 49 ms.
             assert!(
-                took < Duration::from_secs_f64(limit) + Duration::from_secs(2),
+                took < Duration::from_secs_f64(limit * 1.2) + Duration::from_millis(50),
                 "{planner} seed {seed}: a {limit} s limit took {took:?}"
             );
         }
