@@ -1129,7 +1129,7 @@ impl<'a> Builder<'a> {
                 _ => Vec::new(),
             })
             .collect();
-        let mut free_space = FreeSpace::new(*self.workspace, self.obstacles.to_vec());
+        let mut free_space = FreeSpace::new(*self.workspace, self.obstacles.to_vec(), self.edges);
         for node in &self.nodes[..self.vertex_nodes] {
             if node.free.len() != 1 {
                 free_space.add_pinch(node.point, node.free.clone());

@@ -53,6 +53,23 @@ impl EdgeIndex {
         near
     }
 
+    /// Calls `visit(obstacle, edge)` with every edge whose box (grown by
+    /// `EPS`) meets `b` (an edge may be visited more than once); stops when
+    /// `visit` breaks.
+    pub fn visit_box<B>(
+        &self,
+        b: &Aabb,
+        mut visit: impl FnMut(usize, usize) -> ControlFlow<B>,
+    ) -> ControlFlow<B> {
+        self.grid.visit_box(b, |k| {
+            if !self.boxes[k].intersects(b) {
+                return ControlFlow::Continue(());
+            }
+            let (o, e) = self.edges[k];
+            visit(o as usize, e as usize)
+        })
+    }
+
     /// Calls `visit(obstacle, edge)` with every edge that may come within
     /// `EPS` of `s` (an edge may be visited more than once), nearest cells
     /// to `s.a` first; stops when `visit` breaks.
