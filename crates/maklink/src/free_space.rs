@@ -3,7 +3,7 @@
 use std::ops::ControlFlow;
 use std::sync::Arc;
 
-use geometry::predicates::point_on_segment;
+use geometry::predicates::{cross, point_on_segment};
 use geometry::tolerance::{ANGLE_EPS, EPS};
 use geometry::{Aabb, AabbGrid, Point, Polygon, Segment, SegmentIntersection, Workspace};
 
@@ -25,6 +25,8 @@ pub(crate) struct FreeSpace {
     /// against the edges near them, not every edge of a large obstacle.
     /// Shared, since the visibility graph keeps a copy of the free space.
     edges: Arc<EdgeIndex>,
+    /// The largest absolute coordinate of the workspace and obstacles.
+    extent: f64,
     /// Points where free space is pinched to nothing: obstacle vertices whose
     /// free directions do not form a single sector (two obstacles touching at
     /// a point, an obstacle touching a wall at a vertex), with their free
@@ -46,12 +48,19 @@ impl FreeSpace {
     pub fn new(workspace: Workspace, obstacles: Vec<Polygon>, edges: EdgeIndex) -> Self {
         let aabbs: Vec<Aabb> = obstacles.iter().map(|p| p.aabb().inflated(EPS)).collect();
         let grid = AabbGrid::new(workspace_box(&workspace), &aabbs, 0.5);
+        let extent = obstacles
+            .iter()
+            .map(|p| p.aabb())
+            .chain([workspace_box(&workspace)])
+            .flat_map(|b| [b.min.x, b.min.y, b.max.x, b.max.y])
+            .fold(0.0_f64, |m, c| m.max(c.abs()));
         FreeSpace {
             workspace,
             obstacles,
             aabbs,
             grid,
             edges: Arc::new(edges),
+            extent,
             pinches: Vec::new(),
         }
     }
@@ -105,11 +114,28 @@ impl FreeSpace {
         // Every edge that meets `s`, nearest cells first: a blocked segment
         // usually stops at its first cells.
         let mut contacts: Vec<(usize, usize, SegmentIntersection)> = Vec::new();
+        let far = self.far_from_line(s);
+        // The obstacle of the last edge, and whether it is along `s`: the
+        // edges of one obstacle come in runs.
+        let mut last = (usize::MAX, false);
         let crossed = self.edges.walk_segment(s, |k, i| {
-            if !along(k) {
+            if last.0 != k {
+                last = (k, along(k));
+            }
+            if !last.1 {
                 return ControlFlow::Continue(());
             }
-            match s.intersect(&self.obstacles[k].edge(i)) {
+            let e = self.obstacles[k].edge(i);
+            // Both ends on one side of `s`'s line, farther than `far`: the
+            // edge keeps more than 4 EPS from the line, so it neither
+            // touches nor overlaps `s` (both within EPS, or √2 EPS, of it),
+            // and the same signs rule out a proper crossing: `intersect`
+            // would say `None`, at a fraction of its cost.
+            let (d1, d2) = (cross(s.a, s.b, e.a), cross(s.a, s.b, e.b));
+            if (d1 > far && d2 > far) || (d1 < -far && d2 < -far) {
+                return ControlFlow::Continue(());
+            }
+            match s.intersect(&e) {
                 SegmentIntersection::None => ControlFlow::Continue(()),
                 // Crossing the inside of an edge means entering the
                 // obstacle on one side of it.
@@ -154,6 +180,13 @@ impl FreeSpace {
             return false;
         }
         !self.squeezes_through_pinch(s)
+    }
+
+    /// The height of a triangle over `s` (as [`cross`] gives it, twice its
+    /// area) above which a point is farther than 4 `EPS` from `s`'s line,
+    /// with room for the rounding of `cross` at the scene's coordinates.
+    fn far_from_line(&self, s: &Segment) -> f64 {
+        s.length() * (4.0 * EPS + 64.0 * f64::EPSILON * self.extent)
     }
 
     /// Whether `s` enters the interior of obstacle `k`, given every edge of
@@ -471,6 +504,18 @@ mod tests {
                     segments.push(Segment::new(e.a - u * 0.5, e.b + u * 0.5));
                     segments.push(Segment::new(e.at(0.25), e.at(0.75)));
                     segments.push(e);
+                    // Beside the edge, either side, about the distances at
+                    // which it starts and stops touching (the cheap test
+                    // of an edge far from the line).
+                    let normal = Vector::new(-u.y, u.x);
+                    for off in [0.5, 1.0, 1.5, 3.5, 4.0, 4.5, 8.0] {
+                        for side in [-1.0, 1.0] {
+                            let shift = normal * (side * off * EPS);
+                            segments.push(Segment::new(e.a + shift, e.b + shift));
+                            segments
+                                .push(Segment::new(e.a - u * 0.5 + shift, e.b + u * 0.5 + shift));
+                        }
+                    }
                     // From the vertex to a random point, and to the next
                     // vertex but one.
                     segments.push(Segment::new(v, pts[rng.random_range(0..pts.len())]));
