@@ -546,6 +546,12 @@ fn past(deadline: Option<std::time::Instant>) -> bool {
     deadline.is_some_and(|d| std::time::Instant::now() > d)
 }
 
+/// Edges per cell of the free space's own edge grid, finer than the
+/// builder's: the visibility graph walks every pair of midpoints through it,
+/// and where edges crowd (a star's spikes) fewer per cell pay. On a star of
+/// 10⁴ vertices the graph took 23 s at 0.5, 33 s at 2.
+const FREE_SPACE_EDGES_PER_CELL: f64 = 0.5;
+
 struct Builder<'a> {
     workspace: &'a Workspace,
     obstacles: &'a [Polygon],
@@ -1129,7 +1135,11 @@ impl<'a> Builder<'a> {
                 _ => Vec::new(),
             })
             .collect();
-        let mut free_space = FreeSpace::new(*self.workspace, self.obstacles.to_vec(), self.edges);
+        let mut free_space = FreeSpace::new(
+            *self.workspace,
+            self.obstacles.to_vec(),
+            EdgeIndex::with_density(self.workspace, self.obstacles, FREE_SPACE_EDGES_PER_CELL),
+        );
         for node in &self.nodes[..self.vertex_nodes] {
             if node.free.len() != 1 {
                 free_space.add_pinch(node.point, node.free.clone());

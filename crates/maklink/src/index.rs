@@ -25,6 +25,11 @@ pub(crate) struct EdgeIndex {
 
 impl EdgeIndex {
     pub fn new(workspace: &Workspace, obstacles: &[Polygon]) -> Self {
+        Self::with_density(workspace, obstacles, 2.0)
+    }
+
+    /// [`new`](Self::new) with about `per_cell` edges per grid cell.
+    pub fn with_density(workspace: &Workspace, obstacles: &[Polygon], per_cell: f64) -> Self {
         let mut edges = Vec::new();
         let mut boxes = Vec::new();
         for (k, poly) in obstacles.iter().enumerate() {
@@ -33,7 +38,7 @@ impl EdgeIndex {
                 boxes.push(e.aabb().inflated(EPS));
             }
         }
-        let grid = AabbGrid::new(workspace_box(workspace), &boxes, 2.0);
+        let grid = AabbGrid::new(workspace_box(workspace), &boxes, per_cell);
         EdgeIndex { edges, boxes, grid }
     }
 
