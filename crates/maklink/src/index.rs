@@ -25,6 +25,11 @@ pub(crate) struct EdgeIndex {
 
 impl EdgeIndex {
     pub fn new(workspace: &Workspace, obstacles: &[Polygon]) -> Self {
+        Self::with_density(workspace, obstacles, 2.0)
+    }
+
+    /// [`new`](Self::new) with about `per_cell` edges per grid cell.
+    pub fn with_density(workspace: &Workspace, obstacles: &[Polygon], per_cell: f64) -> Self {
         let mut edges = Vec::new();
         let mut boxes = Vec::new();
         for (k, poly) in obstacles.iter().enumerate() {
@@ -33,7 +38,7 @@ impl EdgeIndex {
                 boxes.push(e.aabb().inflated(EPS));
             }
         }
-        let grid = AabbGrid::new(workspace_box(workspace), &boxes, 2.0);
+        let grid = AabbGrid::new(workspace_box(workspace), &boxes, per_cell);
         EdgeIndex { edges, boxes, grid }
     }
 
@@ -51,6 +56,23 @@ impl EdgeIndex {
         near.sort_unstable();
         near.dedup();
         near
+    }
+
+    /// Calls `visit(obstacle, edge)` with every edge whose box (grown by
+    /// `EPS`) meets `b` (an edge may be visited more than once); stops when
+    /// `visit` breaks.
+    pub fn visit_box<B>(
+        &self,
+        b: &Aabb,
+        mut visit: impl FnMut(usize, usize) -> ControlFlow<B>,
+    ) -> ControlFlow<B> {
+        self.grid.visit_box(b, |k| {
+            if !self.boxes[k].intersects(b) {
+                return ControlFlow::Continue(());
+            }
+            let (o, e) = self.edges[k];
+            visit(o as usize, e as usize)
+        })
     }
 
     /// Calls `visit(obstacle, edge)` with every edge that may come within
