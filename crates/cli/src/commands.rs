@@ -137,7 +137,12 @@ fn build_global_planner(
                 "",
             ));
         }
-        other => other?,
+        other => other.with_context(|| {
+            format!(
+                "cannot build the global planner of {}",
+                scene_path.display()
+            )
+        })?,
     };
     Ok((scene, gpp))
 }
@@ -335,7 +340,12 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
         Err(planner::GppError::TimeLimit) => {
             Ok(Plan::out_of_time(robot.base(), query, t0.elapsed()))
         }
-        Err(e) => return Err(e.into()),
+        Err(e) => {
+            return Err(anyhow::Error::from(e).context(format!(
+                "cannot build the global planner of {}",
+                args.scene.display()
+            )));
+        }
         Ok(ctx) => {
             let planner = (entry.make)(&ctx, &robot, &options);
             // A start configuration: the command line's, else the scene's

@@ -23,6 +23,15 @@ pub enum MaklinkError {
     /// was built.
     #[error("the time limit ran out while building the decomposition and its graph")]
     TimeLimit,
+    /// The visibility graph would hold more than
+    /// [`MAX_GRAPH_EDGES`](crate::MAX_GRAPH_EDGES) edges, its memory cap.
+    #[error(
+        "the visibility graph would have more than {cap} edges, its memory cap (the midpoints of so many free links see too many others)"
+    )]
+    GraphTooLarge {
+        /// The cap.
+        cap: usize,
+    },
     /// The interiors of two obstacles intersect (touching is allowed).
     #[error("the interiors of obstacles {first} and {second} overlap")]
     ObstaclesOverlap {

@@ -9,6 +9,14 @@ use crate::decomposition::Decomposition;
 use crate::error::{QueryEndpoint, QueryPointError};
 use crate::free_space::FreeSpace;
 
+/// The most edges a visibility graph may hold: its memory cap. An edge
+/// takes some 56 bytes in the graph, as many again in a query graph, and
+/// about 340 bytes in `hgpp graph --json`'s output as it is built, so the
+/// cap keeps a command under about 1 GB. A scene of one 10⁴-vertex star
+/// has 10⁴ links whose midpoints see 1.5·10⁷ others (5 GB printed); the
+/// bundled scenes' graphs have hundreds of edges.
+pub const MAX_GRAPH_EDGES: usize = 2_000_000;
+
 /// A neighbour in an adjacency list.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Neighbor {
@@ -80,12 +88,29 @@ impl VisibilityGraph {
     }
 
     /// [`new`](Self::new), giving up with [`MaklinkError::TimeLimit`] once
-    /// `deadline` has passed (checked before each node's row).
+    /// `deadline` has passed (checked before each node's row and every 64
+    /// pairs within it), and with [`MaklinkError::GraphTooLarge`] once the
+    /// graph holds more than [`MAX_GRAPH_EDGES`] edges (which happens, or
+    /// not, whatever the threads).
+    ///
+    /// [`MaklinkError::TimeLimit`]: crate::MaklinkError::TimeLimit
+    /// [`MaklinkError::GraphTooLarge`]: crate::MaklinkError::GraphTooLarge
     pub fn new_within(
         decomposition: &Decomposition,
         deadline: Option<std::time::Instant>,
     ) -> Result<Self, crate::MaklinkError> {
+        Self::new_capped(decomposition, deadline, MAX_GRAPH_EDGES)
+    }
+
+    /// [`new_within`](Self::new_within) with at most `cap` edges.
+    fn new_capped(
+        decomposition: &Decomposition,
+        deadline: Option<std::time::Instant>,
+        cap: usize,
+    ) -> Result<Self, crate::MaklinkError> {
         let late = std::sync::atomic::AtomicBool::new(false);
+        // Edges in the rows finished so far; past the cap, every row stops.
+        let joined = std::sync::atomic::AtomicUsize::new(0);
         let free_space = decomposition.free_space().clone();
         let mut graph = Adjacency::default();
         for link in decomposition.free_links() {
@@ -104,6 +129,9 @@ impl VisibilityGraph {
                     late.store(true, Relaxed);
                     return Vec::new();
                 }
+                if joined.load(Relaxed) > cap {
+                    return Vec::new();
+                }
                 let mut row = Vec::new();
                 for b in (a + 1)..n {
                     // A row of a large scene walks thousands of segments:
@@ -119,11 +147,18 @@ impl VisibilityGraph {
                         row.push(b);
                     }
                 }
+                joined.fetch_add(row.len(), Relaxed);
                 row
             })
             .collect();
         if late.into_inner() {
             return Err(crate::MaklinkError::TimeLimit);
+        }
+        // Every row adds its edges once it is done, so the sum is the
+        // graph's edge count; a row skipped because of the cap means the
+        // sum had passed it.
+        if joined.into_inner() > cap {
+            return Err(crate::MaklinkError::GraphTooLarge { cap });
         }
         for (a, row) in rows.into_iter().enumerate() {
             for b in row {
@@ -234,5 +269,37 @@ impl QueryGraph {
     /// All edges, sorted by `(a, b)`.
     pub fn edges(&self) -> &[GraphEdge] {
         &self.graph.edges
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 20's memory caps: a graph of more edges than its cap is an
+    /// error, whatever the threads; one of at most its cap is the graph.
+    /// (The cap itself, `MAX_GRAPH_EDGES`, is hit by a 10⁴-vertex star in
+    /// about 3 s of a release build: too slow for a test.)
+    #[test]
+    fn a_graph_over_its_edge_cap_is_refused_and_one_within_it_is_built() {
+        let s = fixtures::narrow_passage();
+        let d = Decomposition::build(&s.workspace, &s.obstacles).unwrap();
+        let full = VisibilityGraph::new(&d);
+        let edges = full.edges().len();
+        assert!(edges > 10, "{edges}");
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                assert_eq!(
+                    VisibilityGraph::new_capped(&d, None, edges - 1).unwrap_err(),
+                    crate::MaklinkError::GraphTooLarge { cap: edges - 1 }
+                );
+                let capped = VisibilityGraph::new_capped(&d, None, edges).unwrap();
+                assert_eq!(capped.edges(), full.edges());
+            });
+        }
     }
 }

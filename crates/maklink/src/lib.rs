@@ -46,4 +46,4 @@ pub use cells::Cell;
 pub use decomposition::{Decomposition, FreeLink, LinkEnd};
 pub use error::{MaklinkError, QueryEndpoint, QueryPointError};
 pub use geometry::workspace::Wall;
-pub use graph::{GraphEdge, Neighbor, QueryGraph, VisibilityGraph};
+pub use graph::{GraphEdge, MAX_GRAPH_EDGES, Neighbor, QueryGraph, VisibilityGraph};

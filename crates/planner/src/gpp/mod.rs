@@ -129,6 +129,10 @@ pub enum GppError {
     /// The decomposition failed (malformed obstacles).
     #[error("MAKLINK decomposition failed")]
     Decomposition(#[source] maklink::MaklinkError),
+    /// The visibility graph would exceed its memory cap
+    /// ([`maklink::MAX_GRAPH_EDGES`] edges).
+    #[error("the visibility graph could not be built")]
+    Graph(#[source] maklink::MaklinkError),
     /// The homotopy cuts could not be built.
     #[error("homotopy cuts failed")]
     Homotopy(#[source] homotopy::HomotopyError),
@@ -162,6 +166,7 @@ impl GlobalPlanner {
         let obstacles = scene.obstacles().polygons();
         let late = |e: maklink::MaklinkError| match e {
             maklink::MaklinkError::TimeLimit => GppError::TimeLimit,
+            e @ maklink::MaklinkError::GraphTooLarge { .. } => GppError::Graph(e),
             e => GppError::Decomposition(e),
         };
         let decomposition =
