@@ -127,9 +127,13 @@ fn build_global_planner(
     limit: &GraphLimit<'_>,
 ) -> Result<(Scene, GlobalPlanner)> {
     let deadline = limit.deadline();
-    let Some(scene) = load_within(scene_path, deadline)? else {
+    let give_up = limit.time_limit.map(|(t, d)| crate::loading_give_up(t, d));
+    let Some(scene) = load_within(scene_path, give_up)? else {
         return Err(limit.ran_out("while loading the scene", ""));
     };
+    if deadline.is_some_and(|d| std::time::Instant::now() > d) {
+        return Err(limit.ran_out("while loading the scene", ""));
+    }
     let gpp = match GlobalPlanner::new_within(&scene, deadline) {
         Err(planner::GppError::TimeLimit) => {
             return Err(limit.ran_out(
@@ -293,7 +297,10 @@ pub(crate) fn plan(args: &PlanArgs, io: &mut Io<'_>) -> Result<u8> {
     // --time-limit bounds the whole command: what loading and building the
     // global planner took comes off the planner's own limit.
     let t0 = std::time::Instant::now();
-    let Some(scene) = load_within(&args.scene, Some(io.work_deadline(args.time_limit)))? else {
+    let give_up = crate::loading_give_up(args.time_limit, io.work_deadline(args.time_limit));
+    // A scene loaded after the deadline gives an unsolved plan, as any
+    // limit that runs out before planning starts.
+    let Some(scene) = load_within(&args.scene, Some(give_up))? else {
         bail!(
             "the time limit of {} s ran out while loading the scene {}",
             planner::scene::fmt_num(args.time_limit.as_secs_f64()),

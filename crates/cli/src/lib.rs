@@ -573,16 +573,18 @@ pub(crate) fn load(path: &Path) -> Result<Scene> {
     input::load_scene(path).with_context(|| format!("invalid scene {}", path.display()))
 }
 
-/// [`load`], given up once `deadline` has passed: `None` then. The
-/// largest scene a file may hold (16 MiB, some 4·10⁵ vertices) takes about
-/// a second to parse and check, and no step of the parser can be cut
-/// short, so loading runs on a thread of its own and is left unseen to
-/// finish as the command ends.
+/// [`load`], given up at `give_up_at`: `None` then. The largest scene a
+/// file may hold (16 MiB, some 4·10⁵ vertices) takes about a second to
+/// parse and check, and no step of the parser can be cut short, so loading
+/// runs on a thread of its own and is left unseen to finish as the command
+/// ends. A scene loaded after the command's deadline but before
+/// `give_up_at` is given: the caller says it came too late (a plan out of
+/// time, a graph's time-limit error).
 pub(crate) fn load_within(
     path: &Path,
-    deadline: Option<std::time::Instant>,
+    give_up_at: Option<std::time::Instant>,
 ) -> Result<Option<Scene>> {
-    let Some(deadline) = deadline else {
+    let Some(give_up_at) = give_up_at else {
         return load(path).map(Some);
     };
     let (send, receive) = std::sync::mpsc::channel();
@@ -590,22 +592,29 @@ pub(crate) fn load_within(
     let spawned = std::thread::Builder::new()
         .name("load-scene".into())
         .spawn(move || {
-            // The receiver is gone when the deadline passed: nothing to tell.
+            // The receiver is gone when the command gave up: nothing to tell.
             let _ = send.send(load(&owned));
         });
     if spawned.is_err() {
-        // No thread to spare: load here, and judge the time after.
-        let scene = load(path)?;
-        return Ok((std::time::Instant::now() <= deadline).then_some(scene));
+        // No thread to spare: load here.
+        return load(path).map(Some);
     }
-    let wait = deadline.saturating_duration_since(std::time::Instant::now());
+    let wait = give_up_at.saturating_duration_since(std::time::Instant::now());
     match receive.recv_timeout(wait) {
-        Ok(loaded) => {
-            let scene = loaded?;
-            Ok((std::time::Instant::now() <= deadline).then_some(scene))
-        }
+        Ok(loaded) => loaded.map(Some),
         Err(_) => Ok(None),
     }
+}
+
+/// When a command with `--time-limit` and work `deadline` stops waiting
+/// for its scene: a little past the deadline (the limit's 15% and 30 ms),
+/// so that a scene a little late still gives the command's usual answer
+/// (an unsolved plan, a named step), within the limit's 20% and 50 ms.
+pub(crate) fn loading_give_up(
+    limit: std::time::Duration,
+    deadline: std::time::Instant,
+) -> std::time::Instant {
+    deadline + limit.mul_f64(0.15) + std::time::Duration::from_millis(30)
 }
 
 fn check(paths: &[PathBuf], io: &mut Io<'_>) -> Result<()> {
