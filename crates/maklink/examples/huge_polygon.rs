@@ -12,14 +12,7 @@ use maklink::{Decomposition, VisibilityGraph};
 /// A star of `n` vertices round the middle of a 67 × 53 workspace, its
 /// radius alternating 12 and 10: every other vertex a spike.
 fn star(n: usize) -> Polygon {
-    let vertices = (0..n)
-        .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / n as f64;
-            let r = if k % 2 == 0 { 12.0 } else { 10.0 };
-            Point::new(33.5 + r * a.cos(), 26.5 + r * a.sin())
-        })
-        .collect();
-    Polygon::new(vertices).expect("a star is a simple polygon")
+    fixtures::star(n, Point::new(33.5, 26.5), 12.0)
 }
 
 fn main() {

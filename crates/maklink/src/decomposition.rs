@@ -1175,20 +1175,6 @@ mod tests {
         b.links.iter().map(|l| (l.nodes, l.segment)).collect()
     }
 
-    /// A star of `n` vertices, its radius alternating `r` and `r - 2`:
-    /// every other vertex a spike that no other obstacle or wall foot
-    /// reaches, so the fallback pass links it.
-    fn star(n: usize, centre: Point, r: f64) -> Polygon {
-        let vertices = (0..n)
-            .map(|k| {
-                let a = std::f64::consts::TAU * k as f64 / n as f64;
-                let r = if k % 2 == 0 { r } else { r - 2.0 };
-                Point::new(centre.x + r * a.cos(), centre.y + r * a.sin())
-            })
-            .collect();
-        Polygon::new(vertices).unwrap()
-    }
-
     /// Stars, a comb, and a star beside a box: scenes whose vertices the
     /// paper's pass may leave unresolved.
     fn fallback_scenes() -> Vec<(Workspace, Vec<Polygon>)> {
@@ -1207,13 +1193,13 @@ mod tests {
             Polygon::new(v).unwrap()
         };
         vec![
-            (ws, vec![star(40, Point::new(33.5, 26.5), 12.0)]),
-            (ws, vec![star(301, Point::new(33.5, 26.5), 12.0)]),
+            (ws, vec![fixtures::star(40, Point::new(33.5, 26.5), 12.0)]),
+            (ws, vec![fixtures::star(301, Point::new(33.5, 26.5), 12.0)]),
             (ws, vec![comb]),
             (
                 ws,
                 vec![
-                    star(90, Point::new(20.0, 26.5), 10.0),
+                    fixtures::star(90, Point::new(20.0, 26.5), 10.0),
                     Polygon::rectangle(40.0, 20.0, 50.0, 30.0).unwrap(),
                 ],
             ),

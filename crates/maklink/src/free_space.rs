@@ -364,19 +364,6 @@ mod tests {
 
     use crate::Decomposition;
 
-    /// A star of `n` vertices (`n` even) about `centre`, its radius
-    /// alternating `r` and `r - 2`.
-    fn star(n: usize, centre: Point, r: f64) -> Polygon {
-        let vertices = (0..n)
-            .map(|k| {
-                let a = std::f64::consts::TAU * k as f64 / n as f64;
-                let r = if k % 2 == 0 { r } else { r - 2.0 };
-                Point::new(centre.x + r * a.cos(), centre.y + r * a.sin())
-            })
-            .collect();
-        Polygon::new(vertices).unwrap()
-    }
-
     /// The paper's scenes, clutter, touching rectangles (sharing edges, a
     /// corner, a wall) and stars of 300 vertices (alone, a spike on a wall,
     /// a spike on a box's corner).
@@ -401,19 +388,23 @@ mod tests {
                     rect(30.0, 20.0, 35.0, 30.0),
                 ],
             ),
-            ("star", ws, vec![star(300, Point::new(33.5, 26.5), 20.0)]),
+            (
+                "star",
+                ws,
+                vec![fixtures::star(300, Point::new(33.5, 26.5), 20.0)],
+            ),
             // The spike at angle 0 reaches the right wall.
             (
                 "star on a wall",
                 ws,
-                vec![star(300, Point::new(45.0, 26.5), 22.0)],
+                vec![fixtures::star(300, Point::new(45.0, 26.5), 22.0)],
             ),
             // The spike at angle 0 rests on the box's corner (52, 26.5).
             (
                 "star on a box",
                 ws,
                 vec![
-                    star(300, Point::new(30.0, 26.5), 22.0),
+                    fixtures::star(300, Point::new(30.0, 26.5), 22.0),
                     Polygon::new(vec![
                         Point::new(52.0, 26.5),
                         Point::new(60.0, 20.0),
