@@ -8,7 +8,7 @@ use geometry::tolerance::{ANGLE_EPS, EPS};
 use geometry::{Aabb, AabbGrid, Point, Polygon, Segment, SegmentIntersection, Workspace};
 
 use crate::angles::{Sector, angle_of};
-use crate::index::EdgeIndex;
+use crate::index::{EdgeIndex, workspace_box};
 
 /// The workspace minus the obstacles' interiors, prepared for segment
 /// queries.
@@ -32,14 +32,6 @@ pub(crate) struct FreeSpace {
     /// a point, an obstacle touching a wall at a vertex), with their free
     /// sectors.
     pinches: Vec<(Point, Vec<Sector>)>,
-}
-
-/// The workspace as a box.
-pub(crate) fn workspace_box(ws: &Workspace) -> Aabb {
-    Aabb {
-        min: Point::new(0.0, 0.0),
-        max: Point::new(ws.width, ws.height),
-    }
 }
 
 impl FreeSpace {

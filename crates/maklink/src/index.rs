@@ -12,7 +12,13 @@ use std::ops::ControlFlow;
 use geometry::tolerance::EPS;
 use geometry::{Aabb, AabbGrid, Point, Polygon, Segment, Workspace};
 
-use crate::free_space::workspace_box;
+/// The workspace as a box.
+pub(crate) fn workspace_box(ws: &Workspace) -> Aabb {
+    Aabb {
+        min: Point::new(0.0, 0.0),
+        max: Point::new(ws.width, ws.height),
+    }
+}
 
 /// Every obstacle edge, as (obstacle, edge), on a grid of their boxes
 /// grown by `EPS`.

@@ -6,14 +6,8 @@ use std::fs::{File, OpenOptions};
 use std::io::{Read as _, Write as _};
 use std::path::{Path, PathBuf};
 
-use super::output::{AssemblyError, RECORDS, RUN};
-
-/// The lock file of an output folder. It is locked with the operating
-/// system's advisory lock (`flock`), which the kernel releases when the
-/// process ends however it ends (kill -9 included), so a crashed run
-/// never leaves the folder locked; it holds the locking process's id, for
-/// the message.
-pub const LOCK: &str = "run.lock";
+use super::error::AssemblyError;
+use super::files::{LOCK, RECORDS, RUN};
 
 /// The files an output folder's run writes: the fixed names and the best
 /// assembly's motions, `best-query-K.svg` and `.html`.

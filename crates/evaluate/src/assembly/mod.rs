@@ -26,14 +26,17 @@
 //! cannot be on the front. (A query that reaches the task's `time_limit`
 //! makes its outcome depend on the machine; records say `time-limit` then.)
 
+mod error;
+pub mod files;
 pub mod folder;
 pub mod inputs;
 pub mod output;
 mod readback;
 pub mod search;
 
+pub use error::AssemblyError;
 pub use inputs::{Catalogue, InputError, Module, RandomQueries, Task};
-pub use output::{AssembleOutcome, AssemblyError, RunSpec, assemble, assemble_with, merge};
+pub use output::{AssembleOutcome, RunSpec, assemble, assemble_with, merge};
 pub use search::{
     Assembly, AssemblyRecord, DEFAULT_PREPARE_TIME_LIMIT, PrepareError, PrepareStep, PreparedTask,
     Progress, Shard, Stop, rank,

@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use super::error::AssemblyError;
+use super::files::written_cost;
 use super::inputs::{Catalogue, Task};
-use super::output::{AssemblyError, written_cost};
 use super::search::{Assembly, AssemblyRecord, Shard, Stop};
 
 /// The most shards of a run (as `--shard` allows).
