@@ -98,7 +98,7 @@ impl VisibilityGraph {
     pub fn new_within(
         decomposition: &Decomposition,
         deadline: Option<std::time::Instant>,
-    ) -> Result<Self, crate::MaklinkError> {
+    ) -> Result<Self, crate::error::MaklinkError> {
         Self::new_capped(decomposition, deadline, MAX_GRAPH_EDGES)
     }
 
@@ -107,7 +107,7 @@ impl VisibilityGraph {
         decomposition: &Decomposition,
         deadline: Option<std::time::Instant>,
         cap: usize,
-    ) -> Result<Self, crate::MaklinkError> {
+    ) -> Result<Self, crate::error::MaklinkError> {
         let late = std::sync::atomic::AtomicBool::new(false);
         // Edges in the rows finished so far; past the cap, every row stops.
         let joined = std::sync::atomic::AtomicUsize::new(0);
@@ -152,13 +152,13 @@ impl VisibilityGraph {
             })
             .collect();
         if late.into_inner() {
-            return Err(crate::MaklinkError::TimeLimit);
+            return Err(crate::error::MaklinkError::TimeLimit);
         }
         // Every row adds its edges once it is done, so the sum is the
         // graph's edge count; a row skipped because of the cap means the
         // sum had passed it.
         if joined.into_inner() > cap {
-            return Err(crate::MaklinkError::GraphTooLarge { cap });
+            return Err(crate::error::MaklinkError::GraphTooLarge { cap });
         }
         for (a, row) in rows.into_iter().enumerate() {
             for b in row {
@@ -295,7 +295,7 @@ mod tests {
             pool.install(|| {
                 assert_eq!(
                     VisibilityGraph::new_capped(&d, None, edges - 1).unwrap_err(),
-                    crate::MaklinkError::GraphTooLarge { cap: edges - 1 }
+                    crate::error::MaklinkError::GraphTooLarge { cap: edges - 1 }
                 );
                 let capped = VisibilityGraph::new_capped(&d, None, edges).unwrap();
                 assert_eq!(capped.edges(), full.edges());
