@@ -252,26 +252,8 @@ impl Polygon {
         if !self.aabb.inflated(EPS).intersects(&s.aabb()) {
             return false;
         }
-        let mut ts = vec![0.0, 1.0];
-        for e in self.edges() {
-            match s.intersect(&e) {
-                SegmentIntersection::None => {}
-                SegmentIntersection::Proper(p) | SegmentIntersection::Touch(p) => {
-                    ts.push(s.closest_parameter(p));
-                }
-                SegmentIntersection::Overlap(piece) => {
-                    ts.push(s.closest_parameter(piece.a));
-                    ts.push(s.closest_parameter(piece.b));
-                }
-            }
-        }
-        ts.sort_by(f64::total_cmp);
-        let len = s.length();
-        ts.windows(2).any(|w| {
-            // Pieces shorter than EPS cannot hold an interior point that is
-            // farther than EPS from the boundary.
-            (w[1] - w[0]) * len > EPS && self.contains_strictly(s.at((w[0] + w[1]) * 0.5))
-        })
+        let meets = self.edges().map(|e| s.intersect(&e));
+        pieces_enter(s, meets, |p| self.contains_strictly(p))
     }
 
     /// A point strictly inside the polygon, found on a horizontal line between
@@ -324,6 +306,40 @@ impl Polygon {
         let aabb = Aabb::from_points(vertices.iter().copied()).expect("non-empty");
         Polygon { vertices, aabb }
     }
+}
+
+/// Whether `s` enters a region, given where it `meets` the region's
+/// boundary (each edge's intersection with `s`) and `inside`, the region's
+/// strict containment: the segment is split where it meets the boundary
+/// and the middle of each piece is located. The rule of
+/// [`Polygon::segment_enters_interior`], shared with callers that find the
+/// edges near `s` by an index; the split points are sorted by the total
+/// order, so the answer does not depend on the order of `meets`.
+pub fn pieces_enter(
+    s: &Segment,
+    meets: impl IntoIterator<Item = SegmentIntersection>,
+    inside: impl Fn(Point) -> bool,
+) -> bool {
+    let mut ts = vec![0.0, 1.0];
+    for meet in meets {
+        match meet {
+            SegmentIntersection::None => {}
+            SegmentIntersection::Proper(p) | SegmentIntersection::Touch(p) => {
+                ts.push(s.closest_parameter(p));
+            }
+            SegmentIntersection::Overlap(piece) => {
+                ts.push(s.closest_parameter(piece.a));
+                ts.push(s.closest_parameter(piece.b));
+            }
+        }
+    }
+    ts.sort_by(f64::total_cmp);
+    let len = s.length();
+    ts.windows(2).any(|w| {
+        // Pieces shorter than EPS cannot hold an interior point that is
+        // farther than EPS from the boundary.
+        (w[1] - w[0]) * len > EPS && inside(s.at((w[0] + w[1]) * 0.5))
+    })
 }
 
 /// Whether the interiors of two polygons intersect. Touching along an edge or

@@ -873,17 +873,21 @@ impl<'a> Builder<'a> {
         out
     }
 
+    /// The node pairs of the links selected so far, each as (lower, higher).
+    fn linked_pairs(&self) -> HashSet<(usize, usize)> {
+        self.links
+            .iter()
+            .map(|l| (l.nodes[0].min(l.nodes[1]), l.nodes[0].max(l.nodes[1])))
+            .collect()
+    }
+
     /// Candidates of the fallback pass: from every vertex that is still not
     /// convex to every other node, all at once: the reference that tests
     /// hold the ring-wise [`Self::fallback_pass`] to.
     #[cfg(test)]
     fn fallback_candidates(&self) -> Vec<Candidate> {
         let mut out = Vec::new();
-        let mut seen: HashSet<(usize, usize)> = self
-            .links
-            .iter()
-            .map(|l| (l.nodes[0].min(l.nodes[1]), l.nodes[0].max(l.nodes[1])))
-            .collect();
+        let mut seen = self.linked_pairs();
         for p in 0..self.vertex_nodes {
             if self.nodes[p].is_convex() {
                 continue;
@@ -917,11 +921,7 @@ impl<'a> Builder<'a> {
         let pending: Vec<usize> = (0..self.vertex_nodes)
             .filter(|&p| !initial[p].is_convex())
             .collect();
-        let mut seen: HashSet<(usize, usize)> = self
-            .links
-            .iter()
-            .map(|l| (l.nodes[0].min(l.nodes[1]), l.nodes[0].max(l.nodes[1])))
-            .collect();
+        let mut seen = self.linked_pairs();
         let (w, h) = (self.workspace.width, self.workspace.height);
         let longest = (w * w + h * h).sqrt() + 1.0;
         // Well below the nodes' spacing were they spread evenly: a pocket's

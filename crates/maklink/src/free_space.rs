@@ -192,29 +192,11 @@ impl FreeSpace {
         s: &Segment,
         touches: &[(usize, usize, SegmentIntersection)],
     ) -> bool {
-        let mut ts = vec![0.0, 1.0];
-        for &(_, _, touch) in touches {
-            match touch {
-                SegmentIntersection::None => {}
-                SegmentIntersection::Proper(p) | SegmentIntersection::Touch(p) => {
-                    ts.push(s.closest_parameter(p));
-                }
-                SegmentIntersection::Overlap(piece) => {
-                    ts.push(s.closest_parameter(piece.a));
-                    ts.push(s.closest_parameter(piece.b));
-                }
-            }
-        }
-        // Sorted by the total order, the parameters come out bit for bit as
-        // the polygon's scan of its edges sorts them, whatever the walk's
-        // order.
-        ts.sort_by(f64::total_cmp);
-        let len = s.length();
-        ts.windows(2).any(|w| {
-            // Pieces shorter than EPS cannot hold an interior point that is
-            // farther than EPS from the boundary.
-            (w[1] - w[0]) * len > EPS && self.strictly_inside(k, s.at((w[0] + w[1]) * 0.5))
-        })
+        // The split points are sorted by the total order, so they come out
+        // bit for bit as the polygon's scan of its edges gives them,
+        // whatever the walk's order.
+        let meets = touches.iter().map(|&(_, _, touch)| touch);
+        geometry::polygon::pieces_enter(s, meets, |p| self.strictly_inside(k, p))
     }
 
     /// [`Polygon::contains_strictly`] for obstacle `k`, from the edges near
