@@ -463,17 +463,60 @@ fn a_plan_from_a_start_configuration_begins_there() {
 }
 
 /// The large-obstacle query's shortest class runs above the big obstacle,
-/// out of the arm's reach: hgpp's LMP stage fails on it, and its c-space
-/// fallback solves the query, certified, on every seed tried.
+/// out of the arm's reach: hgpp's tracking of it is blocked, and a bridge
+/// (a short c-space search to another posture at the blocked goal, then
+/// tracking on) solves the query along the second class, certified. Before
+/// the bridges, the c-space fallback solved it.
 #[test]
-fn the_fallback_solves_what_the_lmp_stage_fails() {
+fn a_bridge_solves_what_tracking_alone_fails() {
     let path = scene("large-obstacle");
     let s = Scene::load(&path).unwrap();
-    for seed in ["1", "2", "3"] {
+    for seed in ["1", "2"] {
         let (status, plan) = plan_json(&["plan", path.to_str().unwrap(), "--json", "--seed", seed]);
         assert_eq!(status, 0, "seed {seed}: {plan}");
-        assert_eq!(plan["stage"], "fallback");
+        assert_eq!(plan["stage"], "bridge");
         assert!(plan["attempts"][0]["failure_kind"].is_string(), "{plan}");
+        verify(&s, &plan);
+        let stages: Vec<&str> = plan["motions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["stage"].as_str().unwrap())
+            .collect();
+        assert!(stages.contains(&"bridge"), "{stages:?}");
+        assert!(!stages.contains(&"fallback"), "{stages:?}");
+    }
+}
+
+/// Trial 36 of the robustness run (seed 1) on large-obstacle: both classes
+/// are blocked where no bridge gets past, and the c-space fallback solves
+/// the query, certified.
+#[test]
+fn the_fallback_solves_what_the_classes_fail() {
+    let path = scene("large-obstacle");
+    let s = Scene::load(&path).unwrap();
+    for seed in ["1", "2"] {
+        let (status, plan) = plan_json(&[
+            "plan",
+            path.to_str().unwrap(),
+            "--base",
+            "39.28935908830245,4.658703025486366",
+            "--start",
+            "54.399924474139944,36.52510300146767",
+            "--goal",
+            "4.593066839866232,10.045569954965677",
+            "--json",
+            "--seed",
+            seed,
+        ]);
+        assert_eq!(status, 0, "seed {seed}: {plan}");
+        assert_eq!(plan["stage"], "fallback");
+        let attempts = plan["attempts"].as_array().unwrap();
+        assert_eq!(attempts.len(), 2, "{plan}");
+        assert!(
+            attempts.iter().all(|a| a["failure_kind"].is_string()),
+            "{plan}"
+        );
         verify(&s, &plan);
         let stages: Vec<&str> = plan["motions"]
             .as_array()

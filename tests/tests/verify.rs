@@ -80,8 +80,9 @@ fn verify_accepts_hgpps_own_plans() {
 #[test]
 fn verify_rejects_a_crafted_colliding_plan_naming_the_motion_and_the_obstacle() {
     // The first and last configurations of a good plan, joined directly:
-    // the arm swings through the large obstacle.
-    let plan = plan_json("large-obstacle", "hgpp", 1);
+    // the arm swings through the large obstacle. (Seed 1's swing reaches a
+    // wall first: `verify_names_the_wall_a_crafted_motion_reaches`.)
+    let plan = plan_json("large-obstacle", "hgpp", 2);
     let q = plan_configurations(&plan);
     let crafted = vec![q[0].clone(), q[q.len() - 1].clone()];
     let file = temp_dir("verify_crafted").join("crafted.json");
@@ -119,6 +120,46 @@ fn verify_rejects_a_crafted_colliding_plan_naming_the_motion_and_the_obstacle() 
         out.stdout.contains(&format!("NOT VERIFIED: {message}")),
         "{}",
         out.stdout
+    );
+}
+
+/// A crafted motion that leaves the workspace is named with the link and
+/// the wall, and the link is indeed outside the workspace where it says.
+#[test]
+fn verify_names_the_wall_a_crafted_motion_reaches() {
+    let plan = plan_json("large-obstacle", "hgpp", 1);
+    let q = plan_configurations(&plan);
+    let crafted = vec![q[0].clone(), q[q.len() - 1].clone()];
+    let file = temp_dir("verify_wall").join("crafted.json");
+    std::fs::write(&file, serde_json::to_string(&crafted).unwrap()).unwrap();
+    let out = verify("large-obstacle", &file, &["--json"]);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    let report: Value = serde_json::from_str(&out.stdout).unwrap();
+    let failure = &report["failure"];
+    assert_eq!(failure["kind"], "motion-collides", "{failure}");
+    assert_eq!(failure["collision"]["wall"], true, "{failure}");
+    let link = failure["collision"]["link"].as_u64().unwrap() as usize;
+    let message = failure["message"].as_str().unwrap();
+    assert!(
+        message.contains(&format!("link {link} reaches a workspace wall")),
+        "{message}"
+    );
+    // Just past where it says, the link leaves the workspace.
+    let s = planner::Scene::load(scene("large-obstacle")).unwrap();
+    let ws = s.workspace();
+    let t = failure["t"].as_f64().unwrap() + 1e-3;
+    let at: Vec<f64> = crafted[0]
+        .iter()
+        .zip(&crafted[1])
+        .map(|(a, b)| a + t * (b - a))
+        .collect();
+    let pts = joint_points(s.robot().base(), s.robot().links(), &at);
+    let outside = |p: Point| p.x < 0.0 || p.y < 0.0 || p.x > ws.width || p.y > ws.height;
+    assert!(
+        outside(pts[link]) || outside(pts[link + 1]),
+        "{:?} {:?}",
+        pts[link],
+        pts[link + 1]
     );
 }
 

@@ -177,7 +177,10 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
     draw_base(&mut s, robot.base());
     let status = if plan.solved() {
         let by = match (plan.stage(), plan.class_index) {
-            (Some(Stage::Lmp | Stage::Backbone | Stage::Repair) | None, Some(k)) => {
+            (
+                Some(Stage::Lmp | Stage::Backbone | Stage::Repair | Stage::Bridge) | None,
+                Some(k),
+            ) => {
                 format!("with class {k} of {}", plan.classes_found)
             }
             (Some(stage), _) => format!("by the {}", stage.name()),
@@ -202,7 +205,7 @@ pub fn plan_figure(scene: &Scene, robot: &Robot, plan: &Plan, every: usize) -> S
         svg::caption_line(
             &mut s,
             1,
-            "end-effector trace: blue LMP, teal backbone, orange repair, purple fallback, gold RRT-Connect",
+            "end-effector trace: blue LMP, teal backbone, orange repair, red bridge, purple fallback, gold RRT-Connect",
         );
     }
     s.finish()
@@ -214,6 +217,7 @@ fn stage_colour(stage: Stage) -> &'static str {
         Stage::Lmp => "#1d3557",
         Stage::Backbone => "#2a9d8f",
         Stage::Repair => "#f4a261",
+        Stage::Bridge => "#e63946",
         Stage::Fallback => "#7b2cbf",
         Stage::RrtConnect => "#c9a227",
     }

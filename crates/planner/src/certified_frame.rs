@@ -24,8 +24,12 @@ use crate::plan::{Plan, PlanFailure, Stage};
 use crate::problem::{Problem, QueryError, Start};
 use validity::{InfeasibilityProof, prove_infeasible};
 
-/// Classes hgpp follows before its fallback.
-pub(crate) const HGPP_CLASSES: usize = 1;
+/// Classes hgpp follows before its fallback (arms of fewer than
+/// [`LONG_ARM_LINKS`] links). With the bridges, a second class raised the
+/// share of trials the classes solve from 86% to 90% on narrow-passage
+/// (1000 trials, seed 1) and cost no time: the fallback it spares costs
+/// more than following a class.
+pub(crate) const HGPP_CLASSES: usize = 2;
 /// The spacing of hgpp's intermediate goals, in mean link lengths (0.3 of a
 /// link is 2.4 on narrow-passage, near the paper's 2.5).
 pub(crate) const TRACK_SPACING: f64 = 0.3;
@@ -36,6 +40,9 @@ const GOAL_SAMPLE_RESTARTS: usize = 100;
 pub(crate) const LONG_ARM_LINKS: usize = 10;
 /// GPP classes from the base along which a thorough IK lays the arm.
 const PATH_IK_CLASSES: usize = 3;
+/// Points beyond this fraction of the arm's reach from its base are tried
+/// with the arm stretched toward them first (`Engine::stretched_ik`).
+const STRETCHED_FROM: f64 = 0.95;
 /// Attempts of the sampled (analytic-tail) IK in a thorough search.
 const SAMPLED_IK_ATTEMPTS: usize = 3000;
 /// Attempts of the sampled IK for a further goal or start root, once the
@@ -223,6 +230,9 @@ impl Engine<'_> {
         {
             return Ok(q);
         }
+        if let Some(q) = self.stretched_ik(robot, checker, point) {
+            return Ok(q);
+        }
         if let Some(q) = sampled_ik(
             robot,
             checker,
@@ -264,6 +274,32 @@ impl Engine<'_> {
             best = best.min(s.distance);
         }
         Err(best)
+    }
+
+    /// A point near the rim of the arm's reach has almost only the arm
+    /// stretched toward it as a solution, which random samples rarely hit:
+    /// CCD from the straight arm pointed at it, kept if it ends within the
+    /// loosest tolerance the planner accepts and is free. (A goal 0.025
+    /// beyond the reach of narrow-passage's arm, within that tolerance, was
+    /// left unsolved on some seeds, the goal sampler finding no posture.)
+    fn stretched_ik(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        point: Point,
+    ) -> Option<Vec<f64>> {
+        let d = point - robot.base();
+        if d.norm() < STRETCHED_FROM * robot.reach() {
+            return None;
+        }
+        let mut q = vec![0.0; robot.dof()];
+        q[0] = d.y.atan2(d.x);
+        let distance = ccd(robot, point, &mut q, &self.config.ccd);
+        let within_limits = (0..q.len()).all(|k| q[k].abs() <= robot.joint_limit(k));
+        (distance <= self.config.reach_tolerance()
+            && within_limits
+            && !checker.collides(&robot.joint_points(&q)))
+        .then_some(q)
     }
 
     /// The first [`PATH_IK_CLASSES`] of the GPP's classes from the base to

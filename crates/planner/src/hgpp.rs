@@ -7,10 +7,14 @@
 //! motion only when it certifies. A motion that does not is repaired:
 //! halved at the midpoint of its end-effector positions, up to
 //! [`HgppConfig::repair_depth`] times, then bridged by a short c-space
-//! search between its two configurations. When every class tried fails, the
-//! fallback searches c-space with RRT-Connect from the start and every
+//! search between its two configurations. Where the tracking is blocked at
+//! a goal (no free posture near the last, or no certified way to it), a
+//! bridge searches c-space briefly from the chain so far to other postures
+//! at that goal, and the class is tracked on from there. Long arms follow
+//! their classes with the backbone instead. When every class tried fails,
+//! the fallback searches c-space with RRT-Connect from the start and every
 //! configuration the classes reached, toward goal configurations sampled by
-//! IK, with samples pulled along the shortest class's workspace path.
+//! IK, within what the bridges left of the query's iteration budget.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -23,6 +27,21 @@ use crate::certified_frame::{
     CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, REPAIR_ITERATIONS, Search,
     TRACK_SPACING, certified_chain,
 };
+
+/// Bridges past blocked goals one class may make.
+const BRIDGES_PER_CLASS: usize = 8;
+/// Iterations of one bridge's search, taken from the query's cap. Measured
+/// on 300 trials of each paper scene, the share of solved trials the
+/// classes solve: 500 iterations 85% and 75%, 2,000 90% and 84%, 4,000
+/// 90% and 90% (slower).
+const BRIDGE_ITERATIONS: usize = 2000;
+/// IK solutions at the blocked goal one bridge may sample.
+const BRIDGE_GOALS: usize = 4;
+/// Attempts of the sampled IK per solution.
+const BRIDGE_IK_ATTEMPTS: usize = 300;
+/// Goals, the blocked one first, at which a bridge looks for free IK
+/// solutions.
+const BRIDGE_LOOKAHEAD: usize = 4;
 use crate::context::PlanningContext;
 use crate::cspace::ik::{CcdConfig, ccd, near_ik};
 use crate::cspace::rrt::{RrtConfig, RrtProblem, rrt_connect};
@@ -164,6 +183,9 @@ struct ClassesTried {
     solved: Option<Chain>,
     best: Chain,
     classes: Vec<PathClass>,
+    /// Iterations the bridges' c-space searches made: the fallback's cap is
+    /// what is left of the query's.
+    bridge_iterations: usize,
 }
 
 /// One class of a long arm's query: the class, the class stream's
@@ -185,6 +207,15 @@ struct ClassRuns<'a, 'c> {
     seed: u64,
     /// When the query began.
     t0: std::time::Instant,
+}
+
+/// What following a short arm's classes shares: the arm, its collision
+/// model, and the start point when the start is one (bridges may then
+/// start from other postures there).
+struct ShortArm<'a, 'c> {
+    robot: &'a Robot,
+    checker: &'a CollisionChecker<'c>,
+    start_point: Option<geometry::Point>,
 }
 
 /// hgpp's search, for the certified frame.
@@ -260,6 +291,8 @@ impl Engine<'_> {
             // classes' chain to a goal configuration.)
             let stage = if chain.motions.iter().any(|m| m.stage == Stage::Fallback) {
                 Stage::Fallback
+            } else if chain.motions.iter().any(|m| m.stage == Stage::Bridge) {
+                Stage::Bridge
             } else if chain.motions.iter().any(|m| m.stage == Stage::Repair) {
                 Stage::Repair
             } else if chain.motions.iter().any(|m| m.stage == Stage::Backbone) {
@@ -292,7 +325,7 @@ impl Engine<'_> {
         let chain = if skip_fallback {
             None
         } else {
-            self.fallback(&mut s, &tried.best, tried.classes.first())
+            self.fallback(&mut s, &tried.best, tried.bridge_iterations)
         };
         Ok(Found {
             chain,
@@ -334,6 +367,7 @@ impl Engine<'_> {
             solved: None,
             best: Chain::new(s.start.clone()),
             classes: Vec::new(),
+            bridge_iterations: 0,
         };
         if robot.dof() >= LONG_ARM_LINKS {
             // Long arms: the classes followed in parallel where a thread is
@@ -381,6 +415,12 @@ impl Engine<'_> {
             plan.classes_found = tried.classes.len();
             return Ok(tried);
         }
+        let arm = ShortArm {
+            robot,
+            checker: s.checker,
+            // Bridges may start from other postures at a start point.
+            start_point: s.start_is_a_point.then_some(query.start),
+        };
         for k in 0..tries {
             if self.stop.expired() {
                 break;
@@ -393,8 +433,14 @@ impl Engine<'_> {
             let Some(class) = next else { break };
             tried.classes.push(class);
             let class = &tried.classes[k];
-            let (chain, attempt) =
-                self.follow_certified(robot, s.checker, s.start, k, class, &mut *s.rng);
+            let (chain, attempt) = self.follow_certified(
+                &arm,
+                s.start,
+                k,
+                class,
+                &mut tried.bridge_iterations,
+                &mut *s.rng,
+            );
             plan.attempts.push(ClassAttempt {
                 finished_after: s.t0.elapsed(),
                 ..attempt
@@ -414,19 +460,25 @@ impl Engine<'_> {
 
     /// The fallback: RRT-Connect in joint space grown from every
     /// configuration the classes reached (`best`), toward sampled goal
-    /// configurations. Guided by the first class's path, except for long
-    /// arms: on the 30-link corridor (10 s, seeds 5 to 14) the guided search
-    /// solved 2 of 10 seeds, the unguided one 9 (docs/performance.md).
+    /// configurations, within what is left of the query's iteration cap
+    /// after the bridges' `spent` iterations. Unguided: samples pulled onto
+    /// the first class's path cost more than they solved, on the 30-link
+    /// corridor (2 of 10 seeds solved against 9) and on the paper scenes
+    /// (docs/performance.md).
     pub(crate) fn fallback(
         &self,
         s: &mut Search<'_, '_>,
         best: &Chain,
-        first_class: Option<&PathClass>,
+        spent: usize,
     ) -> Option<Chain> {
         let robot = s.robot;
-        let guide = first_class
-            .filter(|_| robot.dof() < LONG_ARM_LINKS)
-            .map(|c| c.path.as_slice());
+        // One iteration budget for the query's c-space searches: what the
+        // bridges made is taken from the fallback's cap.
+        let cap = self.config.rrt.iteration_cap(s.deadline);
+        let config = RrtConfig {
+            max_iterations: (cap != usize::MAX).then(|| cap.saturating_sub(spent)),
+            ..self.config.rrt.clone()
+        };
         let certificates: Vec<_> = best.motions.iter().map(|m| m.certificate).collect();
         let out = rrt_connect(
             RrtProblem {
@@ -436,8 +488,7 @@ impl Engine<'_> {
                 start_certificates: &certificates,
                 other_starts: s.other_starts.take(),
                 goal_sampler: &mut *s.sample_goal,
-                guide,
-                config: &self.config.rrt,
+                config: &config,
                 deadline: s.deadline,
             },
             &mut *s.rng,
@@ -547,16 +598,19 @@ impl Engine<'_> {
     }
 
     /// Follows class `k` from `start` with CCD tracking and certified,
-    /// repaired motions; the chain as far as it got, and the attempt.
+    /// repaired motions, bridging past goals where the tracking is blocked
+    /// (their iterations added to `bridge_iterations`); the chain as far as
+    /// it got, and the attempt.
     fn follow_certified<R: Rng + ?Sized>(
         &self,
-        robot: &Robot,
-        checker: &CollisionChecker<'_>,
+        arm: &ShortArm<'_, '_>,
         start: &[f64],
         k: usize,
         class: &PathClass,
+        bridge_iterations: &mut usize,
         rng: &mut R,
     ) -> (Chain, ClassAttempt) {
+        let (robot, checker) = (arm.robot, arm.checker);
         let cfg = &self.config;
         // Goals a fraction of a link apart, whatever the scene's units (the
         // paper's spacing, (w + h) / l, is not a length).
@@ -576,7 +630,10 @@ impl Engine<'_> {
             evaluations: 0,
             finished_after: std::time::Duration::ZERO,
         };
-        for (g, &goal) in goals.iter().enumerate() {
+        let mut bridges = 0;
+        let mut g = 0;
+        while g < goals.len() {
+            let goal = goals[g];
             let previous = chain.last().to_vec();
             // Short arms track by CCD from the previous configuration
             // (long ones never get here: the backbone follows their class).
@@ -584,26 +641,46 @@ impl Engine<'_> {
             let reached = ccd(robot, goal, &mut q, &cfg.ccd) < cfg.ccd.tolerance
                 && !checker.collides(&robot.joint_points(&q));
             let q = if reached {
-                q
+                Some(q)
             } else {
                 // Near the previous configuration (small motions). Where
                 // that finds nothing free, the fallback's search does better
                 // than CCD from random restarts: on narrow-passage those
                 // solved no more trials, and without them 21 more of 1000
                 // finish within 1 ms (docs/performance.md).
-                match near_ik(robot, checker, goal, &previous, cfg.ccd.tolerance, rng) {
-                    Some(q) => q,
-                    None => {
-                        attempt.failure = Some(LmpFailure::NoFreeConfiguration { goal: g });
-                        break;
-                    }
+                let near = near_ik(robot, checker, goal, &previous, cfg.ccd.tolerance, rng);
+                if near.is_none() {
+                    attempt.failure = Some(LmpFailure::NoFreeConfiguration { goal: g });
                 }
+                near
             };
-            if !self.connect(robot, checker, &mut chain, q, cfg.repair_depth, rng) {
-                attempt.failure = Some(LmpFailure::BlockedMotion { goal: g });
+            let tracked = q.is_some_and(|q| {
+                self.connect(robot, checker, &mut chain, q, cfg.repair_depth, rng) || {
+                    attempt.failure = Some(LmpFailure::BlockedMotion { goal: g });
+                    false
+                }
+            });
+            if tracked {
+                attempt.goals_reached += 1;
+                g += 1;
+                continue;
+            }
+            // Blocked at this goal: bridge to another posture of the arm
+            // there (or a little further on) with a short c-space search,
+            // then track on from where it arrived.
+            if bridges == BRIDGES_PER_CLASS {
                 break;
             }
+            bridges += 1;
+            let Some((bridged, arrived)) =
+                self.bridge(arm, &chain, &goals[g..], bridge_iterations, rng)
+            else {
+                break;
+            };
+            chain = bridged;
+            attempt.failure = None;
             attempt.goals_reached += 1;
+            g += arrived + 1;
         }
         attempt.configurations = chain.configurations.len();
         (chain, attempt)
@@ -625,6 +702,96 @@ impl Engine<'_> {
             evaluations: 0,
             finished_after: std::time::Duration::ZERO,
         }
+    }
+
+    /// A way past a blocked intermediate goal, the first of `ahead`: a
+    /// short RRT-Connect from every configuration of `chain` (so that it
+    /// may back up along it), and from other start postures when the start
+    /// is a point, to free IK solutions at that goal: another posture of
+    /// the arm, where the tracked one is boxed in. Where the sampled IK
+    /// finds no free solution at a goal, the next of the first
+    /// [`BRIDGE_LOOKAHEAD`] is taken. The new chain (motions kept from
+    /// `chain` keep their stage, the search's are `Bridge`) and the index
+    /// in `ahead` of the goal it arrived at; `None` if the search's small
+    /// budget finds no way.
+    fn bridge<R: Rng + ?Sized>(
+        &self,
+        arm: &ShortArm<'_, '_>,
+        chain: &Chain,
+        ahead: &[geometry::Point],
+        iterations: &mut usize,
+        rng: &mut R,
+    ) -> Option<(Chain, usize)> {
+        let (robot, checker, start_point) = (arm.robot, arm.checker, arm.start_point);
+        let tolerance = self.config.ccd.tolerance;
+        let stop = self.stop;
+        let ahead = &ahead[..ahead.len().min(BRIDGE_LOOKAHEAD)];
+        let ik = |point, rng: &mut R| {
+            crate::cspace::ik::sampled_ik(
+                robot,
+                checker,
+                point,
+                BRIDGE_IK_ATTEMPTS,
+                tolerance,
+                stop,
+                rng,
+            )
+        };
+        let mut at = 0;
+        let mut sample_goal = |rng: &mut R| {
+            let q = ik(ahead[at], rng);
+            if q.is_none() && at + 1 < ahead.len() {
+                at += 1;
+            }
+            q
+        };
+        let mut sample_start = |rng: &mut R| ik(start_point?, rng);
+        let config = RrtConfig {
+            max_iterations: Some(BRIDGE_ITERATIONS),
+            max_goals: BRIDGE_GOALS,
+            // A goal where the quick IK finds no free posture after this
+            // many tries (each of `BRIDGE_IK_ATTEMPTS`) is given up: 64
+            // tries cost a blocked class about 14 ms.
+            max_empty_goal_attempts: 2 * BRIDGE_LOOKAHEAD,
+            ..self.config.rrt.clone()
+        };
+        let certificates: Vec<_> = chain.motions.iter().map(|m| m.certificate).collect();
+        let out = rrt_connect(
+            RrtProblem {
+                robot,
+                checker,
+                starts: &chain.configurations,
+                start_certificates: &certificates,
+                other_starts: start_point.is_some().then_some(&mut sample_start),
+                goal_sampler: &mut sample_goal,
+                config: &config,
+                deadline: self.stop.deadline(),
+            },
+            rng,
+        );
+        *iterations += out.iterations;
+        let mut bridged = certified_chain(out, Stage::Bridge)?;
+        // Motions kept from the chain keep their stage (the search's path
+        // may run from the chain's start along it to where it left it).
+        for (k, m) in bridged.motions.iter_mut().enumerate() {
+            match chain.motions.get(k) {
+                Some(old)
+                    if chain.configurations[k] == bridged.configurations[k]
+                        && chain.configurations[k + 1] == bridged.configurations[k + 1] =>
+                {
+                    m.stage = old.stage;
+                }
+                _ => break,
+            }
+        }
+        // The goal the search arrived at: its goal roots lie exactly on
+        // them (the sampled IK's tolerance).
+        let tip = robot.end_effector(bridged.last());
+        let arrived = ahead
+            .iter()
+            .position(|p| (p - tip).norm() <= 2.0 * tolerance)
+            .unwrap_or(0);
+        Some((bridged, arrived))
     }
 
     /// Appends a certified way from the chain's last configuration to `q`:
@@ -704,7 +871,6 @@ impl Engine<'_> {
                 start_certificates: &[],
                 other_starts: None,
                 goal_sampler: &mut goal,
-                guide: None,
                 config: &bridge,
                 deadline: None,
             },

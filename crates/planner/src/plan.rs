@@ -38,6 +38,10 @@ pub enum Stage {
     /// A repair of a motion the LMP could not certify (subdivision or a
     /// local c-space search).
     Repair,
+    /// A short c-space search past an intermediate goal where tracking was
+    /// blocked, to another posture of the arm there, after which the class
+    /// is followed on.
+    Bridge,
     /// The c-space fallback search after every class failed.
     Fallback,
     /// The RRT-Connect baseline.
@@ -45,12 +49,14 @@ pub enum Stage {
 }
 
 impl Stage {
-    /// A short name: `lmp`, `backbone`, `repair`, `fallback`, `rrt-connect`.
+    /// A short name: `lmp`, `backbone`, `repair`, `bridge`, `fallback`,
+    /// `rrt-connect`.
     pub fn name(self) -> &'static str {
         match self {
             Stage::Lmp => "lmp",
             Stage::Backbone => "backbone",
             Stage::Repair => "repair",
+            Stage::Bridge => "bridge",
             Stage::Fallback => "fallback",
             Stage::RrtConnect => "rrt-connect",
         }

@@ -156,7 +156,6 @@ fn rrt_connect_search(
             start_certificates: &[],
             other_starts: s.other_starts,
             goal_sampler: s.sample_goal,
-            guide: None,
             config: &engine.config.rrt,
             deadline: s.deadline,
         },

@@ -379,3 +379,56 @@ fn proves_a_goal_beyond_the_reach_round_a_wall() {
         assert!((robot.end_effector(&q) - goal).norm() > 1.0, "{q:?}");
     }
 }
+
+/// The proof asks a connected set of cells whether it may hold the start
+/// and the goal only until one cell does (`prove_infeasible`'s lazy
+/// verdict). On random queries of both bundled scenes and the slot, some
+/// proven and most not, its answer, figures included, is the full cell
+/// map's (`cell_map(..).proof()`).
+#[test]
+fn the_lazy_verdict_is_the_full_cell_maps() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let (mut proven, mut open) = (0, 0);
+    let mut scenes: Vec<Scene> = ["narrow-passage", "large-obstacle"]
+        .iter()
+        .map(|n| Scene::load(fixtures::scene_file(n)).unwrap())
+        .collect();
+    scenes.push(slot());
+    for scene in &scenes {
+        let ws = scene.workspace();
+        let free_point = |rng: &mut ChaCha8Rng| loop {
+            let p = pt(
+                rng.random_range(0.5..ws.width - 0.5),
+                rng.random_range(0.5..ws.height - 0.5),
+            );
+            if !scene.obstacles().contains(p) {
+                break p;
+            }
+        };
+        for _ in 0..30 {
+            let base = if scene.name() == "slot" {
+                scene.robot().base()
+            } else {
+                free_point(&mut rng)
+            };
+            let robot = scene.robot().on_base(base);
+            let query = Query {
+                start: free_point(&mut rng),
+                goal: free_point(&mut rng),
+            };
+            let start = random_free(scene, &robot, &mut rng);
+            for from in [None, Some(start.as_slice())] {
+                let lazy = prove_infeasible(scene, &robot, &query, from, 64, 1e-6);
+                let full = planner::cell_map(scene, &robot, &query, from, 64, 1e-6)
+                    .and_then(|m| m.proof());
+                assert_eq!(lazy, full, "{} {base:?} {query:?}", scene.name());
+                if lazy.is_some() {
+                    proven += 1;
+                } else {
+                    open += 1;
+                }
+            }
+        }
+    }
+    assert!(proven >= 10 && open >= 10, "{proven} proven, {open} not");
+}

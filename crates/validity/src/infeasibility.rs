@@ -68,7 +68,9 @@ pub fn prove_infeasible(
     grid: usize,
     tolerance: f64,
 ) -> Option<InfeasibilityProof> {
-    cell_map(scene, robot, query, start, grid, tolerance)?.proof()
+    prove_lazily(&Decomposition::new(
+        scene, robot, query, start, grid, tolerance,
+    )?)
 }
 
 /// Obstacle corners up to which [`geodesic_from_base`] builds its field:
@@ -166,129 +168,209 @@ pub fn cell_map(
     grid: usize,
     tolerance: f64,
 ) -> Option<CellMap> {
-    let n = robot.dof();
-    if n < 2 || grid < 4 {
-        return None;
-    }
-    let polygons = scene.obstacles().polygons();
-    let ws = scene.workspace();
-    // The argument needs the base free and strictly inside the workspace
-    // (then a link point outside means a joint outside); the planner checks
-    // it (`Planner::check_query`), a caller of this function may not have.
-    if !ws.contains_strictly(robot.base()) || scene.obstacles().contains(robot.base()) {
-        return None;
-    }
-    // The end effector is within `tolerance` of the targets: their disks.
-    let to_goal = GeodesicField::around(polygons, query.goal, tolerance)?;
-    let to_start = GeodesicField::around(polygons, query.start, tolerance)?;
-    let (l1, l2) = (robot.links()[0], robot.links()[1]);
-    let rest: f64 = robot.links()[2..].iter().sum::<f64>();
-    let cell = std::f64::consts::TAU / grid as f64;
-    let half = 0.5 * cell;
-    // How far a point can move within a cell: |Δθ1|, |Δθ2| ≤ half, a point
-    // of link 1 at fraction s moves at most s·l1·half, one of link 2 at
-    // most l1·half + s·l2·2·half (θ2 is relative, so link 2 turns by both).
-    let far1 = |s: f64| s * l1 * half;
-    let far2 = |s: f64| l1 * half + s * l2 * 2.0 * half;
-    let centre = |i: usize| -std::f64::consts::PI + (i as f64 + 0.5) * cell;
-    let depth = |p: Point| -> f64 {
-        // Outside the workspace counts as inside an obstacle, by the
-        // distance to it; inside an obstacle, by the distance to its edge.
-        let outside = (-p.x).max(p.x - ws.width).max(-p.y).max(p.y - ws.height);
-        if outside > 0.0 {
-            return outside;
-        }
-        polygons
-            .iter()
-            .filter(|o| o.contains(p))
-            .map(|o| {
-                o.edges()
-                    .map(|e| geometry::point_segment_distance(p, &e))
-                    .fold(f64::INFINITY, f64::min)
-            })
-            .fold(0.0, f64::max)
-    };
-    let mut open = vec![false; grid * grid];
-    let mut start_ok = vec![false; grid * grid];
-    let mut goal_ok = vec![false; grid * grid];
-    let start_cell = start.map(|q| {
-        let index = |a: f64| {
-            let k = ((wrap(a) + std::f64::consts::PI) / cell).floor() as usize;
-            k.min(grid - 1)
-        };
-        index(q[0]) * grid + index(q[1])
-    });
-    // The reach of p2 over a cell, for the distance bounds.
-    let p2_radius = far2(1.0);
-    for i in 0..grid {
-        let t1 = centre(i);
-        let u1 = Vector2::new(t1.cos(), t1.sin());
-        let p1 = robot.base() + u1 * l1;
-        let link1_in = SAMPLES
-            .iter()
-            .any(|&s| depth(robot.base() + u1 * (s * l1)) > far1(s) + 1e-9 * l1);
-        for j in 0..grid {
-            let k = i * grid + j;
-            if link1_in {
-                continue;
-            }
-            let t2 = t1 + centre(j);
-            let u2 = Vector2::new(t2.cos(), t2.sin());
-            let excluded = SAMPLES
-                .iter()
-                .any(|&s| depth(p1 + u2 * (s * l2)) > far2(s) + 1e-9 * l2);
-            if excluded {
-                continue;
-            }
-            open[k] = true;
-            let p2 = p1 + u2 * l2;
-            start_ok[k] = match start_cell {
-                Some(c) => c == k,
-                None => to_start.lower_bound(p2, p2_radius) <= rest,
-            };
-            goal_ok[k] = to_goal.lower_bound(p2, p2_radius) <= rest;
-        }
-    }
-    // Connected sets of open cells, 8-neighbours on the torus.
-    let mut component = vec![usize::MAX; grid * grid];
-    let mut components = 0;
-    let mut stack = Vec::new();
-    for k0 in 0..grid * grid {
-        if !open[k0] || component[k0] != usize::MAX {
-            continue;
-        }
-        component[k0] = components;
-        stack.push(k0);
-        while let Some(k) = stack.pop() {
-            let (i, j) = (k / grid, k % grid);
-            for di in [grid - 1, 0, 1] {
-                for dj in [grid - 1, 0, 1] {
-                    let m = ((i + di) % grid) * grid + (j + dj) % grid;
-                    if open[m] && component[m] == usize::MAX {
-                        component[m] = components;
-                        stack.push(m);
-                    }
-                }
-            }
-        }
-        components += 1;
-    }
+    let d = Decomposition::new(scene, robot, query, start, grid, tolerance)?;
     let cells = (0..grid * grid)
-        .map(|k| {
-            if open[k] {
-                Cell::Open {
-                    component: component[k],
-                    start: start_ok[k],
-                    goal: goal_ok[k],
-                }
-            } else {
-                Cell::Excluded
-            }
+        .map(|k| match d.component[k] {
+            usize::MAX => Cell::Excluded,
+            component => Cell::Open {
+                component,
+                start: d.may_hold_start(k),
+                goal: d.may_hold_goal(k),
+            },
         })
         .collect();
     Some(CellMap {
         grid,
         cells,
-        components,
+        components: d.components,
     })
+}
+
+/// The verdict of the cell map without all of it: a connected set's cells
+/// are asked whether they may hold the start, then the goal, only until one
+/// does (the distance bounds are most of a proof's cost), and the first set
+/// that may hold both ends the attempt. Only a proof counts every cell, for
+/// its figures, so the answer is [`CellMap::proof`]'s.
+fn prove_lazily(d: &Decomposition) -> Option<InfeasibilityProof> {
+    let cells = d.grid * d.grid;
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); d.components];
+    for k in 0..cells {
+        if d.component[k] != usize::MAX {
+            members[d.component[k]].push(k);
+        }
+    }
+    for set in &members {
+        if set.iter().any(|&k| d.may_hold_start(k)) && set.iter().any(|&k| d.may_hold_goal(k)) {
+            return None;
+        }
+    }
+    let open = members.iter().map(Vec::len).sum();
+    let starts = (0..cells)
+        .filter(|&k| d.component[k] != usize::MAX && d.may_hold_start(k))
+        .count();
+    let goals = (0..cells)
+        .filter(|&k| d.component[k] != usize::MAX && d.may_hold_goal(k))
+        .count();
+    Some(InfeasibilityProof {
+        grid: d.grid,
+        open_cells: open,
+        components: d.components,
+        start_cells: starts,
+        goal_cells: goals,
+    })
+}
+
+/// The open cells of a query's first two joints and their connected sets,
+/// with what it takes to ask a cell whether it may hold the start or the
+/// goal.
+struct Decomposition {
+    grid: usize,
+    /// Each cell's connected set, `usize::MAX` for an excluded cell.
+    component: Vec<usize>,
+    components: usize,
+    /// The cell of the start configuration, when there is one.
+    start_cell: Option<usize>,
+    to_start: GeodesicField,
+    to_goal: GeodesicField,
+    /// `p2` at each cell's centre.
+    p2: Vec<Point>,
+    /// How far `p2` moves within a cell.
+    p2_radius: f64,
+    /// The links beyond joint 2, in all.
+    rest: f64,
+}
+
+impl Decomposition {
+    fn new(
+        scene: &Scene,
+        robot: &Robot,
+        query: &Query,
+        start: Option<&[f64]>,
+        grid: usize,
+        tolerance: f64,
+    ) -> Option<Self> {
+        let n = robot.dof();
+        if n < 2 || grid < 4 {
+            return None;
+        }
+        let polygons = scene.obstacles().polygons();
+        let ws = scene.workspace();
+        // The argument needs the base free and strictly inside the workspace
+        // (then a link point outside means a joint outside); the planner checks
+        // it (`Planner::check_query`), a caller of this function may not have.
+        if !ws.contains_strictly(robot.base()) || scene.obstacles().contains(robot.base()) {
+            return None;
+        }
+        // The end effector is within `tolerance` of the targets: their disks.
+        let to_goal = GeodesicField::around(polygons, query.goal, tolerance)?;
+        let to_start = GeodesicField::around(polygons, query.start, tolerance)?;
+        let (l1, l2) = (robot.links()[0], robot.links()[1]);
+        let rest: f64 = robot.links()[2..].iter().sum::<f64>();
+        let cell = std::f64::consts::TAU / grid as f64;
+        let half = 0.5 * cell;
+        // How far a point can move within a cell: |Δθ1|, |Δθ2| ≤ half, a point
+        // of link 1 at fraction s moves at most s·l1·half, one of link 2 at
+        // most l1·half + s·l2·2·half (θ2 is relative, so link 2 turns by both).
+        let far1 = |s: f64| s * l1 * half;
+        let far2 = |s: f64| l1 * half + s * l2 * 2.0 * half;
+        let centre = |i: usize| -std::f64::consts::PI + (i as f64 + 0.5) * cell;
+        let depth = |p: Point| -> f64 {
+            // Outside the workspace counts as inside an obstacle, by the
+            // distance to it; inside an obstacle, by the distance to its edge.
+            let outside = (-p.x).max(p.x - ws.width).max(-p.y).max(p.y - ws.height);
+            if outside > 0.0 {
+                return outside;
+            }
+            polygons
+                .iter()
+                .filter(|o| o.contains(p))
+                .map(|o| {
+                    o.edges()
+                        .map(|e| geometry::point_segment_distance(p, &e))
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .fold(0.0, f64::max)
+        };
+        let mut open = vec![false; grid * grid];
+        let mut p2 = vec![robot.base(); grid * grid];
+        let start_cell = start.map(|q| {
+            let index = |a: f64| {
+                let k = ((wrap(a) + std::f64::consts::PI) / cell).floor() as usize;
+                k.min(grid - 1)
+            };
+            index(q[0]) * grid + index(q[1])
+        });
+        for i in 0..grid {
+            let t1 = centre(i);
+            let u1 = Vector2::new(t1.cos(), t1.sin());
+            let p1 = robot.base() + u1 * l1;
+            let link1_in = SAMPLES
+                .iter()
+                .any(|&s| depth(robot.base() + u1 * (s * l1)) > far1(s) + 1e-9 * l1);
+            if link1_in {
+                continue;
+            }
+            for j in 0..grid {
+                let k = i * grid + j;
+                let t2 = t1 + centre(j);
+                let u2 = Vector2::new(t2.cos(), t2.sin());
+                let excluded = SAMPLES
+                    .iter()
+                    .any(|&s| depth(p1 + u2 * (s * l2)) > far2(s) + 1e-9 * l2);
+                if !excluded {
+                    open[k] = true;
+                    p2[k] = p1 + u2 * l2;
+                }
+            }
+        }
+        // Connected sets of open cells, 8-neighbours on the torus.
+        let mut component = vec![usize::MAX; grid * grid];
+        let mut components = 0;
+        let mut stack = Vec::new();
+        for k0 in 0..grid * grid {
+            if !open[k0] || component[k0] != usize::MAX {
+                continue;
+            }
+            component[k0] = components;
+            stack.push(k0);
+            while let Some(k) = stack.pop() {
+                let (i, j) = (k / grid, k % grid);
+                for di in [grid - 1, 0, 1] {
+                    for dj in [grid - 1, 0, 1] {
+                        let m = ((i + di) % grid) * grid + (j + dj) % grid;
+                        if open[m] && component[m] == usize::MAX {
+                            component[m] = components;
+                            stack.push(m);
+                        }
+                    }
+                }
+            }
+            components += 1;
+        }
+        Some(Decomposition {
+            grid,
+            component,
+            components,
+            start_cell,
+            to_start,
+            to_goal,
+            p2,
+            // The reach of p2 over a cell, for the distance bounds.
+            p2_radius: far2(1.0),
+            rest,
+        })
+    }
+
+    /// Whether open cell `k` may hold the start configuration.
+    fn may_hold_start(&self, k: usize) -> bool {
+        match self.start_cell {
+            Some(c) => c == k,
+            None => self.to_start.lower_bound(self.p2[k], self.p2_radius) <= self.rest,
+        }
+    }
+
+    /// Whether open cell `k` may hold a goal configuration.
+    fn may_hold_goal(&self, k: usize) -> bool {
+        self.to_goal.lower_bound(self.p2[k], self.p2_radius) <= self.rest
+    }
 }

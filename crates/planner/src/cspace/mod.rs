@@ -5,5 +5,6 @@
 
 pub(crate) mod ik;
 pub(crate) mod metric;
+pub(crate) mod nearest;
 pub(crate) mod path;
 pub(crate) mod rrt;

@@ -8,26 +8,20 @@
 //! reached), the other from goal configurations sampled by inverse
 //! kinematics, added as new roots as the search goes on. Every edge is a
 //! [certified motion](crate::certify), so a path found is certified whole.
-//! Optionally, a workspace path guides the sampling: some samples are arm
-//! configurations whose end effector is pulled onto a point of that path, the
-//! way task-space RRTs follow workspace paths.
 
 use std::time::Instant;
 
-use geometry::Point;
 use rand::{Rng, RngExt};
 
-use super::ik::{CcdConfig, ccd, random_configuration};
+use super::ik::random_configuration;
 use super::metric::{distance, step};
-use super::path::{cumulative_lengths, point_at};
+use super::nearest::NearestIndex;
 use scene::Robot;
 use scene::wrap;
 use validity::CollisionChecker;
 use validity::{MotionCertificate, certify_motion};
 
 const RANGE_FACTOR: f64 = 0.1;
-/// Goal samples to try while the goal tree is still empty.
-const MAX_EMPTY_GOAL_ATTEMPTS: usize = 64;
 
 /// Parameters of RRT-Connect.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,10 +39,11 @@ pub struct RrtConfig {
     pub max_iterations: Option<usize>,
     /// Goal configurations to sample at most.
     pub max_goals: usize,
+    /// Goal samples to try while the goal tree is still empty, before the
+    /// search gives up (no free IK solution at the goal turns up).
+    pub max_empty_goal_attempts: usize,
     /// Random shortcut attempts on a path found.
     pub shortcut_attempts: usize,
-    /// With a guiding workspace path: the fraction of samples pulled onto it.
-    pub guide_probability: f64,
 }
 
 impl Default for RrtConfig {
@@ -57,8 +52,8 @@ impl Default for RrtConfig {
             range_factor: RANGE_FACTOR,
             max_iterations: None,
             max_goals: 12,
+            max_empty_goal_attempts: 64,
             shortcut_attempts: 64,
-            guide_probability: 0.3,
         }
     }
 }
@@ -112,11 +107,10 @@ pub struct RrtOutcome {
 /// parent, taken in the direction a path travels it.
 struct Tree {
     dof: usize,
-    /// Per joint, whether it is limited (measured the direct way, not round
-    /// the circle).
-    limited: Vec<bool>,
     q: Vec<f64>,
     wrapped: Vec<f64>,
+    /// The nearest-neighbour index over `wrapped`.
+    index: NearestIndex,
     parent: Vec<usize>,
     edge: Vec<MotionCertificate>,
 }
@@ -130,11 +124,13 @@ const ROOT: MotionCertificate = MotionCertificate {
 
 impl Tree {
     fn new(robot: &Robot) -> Self {
+        // Limited joints are measured the direct way, not round the circle.
+        let limited: Vec<bool> = (0..robot.dof())
+            .map(|k| robot.joint_limit(k).is_finite())
+            .collect();
         Tree {
             dof: robot.dof(),
-            limited: (0..robot.dof())
-                .map(|k| robot.joint_limit(k).is_finite())
-                .collect(),
+            index: NearestIndex::new(limited),
             q: Vec::new(),
             wrapped: Vec::new(),
             parent: Vec::new(),
@@ -150,35 +146,16 @@ impl Tree {
     fn push(&mut self, q: &[f64], parent: usize, edge: MotionCertificate) -> usize {
         self.q.extend_from_slice(q);
         self.wrapped.extend(q.iter().map(|&x| wrap(x)));
+        self.index.grew(&self.wrapped);
         self.parent.push(parent);
         self.edge.push(edge);
         self.len() - 1
     }
-    /// The node nearest `q` in the circle metric (the first of equals).
-    /// Both sides are wrapped into one turn, so a joint's shorter-way
-    /// difference is `min(|d|, 2π − |d|)`: no division, no branch.
+    /// The node nearest `q` in the circle metric (the first of equals),
+    /// from the tree's nearest-neighbour index.
     fn nearest(&self, q: &[f64]) -> usize {
         let target: Vec<f64> = q.iter().map(|&x| wrap(x)).collect();
-        let (mut best, mut best_d) = (0, f64::INFINITY);
-        for (i, node) in self.wrapped.chunks_exact(self.dof).enumerate() {
-            let d: f64 = node
-                .iter()
-                .zip(&target)
-                .zip(&self.limited)
-                .map(|((&a, &b), &limited)| {
-                    let ad = (b - a).abs();
-                    if limited {
-                        ad
-                    } else {
-                        ad.min(std::f64::consts::TAU - ad)
-                    }
-                })
-                .sum();
-            if d < best_d {
-                (best, best_d) = (i, d);
-            }
-        }
-        best
+        self.index.nearest(&self.wrapped, &target).unwrap_or(0)
     }
     /// The configurations from node `i` up to its root, and the
     /// certificates of the edges between them, in that order.
@@ -284,8 +261,6 @@ pub struct RrtProblem<'a, 's, R: ?Sized> {
     pub other_starts: Option<SamplerIn<'a, 's, R>>,
     /// Samples goal configurations, the roots of the goal tree.
     pub goal_sampler: SamplerIn<'a, 's, R>,
-    /// A workspace path of the end effector that biases the sampling.
-    pub guide: Option<&'a [Point]>,
     /// The search's parameters; it stops after
     /// `config.iteration_cap(deadline)` iterations.
     pub config: &'a RrtConfig,
@@ -325,12 +300,6 @@ pub fn rrt_connect<R: Rng + ?Sized>(problem: RrtProblem<'_, '_, R>, rng: &mut R)
     run.finish()
 }
 
-/// A workspace path guiding the sampling, with its cumulative lengths.
-struct Guide<'a> {
-    path: &'a [Point],
-    cumulative: Vec<f64>,
-}
-
 /// Whether the goal tree has a root to grow from this iteration.
 enum GoalRoots {
     /// It has one.
@@ -347,7 +316,6 @@ struct Run<'a, 's, R: ?Sized> {
     search: Search<'a, 'a>,
     other_starts: Option<SamplerIn<'a, 's, R>>,
     goal_sampler: SamplerIn<'a, 's, R>,
-    guide: Option<Guide<'a>>,
     config: &'a RrtConfig,
     start_tree: Tree,
     goal_tree: Tree,
@@ -359,6 +327,8 @@ struct Run<'a, 's, R: ?Sized> {
     a_is_start: bool,
     /// Goal roots sampled so far, found or not.
     goal_attempts: usize,
+    /// Start roots sampled so far, found or not.
+    start_attempts: usize,
 }
 
 impl<'a, 's, R: Rng + ?Sized> Run<'a, 's, R> {
@@ -371,7 +341,6 @@ impl<'a, 's, R: Rng + ?Sized> Run<'a, 's, R> {
             start_certificates,
             other_starts,
             goal_sampler,
-            guide,
             config,
             deadline: _,
         } = problem;
@@ -391,10 +360,6 @@ impl<'a, 's, R: Rng + ?Sized> Run<'a, 's, R> {
             },
             other_starts,
             goal_sampler,
-            guide: guide.map(|path| Guide {
-                path,
-                cumulative: cumulative_lengths(path),
-            }),
             config,
             start_tree,
             goal_tree: Tree::new(robot),
@@ -410,6 +375,7 @@ impl<'a, 's, R: Rng + ?Sized> Run<'a, 's, R> {
             sample: vec![0.0; n],
             a_is_start: true,
             goal_attempts: 0,
+            start_attempts: 0,
         }
     }
 
@@ -419,13 +385,17 @@ impl<'a, 's, R: Rng + ?Sized> Run<'a, 's, R> {
         let Some(sample_start) = self.other_starts.as_mut() else {
             return;
         };
-        let every = 16 << self.outcome.starts.min(6);
-        if self.outcome.starts < self.config.max_goals
-            && it % every == every / 2
-            && let Some(q) = sample_start(rng)
-        {
-            self.start_tree.push(&q, usize::MAX, ROOT);
-            self.outcome.starts += 1;
+        // Less often with every attempt, found or not, as for the goal
+        // roots: counting only the roots found, a start point where the
+        // quick IK finds no free posture was retried every 16 iterations,
+        // and those retries took a third of a failing narrow-passage query.
+        let every = 16 << self.start_attempts.min(6);
+        if self.outcome.starts < self.config.max_goals && it % every == every / 2 {
+            self.start_attempts += 1;
+            if let Some(q) = sample_start(rng) {
+                self.start_tree.push(&q, usize::MAX, ROOT);
+                self.outcome.starts += 1;
+            }
         }
     }
 
@@ -443,7 +413,7 @@ impl<'a, 's, R: Rng + ?Sized> Run<'a, 's, R> {
                 self.goal_tree.push(&q, usize::MAX, ROOT);
                 self.outcome.goals += 1;
             } else if self.goal_tree.len() == 0 {
-                if self.goal_attempts >= MAX_EMPTY_GOAL_ATTEMPTS {
+                if self.goal_attempts >= self.config.max_empty_goal_attempts {
                     return GoalRoots::NoneFound;
                 }
                 return GoalRoots::NotYet;
@@ -452,33 +422,13 @@ impl<'a, 's, R: Rng + ?Sized> Run<'a, 's, R> {
         GoalRoots::Ready
     }
 
-    /// Draws the sample tree `a` is extended toward: with a guide, now and
-    /// then a random node of the tree pulled toward a random point of the
-    /// workspace path with a few CCD sweeps; otherwise a random
-    /// configuration.
+    /// Draws the sample tree `a` is extended toward: a random
+    /// configuration. (Samples pulled onto the class's workspace path, 30%
+    /// of them, were measured on the paper scenes' 1000 trials: they solved
+    /// 0 to 5 more trials and doubled the mean time, their trees growing
+    /// many times larger; docs/performance.md.)
     fn draw_sample(&mut self, rng: &mut R) {
-        let robot = self.search.robot;
-        let a = if self.a_is_start {
-            &self.start_tree
-        } else {
-            &self.goal_tree
-        };
-        match &self.guide {
-            Some(guide) if rng.random_bool(self.config.guide_probability) => {
-                let cum = &guide.cumulative;
-                let s = rng.random_range(0.0..=cum[cum.len() - 1]);
-                let target = point_at(guide.path, cum, s);
-                let from = rng.random_range(0..a.len());
-                self.sample.copy_from_slice(a.node(from));
-                let pull = CcdConfig {
-                    tolerance: 2e-5 * robot.reach(),
-                    max_sweeps: 2,
-                    restarts: 0,
-                };
-                ccd(robot, target, &mut self.sample, &pull);
-            }
-            _ => random_configuration(robot, &mut self.sample, rng),
-        }
+        random_configuration(self.search.robot, &mut self.sample, rng);
     }
 
     /// Extends tree `a` toward the sample and connects tree `b` to what it

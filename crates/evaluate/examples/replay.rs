@@ -1,0 +1,89 @@
+//! Replays trials of the robustness protocol with one planner, as
+//! `cargo xtask robustness` runs them (2 s, the protocol's iteration cap),
+//! and prints what each plan did: a tool for profiling a planner on the
+//! trials it finds hard.
+//!
+//! `cargo run --release -p hgpp-evaluate --example replay -- SCENE PLANNER SEED REPEAT TRIAL...`
+//!
+//! For example, under `perf record --call-graph dwarf`, the trials hgpp left
+//! unsolved (read off `records.jsonl`).
+
+use std::time::{Duration, Instant};
+
+use evaluate::TrialProtocol;
+use planner::{
+    LmpConfig, Paper, PaperConfig, PlannerOptions, PlanningContext, Policy, Problem, RrtConfig,
+    Scene, Stop, parse_planner_name,
+};
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    anyhow::ensure!(
+        args.len() >= 5,
+        "usage: replay SCENE PLANNER SEED REPEAT TRIAL..."
+    );
+    let scene = Scene::load(&args[0])?;
+    let seed: u64 = args[2].parse()?;
+    let repeat: usize = args[3].parse()?;
+    let trials: Vec<usize> = match args[4].strip_prefix("..") {
+        // `..N`: trials 0 to N − 1.
+        Some(n) => (0..n.parse()?).collect(),
+        None => args[4..]
+            .iter()
+            .map(|t| t.parse())
+            .collect::<Result<_, _>>()?,
+    };
+    let options = PlannerOptions {
+        policy: Some(Policy::AllClasses),
+        lmp: Some(LmpConfig::paper(
+            &scene,
+            planner::DEFAULT_BASE_MUTATION,
+            planner::DEFAULT_DISTAL_MUTATION,
+            planner::MutationKind::default(),
+        )),
+        rrt_iterations: Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE),
+        ..PlannerOptions::default()
+    };
+    let ctx = PlanningContext::new(scene.clone())?;
+    let paper = Paper::new(
+        ctx.clone(),
+        PaperConfig::for_robot(&scene, scene.robot(), Policy::AllClasses).with_options(&options),
+    );
+    let protocol = TrialProtocol::new(&paper, seed);
+    let entry = parse_planner_name(&args[1])?;
+    let planner = (entry.make)(&ctx, scene.robot(), &options);
+    for index in trials {
+        let trial = protocol.draw(index)?;
+        let problem = Problem::from_query(trial.robot(scene.robot()), trial.query());
+        let mut total = Duration::ZERO;
+        let mut last = None;
+        for _ in 0..repeat {
+            let t0 = Instant::now();
+            let plan = planner.plan(
+                &problem,
+                &Stop::after(Duration::from_secs(2)),
+                trial.plan_seed,
+            );
+            total += t0.elapsed();
+            last = Some(plan);
+        }
+        let plan = last.expect("repeat ≥ 1")?;
+        println!(
+            "trial {index}: {:.2} ms, {:?}",
+            total.as_secs_f64() * 1e3 / repeat as f64,
+            plan.outcome
+        );
+        for a in &plan.attempts {
+            println!(
+                "  class {} ({:.1} long): goals {}/{}, {:?}, done at {:.2} ms",
+                a.class_index,
+                a.length,
+                a.goals_reached,
+                a.goals,
+                a.failure,
+                a.finished_after.as_secs_f64() * 1e3
+            );
+        }
+    }
+    Ok(())
+}
