@@ -68,6 +68,6 @@ impl Engine<'_> {
         }
         chain.configurations.truncate(reached);
         chain.motions.truncate(reached - 1);
-        self.fallback(s, &chain, 0)
+        self.fallback_or_proof(s, &chain, 0)
     }
 }

@@ -265,10 +265,9 @@ impl Planner for Hgpp {
 
 impl Engine<'_> {
     /// hgpp's search: the classes, then (unless the query is cancelled or
-    /// proven infeasible first) the fallback.
+    /// proven infeasible) the fallback ([`Self::fallback_or_proof`]).
     fn hgpp_search(&self, mut s: Search<'_, '_>, plan: &mut Plan) -> Result<Found, QueryError> {
         let tried = self.follow_classes(&mut s, plan)?;
-        let cfg = &self.config;
         // With a goal configuration, the classes' chain ends at the goal
         // point; it must end at the configuration.
         let solved = match (tried.solved, s.goal_configuration) {
@@ -310,23 +309,7 @@ impl Engine<'_> {
                 path,
             });
         }
-        let (robot, query, start) = (s.robot, s.query, s.start);
-        // Prove first where asked, or where the fallback's search is bounded
-        // only by the deadline: on a query with no motion it would spend
-        // all of it, and the proof after it would never run.
-        let prove_first = cfg.prove_before_fallback || cfg.rrt.runs_to_deadline(s.deadline);
-        let skip_fallback = self.stop.cancelled()
-            || (prove_first
-                && s.proof
-                    .get_or_init(|| self.proof(robot, query, start, s.start_is_a_point))
-                    .is_some());
-        // Cancelled (a deadline the fallback's search watches itself), or
-        // no motion exists: the fallback would spend its budget for nothing.
-        let chain = if skip_fallback {
-            None
-        } else {
-            self.fallback(&mut s, &tried.best, tried.bridge_iterations)
-        };
+        let chain = self.fallback_or_proof(&mut s, &tried.best, tried.bridge_iterations);
         Ok(Found {
             chain,
             stage: Stage::Fallback,
@@ -458,25 +441,66 @@ impl Engine<'_> {
         Ok(tried)
     }
 
-    /// The fallback: RRT-Connect in joint space grown from every
-    /// configuration the classes reached (`best`), toward sampled goal
-    /// configurations, within what is left of the query's iteration cap
-    /// after the bridges' `spent` iterations. Unguided: samples pulled onto
-    /// the first class's path cost more than they solved, on the 30-link
-    /// corridor (2 of 10 seeds solved against 9) and on the paper scenes
-    /// (docs/performance.md).
-    pub(crate) fn fallback(
+    /// The fallback, and the proof of infeasibility where it comes first:
+    /// - asked to prove first ([`HgppConfig::prove_before_fallback`]): the
+    ///   proof, then the fallback unless it proved the query infeasible;
+    /// - a search bounded only by the deadline (no iteration cap): a first
+    ///   round of [`RrtConfig::ITERATIONS_WITHOUT_DEADLINE`] iterations
+    ///   less the bridges' `spent`, then the proof, then the fallback again
+    ///   until the deadline unless the proof succeeded. A query with no
+    ///   motion is thus proven in tens of milliseconds, not at the
+    ///   deadline, and a query the first round solves pays no proof (it had
+    ///   cost every fallback on the split paper scenes a proof: at 12
+    ///   links, medians of 15 and 22 ms against rrt-connect's 2);
+    /// - otherwise: the fallback within what the bridges left of the cap
+    ///   (the frame proves after it, when it fails).
+    ///
+    /// `None` when it found no way, or the query was cancelled.
+    pub(crate) fn fallback_or_proof(
         &self,
         s: &mut Search<'_, '_>,
         best: &Chain,
         spent: usize,
     ) -> Option<Chain> {
+        let cfg = &self.config;
+        let (robot, query, start, at_point) = (s.robot, s.query, s.start, s.start_is_a_point);
+        let proven = |s: &mut Search<'_, '_>| {
+            s.proof
+                .get_or_init(|| self.proof(robot, query, start, at_point))
+                .is_some()
+        };
+        if self.stop.cancelled() || (cfg.prove_before_fallback && proven(s)) {
+            return None;
+        }
+        let cap = cfg.rrt.iteration_cap(s.deadline);
+        if cap != usize::MAX {
+            return self.fallback(s, best, Some(cap.saturating_sub(spent)));
+        }
+        let first = RrtConfig::ITERATIONS_WITHOUT_DEADLINE.saturating_sub(spent);
+        if let Some(chain) = self.fallback(s, best, Some(first)) {
+            return Some(chain);
+        }
+        if self.stop.expired() || proven(s) {
+            return None;
+        }
+        self.fallback(s, best, None)
+    }
+
+    /// The c-space fallback: RRT-Connect in joint space grown from every
+    /// configuration the classes reached (`best`), toward sampled goal
+    /// configurations, for at most `iterations` (`None`: until the
+    /// deadline). Unguided: samples pulled onto the first class's path cost
+    /// more than they solved, on the 30-link corridor (2 of 10 seeds solved
+    /// against 9) and on the paper scenes (docs/performance.md).
+    fn fallback(
+        &self,
+        s: &mut Search<'_, '_>,
+        best: &Chain,
+        iterations: Option<usize>,
+    ) -> Option<Chain> {
         let robot = s.robot;
-        // One iteration budget for the query's c-space searches: what the
-        // bridges made is taken from the fallback's cap.
-        let cap = self.config.rrt.iteration_cap(s.deadline);
         let config = RrtConfig {
-            max_iterations: (cap != usize::MAX).then(|| cap.saturating_sub(spent)),
+            max_iterations: iterations,
             ..self.config.rrt.clone()
         };
         let certificates: Vec<_> = best.motions.iter().map(|m| m.certificate).collect();
@@ -486,7 +510,7 @@ impl Engine<'_> {
                 checker: s.checker,
                 starts: &best.configurations,
                 start_certificates: &certificates,
-                other_starts: s.other_starts.take(),
+                other_starts: s.other_starts.as_mut().map(|f| &mut **f as _),
                 goal_sampler: &mut *s.sample_goal,
                 config: &config,
                 deadline: s.deadline,
