@@ -6,7 +6,10 @@
 //! `cargo run --release -p hgpp-evaluate --example replay -- SCENE PLANNER SEED REPEAT TRIAL...`
 //!
 //! For example, under `perf record --call-graph dwarf`, the trials hgpp left
-//! unsolved (read off `records.jsonl`).
+//! unsolved (read off `records.jsonl`). `TRIAL` may be `..N` (trials 0 to
+//! N − 1). With `SPLIT=N` in the environment, the trials are planned as
+//! `cargo xtask long-arms` plans them with the scene's arm split into N
+//! equal links (no iteration cap).
 
 use std::time::{Duration, Instant};
 
@@ -44,6 +47,10 @@ fn main() -> anyhow::Result<()> {
         rrt_iterations: Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE),
         ..PlannerOptions::default()
     };
+    let split = match std::env::var("SPLIT") {
+        Ok(n) => Some(evaluate::long_arms::split_arm(&scene, n.parse()?)?),
+        Err(_) => None,
+    };
     let ctx = PlanningContext::new(scene.clone())?;
     let paper = Paper::new(
         ctx.clone(),
@@ -51,10 +58,20 @@ fn main() -> anyhow::Result<()> {
     );
     let protocol = TrialProtocol::new(&paper, seed);
     let entry = parse_planner_name(&args[1])?;
-    let planner = (entry.make)(&ctx, scene.robot(), &options);
+    let (planner, arm) = match &split {
+        Some(split) => (
+            (entry.make)(
+                &PlanningContext::new(split.clone())?,
+                split.robot(),
+                &PlannerOptions::default(),
+            ),
+            split.robot(),
+        ),
+        None => ((entry.make)(&ctx, scene.robot(), &options), scene.robot()),
+    };
     for index in trials {
         let trial = protocol.draw(index)?;
-        let problem = Problem::from_query(trial.robot(scene.robot()), trial.query());
+        let problem = Problem::from_query(trial.robot(arm), trial.query());
         let mut total = Duration::ZERO;
         let mut last = None;
         for _ in 0..repeat {
