@@ -477,12 +477,7 @@ fn a_bridge_solves_what_tracking_alone_fails() {
         assert_eq!(plan["stage"], "bridge");
         assert!(plan["attempts"][0]["failure_kind"].is_string(), "{plan}");
         verify(&s, &plan);
-        let stages: Vec<&str> = plan["motions"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|m| m["stage"].as_str().unwrap())
-            .collect();
+        let stages = motion_stages(&plan);
         assert!(stages.contains(&"bridge"), "{stages:?}");
         assert!(!stages.contains(&"fallback"), "{stages:?}");
     }
@@ -518,14 +513,19 @@ fn the_fallback_solves_what_the_classes_fail() {
             "{plan}"
         );
         verify(&s, &plan);
-        let stages: Vec<&str> = plan["motions"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|m| m["stage"].as_str().unwrap())
-            .collect();
+        let stages = motion_stages(&plan);
         assert!(stages.contains(&"fallback"), "{stages:?}");
     }
+}
+
+/// The stage of each motion of a plan's JSON.
+fn motion_stages(plan: &Value) -> Vec<&str> {
+    plan["motions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["stage"].as_str().unwrap())
+        .collect()
 }
 
 /// Trial 2 of the robustness run (seed 1): a motion along the shortest class

@@ -77,19 +77,39 @@ fn verify_accepts_hgpps_own_plans() {
     }
 }
 
+/// The joint points of `scene`'s arm at `t` along the straight motion
+/// between the two configurations of `crafted`.
+fn joints_at(scene: &planner::Scene, crafted: &[Vec<f64>], t: f64) -> Vec<Point> {
+    let at: Vec<f64> = crafted[0]
+        .iter()
+        .zip(&crafted[1])
+        .map(|(a, b)| a + t * (b - a))
+        .collect();
+    joint_points(scene.robot().base(), scene.robot().links(), &at)
+}
+
+/// The first and last configurations of hgpp's large-obstacle plan of
+/// `seed`, joined directly (a swing through whatever lies between), written
+/// into a fresh folder `dir`, and `verify --json`'s report of it, which
+/// must reject it (exit 1).
+fn crafted_swing(seed: u64, dir: &str) -> (Vec<Vec<f64>>, std::path::PathBuf, Value) {
+    let plan = plan_json("large-obstacle", "hgpp", seed);
+    let q = plan_configurations(&plan);
+    let crafted = vec![q[0].clone(), q[q.len() - 1].clone()];
+    let file = temp_dir(dir).join("crafted.json");
+    std::fs::write(&file, serde_json::to_string(&crafted).unwrap()).unwrap();
+    let out = verify("large-obstacle", &file, &["--json"]);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    let report = serde_json::from_str(&out.stdout).unwrap();
+    (crafted, file, report)
+}
+
 #[test]
 fn verify_rejects_a_crafted_colliding_plan_naming_the_motion_and_the_obstacle() {
     // The first and last configurations of a good plan, joined directly:
     // the arm swings through the large obstacle. (Seed 1's swing reaches a
     // wall first: `verify_names_the_wall_a_crafted_motion_reaches`.)
-    let plan = plan_json("large-obstacle", "hgpp", 2);
-    let q = plan_configurations(&plan);
-    let crafted = vec![q[0].clone(), q[q.len() - 1].clone()];
-    let file = temp_dir("verify_crafted").join("crafted.json");
-    std::fs::write(&file, serde_json::to_string(&crafted).unwrap()).unwrap();
-    let out = verify("large-obstacle", &file, &["--json"]);
-    assert_eq!(out.status, 1, "{}", out.stderr);
-    let report: Value = serde_json::from_str(&out.stdout).unwrap();
+    let (crafted, file, report) = crafted_swing(2, "verify_crafted");
     assert_eq!(report["verified"], false);
     let failure = &report["failure"];
     assert_eq!(failure["kind"], "motion-collides", "{failure}");
@@ -104,13 +124,7 @@ fn verify_rejects_a_crafted_colliding_plan_naming_the_motion_and_the_obstacle() 
     assert!(message.contains(&format!("link {link} touches obstacle {obstacle}")));
     // Where it says, the link does touch the obstacle.
     let s = planner::Scene::load(scene("large-obstacle")).unwrap();
-    let t = failure["t"].as_f64().unwrap();
-    let at: Vec<f64> = crafted[0]
-        .iter()
-        .zip(&crafted[1])
-        .map(|(a, b)| a + t * (b - a))
-        .collect();
-    let pts = joint_points(s.robot().base(), s.robot().links(), &at);
+    let pts = joints_at(&s, &crafted, failure["t"].as_f64().unwrap());
     let segment = Segment::new(pts[link], pts[link + 1]);
     assert!(touches(&segment, &s.obstacles().polygons()[obstacle]));
     // The text report says the same.
@@ -127,14 +141,7 @@ fn verify_rejects_a_crafted_colliding_plan_naming_the_motion_and_the_obstacle() 
 /// the wall, and the link is indeed outside the workspace where it says.
 #[test]
 fn verify_names_the_wall_a_crafted_motion_reaches() {
-    let plan = plan_json("large-obstacle", "hgpp", 1);
-    let q = plan_configurations(&plan);
-    let crafted = vec![q[0].clone(), q[q.len() - 1].clone()];
-    let file = temp_dir("verify_wall").join("crafted.json");
-    std::fs::write(&file, serde_json::to_string(&crafted).unwrap()).unwrap();
-    let out = verify("large-obstacle", &file, &["--json"]);
-    assert_eq!(out.status, 1, "{}", out.stderr);
-    let report: Value = serde_json::from_str(&out.stdout).unwrap();
+    let (crafted, _, report) = crafted_swing(1, "verify_wall");
     let failure = &report["failure"];
     assert_eq!(failure["kind"], "motion-collides", "{failure}");
     assert_eq!(failure["collision"]["wall"], true, "{failure}");
@@ -147,13 +154,7 @@ fn verify_names_the_wall_a_crafted_motion_reaches() {
     // Just past where it says, the link leaves the workspace.
     let s = planner::Scene::load(scene("large-obstacle")).unwrap();
     let ws = s.workspace();
-    let t = failure["t"].as_f64().unwrap() + 1e-3;
-    let at: Vec<f64> = crafted[0]
-        .iter()
-        .zip(&crafted[1])
-        .map(|(a, b)| a + t * (b - a))
-        .collect();
-    let pts = joint_points(s.robot().base(), s.robot().links(), &at);
+    let pts = joints_at(&s, &crafted, failure["t"].as_f64().unwrap() + 1e-3);
     let outside = |p: Point| p.x < 0.0 || p.y < 0.0 || p.x > ws.width || p.y > ws.height;
     assert!(
         outside(pts[link]) || outside(pts[link + 1]),

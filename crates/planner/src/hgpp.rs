@@ -61,7 +61,7 @@ pub struct HgppConfig {
     /// The GA inverse kinematics behind CCD (its collision options, goal
     /// tolerance and mutation), and the sampled re-check's step.
     pub lmp: LmpConfig,
-    /// The GA start IK's mutation step (see [`crate::PaperConfig::start_sigma`]).
+    /// The GA start IK's mutation step (see [`crate::paper::PaperConfig::start_sigma`]).
     pub start_sigma: f64,
     /// The CCD inverse kinematics.
     pub ccd: CcdConfig,
@@ -237,7 +237,7 @@ impl Hgpp {
 
     /// hgpp for `scene`'s own arm with its defaults, on a new context of
     /// `scene`.
-    pub fn for_scene(scene: &Scene) -> Result<Self, crate::GppError> {
+    pub fn for_scene(scene: &Scene) -> Result<Self, crate::gpp::GppError> {
         let config = HgppConfig::for_robot(scene, scene.robot());
         Ok(Hgpp::new(PlanningContext::new(scene.clone())?, config))
     }

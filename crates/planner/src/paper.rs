@@ -153,7 +153,7 @@ impl Paper {
 
     /// The paper's planner for `scene`'s own arm with `policy`, on a new
     /// context of `scene`.
-    pub fn for_scene(scene: &Scene, policy: Policy) -> Result<Self, crate::GppError> {
+    pub fn for_scene(scene: &Scene, policy: Policy) -> Result<Self, crate::gpp::GppError> {
         let config = PaperConfig::for_robot(scene, scene.robot(), policy);
         Ok(Paper::new(PlanningContext::new(scene.clone())?, config))
     }

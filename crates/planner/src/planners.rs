@@ -20,7 +20,7 @@ pub struct PlannerSpecs {
     /// An unsolved plan may carry a proof that no motion exists
     /// ([`crate::PlanFailure::Infeasible`]).
     pub proves_infeasibility: bool,
-    /// It accepts [`Start::Configuration`].
+    /// It accepts [`crate::problem::Start::Configuration`].
     pub accepts_start_configuration: bool,
     /// Whether it plans to a goal configuration
     /// ([`crate::Problem::goal_configuration`]); else it refuses one.

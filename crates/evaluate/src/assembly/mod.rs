@@ -19,7 +19,7 @@
 //!   checked against the catalogue and the task before they are trusted.
 //!
 //! The global planner is built once per task and its class searches are
-//! shared by every assembly ([`planner::Planner::share_classes`]). The same
+//! shared by every assembly ([`planner::PlanningContext::share_classes`]). The same
 //! seed gives the same ranking on any number of threads and shards: each
 //! (assembly, query) plans with its own seed, assemblies are evaluated in
 //! fixed batches, and early rejection only ever removes assemblies that

@@ -49,7 +49,7 @@ impl Ord for Queued {
     }
 }
 
-/// The best-first class search, run lazily: [`GlobalPlanner::class_stream`].
+/// The best-first class search, run lazily: [`super::GlobalPlanner::class_stream`].
 ///
 /// Goal states come off the heap in order of length (the heuristic, the
 /// straight line to the goal, is consistent and 0 at the goal), so each
