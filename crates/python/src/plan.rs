@@ -105,7 +105,7 @@ impl Plan {
         self.plan.certified()
     }
 
-    /// The stage that solved it (`lmp`, `backbone`, `repair`, `fallback`,
+    /// The stage that solved it (`lmp`, `backbone`, `repair`, `bridge`, `fallback`,
     /// `rrt-connect`), or None when unsolved.
     #[getter]
     fn stage(&self) -> Option<&'static str> {
