@@ -166,9 +166,9 @@ pub(crate) struct PlanArgs {
     /// Seed of every random choice.
     #[arg(long, default_value_t = 1)]
     pub(crate) seed: u64,
-    /// Which planner: hgpp (certified, GPP-guided, with repair and a c-space
-    /// fallback), paper (the paper's GA pipeline, faithfully) or rrt-connect
-    /// (the joint-space baseline).
+    /// Which planner: hgpp (certified, GPP-guided, with repair, bridges and
+    /// a c-space fallback), paper (the paper's GA pipeline, faithfully) or
+    /// rrt-connect (the joint-space baseline).
     #[arg(
         long,
         default_value = "hgpp",

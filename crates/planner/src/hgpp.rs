@@ -161,7 +161,7 @@ pub struct Hgpp {
 /// hgpp's registry entry.
 pub(crate) const ENTRY: PlannerEntry = PlannerEntry {
     name: "hgpp",
-    summary: "certified, GPP-guided: CCD tracking of the shortest class, repair, a c-space fallback, proofs of infeasibility",
+    summary: "certified, GPP-guided: CCD tracking of the two shortest classes with repair and bridges (the backbone for long arms), a c-space fallback, proofs of infeasibility",
     specs: PlannerSpecs {
         certified: true,
         proves_infeasibility: true,
