@@ -15,8 +15,8 @@ use std::time::{Duration, Instant};
 
 use evaluate::TrialProtocol;
 use planner::{
-    LmpConfig, Paper, PaperConfig, PlannerOptions, PlanningContext, Policy, Problem, RrtConfig,
-    Scene, Stop, parse_planner_name,
+    LmpConfig, Planner, PlannerOptions, PlanningContext, Policy, Problem, RrtConfig, Scene, Stop,
+    parse_planner_name,
 };
 
 fn main() -> anyhow::Result<()> {
@@ -51,11 +51,9 @@ fn main() -> anyhow::Result<()> {
         Ok(n) => Some(evaluate::long_arms::split_arm(&scene, n.parse()?)?),
         Err(_) => None,
     };
-    let ctx = PlanningContext::new(scene.clone())?;
-    let paper = Paper::new(
-        ctx.clone(),
-        PaperConfig::for_robot(&scene, scene.robot(), Policy::AllClasses).with_options(&options),
-    );
+    // The trials `cargo xtask robustness` draws, on the planner's context.
+    let paper = evaluate::long_arms::protocol_planner(&scene)?;
+    let ctx = paper.context().clone();
     let protocol = TrialProtocol::new(&paper, seed);
     let entry = parse_planner_name(&args[1])?;
     let (planner, arm) = match &split {

@@ -27,4 +27,20 @@ impl Chain {
         self.configurations.push(q);
         self.motions.push(Motion { certificate, stage });
     }
+    /// Gives each motion that `from` also made (the same two consecutive
+    /// configurations) `from`'s stage: a c-space search grown from `from`'s
+    /// configurations returns a path that runs along parts of it, and those
+    /// motions are not the search's.
+    pub(crate) fn keep_stages_of(&mut self, from: &Chain) {
+        for (m, w) in self.motions.iter_mut().zip(self.configurations.windows(2)) {
+            let kept = from
+                .configurations
+                .iter()
+                .position(|q| *q == w[0])
+                .filter(|&i| from.configurations.get(i + 1) == Some(&w[1]));
+            if let Some(i) = kept {
+                m.stage = from.motions[i].stage;
+            }
+        }
+    }
 }

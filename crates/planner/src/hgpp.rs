@@ -27,6 +27,16 @@ use crate::certified_frame::{
     CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, REPAIR_ITERATIONS, Search,
     TRACK_SPACING, certified_chain,
 };
+use crate::context::PlanningContext;
+use crate::cspace::ik::{CcdConfig, ccd, near_ik};
+use crate::cspace::rrt::{RrtConfig, RrtProblem, rrt_connect};
+use crate::engine::{Engine, Settings, streams};
+use crate::gpp::{GppConfig, PathClass};
+use crate::lmp::{self, LmpConfig, LmpFailure};
+use crate::plan::Policy;
+use crate::plan::{ClassAttempt, Plan, Stage};
+use crate::planners::{Planner, PlannerEntry, PlannerOptions, PlannerSpecs};
+use crate::problem::{Problem, QueryError, Stop};
 
 /// Bridges past blocked goals one class may make.
 const BRIDGES_PER_CLASS: usize = 8;
@@ -42,16 +52,6 @@ const BRIDGE_IK_ATTEMPTS: usize = 300;
 /// Goals, the blocked one first, at which a bridge looks for free IK
 /// solutions.
 const BRIDGE_LOOKAHEAD: usize = 4;
-use crate::context::PlanningContext;
-use crate::cspace::ik::{CcdConfig, ccd, near_ik};
-use crate::cspace::rrt::{RrtConfig, RrtProblem, rrt_connect};
-use crate::engine::{Engine, Settings, streams};
-use crate::gpp::{GppConfig, PathClass};
-use crate::lmp::{self, LmpConfig, LmpFailure};
-use crate::plan::Policy;
-use crate::plan::{ClassAttempt, Plan, Stage};
-use crate::planners::{Planner, PlannerEntry, PlannerOptions, PlannerSpecs};
-use crate::problem::{Problem, QueryError, Stop};
 
 /// hgpp's parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -518,21 +518,7 @@ impl Engine<'_> {
             &mut *s.rng,
         );
         certified_chain(out, Stage::Fallback).map(|mut chain| {
-            // Motions kept from the classes keep their stage.
-            for (m, w) in chain
-                .motions
-                .iter_mut()
-                .zip(chain.configurations.windows(2))
-            {
-                let kept = best
-                    .configurations
-                    .iter()
-                    .position(|q| *q == w[0])
-                    .filter(|&i| best.configurations.get(i + 1) == Some(&w[1]));
-                if let Some(i) = kept {
-                    m.stage = best.motions[i].stage;
-                }
-            }
+            chain.keep_stages_of(best);
             chain
         })
     }
@@ -672,19 +658,14 @@ impl Engine<'_> {
                 // than CCD from random restarts: on narrow-passage those
                 // solved no more trials, and without them 21 more of 1000
                 // finish within 1 ms (docs/performance.md).
-                let near = near_ik(robot, checker, goal, &previous, cfg.ccd.tolerance, rng);
-                if near.is_none() {
-                    attempt.failure = Some(LmpFailure::NoFreeConfiguration { goal: g });
-                }
-                near
+                near_ik(robot, checker, goal, &previous, cfg.ccd.tolerance, rng)
             };
-            let tracked = q.is_some_and(|q| {
-                self.connect(robot, checker, &mut chain, q, cfg.repair_depth, rng) || {
-                    attempt.failure = Some(LmpFailure::BlockedMotion { goal: g });
-                    false
-                }
-            });
-            if tracked {
+            attempt.failure = match q {
+                None => Some(LmpFailure::NoFreeConfiguration { goal: g }),
+                Some(q) => (!self.connect(robot, checker, &mut chain, q, cfg.repair_depth, rng))
+                    .then_some(LmpFailure::BlockedMotion { goal: g }),
+            };
+            if attempt.failure.is_none() {
                 attempt.goals_reached += 1;
                 g += 1;
                 continue;
@@ -795,19 +776,7 @@ impl Engine<'_> {
         );
         *iterations += out.iterations;
         let mut bridged = certified_chain(out, Stage::Bridge)?;
-        // Motions kept from the chain keep their stage (the search's path
-        // may run from the chain's start along it to where it left it).
-        for (k, m) in bridged.motions.iter_mut().enumerate() {
-            match chain.motions.get(k) {
-                Some(old)
-                    if chain.configurations[k] == bridged.configurations[k]
-                        && chain.configurations[k + 1] == bridged.configurations[k + 1] =>
-                {
-                    m.stage = old.stage;
-                }
-                _ => break,
-            }
-        }
+        bridged.keep_stages_of(chain);
         // The goal the search arrived at: its goal roots lie exactly on
         // them (the sampled IK's tolerance).
         let tip = robot.end_effector(bridged.last());

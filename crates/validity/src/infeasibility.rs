@@ -168,56 +168,28 @@ pub fn cell_map(
     grid: usize,
     tolerance: f64,
 ) -> Option<CellMap> {
-    let d = Decomposition::new(scene, robot, query, start, grid, tolerance)?;
-    let cells = (0..grid * grid)
-        .map(|k| match d.component[k] {
-            usize::MAX => Cell::Excluded,
-            component => Cell::Open {
-                component,
-                start: d.may_hold_start(k),
-                goal: d.may_hold_goal(k),
-            },
-        })
-        .collect();
-    Some(CellMap {
-        grid,
-        cells,
-        components: d.components,
-    })
+    Some(Decomposition::new(scene, robot, query, start, grid, tolerance)?.map())
 }
 
 /// The verdict of the cell map without all of it: a connected set's cells
 /// are asked whether they may hold the start, then the goal, only until one
 /// does (the distance bounds are most of a proof's cost), and the first set
-/// that may hold both ends the attempt. Only a proof counts every cell, for
+/// that may hold both ends the attempt. Only a proof maps every cell, for
 /// its figures, so the answer is [`CellMap::proof`]'s.
 fn prove_lazily(d: &Decomposition) -> Option<InfeasibilityProof> {
-    let cells = d.grid * d.grid;
     let mut members: Vec<Vec<usize>> = vec![Vec::new(); d.components];
-    for k in 0..cells {
-        if d.component[k] != usize::MAX {
-            members[d.component[k]].push(k);
+    for (k, &c) in d.component.iter().enumerate() {
+        if c != usize::MAX {
+            members[c].push(k);
         }
     }
-    for set in &members {
-        if set.iter().any(|&k| d.may_hold_start(k)) && set.iter().any(|&k| d.may_hold_goal(k)) {
-            return None;
-        }
+    let both = |set: &Vec<usize>| {
+        set.iter().any(|&k| d.may_hold_start(k)) && set.iter().any(|&k| d.may_hold_goal(k))
+    };
+    if members.iter().any(both) {
+        return None;
     }
-    let open = members.iter().map(Vec::len).sum();
-    let starts = (0..cells)
-        .filter(|&k| d.component[k] != usize::MAX && d.may_hold_start(k))
-        .count();
-    let goals = (0..cells)
-        .filter(|&k| d.component[k] != usize::MAX && d.may_hold_goal(k))
-        .count();
-    Some(InfeasibilityProof {
-        grid: d.grid,
-        open_cells: open,
-        components: d.components,
-        start_cells: starts,
-        goal_cells: goals,
-    })
+    d.map().proof()
 }
 
 /// The open cells of a query's first two joints and their connected sets,
@@ -359,6 +331,26 @@ impl Decomposition {
             p2_radius: far2(1.0),
             rest,
         })
+    }
+
+    /// The whole map: every open cell asked whether it may hold the start
+    /// and the goal.
+    fn map(&self) -> CellMap {
+        let cells = (0..self.grid * self.grid)
+            .map(|k| match self.component[k] {
+                usize::MAX => Cell::Excluded,
+                component => Cell::Open {
+                    component,
+                    start: self.may_hold_start(k),
+                    goal: self.may_hold_goal(k),
+                },
+            })
+            .collect();
+        CellMap {
+            grid: self.grid,
+            cells,
+            components: self.components,
+        }
     }
 
     /// Whether open cell `k` may hold the start configuration.
