@@ -44,9 +44,17 @@ fn main() -> anyhow::Result<()> {
             planner::DEFAULT_DISTAL_MUTATION,
             planner::MutationKind::default(),
         )),
-        rrt_iterations: Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE),
+        rrt_iterations: Some(match std::env::var("ITERATIONS") {
+            Ok(n) => n.parse()?,
+            Err(_) => RrtConfig::ITERATIONS_WITHOUT_DEADLINE,
+        }),
+        prove_before_fallback: std::env::var("PROVE_FIRST").ok().map(|v| v == "1"),
         ..PlannerOptions::default()
     };
+    let limit = Duration::from_secs_f64(match std::env::var("TIME_LIMIT") {
+        Ok(t) => t.parse()?,
+        Err(_) => 2.0,
+    });
     let split = match std::env::var("SPLIT") {
         Ok(n) => Some(evaluate::long_arms::split_arm(&scene, n.parse()?)?),
         Err(_) => None,
@@ -67,18 +75,38 @@ fn main() -> anyhow::Result<()> {
         ),
         None => ((entry.make)(&ctx, scene.robot(), &options), scene.robot()),
     };
+    // `PROOF=1`: times hgpp's proof of infeasibility alone on each trial.
+    let proof_only = std::env::var("PROOF").is_ok_and(|v| v == "1");
+    let tolerance = planner::HgppConfig::for_robot(&scene, arm)
+        .with_options(&options)
+        .reach_tolerance();
     for index in trials {
         let trial = protocol.draw(index)?;
+        if proof_only {
+            let robot = trial.robot(arm);
+            let t0 = Instant::now();
+            let mut proof = None;
+            for _ in 0..repeat {
+                proof =
+                    planner::prove_infeasible(&scene, &robot, &trial.query(), None, 256, tolerance);
+            }
+            println!(
+                "trial {index}: proof {:.3} ms, {}",
+                t0.elapsed().as_secs_f64() * 1e3 / repeat as f64,
+                if proof.is_some() {
+                    "proven"
+                } else {
+                    "not proven"
+                }
+            );
+            continue;
+        }
         let problem = Problem::from_query(trial.robot(arm), trial.query());
         let mut total = Duration::ZERO;
         let mut last = None;
         for _ in 0..repeat {
             let t0 = Instant::now();
-            let plan = planner.plan(
-                &problem,
-                &Stop::after(Duration::from_secs(2)),
-                trial.plan_seed,
-            );
+            let plan = planner.plan(&problem, &Stop::after(limit), trial.plan_seed);
             total += t0.elapsed();
             last = Some(plan);
         }

@@ -165,3 +165,68 @@ fn a_rerun_classifies_every_trial_once_and_proves_no_solved_one_infeasible() {
     assert_eq!(summary["time_limit_s"], 1.0);
     assert_eq!(summary["solved_by_long_run"], json!(long.solved()));
 }
+
+/// hgpp skips its proof of infeasibility where its failed search's trees
+/// already rule it out (`validity::proof_ruled_out`): the failure of every
+/// unsolved trial must still say what the proof itself says. Trials of
+/// narrow-passage that hgpp leaves unsolved on seed 1 under the robustness
+/// protocol, some proven infeasible, most not.
+#[test]
+fn an_unsolved_trial_is_labelled_infeasible_exactly_when_the_proof_finds_one() {
+    use planner::{
+        HgppConfig, LmpConfig, PlanFailure, PlannerOptions, Problem, RrtConfig, Stop,
+        prove_infeasible,
+    };
+    let s = scene("narrow-passage");
+    let paper = evaluate::long_arms::protocol_planner(&s).unwrap();
+    let protocol = TrialProtocol::new(&paper, 1);
+    let options = PlannerOptions {
+        policy: Some(Policy::AllClasses),
+        lmp: Some(LmpConfig::paper(
+            &s,
+            planner::DEFAULT_BASE_MUTATION,
+            planner::DEFAULT_DISTAL_MUTATION,
+            planner::MutationKind::default(),
+        )),
+        rrt_iterations: Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE),
+        ..PlannerOptions::default()
+    };
+    let entry = planner::planner_entry("hgpp").unwrap();
+    let hgpp = (entry.make)(paper.context(), s.robot(), &options);
+    let tolerance = HgppConfig::for_robot(&s, s.robot())
+        .with_options(&options)
+        .reach_tolerance();
+    let (mut proven, mut unproven) = (0, 0);
+    for index in [23, 40, 50, 54, 70, 111, 129, 156] {
+        let trial = protocol.draw(index).unwrap();
+        let robot = trial.robot(s.robot());
+        let plan = hgpp
+            .plan(
+                &Problem::from_query(robot.clone(), trial.query()),
+                &Stop::never(),
+                trial.plan_seed,
+            )
+            .unwrap();
+        if plan.solved() {
+            continue;
+        }
+        let proof = prove_infeasible(&s, &robot, &trial.query(), None, 256, tolerance);
+        match plan.failure() {
+            Some(PlanFailure::Infeasible { grid, components }) => {
+                assert_eq!(*grid, 256, "the grid the test proves on");
+                let proof = proof.expect("labelled infeasible, so the proof exists");
+                assert_eq!(*components, proof.components, "trial {index}");
+                proven += 1;
+            }
+            Some(PlanFailure::SearchFailed) => {
+                assert_eq!(proof, None, "trial {index}: the proof exists");
+                unproven += 1;
+            }
+            other => panic!("trial {index}: {other:?}"),
+        }
+    }
+    assert!(
+        proven >= 2 && unproven >= 3,
+        "{proven} proven, {unproven} not"
+    );
+}

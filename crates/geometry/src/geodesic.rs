@@ -200,6 +200,25 @@ impl GeodesicField {
         }
         best
     }
+
+    /// Whether [`lower_bound`](Self::lower_bound)`(p, radius)` is at most
+    /// `limit`, found without the whole bound: only legs short enough are
+    /// tested for blocking, and the first free one answers (the cell-map
+    /// proof asks this of every cell, and most legs are too long).
+    pub fn within(&self, p: Point, radius: f64, limit: f64) -> bool {
+        if limit == f64::INFINITY {
+            // The bound is at most infinite, even with every leg blocked.
+            return true;
+        }
+        let direct = (self.target - p).norm() - radius - self.target_radius;
+        if direct <= limit && !self.blocked(p, self.target, radius.max(self.target_radius)) {
+            return true;
+        }
+        self.corners
+            .iter()
+            .zip(&self.distance)
+            .any(|(&c, &d)| (c - p).norm() - radius + d <= limit && !self.blocked(p, c, radius))
+    }
 }
 
 #[cfg(test)]
@@ -265,5 +284,31 @@ mod tests {
         ])
         .unwrap();
         assert!(GeodesicField::new(&[l], pt(9.0, 9.0)).is_none());
+    }
+
+    #[test]
+    fn within_answers_as_the_lower_bound_does() {
+        // Two walls and a target disk; points on a grid, radii and limits
+        // on either side of each bound.
+        let walls = [wall(), Polygon::rectangle(-3.0, 4.0, 2.0, 5.0).unwrap()];
+        let f = GeodesicField::around(&walls, pt(10.0, 0.5), 0.3).unwrap();
+        let mut checked = 0;
+        for i in -8..=16 {
+            for j in -12..=12 {
+                let p = pt(f64::from(i), f64::from(j));
+                for radius in [0.0, 0.4, 1.5] {
+                    let bound = f.lower_bound(p, radius);
+                    for limit in [bound - 1e-6, bound, bound + 1e-6, 5.0, 20.0] {
+                        assert_eq!(
+                            f.within(p, radius, limit),
+                            bound <= limit,
+                            "at {p:?}, radius {radius}, limit {limit}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 25 * 25 * 3 * 5);
     }
 }

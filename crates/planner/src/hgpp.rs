@@ -24,8 +24,8 @@ use validity::{Certificate, CollisionChecker, MotionValidator};
 
 use crate::backbone::{BACKBONE_CLASSES, BackboneFailure, follow_backbone};
 use crate::certified_frame::{
-    CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, REPAIR_ITERATIONS, Search,
-    TRACK_SPACING, certified_chain,
+    CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, PROOF_GRID, REPAIR_ITERATIONS,
+    Search, TRACK_SPACING, certified_chain,
 };
 use crate::context::PlanningContext;
 use crate::cspace::ik::{CcdConfig, ccd, near_ik};
@@ -517,6 +517,15 @@ impl Engine<'_> {
             },
             &mut *s.rng,
         );
+        // A failed search whose trees meet in the first two joints' cells
+        // settles the proof: it would fail (`validity::proof_ruled_out`),
+        // and need not cost its milliseconds. The failure is the same.
+        if let Some(trees) = &out.failed_trees {
+            let (start_side, goal_side) = trees.first_two_joints();
+            if validity::proof_ruled_out(PROOF_GRID, start_side, goal_side) {
+                let _ = s.proof.set(None);
+            }
+        }
         certified_chain(out, Stage::Fallback).map(|mut chain| {
             chain.keep_stages_of(best);
             chain

@@ -121,5 +121,5 @@ pub use scene::{
 pub use validity::{
     self, Cell, CellMap, Collision, CollisionChecker, CollisionOptions, DEFAULT_GRID,
     InfeasibilityProof, MotionCertificate, MotionValidator, cell_map, certify_motion,
-    geodesic_from_base, prove_infeasible,
+    geodesic_from_base, proof_ruled_out, prove_infeasible,
 };

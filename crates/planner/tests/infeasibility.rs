@@ -6,7 +6,7 @@
 use geometry::{Point, Polygon, Workspace, pt};
 use planner::{
     CollisionChecker, CollisionOptions, DEFAULT_GRID, Query, Robot, Scene, certify_motion,
-    prove_infeasible,
+    proof_ruled_out, prove_infeasible,
 };
 use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -130,6 +130,87 @@ fn proves_an_arm_boxed_into_a_slot() {
         prove_infeasible(&scene, &robot, &near_left, None, DEFAULT_GRID, 1e-6),
         None
     );
+}
+
+/// Free configurations that random certified motions reach from `q`.
+fn certified_walk<R: Rng>(
+    scene: &Scene,
+    robot: &Robot,
+    q: &[f64],
+    steps: usize,
+    rng: &mut R,
+) -> Vec<Vec<f64>> {
+    let checker = CollisionChecker::for_robot(scene, robot, CollisionOptions::default());
+    let mut reached = vec![q.to_vec()];
+    for _ in 0..steps {
+        let from = reached[rng.random_range(0..reached.len())].clone();
+        let to: Vec<f64> = from
+            .iter()
+            .map(|&a| a + rng.random_range(-0.3..0.3))
+            .collect();
+        if certify_motion(robot, &checker, &from, &to).certified {
+            reached.push(to);
+        }
+    }
+    reached
+}
+
+fn first_two(walk: &[Vec<f64>]) -> impl Iterator<Item = (f64, f64)> + '_ {
+    walk.iter().map(|q| (q[0], q[1]))
+}
+
+/// A search's trees rule the cell-map proof out (so hgpp skips it) only
+/// where the proof fails: in the slot, where it succeeds, configurations
+/// that certified motions reach from the left and the right ends never
+/// rule it out; on the slot's left side, where it fails, they do.
+#[test]
+fn the_trees_rule_the_proof_out_only_where_it_fails() {
+    let scene = slot();
+    let robot = scene.robot().clone();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let left = [std::f64::consts::PI, 0.0, -0.6];
+    let right = [0.0, 0.0, 0.6];
+    let left_walk = certified_walk(&scene, &robot, &left, 400, &mut rng);
+    let right_walk = certified_walk(&scene, &robot, &right, 400, &mut rng);
+    assert!(left_walk.len() > 100 && right_walk.len() > 100);
+    let across = Query {
+        start: robot.end_effector(&left),
+        goal: robot.end_effector(&right),
+    };
+    for grid in [64, 256, DEFAULT_GRID] {
+        assert!(prove_infeasible(&scene, &robot, &across, None, grid, 1e-6).is_some());
+        assert!(!proof_ruled_out(
+            grid,
+            first_two(&left_walk),
+            first_two(&right_walk)
+        ));
+        assert!(!proof_ruled_out(
+            grid,
+            first_two(&right_walk),
+            first_two(&left_walk)
+        ));
+    }
+    // Toward another configuration of the left side, reached by a walk of
+    // its own: the walks meet, and the proof fails.
+    let other = left_walk.last().unwrap().clone();
+    let other_walk = certified_walk(&scene, &robot, &other, 400, &mut rng);
+    let along = Query {
+        start: robot.end_effector(&left),
+        goal: robot.end_effector(&other),
+    };
+    for grid in [64, 256] {
+        assert!(proof_ruled_out(
+            grid,
+            first_two(&left_walk),
+            first_two(&other_walk)
+        ));
+        assert_eq!(
+            prove_infeasible(&scene, &robot, &along, None, grid, 1e-6),
+            None
+        );
+    }
+    // Nothing found on a side rules nothing out.
+    assert!(!proof_ruled_out(256, first_two(&[]), first_two(&left_walk)));
 }
 
 /// A non-convex obstacle: no proof is attempted (the distance bound holds

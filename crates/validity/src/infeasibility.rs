@@ -98,6 +98,57 @@ pub fn geodesic_from_base(scene: &Scene, base: Point, point: Point, tolerance: f
     Some(GeodesicField::around(polygons, point, tolerance)?.lower_bound(base, 0.0))
 }
 
+/// The cell of a `grid` × `grid` decomposition that holds (θ1, θ2), as
+/// `i * grid + j`.
+fn cell_of(grid: usize, t1: f64, t2: f64) -> usize {
+    let cell = std::f64::consts::TAU / grid as f64;
+    let index = |a: f64| (((wrap(a) + std::f64::consts::PI) / cell).floor() as usize).min(grid - 1);
+    index(t1) * grid + index(t2)
+}
+
+/// Whether what a search already found rules out the proof on a `grid` ×
+/// `grid` decomposition, so that it need not be tried: `start_side` holds
+/// the first two joint angles of free configurations that certified
+/// motions join to the start (or to configurations that may hold it),
+/// `goal_side` those of free configurations joined to goal configurations.
+///
+/// A free configuration's cell is open (an excluded cell holds none), and a
+/// free motion's first two joints pass through open cells that touch, so
+/// every start-side cell lies in a connected set that holds a start cell,
+/// and every goal-side cell in one that holds a goal cell. When a goal-side
+/// cell is a start-side cell or touches one (edge or corner, on the torus),
+/// one connected set holds both, and the proof fails. The check costs
+/// microseconds against the proof's milliseconds; a failed search on the
+/// narrow-passage scene rules the proof out in most of its unsolved trials
+/// (docs/performance.md).
+pub fn proof_ruled_out(
+    grid: usize,
+    start_side: impl IntoIterator<Item = (f64, f64)>,
+    goal_side: impl IntoIterator<Item = (f64, f64)>,
+) -> bool {
+    if grid < 4 {
+        return false;
+    }
+    let mut reached = vec![false; grid * grid];
+    let mut any = false;
+    for (t1, t2) in start_side {
+        reached[cell_of(grid, t1, t2)] = true;
+        any = true;
+    }
+    if !any {
+        return false;
+    }
+    goal_side.into_iter().any(|(t1, t2)| {
+        let k = cell_of(grid, t1, t2);
+        let (i, j) = (k / grid, k % grid);
+        [grid - 1, 0, 1].iter().any(|di| {
+            [grid - 1, 0, 1]
+                .iter()
+                .any(|dj| reached[((i + di) % grid) * grid + (j + dj) % grid])
+        })
+    })
+}
+
 /// What the decomposition says of one cell of the first two joints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Cell {
@@ -204,8 +255,13 @@ struct Decomposition {
     start_cell: Option<usize>,
     to_start: GeodesicField,
     to_goal: GeodesicField,
-    /// `p2` at each cell's centre.
-    p2: Vec<Point>,
+    /// Joint 2 (the far end of link 1) at each θ1 cell's centre.
+    p1: Vec<Point>,
+    /// The direction of link 2 at each cell's centre, by `(i + j + 1) mod
+    /// grid`.
+    directions: Vec<Vector2<f64>>,
+    /// Link 2's length.
+    l2: f64,
     /// How far `p2` moves within a cell.
     p2_radius: f64,
     /// The links beyond joint 2, in all.
@@ -246,6 +302,24 @@ impl Decomposition {
         let far1 = |s: f64| s * l1 * half;
         let far2 = |s: f64| l1 * half + s * l2 * 2.0 * half;
         let centre = |i: usize| -std::f64::consts::PI + (i as f64 + 0.5) * cell;
+        // Each convex obstacle as its box and the inward normal lines of its
+        // edges: inside, the distance to the boundary is the least distance
+        // to an edge's line (for a convex polygon), so a point costs a box
+        // test and a few products.
+        let lines: Vec<_> = polygons
+            .iter()
+            .map(|o| {
+                let edges: Vec<(f64, f64, f64)> = o
+                    .edges()
+                    .map(|e| {
+                        let d = e.b - e.a;
+                        let n = Vector2::new(-d.y, d.x) / d.norm();
+                        (n.x, n.y, n.x * e.a.x + n.y * e.a.y)
+                    })
+                    .collect();
+                (o.aabb(), edges)
+            })
+            .collect();
         let depth = |p: Point| -> f64 {
             // Outside the workspace counts as inside an obstacle, by the
             // distance to it; inside an obstacle, by the distance to its edge.
@@ -253,29 +327,35 @@ impl Decomposition {
             if outside > 0.0 {
                 return outside;
             }
-            polygons
-                .iter()
-                .filter(|o| o.contains(p))
-                .map(|o| {
-                    o.edges()
-                        .map(|e| geometry::point_segment_distance(p, &e))
-                        .fold(f64::INFINITY, f64::min)
-                })
-                .fold(0.0, f64::max)
+            let mut deepest = 0.0_f64;
+            for (aabb, edges) in &lines {
+                if p.x < aabb.min.x || p.x > aabb.max.x || p.y < aabb.min.y || p.y > aabb.max.y {
+                    continue;
+                }
+                let inside = edges
+                    .iter()
+                    .map(|&(nx, ny, c)| nx * p.x + ny * p.y - c)
+                    .fold(f64::INFINITY, f64::min);
+                deepest = deepest.max(inside);
+            }
+            deepest
         };
         let mut open = vec![false; grid * grid];
-        let mut p2 = vec![robot.base(); grid * grid];
-        let start_cell = start.map(|q| {
-            let index = |a: f64| {
-                let k = ((wrap(a) + std::f64::consts::PI) / cell).floor() as usize;
-                k.min(grid - 1)
-            };
-            index(q[0]) * grid + index(q[1])
-        });
+        let start_cell = start.map(|q| cell_of(grid, q[0], q[1]));
+        // θ1 + θ2 at cell (i, j)'s centre is (i + j + 1) cells less 2π: one
+        // table of directions instead of a sine and cosine per cell.
+        let directions: Vec<Vector2<f64>> = (0..grid)
+            .map(|m| {
+                let a = m as f64 * cell;
+                Vector2::new(a.cos(), a.sin())
+            })
+            .collect();
+        let mut p1s = Vec::with_capacity(grid);
         for i in 0..grid {
             let t1 = centre(i);
             let u1 = Vector2::new(t1.cos(), t1.sin());
             let p1 = robot.base() + u1 * l1;
+            p1s.push(p1);
             let link1_in = SAMPLES
                 .iter()
                 .any(|&s| depth(robot.base() + u1 * (s * l1)) > far1(s) + 1e-9 * l1);
@@ -284,14 +364,12 @@ impl Decomposition {
             }
             for j in 0..grid {
                 let k = i * grid + j;
-                let t2 = t1 + centre(j);
-                let u2 = Vector2::new(t2.cos(), t2.sin());
+                let u2 = directions[(i + j + 1) % grid];
                 let excluded = SAMPLES
                     .iter()
                     .any(|&s| depth(p1 + u2 * (s * l2)) > far2(s) + 1e-9 * l2);
                 if !excluded {
                     open[k] = true;
-                    p2[k] = p1 + u2 * l2;
                 }
             }
         }
@@ -326,7 +404,9 @@ impl Decomposition {
             start_cell,
             to_start,
             to_goal,
-            p2,
+            p1: p1s,
+            directions,
+            l2,
             // The reach of p2 over a cell, for the distance bounds.
             p2_radius: far2(1.0),
             rest,
@@ -353,16 +433,22 @@ impl Decomposition {
         }
     }
 
+    /// `p2` (the far end of link 2) at cell `k`'s centre.
+    fn p2(&self, k: usize) -> Point {
+        let (i, j) = (k / self.grid, k % self.grid);
+        self.p1[i] + self.directions[(i + j + 1) % self.grid] * self.l2
+    }
+
     /// Whether open cell `k` may hold the start configuration.
     fn may_hold_start(&self, k: usize) -> bool {
         match self.start_cell {
             Some(c) => c == k,
-            None => self.to_start.lower_bound(self.p2[k], self.p2_radius) <= self.rest,
+            None => self.to_start.within(self.p2(k), self.p2_radius, self.rest),
         }
     }
 
     /// Whether open cell `k` may hold a goal configuration.
     fn may_hold_goal(&self, k: usize) -> bool {
-        self.to_goal.lower_bound(self.p2[k], self.p2_radius) <= self.rest
+        self.to_goal.within(self.p2(k), self.p2_radius, self.rest)
     }
 }

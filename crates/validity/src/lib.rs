@@ -45,7 +45,7 @@ pub use certify::{MAX_STEPS, MIN_STEP, MotionCertificate, certify_motion};
 pub use collision::{Collision, CollisionChecker, CollisionOptions};
 pub use infeasibility::{
     Cell, CellMap, DEFAULT_GRID, GEODESIC_MAX_CORNERS, InfeasibilityProof, cell_map,
-    geodesic_from_base, prove_infeasible,
+    geodesic_from_base, proof_ruled_out, prove_infeasible,
 };
 pub use motion::{continuous_valid, mean_joint_variation, motion_is_free};
 pub use validator::{

@@ -99,6 +99,45 @@ pub struct RrtOutcome {
     pub starts: usize,
     /// Whether the deadline stopped it.
     pub timed_out: bool,
+    /// The configurations of both trees when no path was found, for what
+    /// they show of the query (hgpp rules its proof of infeasibility out
+    /// with them); `None` when a path was.
+    pub failed_trees: Option<FailedTrees>,
+}
+
+/// The nodes of an unsolved search's trees, `dof` numbers a node: every
+/// start-side node is joined by certified motions to a start configuration,
+/// every goal-side one to a goal configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FailedTrees {
+    /// Joints per configuration.
+    pub dof: usize,
+    /// The start side's nodes, one after another.
+    pub start_side: Vec<f64>,
+    /// The goal side's nodes, one after another.
+    pub goal_side: Vec<f64>,
+}
+
+impl FailedTrees {
+    /// The first two joint angles of each node of the start side, then of
+    /// the goal side (empty for an arm of one joint).
+    pub fn first_two_joints(
+        &self,
+    ) -> (
+        impl Iterator<Item = (f64, f64)> + '_,
+        impl Iterator<Item = (f64, f64)> + '_,
+    ) {
+        fn pairs(dof: usize, nodes: &[f64]) -> impl Iterator<Item = (f64, f64)> + '_ {
+            nodes
+                .chunks_exact(dof.max(1))
+                .filter(|q| q.len() >= 2)
+                .map(|q| (q[0], q[1]))
+        }
+        (
+            pairs(self.dof, &self.start_side),
+            pairs(self.dof, &self.goal_side),
+        )
+    }
 }
 
 /// One tree: configurations and their parents (`usize::MAX` for roots),
@@ -371,6 +410,7 @@ impl<'a, 's, R: Rng + ?Sized> Run<'a, 's, R> {
                 goals: 0,
                 starts: 0,
                 timed_out: false,
+                failed_trees: None,
             },
             sample: vec![0.0; n],
             a_is_start: true,
@@ -478,6 +518,13 @@ impl<'a, 's, R: Rng + ?Sized> Run<'a, 's, R> {
     /// The outcome, with the number of tree nodes.
     fn finish(mut self) -> RrtOutcome {
         self.outcome.nodes = self.start_tree.len() + self.goal_tree.len();
+        if self.outcome.path.is_none() {
+            self.outcome.failed_trees = Some(FailedTrees {
+                dof: self.start_tree.dof,
+                start_side: self.start_tree.q,
+                goal_side: self.goal_tree.q,
+            });
+        }
         self.outcome
     }
 }
