@@ -320,7 +320,8 @@ pub(crate) fn lay_along(
     // Too much slack for a zigzag alone: the string meanders into the free
     // space beside it first, as little as will do (the amplitude found by
     // bisection; the meander's length grows with it).
-    let most = meander(robot, checker, string, MAX_MEANDER_LINKS);
+    let meander = Meander::new(robot, checker, string);
+    let most = meander.at(string, MAX_MEANDER_LINKS);
     let most_length = polyline_length(&most);
     if !fits(&most, most_length) {
         return zigzag_along(robot, string, &most, ccd_config);
@@ -328,19 +329,14 @@ pub(crate) fn lay_along(
     let (mut lo, mut hi) = (0.0_f64, MAX_MEANDER_LINKS);
     for _ in 0..24 {
         let mid = 0.5 * (lo + hi);
-        let carrier = meander(robot, checker, string, mid);
+        let carrier = meander.at(string, mid);
         if fits(&carrier, polyline_length(&carrier)) {
             hi = mid;
         } else {
             lo = mid;
         }
     }
-    zigzag_along(
-        robot,
-        string,
-        &meander(robot, checker, string, hi),
-        ccd_config,
-    )
+    zigzag_along(robot, string, &meander.at(string, hi), ccd_config)
 }
 
 /// The length of a polyline.
@@ -355,57 +351,90 @@ fn polyline_length(points: &[Point]) -> f64 {
 /// (so the wave never reaches an obstacle), tapered to nothing at the ends
 /// and at the string's corners. The phase runs from the base, so that
 /// strings that differ little give meanders that differ little.
-fn meander(
-    robot: &Robot,
-    checker: &CollisionChecker<'_>,
-    string: &[Point],
-    amplitude: f64,
-) -> Vec<Point> {
-    let link = robot.reach() / robot.dof() as f64;
-    let cum = cumulative_lengths(string);
-    let total = *cum.last().unwrap_or(&0.0);
-    if amplitude <= 0.0 || total <= 0.0 {
-        return string.to_vec();
-    }
-    // Waves of a fixed length, no steeper than a slope of 2 (a chain of
-    // links follows them): deeper meanders come from more room, not
-    // longer waves.
-    let wavelength = MEANDER_WAVELENGTH_LINKS * link;
-    let top = (amplitude * link).min(wavelength / std::f64::consts::PI);
-    let ws = checker.workspace();
-    let room = |p: Point| {
-        let wall = p.x.min(p.y).min(ws.width - p.x).min(ws.height - p.y);
-        let obstacle = checker
-            .obstacles()
-            .segment_clearance(&Segment::new(p, p), top + 2.0 * link);
-        (wall.min(obstacle) - (MARGIN_LINKS + 0.5) * link).max(0.0)
-    };
-    let corners: Vec<f64> = (1..string.len() - 1).map(|i| cum[i]).collect();
-    let step = 0.25 * link;
-    let samples = ((total / step).ceil() as usize).max(2);
-    (0..=samples)
-        .map(|i| {
-            let s = total * i as f64 / samples as f64;
-            let p = point_at(string, &cum, s);
-            // The normal from a tangent over a link either side: it turns
-            // smoothly round the string's corners.
-            let d = point_at(string, &cum, (s + link).min(total))
-                - point_at(string, &cum, (s - link).max(0.0));
-            let normal = if d.norm() > 0.0 {
-                Vector2::new(-d.y, d.x) / d.norm()
-            } else {
-                Vector2::new(0.0, 1.0)
+///
+/// Everything but the amplitude is the string's alone, so it is found once
+/// for every amplitude that [`lay_along`]'s bisection tries: the clearance
+/// queries were half of a 48-link layout's cost when each meander made its
+/// own (docs/performance.md).
+struct Meander {
+    /// A link's length.
+    link: f64,
+    /// Each sample of the string: its point, its normal, the wave's
+    /// height there for an amplitude of one (wave × taper), and the room
+    /// beside it.
+    samples: Vec<(Point, Vector2<f64>, f64, f64)>,
+}
+
+impl Meander {
+    fn new(robot: &Robot, checker: &CollisionChecker<'_>, string: &[Point]) -> Self {
+        let link = robot.reach() / robot.dof() as f64;
+        let cum = cumulative_lengths(string);
+        let total = *cum.last().unwrap_or(&0.0);
+        if total <= 0.0 {
+            return Meander {
+                link,
+                samples: Vec::new(),
             };
-            // Tapered over a wavelength at the ends and at the corners.
-            let near = corners
-                .iter()
-                .map(|&c| (s - c).abs())
-                .fold(s.min(total - s), f64::min);
-            let taper = (near / (0.25 * wavelength)).min(1.0);
-            let wave = (std::f64::consts::TAU * s / wavelength).sin();
-            p + normal * (wave * taper * top.min(room(p)))
-        })
-        .collect()
+        }
+        let wavelength = MEANDER_WAVELENGTH_LINKS * link;
+        // Clearance is asked up to the deepest wave's reach: for a shallower
+        // wave a farther obstacle changes nothing (the room then exceeds it).
+        let deepest = Self::top(link, MAX_MEANDER_LINKS);
+        let ws = checker.workspace();
+        let room = |p: Point| {
+            let wall = p.x.min(p.y).min(ws.width - p.x).min(ws.height - p.y);
+            let obstacle = checker
+                .obstacles()
+                .segment_clearance(&Segment::new(p, p), deepest + 2.0 * link);
+            (wall.min(obstacle) - (MARGIN_LINKS + 0.5) * link).max(0.0)
+        };
+        let corners: Vec<f64> = (1..string.len() - 1).map(|i| cum[i]).collect();
+        let step = 0.25 * link;
+        let samples = ((total / step).ceil() as usize).max(2);
+        let samples = (0..=samples)
+            .map(|i| {
+                let s = total * i as f64 / samples as f64;
+                let p = point_at(string, &cum, s);
+                // The normal from a tangent over a link either side: it turns
+                // smoothly round the string's corners.
+                let d = point_at(string, &cum, (s + link).min(total))
+                    - point_at(string, &cum, (s - link).max(0.0));
+                let normal = if d.norm() > 0.0 {
+                    Vector2::new(-d.y, d.x) / d.norm()
+                } else {
+                    Vector2::new(0.0, 1.0)
+                };
+                // Tapered over a wavelength at the ends and at the corners.
+                let near = corners
+                    .iter()
+                    .map(|&c| (s - c).abs())
+                    .fold(s.min(total - s), f64::min);
+                let taper = (near / (0.25 * wavelength)).min(1.0);
+                let wave = (std::f64::consts::TAU * s / wavelength).sin();
+                (p, normal, wave * taper, room(p))
+            })
+            .collect();
+        Meander { link, samples }
+    }
+
+    /// The wave's height for `amplitude` links: waves of a fixed length, no
+    /// steeper than a slope of 2 (a chain of links follows them), so deeper
+    /// meanders come from more room, not longer waves.
+    fn top(link: f64, amplitude: f64) -> f64 {
+        (amplitude * link).min(MEANDER_WAVELENGTH_LINKS * link / std::f64::consts::PI)
+    }
+
+    /// The meander of at most `amplitude` links (`string` itself for none).
+    fn at(&self, string: &[Point], amplitude: f64) -> Vec<Point> {
+        if amplitude <= 0.0 || self.samples.is_empty() {
+            return string.to_vec();
+        }
+        let top = Self::top(self.link, amplitude);
+        self.samples
+            .iter()
+            .map(|&(p, normal, wave, room)| p + normal * (wave * top.min(room)))
+            .collect()
+    }
 }
 
 /// The zigzag's total advance along `carrier` at depth `sigma` (see
