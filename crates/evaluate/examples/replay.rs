@@ -77,6 +77,10 @@ fn main() -> anyhow::Result<()> {
     };
     // `PROOF=1`: times hgpp's proof of infeasibility alone on each trial.
     let proof_only = std::env::var("PROOF").is_ok_and(|v| v == "1");
+    let grid: usize = match std::env::var("GRID") {
+        Ok(g) => g.parse()?,
+        Err(_) => 256,
+    };
     let tolerance = planner::HgppConfig::for_robot(&scene, arm)
         .with_options(&options)
         .reach_tolerance();
@@ -87,8 +91,14 @@ fn main() -> anyhow::Result<()> {
             let t0 = Instant::now();
             let mut proof = None;
             for _ in 0..repeat {
-                proof =
-                    planner::prove_infeasible(&scene, &robot, &trial.query(), None, 256, tolerance);
+                proof = planner::prove_infeasible(
+                    &scene,
+                    &robot,
+                    &trial.query(),
+                    None,
+                    grid,
+                    tolerance,
+                );
             }
             println!(
                 "trial {index}: proof {:.3} ms, {}",

@@ -166,9 +166,11 @@ fn a_rerun_classifies_every_trial_once_and_proves_no_solved_one_infeasible() {
     assert_eq!(summary["solved_by_long_run"], json!(long.solved()));
 }
 
-/// hgpp skips its proof of infeasibility where its failed search's trees
-/// already rule it out (`validity::proof_ruled_out`): the failure of every
-/// unsolved trial must still say what the proof itself says. Trials of
+/// hgpp tries a quick proof of infeasibility on a coarse grid before its
+/// fallback, and after a failed fallback skips its full proof where the
+/// search's trees already rule it out (`validity::proof_ruled_out`): the
+/// failure of every unsolved trial must still say what the proof itself
+/// says. Trials of
 /// narrow-passage that hgpp leaves unsolved on seed 1 under the robustness
 /// protocol, some proven infeasible, most not.
 #[test]
@@ -196,8 +198,10 @@ fn an_unsolved_trial_is_labelled_infeasible_exactly_when_the_proof_finds_one() {
     let tolerance = HgppConfig::for_robot(&s, s.robot())
         .with_options(&options)
         .reach_tolerance();
-    let (mut proven, mut unproven) = (0, 0);
-    for index in [23, 40, 50, 54, 70, 111, 129, 156] {
+    let (mut quick, mut proven, mut unproven) = (0, 0, 0);
+    // 23, 111 and 156 are proven on the quick grid, 166 and 314 only on
+    // the fine one; the rest not at all.
+    for index in [23, 40, 50, 54, 70, 111, 129, 156, 166, 314] {
         let trial = protocol.draw(index).unwrap();
         let robot = trial.robot(s.robot());
         let plan = hgpp
@@ -210,23 +214,27 @@ fn an_unsolved_trial_is_labelled_infeasible_exactly_when_the_proof_finds_one() {
         if plan.solved() {
             continue;
         }
-        let proof = prove_infeasible(&s, &robot, &trial.query(), None, 256, tolerance);
+        let prove = |grid| prove_infeasible(&s, &robot, &trial.query(), None, grid, tolerance);
         match plan.failure() {
+            // Proven before the fallback on the quick grid, or after it.
             Some(PlanFailure::Infeasible { grid, components }) => {
-                assert_eq!(*grid, 256, "the grid the test proves on");
-                let proof = proof.expect("labelled infeasible, so the proof exists");
+                assert!([64, 256].contains(grid), "trial {index}: grid {grid}");
+                let proof = prove(*grid).expect("labelled infeasible, so the proof exists");
                 assert_eq!(*components, proof.components, "trial {index}");
+                // A quick proof is one on the fine grid too.
+                assert!(prove(256).is_some(), "trial {index}");
+                quick += usize::from(*grid == 64);
                 proven += 1;
             }
             Some(PlanFailure::SearchFailed) => {
-                assert_eq!(proof, None, "trial {index}: the proof exists");
+                assert_eq!(prove(256), None, "trial {index}: the proof exists");
                 unproven += 1;
             }
             other => panic!("trial {index}: {other:?}"),
         }
     }
     assert!(
-        proven >= 2 && unproven >= 3,
-        "{proven} proven, {unproven} not"
+        quick >= 2 && proven > quick && unproven >= 3,
+        "{proven} proven ({quick} quickly), {unproven} not"
     );
 }

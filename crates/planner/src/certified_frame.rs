@@ -61,10 +61,16 @@ pub(crate) enum IkEffort {
 /// protocol found reachable with one GA run should not be given up on.
 const START_GA_RUNS: usize = 12;
 /// Cells per joint of the infeasibility proof hgpp tries when its search
-/// fails: about 5 ms on a paper scene. (Tried before the fallback instead,
-/// it cost every fallback those 5 ms: the narrow-passage median went from
-/// 0.72 to 2.2 ms.)
+/// fails: about 2 ms on a paper scene. (Tried before the fallback instead,
+/// it cost every fallback those milliseconds: the narrow-passage median
+/// went from 0.72 to 2.2 ms when it cost 5.)
 pub(crate) const PROOF_GRID: usize = 256;
+/// Cells per joint of the quick proof hgpp tries before its fallback: a
+/// sixteenth of the cells, about 0.2 ms, and 16 of the 23 proofs of
+/// narrow-passage's 1000 robustness trials (each then spares the
+/// fallback's 20 ms). A proof on this grid is one on [`PROOF_GRID`] too
+/// (its cells nest in these, and a cell excluded here is excluded there).
+pub(crate) const QUICK_PROOF_GRID: usize = 64;
 /// Iterations of the c-space search that bridges one motion in a repair.
 pub(crate) const REPAIR_ITERATIONS: usize = 150;
 
@@ -559,12 +565,24 @@ impl Engine<'_> {
         start: &[f64],
         start_is_a_point: bool,
     ) -> Option<InfeasibilityProof> {
+        self.proof_on(PROOF_GRID, robot, query, start, start_is_a_point)
+    }
+
+    /// hgpp's proof on a `grid` × `grid` decomposition (see [`Self::proof`]).
+    pub(crate) fn proof_on(
+        &self,
+        grid: usize,
+        robot: &Robot,
+        query: &Query,
+        start: &[f64],
+        start_is_a_point: bool,
+    ) -> Option<InfeasibilityProof> {
         prove_infeasible(
             self.scene,
             robot,
             query,
             (!start_is_a_point).then_some(start),
-            PROOF_GRID,
+            grid,
             self.config.reach_tolerance(),
         )
     }

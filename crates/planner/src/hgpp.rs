@@ -24,8 +24,8 @@ use validity::{Certificate, CollisionChecker, MotionValidator};
 
 use crate::backbone::{BACKBONE_CLASSES, BackboneFailure, follow_backbone};
 use crate::certified_frame::{
-    CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, PROOF_GRID, REPAIR_ITERATIONS,
-    Search, TRACK_SPACING, certified_chain,
+    CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, PROOF_GRID, QUICK_PROOF_GRID,
+    REPAIR_ITERATIONS, Search, TRACK_SPACING, certified_chain,
 };
 use crate::context::PlanningContext;
 use crate::cspace::ik::{CcdConfig, ccd, near_ik};
@@ -470,6 +470,14 @@ impl Engine<'_> {
                 .is_some()
         };
         if self.stop.cancelled() || (cfg.prove_before_fallback && proven(s)) {
+            return None;
+        }
+        // The quick proof, on a coarse grid: a query it proves has no
+        // motion, and the fallback's whole budget is spared.
+        if s.proof.get().is_none()
+            && let Some(p) = self.proof_on(QUICK_PROOF_GRID, robot, query, start, at_point)
+        {
+            let _ = s.proof.set(Some(p));
             return None;
         }
         let cap = cfg.rrt.iteration_cap(s.deadline);

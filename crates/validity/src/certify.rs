@@ -586,7 +586,13 @@ impl ShapeBounds {
         for m in (0..=k).rev() {
             length += self.lengths[m];
             let p = points[m];
-            let d = (near - p).norm().max((far - p).norm()) + EPS;
+            // One root of the larger square: the same as the larger root
+            // (a correctly rounded root is monotone), at half the roots.
+            let d = (near - p)
+                .norm_squared()
+                .max((far - p).norm_squared())
+                .sqrt()
+                + EPS;
             now += self.rate[m] * d.min(length);
             self.now_from[k * n + m] = now;
         }
