@@ -16,7 +16,7 @@ use evaluate::{
 };
 use planner::{
     DEFAULT_GRID, Hgpp, HgppConfig, LmpConfig, Paper, PaperConfig, Planner, PlannerEntry,
-    PlannerOptions, PlanningContext, Policy, RrtConfig, Scene,
+    PlannerOptions, PlanningContext, Policy, Scene,
 };
 use serde_json::{Value, json};
 
@@ -106,18 +106,13 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
             kind,
         );
         lmp.continuous_motion = args.continuous;
+        // The protocol's options (`evaluate::protocol_options`, which
+        // keeps the c-space searches' iteration cap), with this run's LMP
+        // and attempts per class.
         let options = PlannerOptions {
-            policy: Some(Policy::AllClasses),
             lmp: Some(lmp),
             class_attempts: Some(args.class_attempts as usize),
-            // The protocol's c-space searches keep the cap they had before
-            // the planners became time-bounded by default, so the published
-            // figures stay comparable: without it, hgpp's and RRT-Connect's
-            // unsolved trials spend their whole time limit (seed 1, 100
-            // trials: the run took 54 s instead of 33 s, and 1 to 3 more
-            // trials per planner and scene were solved).
-            rrt_iterations: Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE),
-            ..PlannerOptions::default()
+            ..evaluate::protocol_options(&scene)
         };
         println!(
             "\n{}: {} trials, seed {}, {} threads",

@@ -9,15 +9,16 @@
 //! unsolved (read off `records.jsonl`). `TRIAL` may be `..N` (trials 0 to
 //! N − 1). With `SPLIT=N` in the environment, the trials are planned as
 //! `cargo xtask long-arms` plans them with the scene's arm split into N
-//! equal links (no iteration cap).
+//! equal links (no iteration cap). Also from the environment:
+//! `ITERATIONS=N` (the c-space searches' cap), `PROVE_FIRST=1` (hgpp's
+//! proof before its fallback), `TIME_LIMIT=S` (seconds, 2 by default), and
+//! `PROOF=1` to time hgpp's proof of infeasibility alone on each trial
+//! (`GRID=N` cells per joint, 256 by default).
 
 use std::time::{Duration, Instant};
 
 use evaluate::TrialProtocol;
-use planner::{
-    LmpConfig, Planner, PlannerOptions, PlanningContext, Policy, Problem, RrtConfig, Scene, Stop,
-    parse_planner_name,
-};
+use planner::{Planner, PlannerOptions, PlanningContext, Problem, Scene, Stop, parse_planner_name};
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -36,21 +37,13 @@ fn main() -> anyhow::Result<()> {
             .map(|t| t.parse())
             .collect::<Result<_, _>>()?,
     };
-    let options = PlannerOptions {
-        policy: Some(Policy::AllClasses),
-        lmp: Some(LmpConfig::paper(
-            &scene,
-            planner::DEFAULT_BASE_MUTATION,
-            planner::DEFAULT_DISTAL_MUTATION,
-            planner::MutationKind::default(),
-        )),
-        rrt_iterations: Some(match std::env::var("ITERATIONS") {
-            Ok(n) => n.parse()?,
-            Err(_) => RrtConfig::ITERATIONS_WITHOUT_DEADLINE,
-        }),
-        prove_before_fallback: std::env::var("PROVE_FIRST").ok().map(|v| v == "1"),
-        ..PlannerOptions::default()
-    };
+    // The protocol's options, as `cargo xtask robustness` plans with them;
+    // `ITERATIONS` and `PROVE_FIRST` change the cap and the proof's place.
+    let mut options = evaluate::protocol_options(&scene);
+    if let Ok(n) = std::env::var("ITERATIONS") {
+        options.rrt_iterations = Some(n.parse()?);
+    }
+    options.prove_before_fallback = std::env::var("PROVE_FIRST").ok().map(|v| v == "1");
     let limit = Duration::from_secs_f64(match std::env::var("TIME_LIMIT") {
         Ok(t) => t.parse()?,
         Err(_) => 2.0,

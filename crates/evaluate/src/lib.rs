@@ -64,7 +64,7 @@ pub use run::{
     Contender, Contenders, HierarchicalContender, PlannerContender, Record, TrialOutcome,
     rerun_trials, run_trials,
 };
-pub use trials::{Trial, TrialError, TrialProtocol};
+pub use trials::{Trial, TrialError, TrialProtocol, protocol_options};
 
 /// The OMPL benchmark-log writer, for the header type [`ompl_log::Experiment`].
 pub use ompl_log;

@@ -175,24 +175,11 @@ fn a_rerun_classifies_every_trial_once_and_proves_no_solved_one_infeasible() {
 /// protocol, some proven infeasible, most not.
 #[test]
 fn an_unsolved_trial_is_labelled_infeasible_exactly_when_the_proof_finds_one() {
-    use planner::{
-        HgppConfig, LmpConfig, PlanFailure, PlannerOptions, Problem, RrtConfig, Stop,
-        prove_infeasible,
-    };
+    use planner::{HgppConfig, PlanFailure, Problem, Stop, prove_infeasible};
     let s = scene("narrow-passage");
     let paper = evaluate::long_arms::protocol_planner(&s).unwrap();
     let protocol = TrialProtocol::new(&paper, 1);
-    let options = PlannerOptions {
-        policy: Some(Policy::AllClasses),
-        lmp: Some(LmpConfig::paper(
-            &s,
-            planner::DEFAULT_BASE_MUTATION,
-            planner::DEFAULT_DISTAL_MUTATION,
-            planner::MutationKind::default(),
-        )),
-        rrt_iterations: Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE),
-        ..PlannerOptions::default()
-    };
+    let options = evaluate::protocol_options(&s);
     let entry = planner::planner_entry("hgpp").unwrap();
     let hgpp = (entry.make)(paper.context(), s.robot(), &options);
     let tolerance = HgppConfig::for_robot(&s, s.robot())
