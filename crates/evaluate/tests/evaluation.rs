@@ -208,7 +208,8 @@ fn an_unsolved_trial_is_labelled_infeasible_exactly_when_the_proof_finds_one() {
                 assert!([64, 256].contains(grid), "trial {index}: grid {grid}");
                 let proof = prove(*grid).expect("labelled infeasible, so the proof exists");
                 assert_eq!(*components, proof.components, "trial {index}");
-                // A quick proof is one on the fine grid too.
+                // On these trials a quick proof is one on the fine grid too
+                // (their cells nest; see `QUICK_PROOF_GRID`).
                 assert!(prove(256).is_some(), "trial {index}");
                 quick += usize::from(*grid == 64);
                 proven += 1;

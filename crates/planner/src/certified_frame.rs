@@ -68,8 +68,11 @@ pub(crate) const PROOF_GRID: usize = 256;
 /// Cells per joint of the quick proof hgpp tries before its fallback: a
 /// sixteenth of the cells, about 0.2 ms, and 16 of the 23 proofs of
 /// narrow-passage's 1000 robustness trials (each then spares the
-/// fallback's 20 ms). A proof on this grid is one on [`PROOF_GRID`] too
-/// (its cells nest in these, and a cell excluded here is excluded there).
+/// fallback's 20 ms). Each proof is sound on its own grid. Its cells nest
+/// in [`PROOF_GRID`]'s, so a quick proof is nearly always one there too
+/// (the exclusion and the corner legs of the reach bounds are monotone
+/// under refinement, up to rounding; the straight leg's blocking margin is
+/// not quite); on the robustness trials checked it always was.
 pub(crate) const QUICK_PROOF_GRID: usize = 64;
 /// Iterations of the c-space search that bridges one motion in a repair.
 pub(crate) const REPAIR_ITERATIONS: usize = 150;

@@ -65,10 +65,11 @@ pub(crate) struct Settings {
     /// searches c-space between the two configurations.
     pub(crate) repair_depth: usize,
     /// Whether hgpp tries its proof of infeasibility before its fallback
-    /// instead of after it fails. A proof costs about 5 ms on a paper scene:
-    /// before, every fallback pays it (the robustness median on
-    /// narrow-passage went from 0.72 to 2.2 ms); after, only the failures
-    /// do. Worth it where failures dominate, as in an assembly search, whose
+    /// instead of after it fails (the quick proof on a coarse grid comes
+    /// first either way). A proof costs about 2 ms on a paper scene (5 ms
+    /// when this was measured): before, every fallback pays it (the
+    /// robustness median on narrow-passage went from 0.72 to 2.2 ms);
+    /// after, only the failures do. Worth it where failures dominate, as in an assembly search, whose
     /// failing queries cost a fallback's whole budget (off by default; a
     /// fallback bounded only by the deadline is always preceded by it).
     pub(crate) prove_before_fallback: bool,

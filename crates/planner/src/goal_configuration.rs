@@ -68,6 +68,9 @@ impl Engine<'_> {
         }
         chain.configurations.truncate(reached);
         chain.motions.truncate(reached - 1);
+        // The chain is a certified motion from the start to the goal point:
+        // no proof can exist, so none is tried.
+        let _ = s.proof.set(None);
         self.fallback_or_proof(s, &chain, 0)
     }
 }

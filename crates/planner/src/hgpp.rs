@@ -73,10 +73,11 @@ pub struct HgppConfig {
     /// searches c-space between the two configurations.
     pub repair_depth: usize,
     /// Whether hgpp tries its proof of infeasibility before its fallback
-    /// instead of after it fails. A proof costs about 5 ms on a paper scene:
-    /// before, every fallback pays it (the robustness median on
-    /// narrow-passage went from 0.72 to 2.2 ms); after, only the failures
-    /// do. Worth it where failures dominate, as in an assembly search, whose
+    /// instead of after it fails (the quick proof on a coarse grid comes
+    /// first either way). A proof costs about 2 ms on a paper scene (5 ms
+    /// when this was measured): before, every fallback pays it (the
+    /// robustness median on narrow-passage went from 0.72 to 2.2 ms);
+    /// after, only the failures do. Worth it where failures dominate, as in an assembly search, whose
     /// failing queries cost a fallback's whole budget (off by default).
     /// A fallback bounded only by the query's deadline (the default with a
     /// deadline, see [`RrtConfig::max_iterations`]) is always preceded by
@@ -444,6 +445,8 @@ impl Engine<'_> {
     /// The fallback, and the proof of infeasibility where it comes first:
     /// - asked to prove first ([`HgppConfig::prove_before_fallback`]): the
     ///   proof, then the fallback unless it proved the query infeasible;
+    /// - otherwise the quick proof first, on [`QUICK_PROOF_GRID`] (0.2 ms):
+    ///   a query it proves skips the fallback; then:
     /// - a search bounded only by the deadline (no iteration cap): a first
     ///   round of [`RrtConfig::ITERATIONS_WITHOUT_DEADLINE`] iterations
     ///   less the bridges' `spent`, then the proof, then the fallback again
@@ -453,7 +456,8 @@ impl Engine<'_> {
     ///   cost every fallback on the split paper scenes a proof: at 12
     ///   links, medians of 15 and 22 ms against rrt-connect's 2);
     /// - otherwise: the fallback within what the bridges left of the cap
-    ///   (the frame proves after it, when it fails).
+    ///   (the frame proves after it, when it fails, unless the fallback's
+    ///   trees ruled the proof out: `validity::proof_ruled_out`).
     ///
     /// `None` when it found no way, or the query was cancelled.
     pub(crate) fn fallback_or_proof(

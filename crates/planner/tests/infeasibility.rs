@@ -5,8 +5,8 @@
 
 use geometry::{Point, Polygon, Workspace, pt};
 use planner::{
-    CollisionChecker, CollisionOptions, DEFAULT_GRID, Query, Robot, Scene, certify_motion,
-    proof_ruled_out, prove_infeasible,
+    Cell, CollisionChecker, CollisionOptions, DEFAULT_GRID, Query, Robot, Scene, cell_map,
+    certify_motion, proof_ruled_out, prove_infeasible,
 };
 use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -190,9 +190,11 @@ fn the_trees_rule_the_proof_out_only_where_it_fails() {
             first_two(&left_walk)
         ));
     }
-    // Toward another configuration of the left side, reached by a walk of
-    // its own: the walks meet, and the proof fails.
-    let other = left_walk.last().unwrap().clone();
+    // From another configuration of the left side, ten cells away in both
+    // joints, by a walk of its own: the walks meet, and the proof fails.
+    let other = [std::f64::consts::PI - 0.25, 0.25, 0.3];
+    let checker = CollisionChecker::for_robot(&scene, &robot, CollisionOptions::default());
+    assert!(!checker.collides(&robot.joint_points(&other)));
     let other_walk = certified_walk(&scene, &robot, &other, 400, &mut rng);
     let along = Query {
         start: robot.end_effector(&left),
@@ -208,6 +210,27 @@ fn the_trees_rule_the_proof_out_only_where_it_fails() {
             prove_infeasible(&scene, &robot, &along, None, grid, 1e-6),
             None
         );
+    }
+    // The argument's premise, on the cell map itself: every configuration
+    // a walk reaches lies in an open cell, and one walk's cells are in one
+    // connected set.
+    let map = cell_map(&scene, &robot, &across, None, 256, 1e-6).unwrap();
+    let cell = |q: &[f64]| {
+        let index = |a: f64| {
+            let a = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU);
+            ((a / (std::f64::consts::TAU / 256.0)) as usize).min(255)
+        };
+        map.cells[index(q[0]) * 256 + index(q[1])]
+    };
+    for walk in [&left_walk, &right_walk] {
+        let sets: std::collections::BTreeSet<usize> = walk
+            .iter()
+            .map(|q| match cell(q) {
+                Cell::Open { component, .. } => component,
+                Cell::Excluded => panic!("a free configuration in an excluded cell: {q:?}"),
+            })
+            .collect();
+        assert_eq!(sets.len(), 1, "{sets:?}");
     }
     // Nothing found on a side rules nothing out.
     assert!(!proof_ruled_out(256, first_two(&[]), first_two(&left_walk)));

@@ -452,3 +452,66 @@ impl Decomposition {
         self.to_goal.within(self.p2(k), self.p2_radius, self.rest)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The angle at the centre of cell `i` of a `grid`-cell circle.
+    fn centre(grid: usize, i: usize) -> f64 {
+        -std::f64::consts::PI + (i as f64 + 0.5) * std::f64::consts::TAU / grid as f64
+    }
+
+    fn ruled_out(grid: usize, start: (usize, usize), goal: (usize, usize)) -> bool {
+        let at = |(i, j): (usize, usize)| (centre(grid, i), centre(grid, j));
+        proof_ruled_out(grid, [at(start)], [at(goal)])
+    }
+
+    /// Cells that are the same or touch (edge or corner, across ±π on
+    /// either joint) rule the proof out; cells two apart, or nothing on a
+    /// side, do not.
+    #[test]
+    fn only_cells_that_touch_rule_the_proof_out() {
+        let g = 64;
+        assert!(ruled_out(g, (10, 20), (10, 20)));
+        for (di, dj) in [(1, 0), (0, 1), (1, 1), (63, 1), (1, 63), (63, 63)] {
+            assert!(
+                ruled_out(g, (10, 20), ((10 + di) % g, (20 + dj) % g)),
+                "{di} {dj}"
+            );
+        }
+        // Across the seam at ±π, in θ1 and in θ2.
+        assert!(ruled_out(g, (0, 5), (63, 5)));
+        assert!(ruled_out(g, (5, 63), (6, 0)));
+        assert!(ruled_out(g, (0, 0), (63, 63)));
+        for (di, dj) in [(2, 0), (0, 2), (2, 2), (62, 0), (0, 62), (32, 32)] {
+            assert!(
+                !ruled_out(g, (10, 20), ((10 + di) % g, (20 + dj) % g)),
+                "{di} {dj}"
+            );
+        }
+        assert!(!proof_ruled_out(g, [], [(0.0, 0.0)]));
+        assert!(!proof_ruled_out(g, [(0.0, 0.0)], []));
+        // Angles beyond one turn are wrapped as the decomposition wraps them.
+        let t = centre(g, 7);
+        assert!(proof_ruled_out(
+            g,
+            [(t, t)],
+            [(t + std::f64::consts::TAU, t - 2.0 * std::f64::consts::TAU)]
+        ));
+    }
+
+    /// `cell_of` is the decomposition's indexing: θ1-major, each joint's
+    /// cell `floor((θ + π) / cell)` of [−π, π).
+    #[test]
+    fn cells_are_indexed_as_the_decomposition_lays_them_out() {
+        let g = 256;
+        for i in [0, 1, 100, 255] {
+            for j in [0, 7, 128, 255] {
+                assert_eq!(cell_of(g, centre(g, i), centre(g, j)), i * g + j);
+            }
+        }
+        assert_eq!(cell_of(g, -std::f64::consts::PI, 0.0) / g, 0);
+        assert_eq!(cell_of(g, std::f64::consts::PI - 1e-12, 0.0) / g, g - 1);
+    }
+}
