@@ -42,9 +42,9 @@ use std::ops::Range;
 use std::time::Duration;
 
 use planner::{
-    GppError, LmpConfig, MutationKind, Paper, PaperConfig, Plan, PlannerEntry, PlannerOptions,
-    PlanningContext, Point, Policy, Polygon, Problem, Query, QueryError, Robot, RobotError, Scene,
-    SceneError, Stop, Workspace,
+    GppError, Paper, PaperConfig, Plan, PlannerEntry, PlannerOptions, PlanningContext, Point,
+    Policy, Polygon, Problem, Query, QueryError, Robot, RobotError, Scene, SceneError, Stop,
+    Workspace,
 };
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
@@ -366,18 +366,7 @@ pub fn run_worlds(
 /// on `scene`, configured as `cargo xtask robustness` configures it by
 /// default (so the same seed draws the same trials).
 pub fn protocol_planner(scene: &Scene) -> Result<Paper, LongArmError> {
-    let lmp = LmpConfig::paper(
-        scene,
-        planner::DEFAULT_BASE_MUTATION,
-        planner::DEFAULT_DISTAL_MUTATION,
-        MutationKind::default(),
-    );
-    let options = PlannerOptions {
-        policy: Some(Policy::AllClasses),
-        lmp: Some(lmp),
-        class_attempts: Some(1),
-        ..PlannerOptions::default()
-    };
+    let options = PlannerOptions::paper_defaults(scene);
     let config =
         PaperConfig::for_robot(scene, scene.robot(), Policy::AllClasses).with_options(&options);
     let ctx = PlanningContext::new(scene.clone()).map_err(LongArmError::Planner)?;

@@ -7,15 +7,13 @@
 //! randomness from stream `i` of a ChaCha8 generator seeded with `s`, so a
 //! trial depends neither on which thread draws it nor on any other trial.
 
-use planner::{
-    LmpConfig, MutationKind, Paper, PlannerOptions, Point, Policy, Robot, RrtConfig, Scene,
-};
+use planner::{Paper, PlannerOptions, Point, Robot, RrtConfig, Scene};
 use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// The options `cargo xtask robustness` gives the certified planners on
-/// `scene` by default: every class, the paper's LMP, one attempt per class,
-/// and the c-space searches capped at
+/// `scene` by default: the command line's ([`PlannerOptions::paper_defaults`])
+/// with the c-space searches capped at
 /// [`RrtConfig::ITERATIONS_WITHOUT_DEADLINE`] (the cap they had before the
 /// planners became time-bounded by default, so the published figures stay
 /// comparable: without it, hgpp's and RRT-Connect's unsolved trials spend
@@ -23,16 +21,8 @@ use rand_chacha::ChaCha8Rng;
 /// of 33 s, and 1 to 3 more trials per planner and scene were solved).
 pub fn protocol_options(scene: &Scene) -> PlannerOptions {
     PlannerOptions {
-        policy: Some(Policy::AllClasses),
-        lmp: Some(LmpConfig::paper(
-            scene,
-            planner::DEFAULT_BASE_MUTATION,
-            planner::DEFAULT_DISTAL_MUTATION,
-            MutationKind::default(),
-        )),
-        class_attempts: Some(1),
         rrt_iterations: Some(RrtConfig::ITERATIONS_WITHOUT_DEADLINE),
-        ..PlannerOptions::default()
+        ..PlannerOptions::paper_defaults(scene)
     }
 }
 

@@ -89,6 +89,22 @@ pub struct PlannerOptions {
     pub goal_tolerance: Option<f64>,
 }
 
+impl PlannerOptions {
+    /// The options `hgpp plan` gives a planner on `scene` by default: every
+    /// class, the paper's LMP for the scene (its default mutation rates and
+    /// operator), one attempt per class, the rest the planner's own. The
+    /// same seed then gives the command line's plan (the Python package's
+    /// `plan`, the trial protocol and its reachability test use them).
+    pub fn paper_defaults(scene: &scene::Scene) -> Self {
+        PlannerOptions {
+            policy: Some(Policy::AllClasses),
+            lmp: Some(LmpConfig::default_for(scene)),
+            class_attempts: Some(1),
+            ..PlannerOptions::default()
+        }
+    }
+}
+
 /// A registered planner: its name, a line on what it is, its specs and how
 /// to make it for an arm on a context with options.
 #[derive(Clone, Copy, Debug)]

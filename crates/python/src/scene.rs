@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 use numpy::{PyArray1, PyArray2};
 use planner::scene::SceneData;
 use planner::{
-    CollisionChecker, CollisionOptions, LmpConfig, MutationKind, PlannerOptions, PlanningContext,
-    Point, Policy, Problem, Query, Robot, Stop,
+    CollisionChecker, CollisionOptions, PlannerOptions, PlanningContext, Point, Problem, Query,
+    Robot, Stop,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -88,17 +88,7 @@ fn free_rows(scene: &Scene, flat: &[f64], dof: usize) -> Vec<bool> {
 /// The planner's options as `hgpp plan` sets them by default, so that a
 /// plan here is the command line's plan (same seed, same result).
 fn command_line_options(scene: &planner::Scene) -> PlannerOptions {
-    PlannerOptions {
-        policy: Some(Policy::AllClasses),
-        lmp: Some(LmpConfig::paper(
-            scene,
-            planner::DEFAULT_BASE_MUTATION,
-            planner::DEFAULT_DISTAL_MUTATION,
-            MutationKind::default(),
-        )),
-        class_attempts: Some(1),
-        ..PlannerOptions::default()
-    }
+    PlannerOptions::paper_defaults(scene)
 }
 
 fn xy(p: Point) -> (f64, f64) {
