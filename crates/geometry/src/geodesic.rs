@@ -185,20 +185,15 @@ impl GeodesicField {
     /// `radius` deep, so every segment from the disk passes through its
     /// interior). Infinite if every leg is blocked.
     pub fn lower_bound(&self, p: Point, radius: f64) -> f64 {
-        let mut best = f64::INFINITY;
-        // A point of a segment from one disk to the other lies within the
-        // larger radius of the segment between the centres.
-        let direct = (self.target - p).norm() - radius - self.target_radius;
-        if direct < best && !self.blocked(p, self.target, radius.max(self.target_radius)) {
-            best = direct;
-        }
-        for (&c, &d) in self.corners.iter().zip(&self.distance) {
-            let via = (c - p).norm() - radius + d;
-            if via < best && !self.blocked(p, c, radius) {
-                best = via;
-            }
-        }
-        best
+        // A leg is tested for blocking only when it would lower the bound.
+        self.legs(p, radius)
+            .fold(f64::INFINITY, |best, (via, to, margin)| {
+                if via < best && !self.blocked(p, to, margin) {
+                    via
+                } else {
+                    best
+                }
+            })
     }
 
     /// Whether [`lower_bound`](Self::lower_bound)`(p, radius)` is at most
@@ -206,18 +201,31 @@ impl GeodesicField {
     /// tested for blocking, and the first free one answers (the cell-map
     /// proof asks this of every cell, and most legs are too long).
     pub fn within(&self, p: Point, radius: f64, limit: f64) -> bool {
-        if limit == f64::INFINITY {
-            // The bound is at most infinite, even with every leg blocked.
-            return true;
-        }
-        let direct = (self.target - p).norm() - radius - self.target_radius;
-        if direct <= limit && !self.blocked(p, self.target, radius.max(self.target_radius)) {
-            return true;
-        }
-        self.corners
-            .iter()
-            .zip(&self.distance)
-            .any(|(&c, &d)| (c - p).norm() - radius + d <= limit && !self.blocked(p, c, radius))
+        // The bound is at most infinite, even with every leg blocked.
+        limit == f64::INFINITY
+            || self
+                .legs(p, radius)
+                .any(|(via, to, margin)| via <= limit && !self.blocked(p, to, margin))
+    }
+
+    /// The legs of the bound from the disk of `radius` round `p`: each
+    /// one's length less the radii plus the rest of the way, its far end,
+    /// and the margin at which an obstacle blocks it. The straight leg to
+    /// the target first (a point of a segment from one disk to the other
+    /// lies within the larger radius of the segment between the centres),
+    /// then the legs to each corner.
+    fn legs(&self, p: Point, radius: f64) -> impl Iterator<Item = (f64, Point, f64)> + '_ {
+        let direct = (
+            (self.target - p).norm() - radius - self.target_radius,
+            self.target,
+            radius.max(self.target_radius),
+        );
+        std::iter::once(direct).chain(
+            self.corners
+                .iter()
+                .zip(&self.distance)
+                .map(move |(&c, &d)| ((c - p).norm() - radius + d, c, radius)),
+        )
     }
 }
 

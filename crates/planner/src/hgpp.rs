@@ -532,7 +532,12 @@ impl Engine<'_> {
         // A failed search whose trees meet in the first two joints' cells
         // settles the proof: it would fail (`validity::proof_ruled_out`),
         // and need not cost its milliseconds. The failure is the same.
-        if let Some(trees) = &out.failed_trees {
+        // (Not asked where the proof is settled already.)
+        if let Some(trees) = out
+            .failed_trees
+            .as_ref()
+            .filter(|_| s.proof.get().is_none())
+        {
             let (start_side, goal_side) = trees.first_two_joints();
             if validity::proof_ruled_out(PROOF_GRID, start_side, goal_side) {
                 let _ = s.proof.set(None);

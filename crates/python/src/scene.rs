@@ -85,12 +85,6 @@ fn free_rows(scene: &Scene, flat: &[f64], dof: usize) -> Vec<bool> {
     free
 }
 
-/// The planner's options as `hgpp plan` sets them by default, so that a
-/// plan here is the command line's plan (same seed, same result).
-fn command_line_options(scene: &planner::Scene) -> PlannerOptions {
-    PlannerOptions::paper_defaults(scene)
-}
-
 fn xy(p: Point) -> (f64, f64) {
     (p.x, p.y)
 }
@@ -405,7 +399,9 @@ impl Scene {
                 ));
             }
         };
-        let options = command_line_options(&self.scene);
+        // The command line's options: a plan here is `hgpp plan`'s plan
+        // (same seed, same result).
+        let options = PlannerOptions::paper_defaults(&self.scene);
         let outcome = py.detach(|| {
             let deadline = limit.map(|l| t0 + l);
             match self.context(deadline) {
