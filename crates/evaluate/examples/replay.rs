@@ -105,19 +105,29 @@ fn main() -> anyhow::Result<()> {
             continue;
         }
         let problem = Problem::from_query(trial.robot(arm), trial.query());
-        let mut total = Duration::ZERO;
+        // Wall time with the plan's sampled re-check (a report's figure),
+        // and the planner's own time without it (what the records hold).
+        // (And the least of the planner's own times over the repeats, the
+        // figure least disturbed by other work on the machine.)
+        let (mut total, mut own, mut best) = (Duration::ZERO, Duration::ZERO, Duration::MAX);
         let mut last = None;
         for _ in 0..repeat {
             let t0 = Instant::now();
             let plan = planner.plan(&problem, &Stop::after(limit), trial.plan_seed);
             total += t0.elapsed();
+            if let Ok(plan) = &plan {
+                own += plan.time;
+                best = best.min(plan.time);
+            }
             last = Some(plan);
         }
         let plan = last.expect("repeat ≥ 1")?;
         println!(
-            "trial {index}: {:.2} ms, {:?}",
+            "trial {index}: {:.2} ms, {:?}, planner's own time {:.3} ms (least {:.3} ms)",
             total.as_secs_f64() * 1e3 / repeat as f64,
-            plan.outcome
+            plan.outcome,
+            own.as_secs_f64() * 1e3 / repeat as f64,
+            best.as_secs_f64() * 1e3,
         );
         for a in &plan.attempts {
             println!(

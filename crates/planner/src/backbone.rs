@@ -445,17 +445,21 @@ fn zigzag_advance(robot: &Robot, string: &[Point], carrier: &[Point], sigma: f64
 }
 
 /// The taper of a zigzag along one carrier: see [`zigzag_along`].
-struct ZigzagShape<'r> {
-    links: &'r [f64],
-    taper: Vec<f64>,
+struct ZigzagShape {
+    /// Joint k's offset from the carrier at depth 1, `½ min(l_(k−1), l_k) f_k`
+    /// (0 at the base and the end effector): the bisection asks for the
+    /// advance some forty times a layout, so the offsets are found once.
+    offset: Vec<f64>,
+    /// Each link's length squared.
+    squares: Vec<f64>,
 }
 
-impl<'r> ZigzagShape<'r> {
+impl ZigzagShape {
     /// The zigzag's taper along a carrier of length `total` laid over
     /// `string` (the taut string itself, or a meander of it: its corners,
     /// not the meander's waves, flatten the zigzag, at their arc length
     /// scaled to the carrier's).
-    fn new(robot: &'r Robot, string: &[Point], total: f64) -> Option<Self> {
+    fn new(robot: &Robot, string: &[Point], total: f64) -> Option<Self> {
         let n = robot.dof();
         let cum = cumulative_lengths(string);
         let length = *cum.last()?;
@@ -479,7 +483,7 @@ impl<'r> ZigzagShape<'r> {
         // (The bends are in order along the string: each station looks at
         // those within reach only.)
         let reach = corner_links * mean;
-        let taper = (0..=n)
+        let taper: Vec<f64> = (0..=n)
             .map(|k| {
                 let ends = (k.min(n - k) as f64 / end_links).min(1.0);
                 let s = station(k);
@@ -493,34 +497,42 @@ impl<'r> ZigzagShape<'r> {
                     })
             })
             .collect();
+        let links = robot.links();
+        let offset = taper
+            .iter()
+            .enumerate()
+            .map(|(k, f)| {
+                if k == 0 || k == n {
+                    0.0
+                } else {
+                    0.5 * links[k - 1].min(links[k]) * f
+                }
+            })
+            .collect();
         Some(ZigzagShape {
-            links: robot.links(),
-            taper,
+            offset,
+            squares: links.iter().map(|l| l * l).collect(),
         })
     }
 
     /// Joint k's offset from the carrier at depth `sigma`.
     fn half(&self, k: usize, sigma: f64) -> f64 {
-        let n = self.links.len();
-        if k == 0 || k == n {
-            0.0
-        } else {
-            0.5 * self.links[k - 1].min(self.links[k]) * self.taper[k] * sigma
-        }
+        self.offset[k] * sigma
     }
 
-    /// Link k's advance along the carrier at depth `sigma`.
-    fn link_advance(&self, k: usize, sigma: f64) -> f64 {
-        let lateral = self.half(k, sigma) + self.half(k + 1, sigma);
-        (self.links[k] * self.links[k] - lateral * lateral)
-            .max(0.0)
-            .sqrt()
+    /// The links' advances along the carrier at depth `sigma`.
+    fn link_advances(&self, sigma: f64) -> impl Iterator<Item = f64> + '_ {
+        self.squares
+            .iter()
+            .zip(self.offset.windows(2))
+            .map(move |(square, w)| {
+                let lateral = w[0] * sigma + w[1] * sigma;
+                (square - lateral * lateral).max(0.0).sqrt()
+            })
     }
 
     fn advance(&self, sigma: f64) -> f64 {
-        (0..self.links.len())
-            .map(|k| self.link_advance(k, sigma))
-            .sum()
+        self.link_advances(sigma).sum()
     }
 }
 

@@ -113,8 +113,8 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 100, ..ProptestConfig::default() })]
 
-    /// Long folded chains (where the certificate's shape bounds are much
-    /// tighter than the straight arm's): the same oracle.
+    /// Long folded chains (where the certificate's heading and velocity
+    /// bounds are much tighter than the straight arm's): the same oracle.
     #[test]
     fn a_certified_motion_of_a_long_folded_arm_is_free_under_a_fine_sampled_check(
         seed in any::<u64>(),

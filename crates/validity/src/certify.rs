@@ -5,19 +5,19 @@
 //! The proof is conservative advancement. At the current t it takes, for
 //! every link k, a lower bound `c_k` on its clearance (to the walls, to the
 //! obstacles, and with self-collision on to every non-adjacent link), and an
-//! upper bound on how fast any point of link k can move with t:
-//! `M_k = Σ_{i ≤ k} |Δθ_i| · R_ik`, where `R_ik = l_i + … + l_k` bounds the
-//! distance from joint i to any point of link k in every configuration. No
-//! point of link k can then travel `c_k` before `t + c_k / M_k`, so the
-//! motion is free up to `t + min_k c_k / M_k` (for a pair of links j < k,
-//! the speed of link k relative to link j, which only the joints between
-//! them cause, against their distance). A folded chain's points are much
-//! nearer its joints than `R_ik`: a second bound takes the distances at t
-//! and how fast they can grow over the step (see `SpeedBounds`), and the
-//! step is the longer of the two. It advances by that step until it
-//! passes t = 1; if the step falls below [`MIN_STEP`] (the motion grazes an
-//! obstacle) or more than [`MAX_STEPS`] are needed, the motion is not
-//! certified.
+//! upper bound on how fast any point of link k can move with t. The
+//! straight interpolation turns every link's absolute heading at a constant
+//! rate, so a point of link k moves no faster than the links' lengths times
+//! their heading rates, summed up to k, for the whole motion (the heading
+//! bound); and from the current t no faster than its exact velocity there
+//! plus what its acceleration, which the same rates bound, adds over the
+//! step (the velocity bound; see `SpeedBounds`). No point of link k can
+//! then travel `c_k` within the longer of the two steps, so the motion is
+//! free up to the earliest such step (for a pair of links j < k, the speed
+//! of link k in link j's frame against their distance). It advances by
+//! that step until it passes t = 1; if the step falls below [`MIN_STEP`]
+//! (the motion grazes an obstacle) or more than [`MAX_STEPS`] are needed,
+//! the motion is not certified.
 //!
 //! Clearances are taken in the collision checker's own terms: a joint within
 //! `r + EPS` of a wall collides, a link within `r + EPS` of an obstacle
@@ -26,7 +26,7 @@
 //! the start is wrapped into one turn first.
 
 use geometry::tolerance::EPS;
-use geometry::{Point, Segment};
+use geometry::{Point, Segment, Vector2};
 
 use crate::chain_tree::ChainTree;
 use crate::collision::{CollisionChecker, PAIRWISE_LINKS};
@@ -206,14 +206,13 @@ fn advance(motion: &mut Interpolation<'_>, checker: &CollisionChecker<'_>) -> Mo
         if let Some(tree) = &mut tree {
             tree.build(&motion.points, links);
         }
-        bounds.moved();
+        bounds.moved(&motion.points);
         let remaining = 1.0 - t;
         for (b, (end, half)) in until.iter_mut().zip(&mut halfway).enumerate() {
             if *half > t {
                 continue;
             }
-            let (c, step) =
-                clearances.bound(b, &motion.points, &mut bounds, remaining, tree.as_ref());
+            let (c, step) = clearances.bound(b, &motion.points, &bounds, remaining, tree.as_ref());
             min_clearance = min_clearance.min(c);
             if step.is_nan() || step < MIN_STEP || c <= 0.0 {
                 // The motion grazes an obstacle here (or the bound is lost).
@@ -224,7 +223,13 @@ fn advance(motion: &mut Interpolation<'_>, checker: &CollisionChecker<'_>) -> Mo
                 };
             }
             *end = t + step;
-            *half = t + renewal * step;
+            // A bound that holds past the end is never renewed: renewing
+            // it would prove nothing the motion needs.
+            *half = if step > remaining {
+                f64::INFINITY
+            } else {
+                t + renewal * step
+            };
         }
         let next = until.iter().fold(f64::INFINITY, |m, &u| m.min(u));
         if next > 1.0 {
@@ -304,7 +309,7 @@ impl<'c, 'o> Clearances<'c, 'o> {
         &self,
         b: usize,
         points: &[Point],
-        bounds: &mut SpeedBounds,
+        bounds: &SpeedBounds,
         remaining: f64,
         tree: Option<&ChainTree>,
     ) -> (f64, f64) {
@@ -313,8 +318,8 @@ impl<'c, 'o> Clearances<'c, 'o> {
             self.link(b, points, bounds, remaining, tree)
         } else {
             let (j, k) = self.pairs[b - n];
-            let (c, speed) = self.pair(j, k, points, bounds);
-            (c, speed.step(c))
+            let c = self.pair_distance(j, k, points);
+            (c, bounds.pair_step(j, k, points, c, remaining))
         }
     }
 
@@ -324,7 +329,7 @@ impl<'c, 'o> Clearances<'c, 'o> {
         &self,
         k: usize,
         points: &[Point],
-        bounds: &mut SpeedBounds,
+        bounds: &SpeedBounds,
         remaining: f64,
         tree: Option<&ChainTree>,
     ) -> (f64, f64) {
@@ -345,271 +350,247 @@ impl<'c, 'o> Clearances<'c, 'o> {
         };
         // Obstacles farther than this link can travel in the rest of the
         // motion need no exact distance.
-        let speed = bounds.link(k, points);
-        let reach = speed.straight.min(speed.heading) * remaining + margin;
+        let reach = bounds.link_heading(k) * remaining + margin;
         let obstacle = self
             .checker
             .obstacles()
             .segment_clearance(&link, reach + 1.0);
         let clearance = wall.min(obstacle) - margin;
-        let step = speed.step(clearance);
+        let step = bounds.link_step(k, points, clearance, remaining);
         let Some(tree) = tree else {
             return (clearance, step);
         };
         // Links j ≤ k − 2 against link k, each pair by its own relative
-        // speed (`SpeedBounds::pair`), the nearest in time found through
-        // the tree: a node of links from `lo` on is no sooner than its box
-        // distance at the fastest of its pairs, the pair (lo, k) (the
-        // speeds sum over the joints between the two links).
+        // speed (`SpeedBounds::pair_step`), the nearest in time found
+        // through the tree: a node of links from `lo` on is no sooner than
+        // its box distance at the fastest heading bound of its pairs, the
+        // pair (lo, k)'s (it sums over the links between the two).
         let r_k = self.checker.link_radius(k);
         let slack = r_k + self.widest + EPS;
         let mut nearest = f64::INFINITY;
         let query = tree.link_box(k);
-        let bounds = std::cell::RefCell::new(bounds);
+        // Pair steps beyond the rest of the motion change nothing, so the
+        // search is capped just past it (a step of at least `remaining`
+        // carries t past 1): nodes no sooner than that are not opened.
+        // Every value below is a proven step and every floor at most the
+        // values of its node, so the minimum stays a proven step.
+        let cap = step.min(remaining * (1.0 + 1e-6));
         let pair_step = tree.min_below(
             k,
             &query,
-            step,
-            &mut |lo, d| bounds.borrow_mut().pair(lo, k, points).step(d - slack),
+            cap,
+            &mut |lo, d| bounds.pair_floor(lo, k, d - slack),
             &mut |j| {
-                let (c, speed) = self.pair(j, k, points, &mut bounds.borrow_mut());
+                let c = self.pair_distance(j, k, points);
                 nearest = nearest.min(c);
-                speed.step(c)
+                bounds.pair_step(j, k, points, c, remaining)
             },
         );
         (clearance.min(nearest), step.min(pair_step))
     }
 
-    /// Links j < k against each other.
-    fn pair(&self, j: usize, k: usize, points: &[Point], bounds: &mut SpeedBounds) -> (f64, Speed) {
-        let d = geometry::segment_distance(
+    /// The clearance between links j < k.
+    fn pair_distance(&self, j: usize, k: usize, points: &[Point]) -> f64 {
+        geometry::segment_distance(
             &Segment::new(points[j], points[j + 1]),
             &Segment::new(points[k], points[k + 1]),
         ) - self.checker.link_radius(j)
             - self.checker.link_radius(k)
-            - EPS;
-        (d, bounds.pair(j, k, points))
+            - EPS
     }
 }
 
-/// A bound on how fast the points of a link (or of one link relative to
-/// another) move with t, over a step of t from the current configuration.
-#[derive(Clone, Copy, Debug)]
-struct Speed {
-    /// Valid over the whole motion: the heading bound (of the distance to
-    /// the world, or between two links).
-    heading: f64,
-    /// Valid over the whole motion: the lever-arm bound of the straight arm
-    /// (of the motion in the other link's frame), or the heading bound.
-    straight: f64,
-    /// Valid at the current t, from the arm's shape there.
-    now: f64,
-    /// How fast `now` can grow with t.
-    growth: f64,
-}
-
-impl Speed {
-    /// The longest step of t over which points no faster than this travel
-    /// at most `c`: `c / straight`, or the root h of
-    /// `now · h + growth · h² / 2 = c` (the distance the linearly growing
-    /// bound allows), whichever is longer (both are bounds).
-    fn step(self, c: f64) -> f64 {
-        let whole = self.straight.min(self.heading);
-        let straight = if whole > 0.0 {
-            c / whole
-        } else {
-            f64::INFINITY
-        };
-        let shaped = if self.growth > 0.0 {
-            2.0 * c / (self.now + (self.now * self.now + 2.0 * self.growth * c).sqrt())
-        } else if self.now > 0.0 {
-            c / self.now
-        } else {
-            f64::INFINITY
-        };
-        straight.max(shaped)
+/// The root h of `now · h + growth · h² / 2 = c`: the longest step over
+/// which a point whose speed is `now`, and grows at most at `growth`,
+/// travels at most `c`.
+fn growing_step(now: f64, growth: f64, c: f64) -> f64 {
+    if growth > 0.0 {
+        2.0 * c / (now + (now * now + 2.0 * growth * c).sqrt())
+    } else if now > 0.0 {
+        c / now
+    } else {
+        f64::INFINITY
     }
 }
 
-/// Arms of at most this many links also get the shape bounds of
-/// [`SpeedBounds`] (O(n²)); longer ones the heading bound alone.
-const SHAPE_LINKS: usize = 64;
-
-/// Rounding allowance of the heading bounds' sums (relative).
+/// Rounding allowance of the bounds' sums (relative).
 const SUM_SLACK: f64 = 1e-9;
 
 /// The speed bounds of one motion, whose joints turn at the constant rates
 /// `Δθ_i` (relative angles, so turning joint i turns everything beyond it
 /// about joint point p_i).
 ///
-/// **Heading bound** (every arm, O(n)): link j points along the absolute
-/// heading `φ_j = θ_1 + … + θ_j`, which the straight joint-space motion
-/// turns at the constant rate `Φ_j = Δθ_1 + … + Δθ_j`, signs included.
-/// Joint point `p_k = base + Σ_{j<k} l_j (cos φ_j, sin φ_j)` therefore moves
-/// at most at `V_k = Σ_{j<k} l_j |Φ_j|`, and every point of link k at most
-/// at `V_(k+1)`, for the whole motion. Where the joints turn against each
-/// other (a chain sliding along itself, a zigzag opening) the headings
-/// barely turn, and this is far below the lever-arm bounds below, which
-/// add every joint's turn. Two links j < k move relative to each other at
-/// most at `Σ_{j ≤ m ≤ k} l_m |Φ_m|` (the difference of their points is a
-/// sum of those links' vectors), `V_(k+1) − V_j`.
+/// **Heading bound** (for the whole motion): link j points along the
+/// absolute heading `φ_j = θ_1 + … + θ_j`, which the straight joint-space
+/// motion turns at the constant rate `Φ_j = Δθ_1 + … + Δθ_j`, signs
+/// included. Joint point `p_k = base + Σ_{j<k} l_j (cos φ_j, sin φ_j)`
+/// therefore moves at most at `V_k = Σ_{j<k} l_j |Φ_j|`, and every point of
+/// link k at most at `V_(k+1)`, for the whole motion. It is never above the
+/// lever-arm bound `Σ_{i ≤ k} |Δθ_i| R_ik` (`|Φ_j| ≤ Σ_{i ≤ j} |Δθ_i|`), and
+/// where the joints turn against each other (a chain sliding along
+/// itself, a zigzag opening) the headings barely turn and it is far below.
+/// Two links j < k move relative to each other at most at
+/// `Σ_{j ≤ m ≤ k} l_m |Φ_m|` (the difference of their points is a sum of
+/// those links' vectors), `V_(k+1) − V_j`, which grows as j falls.
 ///
-/// **Shape bounds** (arms of at most [`SHAPE_LINKS`] links: they take
-/// O(n²) memory and time): a point P of link k moves at
-/// `|dP/dt| ≤ Σ_{i ≤ k} |Δθ_i| · |P − p_i|`, and
-/// `|P − p_i| ≤ D_ik = max(|p_k − p_i|, |p_{k+1} − p_i|)` (distance to a
-/// point is convex along the link). At the current configuration `D_ik` is
-/// much smaller than `L_ik = l_i + … + l_k` for a folded chain. It can
-/// grow only as the joints between i and k turn: `|p_j − p_i|` changes at
-/// most at `Σ_{i < m < j} |Δθ_m| · |p_j − p_m|` (joint i and those before it
-/// turn p_j about p_i or turn both rigidly), so `D_ik` grows at most at
-/// `S_ik = Σ_{i < m ≤ k} |Δθ_m| · L_mk`, and over a step h from t the speed
-/// of link k is at most `Σ_i |Δθ_i| (D_ik(t) + h S_ik)`. Relative to link
-/// j < k, only the joints between them count: `Σ_{j < i ≤ k}`.
+/// **Velocity bound** (from the current t, O(1) a bound after O(n) a
+/// placement): the joint points' velocities there are exact,
+/// `v_0 = 0`, `v_(m+1) = v_m + Φ_m · J(p_(m+1) − p_m)` (J the quarter turn),
+/// and a point of a link moves affinely in the link's parameter, so the
+/// fastest point of link k is one of its ends: `max(|v_k|, |v_(k+1)|)`. Its
+/// acceleration is `−Σ l_m Φ_m² u(φ_m)`, at most `A_k = Σ_{m ≤ k} l_m Φ_m²`,
+/// so over a step h its speed is at most `max(|v_k|, |v_(k+1)|) + h A_k`.
+/// Relative to link j < k, in link j's frame (where link j stands still
+/// and distances are the world's), a point P of link k moves at
+/// `|v_P − v_(j+1) − Φ_j · J(P − p_(j+1))|`, again largest at an end of
+/// link k, and accelerates at most at `Σ_{j < m ≤ k} l_m (Φ_m − Φ_j)²`.
+/// Where the chain's shape changes little (sliding along itself, turning
+/// rigidly about a joint) the exact velocities are far below every sum
+/// of absolute rates. (It replaced a lever-arm bound over the distances
+/// from every joint to every link, O(n²) a placement, which certified the
+/// same 8,000 robustness plans with no step it made longer:
+/// docs/performance.md.)
 struct SpeedBounds {
     /// `heading[k] = V_(k+1) = Σ_{j ≤ k} l_j |Φ_j|` (with its rounding
     /// allowance): link k's speed for the whole motion.
     heading: Vec<f64>,
-    shape: Option<ShapeBounds>,
-}
-
-/// The O(n²) shape bounds of a short arm (see [`SpeedBounds`]).
-struct ShapeBounds {
-    n: usize,
-    /// |Δθ_i|.
-    rate: Vec<f64>,
-    /// `[k * n + i]`: `Σ_{i ≤ m ≤ k} |Δθ_m| L_mk`, the straight-arm bound of
-    /// link k's speed from joints i to k.
-    straight_from: Vec<f64>,
-    /// `[k * n + i]`: `Σ_{i ≤ m ≤ k} |Δθ_m| S_mk`.
-    growth_from: Vec<f64>,
-    /// `[k * n + i]`: `Σ_{i ≤ m ≤ k} |Δθ_m| min(D_mk + EPS, L_mk)` at the
-    /// current t, for the links whose `fresh[k]` is set.
-    now_from: Vec<f64>,
-    fresh: Vec<bool>,
-    lengths: Vec<f64>,
+    /// `Φ_k`, signed.
+    turn: Vec<f64>,
+    /// `[k]`: `(Σ_{m < k} l_m Φ_m², Σ_{m < k} l_m Φ_m, Σ_{m < k} l_m)`, the
+    /// prefix sums of the velocity bound's accelerations.
+    sums: Vec<[f64; 3]>,
+    /// The joint points' velocities at the current configuration (as many
+    /// as it has points).
+    velocity: Vec<Vector2<f64>>,
 }
 
 impl SpeedBounds {
     fn new(robot: &Robot, deltas: &[f64]) -> Self {
         let n = robot.dof();
         let mut heading = Vec::with_capacity(n);
+        let mut turns = Vec::with_capacity(n);
+        let mut sums = Vec::with_capacity(n + 1);
         let (mut turn, mut speed) = (0.0_f64, 0.0_f64);
+        let mut sum = [0.0_f64; 3];
+        sums.push(sum);
         for (&l, &d) in robot.links().iter().zip(deltas) {
             turn += d;
             speed += l * turn.abs();
             heading.push(speed * (1.0 + SUM_SLACK));
+            turns.push(turn);
+            sum = [sum[0] + l * turn * turn, sum[1] + l * turn, sum[2] + l];
+            sums.push(sum);
         }
         SpeedBounds {
             heading,
-            shape: (n <= SHAPE_LINKS).then(|| ShapeBounds::new(robot, deltas)),
+            turn: turns,
+            sums,
+            velocity: Vec::with_capacity(n + 1),
         }
     }
 
-    /// The arm moved: the shape bounds must be taken again.
-    fn moved(&mut self) {
-        if let Some(shape) = &mut self.shape {
-            shape.fresh.fill(false);
+    /// The arm moved to `points` (base first, as many links as were
+    /// placed): the velocities are taken again.
+    fn moved(&mut self, points: &[Point]) {
+        self.velocity.clear();
+        let mut v = Vector2::zeros();
+        self.velocity.push(v);
+        for (m, w) in points.windows(2).enumerate() {
+            let r = w[1] - w[0];
+            v += self.turn[m] * Vector2::new(-r.y, r.x);
+            self.velocity.push(v);
         }
     }
 
-    /// Link k's speed against the fixed walls and obstacles.
-    fn link(&mut self, k: usize, points: &[Point]) -> Speed {
-        let heading = self.heading[k];
-        match &mut self.shape {
-            Some(shape) => shape.from(0, k, points, heading),
-            None => Speed {
-                heading,
-                straight: heading,
-                now: heading,
-                growth: 0.0,
-            },
-        }
+    /// Link k's speed against the world over the whole motion.
+    fn link_heading(&self, k: usize) -> f64 {
+        self.heading[k]
     }
 
-    /// How fast links j < k can approach each other.
-    fn pair(&mut self, j: usize, k: usize, points: &[Point]) -> Speed {
+    /// The heading bound of links j < k relative to each other.
+    fn pair_heading(&self, j: usize, k: usize) -> f64 {
         let below = if j == 0 { 0.0 } else { self.heading[j - 1] };
-        let heading = (self.heading[k] - below) * (1.0 + SUM_SLACK);
-        match &mut self.shape {
-            Some(shape) => shape.from(j + 1, k, points, heading),
-            None => Speed {
-                heading,
-                straight: heading,
-                now: heading,
-                growth: 0.0,
-            },
+        (self.heading[k] - below) * (1.0 + SUM_SLACK)
+    }
+
+    /// The velocity bound of link k's points from joints i to k (see the
+    /// type's notes): against the world (i = 0) or in the frame of link
+    /// i − 1; their speed now and how fast it can grow, each with its
+    /// rounding allowance.
+    fn velocity_bound(&self, i: usize, k: usize, points: &[Point]) -> (f64, f64) {
+        let v = &self.velocity;
+        // The velocities are sums of up to k + 1 terms, each at most
+        // l_m |Φ_m|: their rounding is far below this share of V_(k+1).
+        let slack = SUM_SLACK * self.heading[k];
+        let (a, b) = (self.sums[i], self.sums[k + 1]);
+        if i == 0 {
+            let now = v[k].norm().max(v[k + 1].norm());
+            return (now + slack, b[0] * (1.0 + SUM_SLACK));
         }
+        let j = i - 1;
+        let phi = self.turn[j];
+        let (o, vo) = (points[j + 1], v[j + 1]);
+        let relative = |p: usize| {
+            let r = points[p] - o;
+            ((v[p] - vo) - phi * Vector2::new(-r.y, r.x)).norm() + SUM_SLACK * phi.abs() * r.norm()
+        };
+        let now = relative(k).max(relative(k + 1));
+        // Σ_{j < m ≤ k} l_m (Φ_m − Φ_j)², expanded over the prefix sums;
+        // the expansion cancels where the headings turn together, so its
+        // allowance is a share of the terms' magnitudes.
+        let (s2, s1, s0) = (b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+        let growth = s2 - 2.0 * phi * s1 + phi * phi * s0;
+        let magnitude = s2.abs() + 2.0 * (phi * s1).abs() + phi * phi * s0.abs();
+        (now + slack, growth.max(0.0) + SUM_SLACK * magnitude)
+    }
+
+    /// A step over which link k, against the world, travels less than `c`,
+    /// `remaining` of the motion left.
+    fn link_step(&self, k: usize, points: &[Point], c: f64, remaining: f64) -> f64 {
+        self.step(0, k, self.link_heading(k), points, c, remaining)
+    }
+
+    /// A step over which links j < k approach each other by less than `c`.
+    fn pair_step(&self, j: usize, k: usize, points: &[Point], c: f64, remaining: f64) -> f64 {
+        self.step(j + 1, k, self.pair_heading(j, k), points, c, remaining)
+    }
+
+    /// A step no longer than that of any pair (j, k) with j ≥ `lo` whose
+    /// clearance is at least `c` (`ChainTree::min_below`'s floor): the
+    /// heading bound alone, which falls as j grows (the velocity bound
+    /// need not).
+    fn pair_floor(&self, lo: usize, k: usize, c: f64) -> f64 {
+        heading_step(self.pair_heading(lo, k), c)
+    }
+
+    /// The longer of the steps that the heading and the velocity bounds of
+    /// link k's points from joints i to k give for the clearance `c`: both
+    /// are proven steps. The velocity bound is skipped where the heading
+    /// bound carries past the rest of the motion (`remaining`).
+    fn step(
+        &self,
+        i: usize,
+        k: usize,
+        heading: f64,
+        points: &[Point],
+        c: f64,
+        remaining: f64,
+    ) -> f64 {
+        let step = heading_step(heading, c);
+        if step > remaining {
+            return step;
+        }
+        let (now, growth) = self.velocity_bound(i, k, points);
+        step.max(growing_step(now, growth, c))
     }
 }
 
-impl ShapeBounds {
-    fn new(robot: &Robot, deltas: &[f64]) -> Self {
-        let n = robot.dof();
-        let rate: Vec<f64> = deltas.iter().map(|d| d.abs()).collect();
-        let mut straight_from = vec![0.0; n * n];
-        let mut growth_from = vec![0.0; n * n];
-        for k in 0..n {
-            // Down from joint k: L_mk, S_mk and the sums from m to k.
-            let (mut length, mut s, mut straight, mut growth) = (0.0, 0.0, 0.0, 0.0);
-            for m in (0..=k).rev() {
-                if m < k {
-                    // S_mk = S_(m+1)k + |Δθ_(m+1)| L_(m+1)k.
-                    s += rate[m + 1] * length;
-                }
-                length += robot.links()[m];
-                straight += rate[m] * length;
-                growth += rate[m] * s;
-                straight_from[k * n + m] = straight;
-                growth_from[k * n + m] = growth;
-            }
-        }
-        ShapeBounds {
-            n,
-            rate,
-            straight_from,
-            growth_from,
-            now_from: vec![0.0; n * n],
-            fresh: vec![false; n],
-            lengths: robot.links().to_vec(),
-        }
-    }
-
-    /// The sums of `now_from` for link k at the configuration `points`.
-    fn refresh(&mut self, k: usize, points: &[Point]) {
-        if self.fresh[k] {
-            return;
-        }
-        let n = self.n;
-        let (near, far) = (points[k], points[k + 1]);
-        let (mut length, mut now) = (0.0, 0.0);
-        for m in (0..=k).rev() {
-            length += self.lengths[m];
-            let p = points[m];
-            // One root of the larger square: the same as the larger root
-            // (a correctly rounded root is monotone), at half the roots.
-            let d = (near - p)
-                .norm_squared()
-                .max((far - p).norm_squared())
-                .sqrt()
-                + EPS;
-            now += self.rate[m] * d.min(length);
-            self.now_from[k * n + m] = now;
-        }
-        self.fresh[k] = true;
-    }
-
-    /// The speed of link k's points from joints i to k, with `heading`,
-    /// the heading bound of the same distance.
-    fn from(&mut self, i: usize, k: usize, points: &[Point], heading: f64) -> Speed {
-        self.refresh(k, points);
-        let at = k * self.n + i;
-        Speed {
-            heading,
-            straight: self.straight_from[at],
-            now: self.now_from[at],
-            growth: self.growth_from[at],
-        }
+/// The step over which points no faster than `heading` travel at most `c`.
+fn heading_step(heading: f64, c: f64) -> f64 {
+    if heading > 0.0 {
+        c / heading
+    } else {
+        f64::INFINITY
     }
 }
 
@@ -641,37 +622,46 @@ mod tests {
         assert!(cert.min_clearance > 1.0, "{cert:?}");
     }
 
-    /// The shape bounds against the motion itself: over random steps from
-    /// random folded configurations of a 30-link chain, no point of a link
-    /// moves farther than its bound allows (against the fixed world, and
-    /// relative to every non-adjacent link, in that link's frame), and they
-    /// are much tighter than the straight-arm bounds.
+    /// The velocity bounds against the motion itself: over random steps of
+    /// random motions of 40-link chains (random shapes, zigzags, and
+    /// chains sliding along themselves, whose joints turn against each
+    /// other), no point of a link moves farther than
+    /// `now · h + growth · h² / 2` allows, against the world and relative to
+    /// every non-adjacent link in that link's frame; and on the sliding
+    /// chains the bound is far below the lever-arm bound at the same shape,
+    /// `Σ_{m ≤ k} |Δθ_m| · max |P − p_m|` (the tightest sum of absolute
+    /// rates, which an earlier bound took in O(n²) a placement).
     #[test]
-    fn the_shape_speed_bounds_hold_over_a_step_for_long_folded_chains() {
+    fn the_velocity_bounds_hold_over_a_step_and_see_a_sliding_chain_barely_move() {
         use rand::{RngExt, SeedableRng};
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        let n: usize = 30;
-        let (mut shaped, mut straight) = (0.0, 0.0);
-        for _ in 0..40 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let n: usize = 40;
+        let (mut velocity, mut lever) = (0.0, 0.0);
+        for round in 0..30 {
             let links: Vec<f64> = (0..n).map(|_| rng.random_range(0.02..0.05)).collect();
             let robot = Robot::new(pt(0.0, 0.0), links).unwrap();
-            // Random shapes, and zigzags folded nearly flat (which unfold
-            // fastest: their shape bound must grow).
-            let a: Vec<f64> = if rng.random_bool(0.5) {
-                (0..n).map(|_| rng.random_range(-3.0..3.0)).collect()
-            } else {
-                (0..n)
-                    .map(|k| if k % 2 == 0 { 3.1 } else { -3.1 })
-                    .collect()
+            let sliding = round % 3 == 2;
+            let a: Vec<f64> = match round % 3 {
+                0 => (0..n).map(|_| rng.random_range(-3.0..3.0)).collect(),
+                1 => (0..n)
+                    .map(|k| if k % 2 == 0 { 2.5 } else { -2.5 })
+                    .collect(),
+                _ => (0..n).map(|_| rng.random_range(-0.3..0.3)).collect(),
             };
             let spread = rng.random_range(0.01..1.5);
-            let d: Vec<f64> = (0..n).map(|_| rng.random_range(-spread..spread)).collect();
+            let d: Vec<f64> = if sliding {
+                // Each joint takes over its predecessor's angle a little:
+                // the shape moves along itself.
+                (0..n)
+                    .map(|k| 0.2 * (if k == 0 { 0.0 } else { a[k - 1] } - a[k]))
+                    .collect()
+            } else {
+                (0..n).map(|_| rng.random_range(-spread..spread)).collect()
+            };
             let at = |t: f64| -> Vec<Point> {
                 let q: Vec<f64> = a.iter().zip(&d).map(|(x, dx)| x + t * dx).collect();
                 robot.joint_points(&q)
             };
-            // Points of link k at link parameter u, in the frame of link
-            // j's far joint and heading (the world's with j = None).
             let local = |p: &[Point], t: f64, j: Option<usize>, k: usize, u: f64| -> Point {
                 let x = p[k] + (p[k + 1] - p[k]) * u;
                 let Some(j) = j else { return x };
@@ -683,33 +673,23 @@ mod tests {
             let t0 = rng.random_range(0.0..0.7);
             let p0 = at(t0);
             let mut bounds = SpeedBounds::new(&robot, &d);
-            bounds.moved();
+            bounds.moved(&p0);
             for k in 0..n {
                 for j in std::iter::once(None).chain((0..k.saturating_sub(1)).map(Some)) {
-                    let speed = match j {
-                        None => bounds.link(k, &p0),
-                        Some(j) => bounds.pair(j, k, &p0),
-                    };
-                    shaped += speed.now;
-                    straight += speed.straight;
-                    for h in [1e-3, 1e-2, 0.03, 0.1, 0.3] {
+                    let i = j.map_or(0, |j| j + 1);
+                    let (now, growth) = bounds.velocity_bound(i, k, &p0);
+                    if sliding && j.is_none() {
+                        velocity += now;
+                        lever += (0..=k)
+                            .map(|m| {
+                                let far = (p0[k] - p0[m]).norm().max((p0[k + 1] - p0[m]).norm());
+                                d[m].abs() * far
+                            })
+                            .sum::<f64>();
+                    }
+                    for h in [1e-4, 1e-3, 1e-2, 0.03, 0.1, 0.3] {
                         let p1 = at(t0 + h);
-                        let allowed =
-                            (speed.now * h + speed.growth * h * h / 2.0).min(speed.straight * h);
-                        // The lemma behind it: Σ |Δθ_i| · |P − p_i| at t0 + h
-                        // (joints from the first one that moves link k
-                        // against j) is within the bound that grows with h.
-                        let first = j.map_or(0, |j| j + 1);
-                        for u in [0.0, 0.3, 0.7, 1.0] {
-                            let x = p1[k] + (p1[k + 1] - p1[k]) * u;
-                            let lever: f64 =
-                                (first..=k).map(|i| d[i].abs() * (x - p1[i]).norm()).sum();
-                            assert!(
-                                lever <= speed.now + speed.growth * h + 1e-12,
-                                "link {k} against {j:?}: speed {lever} > {} at {h}",
-                                speed.now + speed.growth * h
-                            );
-                        }
+                        let allowed = now * h + growth * h * h / 2.0;
                         for u in [0.0, 0.3, 0.7, 1.0] {
                             let moved =
                                 (local(&p1, t0 + h, j, k, u) - local(&p0, t0, j, k, u)).norm();
@@ -722,11 +702,11 @@ mod tests {
                 }
             }
         }
-        assert!(shaped < 0.5 * straight, "{shaped} against {straight}");
+        assert!(velocity < 0.25 * lever, "{velocity} against {lever}");
     }
 
-    /// The heading bounds against the motion itself, on chains too long for
-    /// the shape bounds: over random steps of random motions of 100-link
+    /// The heading bounds against the motion itself: over random steps of
+    /// random motions of 100-link
     /// chains (random shapes and zigzags, joints turning with or against
     /// each other), no point of a link moves farther than `V_(k+1) · h`, and
     /// the distance between two points of links j < k changes by at most
@@ -767,21 +747,20 @@ mod tests {
                 let q: Vec<f64> = a.iter().zip(&d).map(|(x, dx)| x + t * dx).collect();
                 robot.joint_points(&q)
             };
-            let mut bounds = SpeedBounds::new(&robot, &d);
-            assert!(bounds.shape.is_none(), "100 links: heading bounds only");
+            let bounds = SpeedBounds::new(&robot, &d);
             let t0 = rng.random_range(0.0..0.7);
             let p0 = at(t0);
             let point = |p: &[Point], k: usize, u: f64| p[k] + (p[k + 1] - p[k]) * u;
             for h in [1e-3, 1e-2, 0.1, 0.3] {
                 let p1 = at(t0 + h);
                 for k in (0..n).step_by(7) {
-                    let v = bounds.link(k, &p0).heading;
+                    let v = bounds.link_heading(k);
                     for u in [0.0, 0.5, 1.0] {
                         let moved = (point(&p1, k, u) - point(&p0, k, u)).norm();
                         assert!(moved <= v * h + 1e-12, "link {k}: {moved} > {}", v * h);
                     }
                     for j in (0..k.saturating_sub(1)).step_by(5) {
-                        let w = bounds.pair(j, k, &p0).heading;
+                        let w = bounds.pair_heading(j, k);
                         for (u, x) in [(0.0, 1.0), (0.5, 0.5), (1.0, 0.0)] {
                             let before = (point(&p0, k, u) - point(&p0, j, x)).norm();
                             let after = (point(&p1, k, u) - point(&p1, j, x)).norm();
@@ -889,8 +868,9 @@ mod tests {
         let b: Vec<f64> = a.iter().map(|x| x + 0.05).collect();
         let cert = certify_motion(s.robot(), &c, &a, &b);
         assert!(cert.certified, "{cert:?}");
-        // 83 steps with the straight-arm bounds alone, 16 with the shape bounds.
-        assert!(cert.steps < 40, "{cert:?}");
+        // 83 steps with the straight-arm bounds alone, 16 with the shape
+        // bounds the velocity bound replaced, 2 with it.
+        assert!(cert.steps <= 4, "{cert:?}");
     }
 
     #[test]
