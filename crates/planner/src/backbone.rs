@@ -311,32 +311,35 @@ pub(crate) fn lay_along(
     ccd_config: &CcdConfig,
 ) -> Option<Vec<f64>> {
     let total = polyline_length(string);
-    let fits = |carrier: &[Point], length: f64| {
-        zigzag_advance(robot, string, carrier, SIGMA_MAX).is_some_and(|a| a <= length)
+    // The string's corners, found once for every carrier tried below.
+    let bends = StringBends::new(string)?;
+    // Whether the deepest zigzag along a carrier of this length is short
+    // enough for it.
+    let fits = |length: f64| {
+        ZigzagShape::new(robot, &bends, length).is_some_and(|z| z.advance(SIGMA_MAX) <= length)
     };
-    if total > robot.reach() || fits(string, total) {
-        return zigzag_along(robot, string, string, ccd_config);
+    if total > robot.reach() || fits(total) {
+        return zigzag_along(robot, &bends, string, ccd_config);
     }
     // Too much slack for a zigzag alone: the string meanders into the free
     // space beside it first, as little as will do (the amplitude found by
     // bisection; the meander's length grows with it).
     let meander = Meander::new(robot, checker, string);
     let most = meander.at(string, MAX_MEANDER_LINKS);
-    let most_length = polyline_length(&most);
-    if !fits(&most, most_length) {
-        return zigzag_along(robot, string, &most, ccd_config);
+    if !fits(polyline_length(&most)) {
+        return zigzag_along(robot, &bends, &most, ccd_config);
     }
     let (mut lo, mut hi) = (0.0_f64, MAX_MEANDER_LINKS);
     for _ in 0..24 {
         let mid = 0.5 * (lo + hi);
         let carrier = meander.at(string, mid);
-        if fits(&carrier, polyline_length(&carrier)) {
+        if fits(polyline_length(&carrier)) {
             hi = mid;
         } else {
             lo = mid;
         }
     }
-    zigzag_along(robot, string, &meander.at(string, hi), ccd_config)
+    zigzag_along(robot, &bends, &meander.at(string, hi), ccd_config)
 }
 
 /// The length of a polyline.
@@ -437,11 +440,31 @@ impl Meander {
     }
 }
 
-/// The zigzag's total advance along `carrier` at depth `sigma` (see
-/// [`zigzag_along`]); `None` for a degenerate carrier.
-fn zigzag_advance(robot: &Robot, string: &[Point], carrier: &[Point], sigma: f64) -> Option<f64> {
-    let shape = ZigzagShape::new(robot, string, polyline_length(carrier))?;
-    Some(shape.advance(sigma))
+/// The corners of a taut string, as the zigzag's taper needs them: the
+/// string's length, and each inner vertex's arc length and how sharply the
+/// string turns there (as a share of [`CORNER_TURN`], at most 1).
+struct StringBends {
+    length: f64,
+    bends: Vec<(f64, f64)>,
+}
+
+impl StringBends {
+    /// `None` for a string of no length.
+    fn new(string: &[Point]) -> Option<Self> {
+        let cum = cumulative_lengths(string);
+        let length = *cum.last()?;
+        if string.len() < 2 || length <= 0.0 {
+            return None;
+        }
+        let bends = (1..string.len() - 1)
+            .map(|i| {
+                let (u, v) = (string[i] - string[i - 1], string[i + 1] - string[i]);
+                let turn = cross(u, v).atan2(u.dot(&v)).abs();
+                (cum[i], (turn / CORNER_TURN).min(1.0))
+            })
+            .collect();
+        Some(StringBends { length, bends })
+    }
 }
 
 /// The taper of a zigzag along one carrier: see [`zigzag_along`].
@@ -455,25 +478,22 @@ struct ZigzagShape {
 }
 
 impl ZigzagShape {
-    /// The zigzag's taper along a carrier of length `total` laid over
-    /// `string` (the taut string itself, or a meander of it: its corners,
-    /// not the meander's waves, flatten the zigzag, at their arc length
-    /// scaled to the carrier's).
-    fn new(robot: &Robot, string: &[Point], total: f64) -> Option<Self> {
+    /// The zigzag's taper along a carrier of length `total` laid over the
+    /// taut string whose corners are `string` (the carrier is the string
+    /// itself, or a meander of it: the string's corners, not the meander's
+    /// waves, flatten the zigzag, at their arc length scaled to the
+    /// carrier's).
+    fn new(robot: &Robot, string: &StringBends, total: f64) -> Option<Self> {
         let n = robot.dof();
-        let cum = cumulative_lengths(string);
-        let length = *cum.last()?;
-        if string.len() < 2 || total.is_nan() || total <= 0.0 || length <= 0.0 {
+        if total.is_nan() || total <= 0.0 {
             return None;
         }
-        let scale = total / length;
+        let scale = total / string.length;
         let mean = robot.reach() / n as f64;
-        let bends: Vec<(f64, f64)> = (1..string.len() - 1)
-            .map(|i| {
-                let (u, v) = (string[i] - string[i - 1], string[i + 1] - string[i]);
-                let turn = cross(u, v).atan2(u.dot(&v)).abs();
-                (cum[i] * scale, (turn / CORNER_TURN).min(1.0))
-            })
+        let bends: Vec<(f64, f64)> = string
+            .bends
+            .iter()
+            .map(|&(at, depth)| (at * scale, depth))
             .collect();
         let station = |k: usize| total * k as f64 / n as f64;
         let (end_links, corner_links) = (
@@ -536,11 +556,11 @@ impl ZigzagShape {
     }
 }
 
-/// The arm laid along `string` (the taut string `taut`, or a meander of it)
-/// in a zigzag (see [`lay_along`]).
+/// The arm laid along `string` (the taut string whose corners are `taut`,
+/// or a meander of it) in a zigzag (see [`lay_along`]).
 fn zigzag_along(
     robot: &Robot,
-    taut: &[Point],
+    taut: &StringBends,
     string: &[Point],
     ccd_config: &CcdConfig,
 ) -> Option<Vec<f64>> {
