@@ -328,3 +328,65 @@ fn parallel_classes_give_the_same_plan_on_one_and_two_threads() {
         }
     }
 }
+
+/// Regression: where no free layout exists along the string (mostly a
+/// string far too short for the arm, its end near the base, which no
+/// zigzag or meander folds into; or one passing an obstacle too closely),
+/// the backbone follower halved its step down to nothing and gave the
+/// trial to the c-space fallback (25 to 35 ms at 48 links). It now carries
+/// the arm to the first free layout further on with hgpp's repair. Three
+/// large-obstacle protocol trials (seed 1) that fell back at 48 links now
+/// finish on the workspace's guidance; checked here without the planner's
+/// bookkeeping: the chain starts at the trial's start point and ends at
+/// its goal, every motion is free under a fine sampled check, and the
+/// motions that are not the backbone's own are repairs.
+#[test]
+fn regression_a_long_arm_with_no_layout_ahead_is_repaired_to_the_next_one_not_sent_to_the_fallback()
+{
+    use evaluate::TrialProtocol;
+    use planner::validity::motion_is_free;
+    use planner::{Outcome, PlannerOptions, PlanningContext, Problem, Stage, Stop};
+    let s = scene("large-obstacle");
+    let paper = evaluate::long_arms::protocol_planner(&s).unwrap();
+    let protocol = TrialProtocol::new(&paper, 1);
+    let split = split_arm(&s, 48).unwrap();
+    let ctx = PlanningContext::new(split.clone()).unwrap();
+    let entry = planner::planner_entry("hgpp").unwrap();
+    let hgpp = (entry.make)(&ctx, split.robot(), &PlannerOptions::default());
+    for index in [6, 9, 70] {
+        let trial = protocol.draw(index).unwrap();
+        let robot = trial.robot(split.robot());
+        let problem = Problem::from_query(robot.clone(), trial.query());
+        let stop = Stop::after(std::time::Duration::from_secs(10));
+        let plan = hgpp.plan(&problem, &stop, trial.plan_seed).unwrap();
+        assert!(
+            matches!(
+                plan.outcome,
+                Outcome::Solved {
+                    stage: Stage::Repair,
+                    certified: true
+                }
+            ),
+            "trial {index}: {:?}",
+            plan.outcome
+        );
+        assert!(
+            plan.motions
+                .iter()
+                .all(|m| matches!(m.stage, Stage::Backbone | Stage::Repair | Stage::Lmp)),
+            "trial {index}: {:?}",
+            plan.motions.iter().map(|m| m.stage).collect::<Vec<_>>()
+        );
+        let first = plan.configurations.first().unwrap();
+        let last = plan.configurations.last().unwrap();
+        assert!((robot.end_effector(first) - trial.start).norm() < 1e-3);
+        assert!((robot.end_effector(last) - trial.goal).norm() < 1e-3);
+        let checker = CollisionChecker::for_robot(&split, &robot, CollisionOptions::default());
+        for w in plan.configurations.windows(2) {
+            assert!(
+                motion_is_free(&robot, &checker, &w[0], &w[1], 0.002),
+                "trial {index}"
+            );
+        }
+    }
+}

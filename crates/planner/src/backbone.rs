@@ -706,6 +706,8 @@ pub(crate) fn laid_on_path(
 /// The start configuration need not lie along its own string (a start found
 /// by inverse kinematics is bent its own way): the arm is first laid along
 /// it, and `settle` connects the start to that layout (hgpp's repair).
+/// `settle` also carries the arm past a stretch of the path where no free
+/// layout exists, to the first one beyond.
 /// `stop` is asked before each step (the query's deadline, or a lower
 /// class having succeeded meanwhile).
 pub(crate) fn follow_backbone(
@@ -758,15 +760,18 @@ pub(crate) fn follow_backbone(
             return (chain, Some(BackboneFailure::Stuck));
         }
         let next = (tau + step).min(total);
-        // The string extended by the path's piece from tau to next.
-        let mut extended = string.clone();
-        for (k, &c) in cum.iter().enumerate() {
-            if c > tau && c < next {
-                extended.extend_to(path[k], &corners, obstacles);
+        // The string extended by the path's piece from tau to `to`.
+        let extend = |to: f64| {
+            let mut extended = string.clone();
+            for (k, &c) in cum.iter().enumerate() {
+                if c > tau && c < to {
+                    extended.extend_to(path[k], &corners, obstacles);
+                }
             }
-        }
-        let target = point_at(path, &cum, next);
-        extended.extend_to(target, &corners, obstacles);
+            extended.extend_to(point_at(path, &cum, to), &corners, obstacles);
+            extended
+        };
+        let extended = extend(next);
         if extended.length() > robot.reach() {
             return (chain, Some(BackboneFailure::OutOfReach));
         }
@@ -774,6 +779,23 @@ pub(crate) fn follow_backbone(
             robot.joint_points_into(q, &mut points);
             !checker.collides(&points)
         });
+        if accepted.is_none()
+            && step <= link
+            && let Some((to, ahead, q)) =
+                lay_ahead(robot, checker, next, total, step, &extend, ccd_config)
+            && settle(&mut chain, q)
+        {
+            // No free layout here, even a link on: mostly a string far too
+            // short for the arm (its end near the base, which no zigzag or
+            // meander folds into), or one that passes an obstacle too
+            // closely; shorter steps would not change that. The first free
+            // layout further on is reached by hgpp's repair instead (a third
+            // of the 48-link trials that fell back now finish on the
+            // workspace's guidance: docs/performance.md).
+            string = ahead;
+            tau = to;
+            continue;
+        }
         let certified = accepted.and_then(|q| {
             let check = Certificate.check_motion(robot, checker, chain.last(), &q);
             check.valid.then(|| {
@@ -794,6 +816,37 @@ pub(crate) fn follow_backbone(
         }
     }
     (chain, None)
+}
+
+/// The first free layout past `from` on the path, at steps doubling from
+/// `step` (up to the path's end, `total`), `extend` giving the string at a
+/// point of the path: where it is, its string, and the layout; `None` once
+/// the string is longer than the arm.
+fn lay_ahead(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    from: f64,
+    total: f64,
+    step: f64,
+    extend: &dyn Fn(f64) -> Backbone,
+    ccd_config: &CcdConfig,
+) -> Option<(f64, Backbone, Vec<f64>)> {
+    let mut ahead = step;
+    let mut at = from;
+    while at < total {
+        ahead *= 2.0;
+        at = (from + ahead).min(total);
+        let string = extend(at);
+        if string.length() > robot.reach() {
+            return None;
+        }
+        if let Some(q) = lay_along(robot, checker, &string.points, ccd_config)
+            .filter(|q| !checker.collides(&robot.joint_points(q)))
+        {
+            return Some((at, string, q));
+        }
+    }
+    None
 }
 
 #[cfg(test)]
