@@ -224,8 +224,10 @@ fn advance(motion: &mut Interpolation<'_>, checker: &CollisionChecker<'_>) -> Mo
             }
             *end = t + step;
             // A bound that holds past the end is never renewed: renewing
-            // it would prove nothing the motion needs.
-            *half = if step > remaining {
+            // it would prove nothing the motion needs. (Decided on the
+            // stored end: `t + step` may round to 1 for a step just over
+            // `remaining`, and such a bound must be renewed.)
+            *half = if *end > 1.0 {
                 f64::INFINITY
             } else {
                 t + renewal * step
@@ -373,8 +375,10 @@ impl<'c, 'o> Clearances<'c, 'o> {
         // search is capped just past it (a step of at least `remaining`
         // carries t past 1): nodes no sooner than that are not opened.
         // Every value below is a proven step and every floor at most the
-        // values of its node, so the minimum stays a proven step.
-        let cap = step.min(remaining * (1.0 + 1e-6));
+        // values of its node, so the minimum stays a proven step. (Never
+        // below `MIN_STEP`: the cap is returned where no pair is sooner,
+        // and a step below it fails the motion.)
+        let cap = step.min((remaining * (1.0 + 1e-6)).max(MIN_STEP));
         let pair_step = tree.min_below(
             k,
             &query,
@@ -538,9 +542,11 @@ impl SpeedBounds {
         // Σ_{j < m ≤ k} l_m (Φ_m − Φ_j)², expanded over the prefix sums;
         // the expansion cancels where the headings turn together, so its
         // allowance is a share of the terms' magnitudes.
+        // The differences of prefix sums round at a share of the sums
+        // themselves (`Σ l_m |Φ_m|` bounds every `|Σ l_m Φ_m|`).
         let (s2, s1, s0) = (b[0] - a[0], b[1] - a[1], b[2] - a[2]);
         let growth = s2 - 2.0 * phi * s1 + phi * phi * s0;
-        let magnitude = s2.abs() + 2.0 * (phi * s1).abs() + phi * phi * s0.abs();
+        let magnitude = b[0] + 2.0 * phi.abs() * self.heading[k] + phi * phi * b[2];
         (now + slack, growth.max(0.0) + SUM_SLACK * magnitude)
     }
 
@@ -623,11 +629,13 @@ mod tests {
     }
 
     /// The velocity bounds against the motion itself: over random steps of
-    /// random motions of 40-link chains (random shapes, zigzags, and
-    /// chains sliding along themselves, whose joints turn against each
-    /// other), no point of a link moves farther than
-    /// `now · h + growth · h² / 2` allows, against the world and relative to
-    /// every non-adjacent link in that link's frame; and on the sliding
+    /// random motions of 40-link chains (random shapes, zigzags, chains
+    /// sliding along themselves, whose joints turn against each other, and
+    /// straight chains flapping, at rest where the speed grows fastest), no
+    /// point of a link moves farther than `now · h + growth · h² / 2`
+    /// allows, nor faster than `now + growth · h`, against the world and
+    /// relative to every non-adjacent link in that link's frame (a speed or
+    /// growth understated by 40% fails it); and on the sliding
     /// chains the bound is far below the lever-arm bound at the same shape,
     /// `Σ_{m ≤ k} |Δθ_m| · max |P − p_m|` (the tightest sum of absolute
     /// rates, which an earlier bound took in O(n²) a placement).
@@ -637,26 +645,45 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let n: usize = 40;
         let (mut velocity, mut lever) = (0.0, 0.0);
-        for round in 0..30 {
+        for round in 0..40 {
             let links: Vec<f64> = (0..n).map(|_| rng.random_range(0.02..0.05)).collect();
             let robot = Robot::new(pt(0.0, 0.0), links).unwrap();
-            let sliding = round % 3 == 2;
-            let a: Vec<f64> = match round % 3 {
-                0 => (0..n).map(|_| rng.random_range(-3.0..3.0)).collect(),
-                1 => (0..n)
-                    .map(|k| if k % 2 == 0 { 2.5 } else { -2.5 })
-                    .collect(),
-                _ => (0..n).map(|_| rng.random_range(-0.3..0.3)).collect(),
-            };
+            let t0 = rng.random_range(0.0..0.7);
+            let sliding = round % 4 == 2;
             let spread = rng.random_range(0.01..1.5);
-            let d: Vec<f64> = if sliding {
-                // Each joint takes over its predecessor's angle a little:
-                // the shape moves along itself.
-                (0..n)
-                    .map(|k| 0.2 * (if k == 0 { 0.0 } else { a[k - 1] } - a[k]))
-                    .collect()
-            } else {
-                (0..n).map(|_| rng.random_range(-spread..spread)).collect()
+            let (a, d): (Vec<f64>, Vec<f64>) = match round % 4 {
+                0 => (
+                    (0..n).map(|_| rng.random_range(-3.0..3.0)).collect(),
+                    (0..n).map(|_| rng.random_range(-spread..spread)).collect(),
+                ),
+                1 => (
+                    (0..n)
+                        .map(|k| if k % 2 == 0 { 2.5 } else { -2.5 })
+                        .collect(),
+                    (0..n).map(|_| rng.random_range(-spread..spread)).collect(),
+                ),
+                2 => {
+                    // Each joint takes over its predecessor's angle a
+                    // little: the shape moves along itself.
+                    let a: Vec<f64> = (0..n).map(|_| rng.random_range(-0.3..0.3)).collect();
+                    let d = (0..n)
+                        .map(|k| 0.2 * (if k == 0 { 0.0 } else { a[k - 1] } - a[k]))
+                        .collect();
+                    (a, d)
+                }
+                _ => {
+                    // Flapping: straight at t0, the headings turning
+                    // alternately ±ω, so the end effector is at rest there
+                    // and accelerates as fast as the growth allows.
+                    let d: Vec<f64> = (0..n)
+                        .map(|k| match k {
+                            0 => spread,
+                            _ if k % 2 == 1 => -2.0 * spread,
+                            _ => 2.0 * spread,
+                        })
+                        .collect();
+                    (d.iter().map(|x| -t0 * x).collect(), d)
+                }
             };
             let at = |t: f64| -> Vec<Point> {
                 let q: Vec<f64> = a.iter().zip(&d).map(|(x, dx)| x + t * dx).collect();
@@ -670,7 +697,6 @@ mod tests {
                 let v = x - p[j + 1];
                 pt(c * v.x + s * v.y, -s * v.x + c * v.y)
             };
-            let t0 = rng.random_range(0.0..0.7);
             let p0 = at(t0);
             let mut bounds = SpeedBounds::new(&robot, &d);
             bounds.moved(&p0);
@@ -697,12 +723,66 @@ mod tests {
                                 moved <= allowed + 1e-12,
                                 "link {k} against {j:?}: moved {moved} > {allowed} in {h}"
                             );
+                            // The speed itself, by central differences,
+                            // within `now + growth · h` (a test of the
+                            // growth that chords, well inside their
+                            // allowance, would not be).
+                            let dt = 1e-6;
+                            let (ahead, behind) = (at(t0 + h + dt), at(t0 + h - dt));
+                            let speed = (local(&ahead, t0 + h + dt, j, k, u)
+                                - local(&behind, t0 + h - dt, j, k, u))
+                            .norm()
+                                / (2.0 * dt);
+                            assert!(
+                                speed <= now + growth * h + 1e-6,
+                                "link {k} against {j:?}: speed {speed} > {} at {h}",
+                                now + growth * h
+                            );
                         }
                     }
                 }
             }
         }
         assert!(velocity < 0.25 * lever, "{velocity} against {lever}");
+    }
+
+    /// Regression: the self-clearance search of a long arm was capped at
+    /// the rest of the motion, and returns its cap where no pair is
+    /// sooner; a renewal within `MIN_STEP` of the end then "grazed" and
+    /// failed a free motion. A free 30-link arm with self-collision, its
+    /// bounds renewed with a hair of the motion left, gets a step that
+    /// carries it past the end.
+    #[test]
+    fn regression_a_long_arm_renewed_just_short_of_the_end_is_not_failed_by_the_search_cap() {
+        let n = 30;
+        let s = checker_scene(vec![], vec![0.5; n]);
+        let c = CollisionChecker::new(
+            &s,
+            CollisionOptions {
+                self_collision: true,
+                ..CollisionOptions::default()
+            },
+        );
+        let a = vec![0.02; n];
+        let d = vec![1e-3; n];
+        let points = s.robot().joint_points(&a);
+        let clearances = Clearances::new(&c, n);
+        assert!(clearances.self_by_tree, "the premise: a tree's search");
+        let mut bounds = SpeedBounds::new(s.robot(), &d);
+        bounds.moved(&points);
+        let mut tree = ChainTree::default();
+        tree.build(&points, n);
+        for remaining in [1e-7, 1e-12, 0.0] {
+            for k in 2..n {
+                let (clearance, step) =
+                    clearances.link(k, &points, &bounds, remaining, Some(&tree));
+                assert!(clearance > 0.0);
+                assert!(
+                    step >= MIN_STEP && step > remaining,
+                    "link {k}, {remaining} left: step {step}"
+                );
+            }
+        }
     }
 
     /// The heading bounds against the motion itself: over random steps of
