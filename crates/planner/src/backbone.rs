@@ -618,9 +618,8 @@ fn zigzag_along(
     // string is straight).
     let mut q = Vec::with_capacity(n);
     let (mut p, mut heading, mut s) = (robot.base(), 0.0_f64, 0.0_f64);
-    for (k, &l) in links.iter().enumerate() {
-        let lateral = half(k, sigma) + half(k + 1, sigma);
-        s = (s + (l * l - lateral * lateral).max(0.0).sqrt()).min(total);
+    for (k, (&l, advance)) in links.iter().zip(shape.link_advances(sigma)).enumerate() {
+        s = (s + advance).min(total);
         let t = tangent(s);
         let side = if k % 2 == 0 { 1.0 } else { -1.0 };
         let target =
@@ -694,8 +693,22 @@ pub(crate) fn laid_on_path(
     let obstacles = checker.obstacles();
     let corners = Corners::for_arm(robot, obstacles);
     let string = Backbone::of_shape(path, &corners, obstacles);
-    let q = lay_along(robot, checker, &string.points, ccd_config)?;
-    (!checker.collides(&robot.joint_points(&q))).then_some(q)
+    free_layout(robot, checker, &string.points, ccd_config, &mut Vec::new())
+}
+
+/// The arm laid along `string` ([`lay_along`]) if that layout is free
+/// (`points` is scratch for its joint points).
+fn free_layout(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    string: &[Point],
+    ccd_config: &CcdConfig,
+    points: &mut Vec<Point>,
+) -> Option<Vec<f64>> {
+    lay_along(robot, checker, string, ccd_config).filter(|q| {
+        robot.joint_points_into(q, points);
+        !checker.collides(points)
+    })
 }
 
 /// Follows `path` (from the end effector's start to the goal) from the
@@ -736,10 +749,9 @@ pub(crate) fn follow_backbone(
     }
     let mut points = Vec::with_capacity(n + 1);
     // The start laid along its string, unless it nearly is already.
-    if let Some(laid) = lay_along(robot, checker, &string.points, ccd_config) {
-        robot.joint_points_into(&laid, &mut points);
+    if let Some(laid) = free_layout(robot, checker, &string.points, ccd_config, &mut points) {
         let moved = crate::cspace::metric::distance(robot, start, &laid);
-        if moved > 1e-9 && !checker.collides(&points) && !settle(&mut chain, laid) {
+        if moved > 1e-9 && !settle(&mut chain, laid) {
             return (chain, Some(BackboneFailure::Stuck));
         }
     }
@@ -775,14 +787,19 @@ pub(crate) fn follow_backbone(
         if extended.length() > robot.reach() {
             return (chain, Some(BackboneFailure::OutOfReach));
         }
-        let accepted = lay_along(robot, checker, &extended.points, ccd_config).filter(|q| {
-            robot.joint_points_into(q, &mut points);
-            !checker.collides(&points)
-        });
+        let accepted = free_layout(robot, checker, &extended.points, ccd_config, &mut points);
         if accepted.is_none()
             && step <= link
-            && let Some((to, ahead, q)) =
-                lay_ahead(robot, checker, next, total, step, &extend, ccd_config)
+            && let Some((to, ahead, q)) = lay_ahead(
+                robot,
+                checker,
+                next,
+                total,
+                step,
+                &extend,
+                ccd_config,
+                &mut points,
+            )
             && settle(&mut chain, q)
         {
             // No free layout here, even a link on: mostly a string far too
@@ -822,6 +839,7 @@ pub(crate) fn follow_backbone(
 /// `step` (up to the path's end, `total`), `extend` giving the string at a
 /// point of the path: where it is, its string, and the layout; `None` once
 /// the string is longer than the arm.
+#[allow(clippy::too_many_arguments)]
 fn lay_ahead(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
@@ -830,6 +848,7 @@ fn lay_ahead(
     step: f64,
     extend: &dyn Fn(f64) -> Backbone,
     ccd_config: &CcdConfig,
+    points: &mut Vec<Point>,
 ) -> Option<(f64, Backbone, Vec<f64>)> {
     let mut ahead = step;
     let mut at = from;
@@ -840,9 +859,7 @@ fn lay_ahead(
         if string.length() > robot.reach() {
             return None;
         }
-        if let Some(q) = lay_along(robot, checker, &string.points, ccd_config)
-            .filter(|q| !checker.collides(&robot.joint_points(q)))
-        {
+        if let Some(q) = free_layout(robot, checker, &string.points, ccd_config, points) {
             return Some((at, string, q));
         }
     }

@@ -302,10 +302,12 @@ impl Decomposition {
         let far1 = |s: f64| s * l1 * half;
         let far2 = |s: f64| l1 * half + s * l2 * 2.0 * half;
         let centre = |i: usize| -std::f64::consts::PI + (i as f64 + 0.5) * cell;
-        // Each convex obstacle as its box and the inward normal lines of its
-        // edges: inside, the distance to the boundary is the least distance
-        // to an edge's line (for a convex polygon), so a point costs a box
-        // test and a few products.
+        // Each obstacle as its box and the inward normal lines of its
+        // edges: inside a convex polygon the distance to the boundary is the
+        // least distance to an edge's line, so a point costs a box test and
+        // a few products. (For a non-convex one the least signed distance is
+        // at most the true depth, and at most 0 outside it: an exclusion it
+        // gives is still sound, only weaker.)
         let lines: Vec<_> = polygons
             .iter()
             .map(|o| {
