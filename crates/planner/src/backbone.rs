@@ -35,7 +35,7 @@ use validity::{Certificate, CollisionChecker, MotionValidator};
 
 use crate::chain::Chain;
 use crate::cspace::ik::{CcdConfig, ccd};
-use crate::cspace::path::{cumulative_lengths, point_at};
+use crate::cspace::path::{ArcWalker, cumulative_lengths, point_at};
 use crate::plan::Stage;
 
 /// Classes hgpp follows with the backbone before its fallback.
@@ -311,35 +311,40 @@ pub(crate) fn lay_along(
     ccd_config: &CcdConfig,
 ) -> Option<Vec<f64>> {
     let total = polyline_length(string);
-    // The string's corners, found once for every carrier tried below.
+    if total > robot.reach() {
+        return None;
+    }
+    // The string's corners, found once for every carrier tried below, and
+    // the zigzag's buffers, refitted to each carrier's length.
     let bends = StringBends::new(string)?;
+    let mut shape = ZigzagShape::for_robot(robot);
     // Whether the deepest zigzag along a carrier of this length is short
     // enough for it.
-    let fits = |length: f64| {
-        ZigzagShape::new(robot, &bends, length).is_some_and(|z| z.advance(SIGMA_MAX) <= length)
-    };
-    if total > robot.reach() || fits(total) {
-        return zigzag_along(robot, &bends, string, ccd_config);
+    let mut fits =
+        |length: f64| shape.fit(robot, &bends, length) && shape.advance(SIGMA_MAX) <= length;
+    if fits(total) {
+        return zigzag_along(robot, &bends, &mut shape, string, ccd_config);
     }
     // Too much slack for a zigzag alone: the string meanders into the free
     // space beside it first, as little as will do (the amplitude found by
-    // bisection; the meander's length grows with it).
+    // bisection; the meander's length grows with it, and is measured
+    // without building the carrier).
     let meander = Meander::new(robot, checker, string);
-    let most = meander.at(string, MAX_MEANDER_LINKS);
-    if !fits(polyline_length(&most)) {
-        return zigzag_along(robot, &bends, &most, ccd_config);
+    if !fits(meander.length_at(string, MAX_MEANDER_LINKS)) {
+        let most = meander.at(string, MAX_MEANDER_LINKS);
+        return zigzag_along(robot, &bends, &mut shape, &most, ccd_config);
     }
     let (mut lo, mut hi) = (0.0_f64, MAX_MEANDER_LINKS);
     for _ in 0..24 {
         let mid = 0.5 * (lo + hi);
-        let carrier = meander.at(string, mid);
-        if fits(polyline_length(&carrier)) {
+        if fits(meander.length_at(string, mid)) {
             hi = mid;
         } else {
             lo = mid;
         }
     }
-    zigzag_along(robot, &bends, &meander.at(string, hi), ccd_config)
+    let carrier = meander.at(string, hi);
+    zigzag_along(robot, &bends, &mut shape, &carrier, ccd_config)
 }
 
 /// The length of a polyline.
@@ -438,6 +443,28 @@ impl Meander {
             .map(|&(p, normal, wave, room)| p + normal * (wave * top.min(room)))
             .collect()
     }
+
+    /// The length of [`Self::at`]'s meander, to the last bit, without
+    /// building it (the bisection asks for two dozen).
+    fn length_at(&self, string: &[Point], amplitude: f64) -> f64 {
+        if amplitude <= 0.0 || self.samples.is_empty() {
+            return polyline_length(string);
+        }
+        let top = Self::top(self.link, amplitude);
+        let mut points = self
+            .samples
+            .iter()
+            .map(|&(p, normal, wave, room)| p + normal * (wave * top.min(room)));
+        let Some(mut previous) = points.next() else {
+            return 0.0;
+        };
+        let mut length = -0.0;
+        for p in points {
+            length += (p - previous).norm();
+            previous = p;
+        }
+        length
+    }
 }
 
 /// The corners of a taut string, as the zigzag's taper needs them: the
@@ -467,7 +494,8 @@ impl StringBends {
     }
 }
 
-/// The taper of a zigzag along one carrier: see [`zigzag_along`].
+/// The taper of a zigzag along one carrier: see [`zigzag_along`]. Its
+/// buffers are refitted to each carrier a layout tries ([`Self::fit`]).
 struct ZigzagShape {
     /// Joint k's offset from the carrier at depth 1, `½ min(l_(k−1), l_k) f_k`
     /// (0 at the base and the end effector): the bisection asks for the
@@ -475,64 +503,76 @@ struct ZigzagShape {
     offset: Vec<f64>,
     /// Each link's length squared.
     squares: Vec<f64>,
+    /// Joint k's offset at depth 1 untapered, `½ min(l_(k−1), l_k)`.
+    untapered: Vec<f64>,
 }
 
 impl ZigzagShape {
-    /// The zigzag's taper along a carrier of length `total` laid over the
+    /// Buffers for `robot`'s arm, fitted to no carrier yet.
+    fn for_robot(robot: &Robot) -> Self {
+        let (links, n) = (robot.links(), robot.dof());
+        ZigzagShape {
+            offset: Vec::with_capacity(n + 1),
+            squares: links.iter().map(|l| l * l).collect(),
+            untapered: (0..=n)
+                .map(|k| {
+                    if k == 0 || k == n {
+                        0.0
+                    } else {
+                        0.5 * links[k - 1].min(links[k])
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// Fits the zigzag's taper to a carrier of length `total` laid over the
     /// taut string whose corners are `string` (the carrier is the string
     /// itself, or a meander of it: the string's corners, not the meander's
     /// waves, flatten the zigzag, at their arc length scaled to the
-    /// carrier's).
-    fn new(robot: &Robot, string: &StringBends, total: f64) -> Option<Self> {
+    /// carrier's). False for a carrier of no length.
+    ///
+    /// The taper `f_k` is 1, less toward the ends (over [`TAPER_LINKS`]
+    /// links) and near each corner (within [`CORNER_LINKS`] links, by as
+    /// much as the corner turns and the nearer the more): the least of
+    /// these. Each corner lowers only the joints within its reach, so a fit
+    /// costs O(n + corners) (the bisections ask for some thirty a layout).
+    fn fit(&mut self, robot: &Robot, string: &StringBends, total: f64) -> bool {
         let n = robot.dof();
         if total.is_nan() || total <= 0.0 {
-            return None;
+            return false;
         }
         let scale = total / string.length;
         let mean = robot.reach() / n as f64;
-        let bends: Vec<(f64, f64)> = string
-            .bends
-            .iter()
-            .map(|&(at, depth)| (at * scale, depth))
-            .collect();
         let station = |k: usize| total * k as f64 / n as f64;
         let (end_links, corner_links) = (
             TAPER_LINKS.min(n as f64 / 10.0),
             CORNER_LINKS.min(n as f64 / 10.0),
         );
-        // (The bends are in order along the string: each station looks at
-        // those within reach only.)
         let reach = corner_links * mean;
-        let taper: Vec<f64> = (0..=n)
-            .map(|k| {
-                let ends = (k.min(n - k) as f64 / end_links).min(1.0);
+        self.offset.clear();
+        self.offset
+            .extend((0..=n).map(|k| (k.min(n - k) as f64 / end_links).min(1.0)));
+        for &(at, depth) in &string.bends {
+            let at = at * scale;
+            // The stations strictly within `reach` of the corner (one at
+            // `reach` or beyond is not lowered), a station either side
+            // more for the range's rounding.
+            let first = ((at - reach) / total * n as f64).floor() - 1.0;
+            let last = ((at + reach) / total * n as f64).ceil() + 1.0;
+            for k in (first.max(0.0) as usize)..=(last.max(0.0) as usize).min(n) {
                 let s = station(k);
-                let first = bends.partition_point(|&(at, _)| at < s - reach);
-                bends[first..]
-                    .iter()
-                    .take_while(|&&(at, _)| at <= s + reach)
-                    .fold(ends, |f, &(at, depth)| {
-                        let near = (1.0 - (s - at).abs() / reach).max(0.0);
-                        f.min(1.0 - depth * near)
-                    })
-            })
-            .collect();
-        let links = robot.links();
-        let offset = taper
-            .iter()
-            .enumerate()
-            .map(|(k, f)| {
-                if k == 0 || k == n {
-                    0.0
-                } else {
-                    0.5 * links[k - 1].min(links[k]) * f
+                if (s - at).abs() < reach {
+                    let near = 1.0 - (s - at).abs() / reach;
+                    let f = &mut self.offset[k];
+                    *f = f.min(1.0 - depth * near);
                 }
-            })
-            .collect();
-        Some(ZigzagShape {
-            offset,
-            squares: links.iter().map(|l| l * l).collect(),
-        })
+            }
+        }
+        for (f, untapered) in self.offset.iter_mut().zip(&self.untapered) {
+            *f *= untapered;
+        }
+        true
     }
 
     /// Joint k's offset from the carrier at depth `sigma`.
@@ -561,6 +601,7 @@ impl ZigzagShape {
 fn zigzag_along(
     robot: &Robot,
     taut: &StringBends,
+    shape: &mut ZigzagShape,
     string: &[Point],
     ccd_config: &CcdConfig,
 ) -> Option<Vec<f64>> {
@@ -585,7 +626,10 @@ fn zigzag_along(
     // corner the string has just caught changes the layout only a little);
     // it also tapers over the first and last links (`ZigzagShape`).
     let links = robot.links();
-    let shape = ZigzagShape::new(robot, taut, total)?;
+    if !shape.fit(robot, taut, total) {
+        return None;
+    }
+    let shape = &*shape;
     let half = |k: usize, sigma: f64| shape.half(k, sigma);
     let advance = |sigma: f64| shape.advance(sigma);
     if advance(1.0) > total {
@@ -602,10 +646,16 @@ fn zigzag_along(
         }
     }
     let sigma = 0.5 * (lo + hi);
-    let tangent = |s: f64| {
-        let h = 1e-6 * reach;
-        let d =
-            point_at(string, &cum, (s + h).min(total)) - point_at(string, &cum, (s - h).max(0.0));
+    // The tangent by a central difference, and the points, at arc lengths
+    // that only grow along the arm: each found by walking on.
+    let (mut behind, mut here, mut ahead) = (
+        ArcWalker::new(string, &cum),
+        ArcWalker::new(string, &cum),
+        ArcWalker::new(string, &cum),
+    );
+    let h = 1e-6 * reach;
+    let mut tangent = |s: f64| {
+        let d = ahead.at((s + h).min(total)) - behind.at((s - h).max(0.0));
         let len = d.norm();
         if len > 0.0 {
             d / len
@@ -622,8 +672,7 @@ fn zigzag_along(
         s = (s + advance).min(total);
         let t = tangent(s);
         let side = if k % 2 == 0 { 1.0 } else { -1.0 };
-        let target =
-            point_at(string, &cum, s) + Vector2::new(-t.y, t.x) * (side * half(k + 1, sigma));
+        let target = here.at(s) + Vector2::new(-t.y, t.x) * (side * half(k + 1, sigma));
         let d = target - p;
         let absolute = if d.norm() > 0.0 {
             d.y.atan2(d.x)

@@ -29,3 +29,39 @@ pub(crate) fn point_at(path: &[Point], cum: &[f64], s: f64) -> Point {
     };
     path[k - 1] + (path[k] - path[k - 1]) * t.clamp(0.0, 1.0)
 }
+
+/// [`point_at`] for arc lengths that never decrease: the same point, its
+/// segment found by walking on from the last one instead of a search (a
+/// layout asks for three points at each of its joints, in order).
+pub(crate) struct ArcWalker<'a> {
+    path: &'a [Point],
+    cum: &'a [f64],
+    k: usize,
+}
+
+impl<'a> ArcWalker<'a> {
+    /// A walker at the start of `path` (at least two points), given its
+    /// [`cumulative_lengths`] `cum`.
+    pub(crate) fn new(path: &'a [Point], cum: &'a [f64]) -> Self {
+        debug_assert!(path.len() >= 2 && cum.len() == path.len());
+        ArcWalker { path, cum, k: 1 }
+    }
+
+    /// The point at arc length `s`, no less than the last asked for.
+    pub(crate) fn at(&mut self, s: f64) -> Point {
+        // The first vertex at or past `s`, as `point_at`'s search finds it
+        // (clamped to the last segment).
+        let last = self.path.len() - 1;
+        while self.k < last && self.cum[self.k] < s {
+            self.k += 1;
+        }
+        let k = self.k;
+        let len = self.cum[k] - self.cum[k - 1];
+        let t = if len > 0.0 {
+            (s - self.cum[k - 1]) / len
+        } else {
+            0.0
+        };
+        self.path[k - 1] + (self.path[k] - self.path[k - 1]) * t.clamp(0.0, 1.0)
+    }
+}
