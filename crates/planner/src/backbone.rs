@@ -31,7 +31,7 @@
 
 use geometry::{ObstacleSet, Point, Segment, Vector2};
 use scene::{Robot, wrap};
-use validity::{Certificate, CollisionChecker, MotionValidator};
+use validity::{CollisionChecker, certify_motion_between_free};
 
 use crate::chain::Chain;
 use crate::cspace::ik::{CcdConfig, ccd};
@@ -862,14 +862,11 @@ pub(crate) fn follow_backbone(
             tau = to;
             continue;
         }
+        // (Both ends are free: the chain's last configuration, and the
+        // layout just checked.)
         let certified = accepted.and_then(|q| {
-            let check = Certificate.check_motion(robot, checker, chain.last(), &q);
-            check.valid.then(|| {
-                let certificate = check
-                    .certificate
-                    .expect("the certificate validator gives a certificate");
-                (q, certificate)
-            })
+            let certificate = certify_motion_between_free(robot, checker, chain.last(), &q);
+            certificate.certified.then_some((q, certificate))
         });
         match certified {
             Some((q, certificate)) => {

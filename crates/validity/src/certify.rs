@@ -77,6 +77,29 @@ pub fn certify_motion(
     advance(&mut motion, checker)
 }
 
+/// [`certify_motion`] for a motion whose ends the caller has just found
+/// free (a follower that laid its next configuration and checked it): the
+/// probes at the ends are skipped, the middle ones kept. A motion is
+/// certified exactly when [`certify_motion`] certifies it, with the same
+/// certificate: the probes only find collisions sooner, and the
+/// advancement proves the whole motion, ends included, whatever the caller
+/// says of them (at a colliding end a bound's clearance is none).
+pub fn certify_motion_between_free(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    a: &[f64],
+    b: &[f64],
+) -> MotionCertificate {
+    if !is_admissible(robot, a, b) {
+        return REFUSED;
+    }
+    let mut motion = Interpolation::new(robot, a, b);
+    if motion.probes_collide_within(checker) {
+        return REFUSED;
+    }
+    advance(&mut motion, checker)
+}
+
 /// The certificate of a motion refused outright, or found to collide
 /// before any advancement step.
 const REFUSED: MotionCertificate = MotionCertificate {
@@ -162,6 +185,16 @@ impl<'r> Interpolation<'r> {
         [1.0, 0.5, 0.25, 0.75, 0.0]
             .into_iter()
             .any(|t| self.collides_at(t, checker))
+    }
+
+    /// [`Self::probes_collide`] without the ends; the arm is left at the
+    /// start.
+    fn probes_collide_within(&mut self, checker: &CollisionChecker<'_>) -> bool {
+        let collides = [0.5, 0.25, 0.75]
+            .into_iter()
+            .any(|t| self.collides_at(t, checker));
+        self.place(0.0);
+        collides
     }
 }
 
@@ -1046,6 +1079,56 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// Skipping the probes at the ends changes no verdict: over random
+    /// motions of 6- and 40-link arms among obstacles (self-collision on),
+    /// many of them with an end in collision, `certify_motion_between_free`
+    /// certifies exactly the motions `certify_motion` certifies, with the
+    /// same certificate, and never one with a colliding end.
+    #[test]
+    fn skipping_the_end_probes_changes_no_verdict_even_for_colliding_ends() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for n in [6_usize, 40] {
+            let s = Scene::new(
+                "probes",
+                Workspace::new(40.0, 40.0),
+                vec![
+                    Polygon::rectangle(26.0, 18.0, 30.0, 30.0).unwrap(),
+                    Polygon::rectangle(8.0, 6.0, 14.0, 12.0).unwrap(),
+                ],
+                Robot::builder(pt(20.0, 20.0), vec![12.0 / n as f64; n])
+                    .self_collision(true)
+                    .build()
+                    .unwrap(),
+                None,
+            )
+            .unwrap();
+            let c = CollisionChecker::for_robot(&s, s.robot(), CollisionOptions::default());
+            let (mut certified, mut colliding_ends) = (0, 0);
+            for _ in 0..400 {
+                let a: Vec<f64> = (0..n).map(|_| rng.random_range(-0.6..0.6)).collect();
+                let b: Vec<f64> = a.iter().map(|x| x + rng.random_range(-0.3..0.3)).collect();
+                let full = certify_motion(s.robot(), &c, &a, &b);
+                let skipped = certify_motion_between_free(s.robot(), &c, &a, &b);
+                assert_eq!(full.certified, skipped.certified, "n {n}: {a:?} → {b:?}");
+                let ends_collide = c.collides(&s.robot().joint_points(&a))
+                    || c.collides(&s.robot().joint_points(&b));
+                if ends_collide {
+                    colliding_ends += 1;
+                    assert!(!skipped.certified, "n {n}: a colliding end certified");
+                }
+                if skipped.certified {
+                    certified += 1;
+                    assert_eq!(full, skipped, "n {n}");
+                }
+            }
+            assert!(
+                certified > 20 && colliding_ends > 20,
+                "n {n}: {certified} certified, {colliding_ends} with a colliding end"
+            );
         }
     }
 }

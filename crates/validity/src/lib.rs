@@ -41,7 +41,9 @@ mod motion;
 mod validator;
 mod verify;
 
-pub use certify::{MAX_STEPS, MIN_STEP, MotionCertificate, certify_motion};
+pub use certify::{
+    MAX_STEPS, MIN_STEP, MotionCertificate, certify_motion, certify_motion_between_free,
+};
 pub use collision::{Collision, CollisionChecker, CollisionOptions};
 pub use infeasibility::{
     Cell, CellMap, DEFAULT_GRID, GEODESIC_MAX_CORNERS, InfeasibilityProof, cell_map,
