@@ -90,7 +90,9 @@ impl Aabb {
         let dy = (other.min.y - self.max.y)
             .max(self.min.y - other.max.y)
             .max(0.0);
-        dx.hypot(dy)
+        // (Not `hypot`: its guard against overflow costs a fifth of a
+        // long arm's clearance queries, and these distances are small.)
+        (dx * dx + dy * dy).sqrt()
     }
 }
 

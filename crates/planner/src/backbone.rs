@@ -594,6 +594,52 @@ impl ZigzagShape {
     fn advance(&self, sigma: f64) -> f64 {
         self.link_advances(sigma).sum()
     }
+
+    /// The links' advance at depth `sigma`, and its slope in `sigma`.
+    fn advance_and_slope(&self, sigma: f64) -> (f64, f64) {
+        let (mut advance, mut slope) = (0.0, 0.0);
+        for (square, w) in self.squares.iter().zip(self.offset.windows(2)) {
+            let width = w[0] + w[1];
+            let lateral = width * sigma;
+            let along = (square - lateral * lateral).max(0.0).sqrt();
+            advance += along;
+            slope -= lateral * width / along;
+        }
+        (advance, slope)
+    }
+
+    /// The depth at which the links advance `total` along the carrier, for
+    /// an advance at depth 1 of at most `total`: a safeguarded Newton
+    /// iteration (the advance is concave and falls as the depth grows, so
+    /// from the deep end Newton's steps never overshoot; a step that leaves
+    /// the bracket, as at a link folded flat, bisects instead). About seven
+    /// advances where a bisection to the same precision took forty.
+    fn depth_for(&self, total: f64) -> f64 {
+        let (mut lo, mut hi, mut sigma) = (0.0_f64, 1.0_f64, 1.0_f64);
+        for _ in 0..64 {
+            let (advance, slope) = self.advance_and_slope(sigma);
+            let excess = advance - total;
+            if excess > 0.0 {
+                lo = sigma;
+            } else {
+                hi = sigma;
+            }
+            if excess.abs() <= 1e-13 * total || hi - lo <= 1e-13 {
+                break;
+            }
+            let newton = sigma - excess / slope;
+            if newton > lo && newton < hi {
+                let moved = (newton - sigma).abs();
+                sigma = newton;
+                if moved <= 1e-13 {
+                    break;
+                }
+            } else {
+                sigma = 0.5 * (lo + hi);
+            }
+        }
+        sigma
+    }
 }
 
 /// The arm laid along `string` (the taut string whose corners are `taut`,
@@ -631,21 +677,11 @@ fn zigzag_along(
     }
     let shape = &*shape;
     let half = |k: usize, sigma: f64| shape.half(k, sigma);
-    let advance = |sigma: f64| shape.advance(sigma);
-    if advance(1.0) > total {
+    if shape.advance(1.0) > total {
         // Even the deepest zigzag leaves the arm too long for the string.
         return None;
     }
-    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-    for _ in 0..40 {
-        let mid = 0.5 * (lo + hi);
-        if advance(mid) > total {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let sigma = 0.5 * (lo + hi);
+    let sigma = shape.depth_for(total);
     // The tangent by a central difference, and the points, at arc lengths
     // that only grow along the arm: each found by walking on.
     let (mut behind, mut here, mut ahead) = (
@@ -941,6 +977,48 @@ mod tests {
         assert_eq!(s.points.len(), 2, "{:?}", s.points);
         for w in s.points.windows(2) {
             assert!(!obstacles.segment_hits(&Segment::new(w[0], w[1])));
+        }
+    }
+
+    /// The zigzag's depth from the safeguarded Newton iteration is the one
+    /// a bisection finds, for equal links (which fold flat at depth 1,
+    /// where the advance's slope is infinite) and unequal ones, shallow and
+    /// deep, along a string with corners.
+    #[test]
+    fn the_zigzag_depth_is_the_one_a_bisection_finds() {
+        let string = [pt(0.0, 0.0), pt(6.0, 0.0), pt(9.0, 4.0), pt(15.0, 4.0)];
+        let bends = StringBends::new(&string).unwrap();
+        for links in [
+            vec![1.0; 48],
+            (0..30).map(|k| 0.5 + 0.05 * k as f64).collect(),
+        ] {
+            let robot = Robot::new(pt(0.0, 0.0), links).unwrap();
+            let mut shape = ZigzagShape::for_robot(&robot);
+            for share in [0.3, 0.5, 0.7, 0.9, 0.99, 0.999] {
+                let total = share * robot.reach();
+                assert!(shape.fit(&robot, &bends, total));
+                if shape.advance(1.0) > total {
+                    continue;
+                }
+                let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if shape.advance(mid) > total {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                let sigma = shape.depth_for(total);
+                assert!(
+                    (sigma - 0.5 * (lo + hi)).abs() < 1e-9,
+                    "{share}: {sigma} against {lo}"
+                );
+                assert!(
+                    (shape.advance(sigma) - total).abs() < 1e-9 * total,
+                    "{share}"
+                );
+            }
         }
     }
 }
