@@ -338,9 +338,19 @@ impl Engine<'_> {
         checker: &CollisionChecker<'_>,
         point: Point,
     ) -> Option<Vec<f64>> {
-        self.classes_from_base(robot, point)?
-            .iter()
-            .find_map(|class| laid_on_path(robot, checker, &class.path, &self.config.ccd))
+        let lay = |class: PathClass| laid_on_path(robot, checker, &class.path, &self.config.ccd);
+        // The first class's layout is mostly free: the classes after it are
+        // searched for only when it is not (collecting them first was half
+        // of a long arm's start).
+        match self.cached_classes(robot.base(), point, robot.reach()) {
+            Some(classes) => classes.into_iter().take(PATH_IK_CLASSES).find_map(lay),
+            None => self
+                .gpp
+                .class_stream(robot.base(), point, robot.reach(), &self.config.gpp, None)
+                .ok()?
+                .take(PATH_IK_CLASSES)
+                .find_map(lay),
+        }
     }
 
     /// The arm laid along one of the GPP's shortest paths from its base to
