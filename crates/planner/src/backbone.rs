@@ -768,17 +768,26 @@ fn close_tip(robot: &Robot, q: &mut [f64], target: Point, ccd_config: &CcdConfig
 
 /// The arm laid along the taut string of `path` (a free path from the base
 /// to a target), if that layout is free: a configuration at the target
-/// that the backbone follower starts from (or ends at) without settling.
+/// that the backbone follower starts from (given with its string) without
+/// laying it again or settling.
 pub(crate) fn laid_on_path(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
     path: &[Point],
     ccd_config: &CcdConfig,
-) -> Option<Vec<f64>> {
+) -> Option<LaidArm> {
     let obstacles = checker.obstacles();
     let corners = Corners::for_arm(robot, obstacles);
     let string = Backbone::of_shape(path, &corners, obstacles);
-    free_layout(robot, checker, &string.points, ccd_config, &mut Vec::new())
+    let angles = free_layout(robot, checker, &string.points, ccd_config, &mut Vec::new())?;
+    Some(LaidArm { angles, string })
+}
+
+/// An arm laid along a taut string ([`laid_on_path`]): its configuration,
+/// and the string.
+pub(crate) struct LaidArm {
+    pub(crate) angles: Vec<f64>,
+    pub(crate) string: Backbone,
 }
 
 /// The arm laid along `string` ([`lay_along`]) if that layout is free
@@ -803,15 +812,20 @@ fn free_layout(
 ///
 /// The start configuration need not lie along its own string (a start found
 /// by inverse kinematics is bent its own way): the arm is first laid along
-/// it, and `settle` connects the start to that layout (hgpp's repair).
+/// it, and `settle` connects the start to that layout (hgpp's repair). A
+/// start laid along a string already ([`laid_on_path`]) comes with it as
+/// `laid_along`, and starts there (laying it again moved it by no more
+/// than the IK's tolerance, at the cost of a layout and a motion).
 /// `settle` also carries the arm past a stretch of the path where no free
 /// layout exists, to the first one beyond.
 /// `stop` is asked before each step (the query's deadline, or a lower
 /// class having succeeded meanwhile).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn follow_backbone(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
     start: &[f64],
+    laid_along: Option<&Backbone>,
     path: &[Point],
     ccd_config: &CcdConfig,
     stop: &dyn Fn() -> bool,
@@ -822,7 +836,10 @@ pub(crate) fn follow_backbone(
     let obstacles = checker.obstacles();
     let corners = Corners::for_arm(robot, obstacles);
     let mut chain = Chain::new(start.to_vec());
-    let mut string = Backbone::of_shape(&robot.joint_points(start), &corners, obstacles);
+    let mut string = match laid_along {
+        Some(string) => string.clone(),
+        None => Backbone::of_shape(&robot.joint_points(start), &corners, obstacles),
+    };
     // The string the arm would end with: longer than the arm means the
     // class is out of its reach, whatever the follower tries.
     let mut last = string.clone();
@@ -834,7 +851,9 @@ pub(crate) fn follow_backbone(
     }
     let mut points = Vec::with_capacity(n + 1);
     // The start laid along its string, unless it nearly is already.
-    if let Some(laid) = free_layout(robot, checker, &string.points, ccd_config, &mut points) {
+    if laid_along.is_none()
+        && let Some(laid) = free_layout(robot, checker, &string.points, ccd_config, &mut points)
+    {
         let moved = crate::cspace::metric::distance(robot, start, &laid);
         if moved > 1e-9 && !settle(&mut chain, laid) {
             return (chain, Some(BackboneFailure::Stuck));

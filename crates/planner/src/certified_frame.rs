@@ -14,7 +14,7 @@ use rand_chacha::ChaCha8Rng;
 use scene::{Query, Robot, wrap};
 use validity::CollisionChecker;
 
-use crate::backbone::laid_on_path;
+use crate::backbone::{self, Backbone, laid_on_path};
 pub(crate) use crate::chain::Chain;
 use crate::cspace::ik::{CcdConfig, ccd, finish_laid, free_ik, laid_along, sampled_ik};
 use crate::cspace::rrt::{RrtOutcome, Sampler};
@@ -85,6 +85,8 @@ pub(crate) struct Search<'s, 'r> {
     pub(crate) checker: &'s CollisionChecker<'s>,
     pub(crate) query: &'s Query,
     pub(crate) start: &'s Vec<f64>,
+    /// The string a long arm's start was laid along, when it was.
+    pub(crate) start_string: Option<&'s Backbone>,
     pub(crate) start_is_a_point: bool,
     pub(crate) deadline: Option<Instant>,
     pub(crate) t0: Instant,
@@ -103,6 +105,13 @@ pub(crate) struct Found {
     pub(crate) chain: Option<Chain>,
     pub(crate) stage: Stage,
     pub(crate) path: Vec<Point>,
+}
+
+/// A configuration found by inverse kinematics and, for a long arm laid
+/// along the taut string of a path from its base, that string.
+pub(crate) struct IkSolution {
+    pub(crate) angles: Vec<f64>,
+    pub(crate) string: Option<Backbone>,
 }
 
 /// A certified planner, as the frame sees it: its search, and whether an
@@ -214,6 +223,25 @@ impl Engine<'_> {
         effort: IkEffort,
         rng: &mut R,
     ) -> Result<Vec<f64>, f64> {
+        self.thorough_ik_laid(robot, checker, point, effort, rng)
+            .map(|solution| solution.angles)
+    }
+
+    /// [`Self::thorough_ik`], with the string a long arm was laid along
+    /// when it was ([`crate::backbone::laid_on_path`]): the backbone
+    /// follower then starts on it.
+    pub(crate) fn thorough_ik_laid<R: Rng + ?Sized>(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        point: Point,
+        effort: IkEffort,
+        rng: &mut R,
+    ) -> Result<IkSolution, f64> {
+        let bare = |angles: Vec<f64>| IkSolution {
+            angles,
+            string: None,
+        };
         let tolerance = self.config.ccd.tolerance;
         let ga_runs = match effort {
             IkEffort::Quick => {
@@ -226,6 +254,7 @@ impl Engine<'_> {
                     self.stop,
                     rng,
                 )
+                .map(bare)
                 .ok_or(f64::INFINITY);
             }
             IkEffort::Thorough { ga_runs } => ga_runs,
@@ -235,12 +264,15 @@ impl Engine<'_> {
             ..self.config.ccd
         };
         if robot.dof() >= LONG_ARM_LINKS
-            && let Some(q) = self.backbone_layout(robot, checker, point)
+            && let Some(laid) = self.backbone_layout(robot, checker, point)
         {
-            return Ok(q);
+            return Ok(IkSolution {
+                angles: laid.angles,
+                string: Some(laid.string),
+            });
         }
         if let Some(q) = self.stretched_ik(robot, checker, point) {
-            return Ok(q);
+            return Ok(bare(q));
         }
         if let Some(q) = sampled_ik(
             robot,
@@ -251,16 +283,16 @@ impl Engine<'_> {
             self.stop,
             rng,
         ) {
-            return Ok(q);
+            return Ok(bare(q));
         }
         if let Some(q) = self.laid_along_path(robot, checker, point, None) {
-            return Ok(q);
+            return Ok(bare(q));
         }
         if self.stop.expired() {
             return Err(f64::INFINITY);
         }
         if let Some(q) = free_ik(robot, checker, point, None, &quick, self.stop, rng) {
-            return Ok(q);
+            return Ok(bare(q));
         }
         let mut best = f64::INFINITY;
         for _ in 0..ga_runs.max(1) {
@@ -275,10 +307,10 @@ impl Engine<'_> {
             let refined = ccd(robot, point, &mut q, &self.config.ccd) < self.config.ccd.tolerance
                 && !checker.collides(&robot.joint_points(&q));
             if refined {
-                return Ok(q);
+                return Ok(bare(q));
             }
             if s.reached {
-                return Ok(s.angles);
+                return Ok(bare(s.angles));
             }
             best = best.min(s.distance);
         }
@@ -337,7 +369,7 @@ impl Engine<'_> {
         robot: &Robot,
         checker: &CollisionChecker<'_>,
         point: Point,
-    ) -> Option<Vec<f64>> {
+    ) -> Option<backbone::LaidArm> {
         let lay = |class: PathClass| laid_on_path(robot, checker, &class.path, &self.config.ccd);
         // The first class's layout is mostly free: the classes after it are
         // searched for only when it is not (collecting them first was half
@@ -428,9 +460,15 @@ impl Engine<'_> {
             plan.time = t0.elapsed();
             return Ok(plan);
         }
-        let start = match start {
-            Some(q) => q.to_vec(),
-            None => match self.thorough_ik(
+        let IkSolution {
+            angles: start,
+            string: start_string,
+        } = match start {
+            Some(q) => IkSolution {
+                angles: q.to_vec(),
+                string: None,
+            },
+            None => match self.thorough_ik_laid(
                 robot,
                 &checker,
                 query.start,
@@ -439,7 +477,7 @@ impl Engine<'_> {
                 },
                 &mut rng,
             ) {
-                Ok(q) => q,
+                Ok(solution) => solution,
                 Err(distance) => {
                     plan.fail(PlanFailure::UnreachableStart { distance });
                     plan.time = t0.elapsed();
@@ -488,6 +526,7 @@ impl Engine<'_> {
                 checker: &checker,
                 query,
                 start: &start,
+                start_string: start_string.as_ref(),
                 start_is_a_point,
                 deadline,
                 t0,

@@ -22,7 +22,7 @@ use rand::Rng;
 use scene::{Robot, Scene};
 use validity::{Certificate, CollisionChecker, MotionValidator};
 
-use crate::backbone::{BACKBONE_CLASSES, BackboneFailure, follow_backbone};
+use crate::backbone::{BACKBONE_CLASSES, Backbone, BackboneFailure, follow_backbone};
 use crate::certified_frame::{
     CertifiedPlanner, Chain, Found, HGPP_CLASSES, LONG_ARM_LINKS, PROOF_GRID, QUICK_PROOF_GRID,
     REPAIR_ITERATIONS, Search, TRACK_SPACING, certified_chain,
@@ -200,6 +200,8 @@ struct ClassRuns<'a, 'c> {
     robot: &'a Robot,
     checker: &'a CollisionChecker<'c>,
     start: &'a [f64],
+    /// The string the start was laid along, when it was.
+    start_string: Option<&'a Backbone>,
     /// Classes to try at most.
     tries: usize,
     /// The lowest class that has succeeded so far (`usize::MAX`: none).
@@ -371,6 +373,7 @@ impl Engine<'_> {
                     robot,
                     checker: s.checker,
                     start: s.start,
+                    start_string: s.start_string,
                     tries,
                     won: &won,
                     seed,
@@ -577,6 +580,7 @@ impl Engine<'_> {
                     runs.robot,
                     runs.checker,
                     runs.start,
+                    runs.start_string,
                     k,
                     &class,
                     &give_up,
@@ -595,14 +599,17 @@ impl Engine<'_> {
         out
     }
 
-    /// Follows class `k` from `start` with the backbone follower, the start
-    /// settled onto its string by hgpp's repair; stops when `give_up` says.
+    /// Follows class `k` from `start` with the backbone follower: from the
+    /// string the start was laid along when it was (`start_string`), else
+    /// with the start settled onto its string by hgpp's repair; stops when
+    /// `give_up` says.
     #[allow(clippy::too_many_arguments)]
     fn follow_backbone_class<R: Rng + ?Sized>(
         &self,
         robot: &Robot,
         checker: &CollisionChecker<'_>,
         start: &[f64],
+        start_string: Option<&Backbone>,
         k: usize,
         class: &PathClass,
         give_up: &dyn Fn() -> bool,
@@ -616,6 +623,7 @@ impl Engine<'_> {
             robot,
             checker,
             start,
+            start_string,
             &class.path,
             &cfg.ccd,
             give_up,
