@@ -78,8 +78,8 @@ pub fn certify_motion(
 }
 
 /// [`certify_motion`] for a motion whose ends the caller has just found
-/// free (a follower that laid its next configuration and checked it): the
-/// probes at the ends are skipped, the middle ones kept. A motion is
+/// free (a follower that laid its next configuration and checked it): only
+/// the probe halfway is kept, the ends skipped. A motion is
 /// certified exactly when [`certify_motion`] certifies it, with the same
 /// certificate: the probes only find collisions sooner, and the
 /// advancement proves the whole motion, ends included, whatever the caller
@@ -94,7 +94,7 @@ pub fn certify_motion_between_free(
         return REFUSED;
     }
     let mut motion = Interpolation::new(robot, a, b);
-    if motion.probes_collide_within(checker) {
+    if motion.probe_collides_halfway(checker) {
         return REFUSED;
     }
     advance(&mut motion, checker)
@@ -187,12 +187,13 @@ impl<'r> Interpolation<'r> {
             .any(|t| self.collides_at(t, checker))
     }
 
-    /// [`Self::probes_collide`] without the ends; the arm is left at the
-    /// start.
-    fn probes_collide_within(&mut self, checker: &CollisionChecker<'_>) -> bool {
-        let collides = [0.5, 0.25, 0.75]
-            .into_iter()
-            .any(|t| self.collides_at(t, checker));
+    /// Whether the arm collides halfway; it is left at the start. (Of the
+    /// motions between free layouts that the three inner probes refused
+    /// on the 48-link trials, the middle one found 525 of 599; the other
+    /// two cost more on the motions that certify than the advancement
+    /// spends finding the rest.)
+    fn probe_collides_halfway(&mut self, checker: &CollisionChecker<'_>) -> bool {
+        let collides = self.collides_at(0.5, checker);
         self.place(0.0);
         collides
     }
