@@ -152,7 +152,13 @@ impl ObstacleSet {
                 continue;
             }
             if self.is_rect[k] {
-                best = best.min(segment_rect_distance(s, bb));
+                best = best.min(if s.a == s.b {
+                    // A point (a clearance query): its distance to the box,
+                    // which the segment's formula also comes to.
+                    point_rect_distance(s.a, bb)
+                } else {
+                    segment_rect_distance(s, bb)
+                });
                 if best <= 0.0 {
                     return 0.0;
                 }
@@ -236,6 +242,12 @@ fn segment_hits_rect(s: &Segment, bb: &Aabb) -> bool {
 /// segment's end points to the box and the box's corners to the segment:
 /// two clamps and four projections, against sixteen for the four edges.
 #[inline]
+fn point_rect_distance(p: Point, bb: &Aabb) -> f64 {
+    let dx = (bb.min.x - p.x).max(p.x - bb.max.x).max(0.0);
+    let dy = (bb.min.y - p.y).max(p.y - bb.max.y).max(0.0);
+    (dx * dx + dy * dy).sqrt()
+}
+
 fn segment_rect_distance(s: &Segment, bb: &Aabb) -> f64 {
     if s.aabb().intersects(bb) && segment_hits_rect(s, bb) {
         return 0.0;

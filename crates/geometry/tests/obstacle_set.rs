@@ -314,6 +314,21 @@ proptest! {
         }
     }
 
+    /// A point's clearance (a zero-length segment, which the boxes answer
+    /// by the point's distance to them) is its distance below the limit.
+    #[test]
+    fn a_points_clearance_is_its_distance_below_its_limit(
+        a in scene_point(),
+        limit in 0.5..30.0f64,
+    ) {
+        let set = scene();
+        let s = Segment::new(a, a);
+        let d = distance_to_obstacles(&set, &s);
+        let c = set.segment_clearance(&s, limit);
+        prop_assert!(c <= d + 1e-9, "clearance {} above the distance {}", c, d);
+        prop_assert!(c >= d.min(limit) - 2.0 * EPS, "clearance {} below {} (limit {})", c, d, limit);
+    }
+
     /// A capsule hits exactly when the link passes within its radius of an
     /// obstacle, by an independently computed distance. Cases within 1e-6 of
     /// the radius are left to the tolerance and skipped.

@@ -385,15 +385,16 @@ impl Meander {
             };
         }
         let wavelength = MEANDER_WAVELENGTH_LINKS * link;
-        // Clearance is asked up to the deepest wave's reach: for a shallower
-        // wave a farther obstacle changes nothing (the room then exceeds it).
+        // Clearance is asked up to the deepest wave's reach and a quarter
+        // link more: a farther obstacle changes nothing (the room then
+        // exceeds any wave's height).
         let deepest = Self::top(link, MAX_MEANDER_LINKS);
         let ws = checker.workspace();
         let room = |p: Point| {
             let wall = p.x.min(p.y).min(ws.width - p.x).min(ws.height - p.y);
             let obstacle = checker
                 .obstacles()
-                .segment_clearance(&Segment::new(p, p), deepest + 2.0 * link);
+                .segment_clearance(&Segment::new(p, p), deepest + (MARGIN_LINKS + 0.75) * link);
             (wall.min(obstacle) - (MARGIN_LINKS + 0.5) * link).max(0.0)
         };
         let corners: Vec<f64> = (1..string.len() - 1).map(|i| cum[i]).collect();
