@@ -335,7 +335,7 @@ pub(crate) fn lay_along(
         return zigzag_along(robot, &bends, &mut shape, &most, ccd_config);
     }
     let (mut lo, mut hi) = (0.0_f64, MAX_MEANDER_LINKS);
-    for _ in 0..24 {
+    for _ in 0..12 {
         let mid = 0.5 * (lo + hi);
         if fits(meander.length_at(string, mid)) {
             hi = mid;
@@ -400,14 +400,20 @@ impl Meander {
         let corners: Vec<f64> = (1..string.len() - 1).map(|i| cum[i]).collect();
         let step = 0.25 * link;
         let samples = ((total / step).ceil() as usize).max(2);
+        // (The samples' arc lengths only grow: each point found by walking
+        // on along the string.)
+        let (mut behind, mut here, mut ahead) = (
+            ArcWalker::new(string, &cum),
+            ArcWalker::new(string, &cum),
+            ArcWalker::new(string, &cum),
+        );
         let samples = (0..=samples)
             .map(|i| {
                 let s = total * i as f64 / samples as f64;
-                let p = point_at(string, &cum, s);
+                let p = here.at(s);
                 // The normal from a tangent over a link either side: it turns
                 // smoothly round the string's corners.
-                let d = point_at(string, &cum, (s + link).min(total))
-                    - point_at(string, &cum, (s - link).max(0.0));
+                let d = ahead.at((s + link).min(total)) - behind.at((s - link).max(0.0));
                 let normal = if d.norm() > 0.0 {
                     Vector2::new(-d.y, d.x) / d.norm()
                 } else {
@@ -718,8 +724,15 @@ fn zigzag_along(
         };
         q.push(wrap(absolute - heading));
         heading = absolute;
-        let (sn, cs) = absolute.sin_cos();
-        p += Vector2::new(cs, sn) * l;
+        // (Along d itself: its angle's sine and cosine, without computing
+        // them.)
+        let length = d.norm();
+        p += if length > 0.0 {
+            d * (l / length)
+        } else {
+            let (sn, cs) = absolute.sin_cos();
+            Vector2::new(cs, sn) * l
+        };
     }
     let goal = *string.last()?;
     (close_tip(robot, &mut q, goal, ccd_config) && robot.within_limits(&q)).then_some(q)
