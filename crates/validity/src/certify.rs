@@ -385,12 +385,13 @@ impl<'c, 'o> Clearances<'c, 'o> {
             wall_of(tip)
         };
         // Obstacles farther than this link can travel in the rest of the
-        // motion need no exact distance.
+        // motion, or than the nearest wall, need no exact distance (the
+        // clearance is the least of the two).
         let reach = bounds.link_heading(k) * remaining + margin;
         let obstacle = self
             .checker
             .obstacles()
-            .segment_clearance(&link, reach + 1.0);
+            .segment_clearance(&link, (reach + 1.0).min(wall));
         let clearance = wall.min(obstacle) - margin;
         let step = bounds.link_step(k, points, clearance, remaining);
         let Some(tree) = tree else {

@@ -48,6 +48,7 @@ impl<'a> ArcWalker<'a> {
     }
 
     /// The point at arc length `s`, no less than the last asked for.
+    #[inline]
     pub(crate) fn at(&mut self, s: f64) -> Point {
         // The first vertex at or past `s`, as `point_at`'s search finds it
         // (clamped to the last segment).
