@@ -67,14 +67,7 @@ pub fn certify_motion(
     a: &[f64],
     b: &[f64],
 ) -> MotionCertificate {
-    if !is_admissible(robot, a, b) {
-        return REFUSED;
-    }
-    let mut motion = Interpolation::new(robot, a, b);
-    if motion.probes_collide(checker) {
-        return REFUSED;
-    }
-    advance(&mut motion, checker)
+    certify_probed(robot, checker, a, b, Probes::EndsAndInside)
 }
 
 /// [`certify_motion`] for a motion whose ends the caller has just found
@@ -90,11 +83,36 @@ pub fn certify_motion_between_free(
     a: &[f64],
     b: &[f64],
 ) -> MotionCertificate {
+    certify_probed(robot, checker, a, b, Probes::Halfway)
+}
+
+/// Where a motion is probed for a collision before the advancement.
+#[derive(Clone, Copy)]
+enum Probes {
+    /// Both ends, and a quarter, half and three quarters of the way.
+    EndsAndInside,
+    /// Halfway only (the ends are known free).
+    Halfway,
+}
+
+/// Refuses a motion out of the joint space or one that `probes` find
+/// colliding, and advances over the rest.
+fn certify_probed(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    a: &[f64],
+    b: &[f64],
+    probes: Probes,
+) -> MotionCertificate {
     if !is_admissible(robot, a, b) {
         return REFUSED;
     }
     let mut motion = Interpolation::new(robot, a, b);
-    if motion.probe_collides_halfway(checker) {
+    let collides = match probes {
+        Probes::EndsAndInside => motion.probes_collide(checker),
+        Probes::Halfway => motion.probe_collides_halfway(checker),
+    };
+    if collides {
         return REFUSED;
     }
     advance(&mut motion, checker)
