@@ -141,8 +141,10 @@ impl ObstacleSet {
 
     /// A lower bound on the distance from the closed segment `s` to the
     /// nearest obstacle: the exact distance when it is below `limit`, else
-    /// some value at least `limit`. 0 when `s` touches an obstacle or starts
-    /// inside one. Obstacles whose bounding box lies `limit` or farther away
+    /// some value at least `limit` (`limit` itself when no obstacle is
+    /// nearer, so a limit of 0 or less comes back as it is). 0 when `s`
+    /// touches an obstacle or starts inside one, for a positive `limit`.
+    /// Obstacles whose bounding box lies `limit` or farther away
     /// are skipped, so a small `limit` makes the query cheap.
     pub fn segment_clearance(&self, s: &Segment, limit: f64) -> f64 {
         let sb = s.aabb();
@@ -235,12 +237,9 @@ fn segment_hits_rect(s: &Segment, bb: &Aabb) -> bool {
     !(d.iter().all(|&v| v > tol) || d.iter().all(|&v| v < -tol))
 }
 
-/// The distance from closed segment `s` to the solid axis-aligned box `bb`
-/// (an obstacle's box, grown by `EPS`, so at most the distance to the
-/// obstacle itself): 0 when they meet. Disjoint, two convex sets are
-/// nearest at a vertex of one, so the distance is the least of the
-/// segment's end points to the box and the box's corners to the segment:
-/// two clamps and four projections, against sixteen for the four edges.
+/// The distance from the point `p` to the solid axis-aligned box `bb` (an
+/// obstacle's box, grown by `EPS`): 0 inside it. What
+/// [`segment_rect_distance`] comes to for a segment of no length.
 #[inline]
 fn point_rect_distance(p: Point, bb: &Aabb) -> f64 {
     let dx = (bb.min.x - p.x).max(p.x - bb.max.x).max(0.0);
@@ -248,6 +247,13 @@ fn point_rect_distance(p: Point, bb: &Aabb) -> f64 {
     (dx * dx + dy * dy).sqrt()
 }
 
+/// The distance from closed segment `s` to the solid axis-aligned box `bb`
+/// (an obstacle's box, grown by `EPS`, so at most the distance to the
+/// obstacle itself): 0 when they meet. Disjoint, two convex sets are
+/// nearest at a vertex of one, so the distance is the least of the
+/// segment's end points to the box and the box's corners to the segment:
+/// two clamps and four projections, against sixteen for the four edges.
+#[inline]
 fn segment_rect_distance(s: &Segment, bb: &Aabb) -> f64 {
     if s.aabb().intersects(bb) && segment_hits_rect(s, bb) {
         return 0.0;

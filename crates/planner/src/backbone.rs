@@ -452,7 +452,7 @@ impl Meander {
     }
 
     /// The length of [`Self::at`]'s meander, to the last bit, without
-    /// building it (the bisection asks for two dozen).
+    /// building it (the bisection asks for a dozen).
     fn length_at(&self, string: &[Point], amplitude: f64) -> f64 {
         if amplitude <= 0.0 || self.samples.is_empty() {
             return polyline_length(string);
@@ -505,8 +505,9 @@ impl StringBends {
 /// buffers are refitted to each carrier a layout tries ([`Self::fit`]).
 struct ZigzagShape {
     /// Joint k's offset from the carrier at depth 1, `½ min(l_(k−1), l_k) f_k`
-    /// (0 at the base and the end effector): the bisection asks for the
-    /// advance some forty times a layout, so the offsets are found once.
+    /// (0 at the base and the end effector): the depth's Newton iteration
+    /// asks for the advance some seven times a layout, so the offsets are
+    /// found once.
     offset: Vec<f64>,
     /// Each link's length squared.
     squares: Vec<f64>,
@@ -543,7 +544,7 @@ impl ZigzagShape {
     /// links) and near each corner (within [`CORNER_LINKS`] links, by as
     /// much as the corner turns and the nearer the more): the least of
     /// these. Each corner lowers only the joints within its reach, so a fit
-    /// costs O(n + corners) (the bisections ask for some thirty a layout).
+    /// costs O(n + corners) (the meander's bisection asks for a dozen a layout).
     fn fit(&mut self, robot: &Robot, string: &StringBends, total: f64) -> bool {
         let n = robot.dof();
         if total.is_nan() || total <= 0.0 {
@@ -669,8 +670,8 @@ fn zigzag_along(
     // the string, tapered to nothing over the first and last links (f_k),
     // so that the end effector comes straight onto the target and the base
     // leaves straight. Link k then advances `√(l_k² − (h_k + h_(k+1))²)`
-    // along the string, and σ is chosen (by bisection: the advance falls
-    // as σ grows) so that the links' advances add up to the string's
+    // along the string, and σ is chosen (`ZigzagShape::depth_for`: the
+    // advance falls as σ grows) so that the links' advances add up to the string's
     // length: the zigzag takes up exactly the length the string does not
     // need.
     // The string's corners (arc length, how sharply it turns there): the

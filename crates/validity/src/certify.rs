@@ -76,7 +76,9 @@ pub fn certify_motion(
 /// certified exactly when [`certify_motion`] certifies it, with the same
 /// certificate: the probes only find collisions sooner, and the
 /// advancement proves the whole motion, ends included, whatever the caller
-/// says of them (at a colliding end a bound's clearance is none).
+/// says of them (at a colliding end a bound's clearance is none, and a
+/// bound of no clearance gives no step, even for links that do not turn:
+/// `regression_a_self_crossing_start_whose_links_do_not_turn_is_refused_by_the_advancement`).
 pub fn certify_motion_between_free(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
@@ -461,7 +463,10 @@ impl<'c, 'o> Clearances<'c, 'o> {
 /// which a point whose speed is `now`, and grows at most at `growth`,
 /// travels at most `c`.
 fn growing_step(now: f64, growth: f64, c: f64) -> f64 {
-    if growth > 0.0 {
+    if c <= 0.0 {
+        // No clearance: no step, even for points at rest.
+        0.0
+    } else if growth > 0.0 {
         2.0 * c / (now + (now * now + 2.0 * growth * c).sqrt())
     } else if now > 0.0 {
         c / now
@@ -646,7 +651,11 @@ impl SpeedBounds {
 
 /// The step over which points no faster than `heading` travel at most `c`.
 fn heading_step(heading: f64, c: f64) -> f64 {
-    if heading > 0.0 {
+    if c <= 0.0 {
+        // No clearance: no step, even for links that do not turn (whose
+        // node of the chain tree must then be opened, not pruned).
+        0.0
+    } else if heading > 0.0 {
         c / heading
     } else {
         f64::INFINITY
@@ -1150,5 +1159,54 @@ mod tests {
                 "n {n}: {certified} certified, {colliding_ends} with a colliding end"
             );
         }
+    }
+
+    /// The advancement alone refuses a self-crossing start of a long arm
+    /// (the bounds through the chain tree, with no probe), even where the
+    /// crossing links keep their headings: the chain's first joint turns
+    /// and its second turns back, so links 1 to 29 only translate, and a
+    /// node of them has no relative heading at all. (Its floor was
+    /// infinite whatever the clearance, so the node was never opened and
+    /// the crossing never seen: the probes alone had refused such a
+    /// motion.)
+    #[test]
+    fn regression_a_self_crossing_start_whose_links_do_not_turn_is_refused_by_the_advancement() {
+        let n = 30;
+        let s = Scene::new(
+            "crossing",
+            Workspace::new(40.0, 40.0),
+            vec![],
+            // (Limited joints step by b − a exactly, so the first two
+            // joints' turns cancel exactly beyond them.)
+            Robot::builder(pt(10.0, 20.0), vec![1.0; n])
+                .self_collision(true)
+                .joint_limits(vec![3.0; n])
+                .build()
+                .unwrap(),
+            None,
+        )
+        .unwrap();
+        let c = CollisionChecker::for_robot(&s, s.robot(), CollisionOptions::default());
+        // Ten links right, four up and back at 150°, the rest straight
+        // down: link 16 crosses link 6.
+        let mut a = vec![0.0; n];
+        a[10] = 150_f64.to_radians();
+        a[14] = 120_f64.to_radians();
+        let mut b = a.clone();
+        b[0] += 0.3;
+        b[1] -= 0.3;
+        assert!(
+            c.collides(&s.robot().joint_points(&a)),
+            "the premise: a crossing"
+        );
+        assert!(
+            Clearances::new(&c, n).self_by_tree,
+            "the premise: a tree's search"
+        );
+        let mut motion = Interpolation::new(s.robot(), &a, &b);
+        motion.place(0.0);
+        let certificate = advance(&mut motion, &c);
+        assert!(!certificate.certified, "{certificate:?}");
+        assert!(!certify_motion_between_free(s.robot(), &c, &a, &b).certified);
     }
 }
