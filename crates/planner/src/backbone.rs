@@ -1055,4 +1055,62 @@ mod tests {
             }
         }
     }
+
+    /// The taper fitted corner by corner is the one found station by
+    /// station (each station folding in the corners within reach, as the
+    /// layouts did before), to the last bit: for 10 to 60 links, corners
+    /// near the ends and near each other, carriers shorter and longer than
+    /// the string.
+    #[test]
+    fn the_taper_fitted_corner_by_corner_is_the_taper_found_station_by_station() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..300 {
+            let n = rng.random_range(10..60_usize);
+            let links: Vec<f64> = (0..n).map(|_| rng.random_range(0.5..1.5)).collect();
+            let robot = Robot::new(pt(0.0, 0.0), links.clone()).unwrap();
+            let corners = rng.random_range(0..6);
+            let mut string = vec![pt(0.0, 0.0)];
+            for _ in 0..=corners {
+                let last = *string.last().unwrap();
+                let (a, d) = (rng.random_range(-3.0..3.0_f64), rng.random_range(0.05..8.0));
+                string.push(last + Vector2::new(a.cos(), a.sin()) * d);
+            }
+            let bends = StringBends::new(&string).unwrap();
+            let total = bends.length * rng.random_range(0.2..1.5);
+            let mut shape = ZigzagShape::for_robot(&robot);
+            assert!(shape.fit(&robot, &bends, total));
+            // Station by station.
+            let scale = total / bends.length;
+            let mean = robot.reach() / n as f64;
+            let scaled: Vec<(f64, f64)> =
+                bends.bends.iter().map(|&(at, d)| (at * scale, d)).collect();
+            let (end_links, corner_links) = (
+                TAPER_LINKS.min(n as f64 / 10.0),
+                CORNER_LINKS.min(n as f64 / 10.0),
+            );
+            let reach = corner_links * mean;
+            for k in 0..=n {
+                let s = total * k as f64 / n as f64;
+                let ends = (k.min(n - k) as f64 / end_links).min(1.0);
+                let first = scaled.partition_point(|&(at, _)| at < s - reach);
+                let f = scaled[first..]
+                    .iter()
+                    .take_while(|&&(at, _)| at <= s + reach)
+                    .fold(ends, |f, &(at, depth)| {
+                        let near = (1.0 - (s - at).abs() / reach).max(0.0);
+                        f.min(1.0 - depth * near)
+                    });
+                let expected = if k == 0 || k == n {
+                    0.0
+                } else {
+                    0.5 * links[k - 1].min(links[k]) * f
+                };
+                assert_eq!(
+                    shape.offset[k], expected,
+                    "n {n}, station {k} of {string:?}"
+                );
+            }
+        }
+    }
 }

@@ -66,3 +66,39 @@ impl<'a> ArcWalker<'a> {
         self.path[k - 1] + (self.path[k] - self.path[k - 1]) * t.clamp(0.0, 1.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use geometry::pt;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The walker gives exactly `point_at`'s point for arc lengths that
+        /// never decrease, from before the start to past the end, on paths
+        /// with repeated vertices (segments of no length).
+        #[test]
+        fn the_arc_walker_is_point_at_for_growing_arc_lengths(
+            vertices in prop::collection::vec((-5.0..5.0f64, -5.0..5.0f64, 0..4u8), 2..12),
+            steps in prop::collection::vec(0.0..2.0f64, 1..40),
+        ) {
+            // A vertex drawn with a 0 is a copy of the one before it.
+            let mut path: Vec<Point> = Vec::new();
+            for (x, y, repeat) in vertices {
+                match path.last() {
+                    Some(&p) if repeat == 0 => path.push(p),
+                    _ => path.push(pt(x, y)),
+                }
+            }
+            let cum = cumulative_lengths(&path);
+            let mut walker = ArcWalker::new(&path, &cum);
+            let mut s = -1.0;
+            for step in steps {
+                prop_assert_eq!(walker.at(s), point_at(&path, &cum, s), "at {}", s);
+                s += step;
+            }
+            let beyond = cum[cum.len() - 1] + 1.0;
+            prop_assert_eq!(walker.at(beyond), point_at(&path, &cum, beyond));
+        }
+    }
+}
