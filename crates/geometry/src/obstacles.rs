@@ -154,13 +154,7 @@ impl ObstacleSet {
                 continue;
             }
             if self.is_rect[k] {
-                best = best.min(if s.a == s.b {
-                    // A point (a clearance query): its distance to the box,
-                    // which the segment's formula also comes to.
-                    point_rect_distance(s.a, bb)
-                } else {
-                    segment_rect_distance(s, bb)
-                });
+                best = best.min(segment_rect_distance(s, bb));
                 if best <= 0.0 {
                     return 0.0;
                 }
@@ -235,16 +229,6 @@ fn segment_hits_rect(s: &Segment, bb: &Aabb) -> bool {
         side(bb.min.x, bb.max.y),
     ];
     !(d.iter().all(|&v| v > tol) || d.iter().all(|&v| v < -tol))
-}
-
-/// The distance from the point `p` to the solid axis-aligned box `bb` (an
-/// obstacle's box, grown by `EPS`): 0 inside it. What
-/// [`segment_rect_distance`] comes to for a segment of no length.
-#[inline]
-fn point_rect_distance(p: Point, bb: &Aabb) -> f64 {
-    let dx = (bb.min.x - p.x).max(p.x - bb.max.x).max(0.0);
-    let dy = (bb.min.y - p.y).max(p.y - bb.max.y).max(0.0);
-    (dx * dx + dy * dy).sqrt()
 }
 
 /// The distance from closed segment `s` to the solid axis-aligned box `bb`

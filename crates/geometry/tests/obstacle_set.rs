@@ -314,8 +314,8 @@ proptest! {
         }
     }
 
-    /// A point's clearance (a zero-length segment, which the boxes answer
-    /// by the point's distance to them) is its distance below the limit.
+    /// A point's clearance (a zero-length segment, as the backbone's
+    /// meander asks for it) is its distance below the limit.
     #[test]
     fn a_points_clearance_is_its_distance_below_its_limit(
         a in scene_point(),

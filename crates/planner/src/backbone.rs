@@ -441,27 +441,18 @@ impl Meander {
 
     /// The meander of at most `amplitude` links (`string` itself for none).
     fn at(&self, string: &[Point], amplitude: f64) -> Vec<Point> {
-        if amplitude <= 0.0 || self.samples.is_empty() {
-            return string.to_vec();
+        match self.wave(amplitude) {
+            Some(points) => points.collect(),
+            None => string.to_vec(),
         }
-        let top = Self::top(self.link, amplitude);
-        self.samples
-            .iter()
-            .map(|&(p, normal, wave, room)| p + normal * (wave * top.min(room)))
-            .collect()
     }
 
     /// The length of [`Self::at`]'s meander, to the last bit, without
     /// building it (the bisection asks for a dozen).
     fn length_at(&self, string: &[Point], amplitude: f64) -> f64 {
-        if amplitude <= 0.0 || self.samples.is_empty() {
+        let Some(mut points) = self.wave(amplitude) else {
             return polyline_length(string);
-        }
-        let top = Self::top(self.link, amplitude);
-        let mut points = self
-            .samples
-            .iter()
-            .map(|&(p, normal, wave, room)| p + normal * (wave * top.min(room)));
+        };
         let Some(mut previous) = points.next() else {
             return 0.0;
         };
@@ -471,6 +462,20 @@ impl Meander {
             previous = p;
         }
         length
+    }
+
+    /// The meander's points for at most `amplitude` links; `None` where it
+    /// is the string itself (no amplitude, or a string of no length).
+    fn wave(&self, amplitude: f64) -> Option<impl Iterator<Item = Point> + '_> {
+        if amplitude <= 0.0 || self.samples.is_empty() {
+            return None;
+        }
+        let top = Self::top(self.link, amplitude);
+        Some(
+            self.samples
+                .iter()
+                .map(move |&(p, normal, wave, room)| p + normal * (wave * top.min(room))),
+        )
     }
 }
 

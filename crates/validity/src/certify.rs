@@ -680,6 +680,30 @@ mod tests {
         .unwrap()
     }
 
+    /// A square world of side `side` with `obstacles`, and an arm of
+    /// `links` on `base` with self-collision on (`limits` empty: every joint
+    /// free).
+    fn self_colliding_scene(
+        side: f64,
+        obstacles: Vec<Polygon>,
+        base: geometry::Point,
+        links: Vec<f64>,
+        limits: Vec<f64>,
+    ) -> Scene {
+        Scene::new(
+            "certify",
+            Workspace::new(side, side),
+            obstacles,
+            Robot::builder(base, links)
+                .self_collision(true)
+                .joint_limits(limits)
+                .build()
+                .unwrap(),
+            None,
+        )
+        .unwrap()
+    }
+
     #[test]
     fn a_motion_in_empty_space_is_certified_in_few_steps() {
         let s = checker_scene(vec![], vec![5.0, 5.0, 5.0]);
@@ -932,17 +956,7 @@ mod tests {
             let l = 1.0 / n as f64;
             // A channel 4 links high along the floor of a 1.25 box.
             let roof = Polygon::rectangle(0.0, 4.0 * l, 1.25, 1.25).unwrap();
-            let s = Scene::new(
-                "channel",
-                Workspace::new(1.25, 1.25),
-                vec![roof],
-                Robot::builder(pt(1e-3, 2.0 * l), vec![l; n])
-                    .self_collision(true)
-                    .build()
-                    .unwrap(),
-                None,
-            )
-            .unwrap();
+            let s = self_colliding_scene(1.25, vec![roof], pt(1e-3, 2.0 * l), vec![l; n], vec![]);
             let c = CollisionChecker::for_robot(&s, s.robot(), CollisionOptions::default());
             let zigzag = |amp: f64| -> Vec<f64> {
                 (0..n)
@@ -1121,20 +1135,12 @@ mod tests {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         for n in [6_usize, 40] {
-            let s = Scene::new(
-                "probes",
-                Workspace::new(40.0, 40.0),
-                vec![
-                    Polygon::rectangle(26.0, 18.0, 30.0, 30.0).unwrap(),
-                    Polygon::rectangle(8.0, 6.0, 14.0, 12.0).unwrap(),
-                ],
-                Robot::builder(pt(20.0, 20.0), vec![12.0 / n as f64; n])
-                    .self_collision(true)
-                    .build()
-                    .unwrap(),
-                None,
-            )
-            .unwrap();
+            let obstacles = vec![
+                Polygon::rectangle(26.0, 18.0, 30.0, 30.0).unwrap(),
+                Polygon::rectangle(8.0, 6.0, 14.0, 12.0).unwrap(),
+            ];
+            let links = vec![12.0 / n as f64; n];
+            let s = self_colliding_scene(40.0, obstacles, pt(20.0, 20.0), links, vec![]);
             let c = CollisionChecker::for_robot(&s, s.robot(), CollisionOptions::default());
             let (mut certified, mut colliding_ends) = (0, 0);
             for _ in 0..400 {
@@ -1172,20 +1178,9 @@ mod tests {
     #[test]
     fn regression_a_self_crossing_start_whose_links_do_not_turn_is_refused_by_the_advancement() {
         let n = 30;
-        let s = Scene::new(
-            "crossing",
-            Workspace::new(40.0, 40.0),
-            vec![],
-            // (Limited joints step by b − a exactly, so the first two
-            // joints' turns cancel exactly beyond them.)
-            Robot::builder(pt(10.0, 20.0), vec![1.0; n])
-                .self_collision(true)
-                .joint_limits(vec![3.0; n])
-                .build()
-                .unwrap(),
-            None,
-        )
-        .unwrap();
+        // (Limited joints step by b − a exactly, so the first two joints'
+        // turns cancel exactly beyond them.)
+        let s = self_colliding_scene(40.0, vec![], pt(10.0, 20.0), vec![1.0; n], vec![3.0; n]);
         let c = CollisionChecker::for_robot(&s, s.robot(), CollisionOptions::default());
         // Ten links right, four up and back at 150°, the rest straight
         // down: link 16 crosses link 6.

@@ -21,6 +21,13 @@ pub(crate) fn point_at(path: &[Point], cum: &[f64], s: f64) -> Point {
     if path.len() < 2 {
         return path[0];
     }
+    on_segment(path, cum, k, s)
+}
+
+/// The point at arc length `s` on the segment from vertex `k − 1` to `k`
+/// (clamped to it).
+#[inline]
+fn on_segment(path: &[Point], cum: &[f64], k: usize, s: f64) -> Point {
     let len = cum[k] - cum[k - 1];
     let t = if len > 0.0 {
         (s - cum[k - 1]) / len
@@ -56,14 +63,7 @@ impl<'a> ArcWalker<'a> {
         while self.k < last && self.cum[self.k] < s {
             self.k += 1;
         }
-        let k = self.k;
-        let len = self.cum[k] - self.cum[k - 1];
-        let t = if len > 0.0 {
-            (s - self.cum[k - 1]) / len
-        } else {
-            0.0
-        };
-        self.path[k - 1] + (self.path[k] - self.path[k - 1]) * t.clamp(0.0, 1.0)
+        on_segment(self.path, self.cum, self.k, s)
     }
 }
 
