@@ -109,11 +109,7 @@ impl GeodesicField {
         if !obstacles.iter().all(Polygon::is_convex) {
             return None;
         }
-        let scale = obstacles
-            .iter()
-            .flat_map(|p| p.vertices())
-            .chain(std::iter::once(&target))
-            .fold(1.0_f64, |m, v| m.max(v.x.abs()).max(v.y.abs()));
+        let scale = Self::scale(obstacles, target);
         let mut field = GeodesicField {
             target,
             target_radius: radius.max(0.0),
@@ -128,6 +124,41 @@ impl GeodesicField {
         };
         field.distance = field.dijkstra();
         Some(field)
+    }
+
+    /// `GeodesicField::around(obstacles, target, radius)?.lower_bound(p, 0.0)`
+    /// without the field where it can: when no obstacle blocks the straight
+    /// leg from `p` to the target's disk, that leg is the bound (a way round
+    /// a corner is no shorter), and the Dijkstra over the corners is
+    /// skipped. `None` if an obstacle is not convex.
+    pub fn bound_between(
+        obstacles: &[Polygon],
+        target: Point,
+        radius: f64,
+        p: Point,
+    ) -> Option<f64> {
+        if !obstacles.iter().all(Polygon::is_convex) {
+            return None;
+        }
+        let radius = radius.max(0.0);
+        let slack = 1e-9 * Self::scale(obstacles, target);
+        let blocked = obstacles
+            .iter()
+            .any(|o| HalfPlanes::new(o).meets_shrunk(p, target, radius + slack));
+        if !blocked {
+            return Some((target - p).norm() - radius);
+        }
+        Some(Self::around(obstacles, target, radius)?.lower_bound(p, 0.0))
+    }
+
+    /// The largest coordinate of the obstacles and the target (at least 1):
+    /// the scale of the rounding slack.
+    fn scale(obstacles: &[Polygon], target: Point) -> f64 {
+        obstacles
+            .iter()
+            .flat_map(|p| p.vertices())
+            .chain(std::iter::once(&target))
+            .fold(1.0_f64, |m, v| m.max(v.x.abs()).max(v.y.abs()))
     }
 
     /// Whether some obstacle's interior, shrunk by `margin` beyond the
@@ -278,6 +309,36 @@ mod tests {
         // As a point, the target is round the wall's top end, 80 away.
         let point = GeodesicField::new(&[wall], pt(50.000075, 50.0)).unwrap();
         assert!(point.lower_bound(pt(49.99995, 50.0), 0.0) > 70.0);
+    }
+
+    #[test]
+    fn the_bound_between_two_points_is_the_fields_with_or_without_the_field() {
+        // Two walls; pairs of points on a grid, some seeing each other and
+        // some not, targets as points and as disks.
+        let walls = [wall(), Polygon::rectangle(12.0, 2.0, 14.0, 30.0).unwrap()];
+        let mut straight = 0;
+        for i in 0..12 {
+            for j in 0..12 {
+                let target = pt(-3.0 + 2.0 * i as f64, -12.0 + 3.5 * j as f64);
+                let p = pt(20.0 - 1.7 * j as f64, 15.0 - 2.3 * i as f64);
+                for radius in [0.0, 0.5] {
+                    let field = GeodesicField::around(&walls, target, radius)
+                        .unwrap()
+                        .lower_bound(p, 0.0);
+                    let bound = GeodesicField::bound_between(&walls, target, radius, p).unwrap();
+                    assert!(
+                        bound == field || (bound - field).abs() <= 1e-9 * (1.0 + field.abs()),
+                        "{target:?} {p:?} {radius}: {bound} against the field's {field}"
+                    );
+                    straight += usize::from(bound <= (target - p).norm() - radius + 1e-12);
+                }
+            }
+        }
+        // Both cases were met: straight legs, and legs round a wall.
+        assert!(
+            straight > 20 && straight < 268,
+            "{straight} straight of 288"
+        );
     }
 
     #[test]

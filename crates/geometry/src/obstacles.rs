@@ -174,6 +174,31 @@ impl ObstacleSet {
         best
     }
 
+    /// [`Self::segment_clearance`] of the point `p` (a segment of no
+    /// length), to the same bit: a point's distance to a box is its
+    /// distance to the box's bounding box, so a box costs two clamps and no
+    /// segment tests (other polygons are measured as segments are).
+    pub fn point_clearance(&self, p: Point, limit: f64) -> f64 {
+        let mut best = limit;
+        for (k, (bb, _)) in self.entries.iter().enumerate() {
+            // (As `Aabb::distance` from the point's box.)
+            let dx = (bb.min.x - p.x).max(p.x - bb.max.x).max(0.0);
+            let dy = (bb.min.y - p.y).max(p.y - bb.max.y).max(0.0);
+            let to_box = (dx * dx + dy * dy).sqrt();
+            if to_box >= best {
+                continue;
+            }
+            if !self.is_rect[k] {
+                return self.segment_clearance(&Segment::new(p, p), limit);
+            }
+            best = to_box;
+            if best <= 0.0 {
+                return 0.0;
+            }
+        }
+        best
+    }
+
     /// Whether a link of thickness `2 * radius` around `s` (a capsule) touches
     /// some obstacle. Uses parry's distance query against each boundary.
     pub fn capsule_hits(&self, s: &Segment, radius: f64) -> bool {

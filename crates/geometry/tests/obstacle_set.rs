@@ -329,6 +329,28 @@ proptest! {
         prop_assert!(c >= d.min(limit) - 2.0 * EPS, "clearance {} below {} (limit {})", c, d, limit);
     }
 
+    /// `point_clearance` is `segment_clearance` of a segment of no length,
+    /// bit for bit, among boxes (its fast path) and among a triangle and
+    /// an L-shape too (which it measures as segments), for limits below
+    /// and above the distance.
+    #[test]
+    fn a_points_clearance_is_the_clearance_of_a_segment_of_no_length(
+        a in scene_point(),
+        limit in -1.0..30.0f64,
+        mixed in any::<bool>(),
+    ) {
+        let mut polygons = narrow_passage().obstacles;
+        if mixed {
+            polygons.push(Polygon::new(vec![pt(2.0, 44.0), pt(10.0, 44.0), pt(6.0, 50.0)]).unwrap());
+            polygons.push(Polygon::new(vec![
+                pt(22.0, 44.0), pt(32.0, 44.0), pt(32.0, 46.0), pt(24.0, 46.0), pt(24.0, 51.0), pt(22.0, 51.0),
+            ]).unwrap());
+        }
+        let set = ObstacleSet::new(polygons);
+        let by_segment = set.segment_clearance(&Segment::new(a, a), limit);
+        prop_assert_eq!(set.point_clearance(a, limit).to_bits(), by_segment.to_bits());
+    }
+
     /// A capsule hits exactly when the link passes within its radius of an
     /// obstacle, by an independently computed distance. Cases within 1e-6 of
     /// the radius are left to the tolerance and skipped.

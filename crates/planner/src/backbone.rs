@@ -303,12 +303,16 @@ fn cross(u: Vector2<f64>, v: Vector2<f64>) -> f64 {
 /// spare length taken up by a zigzag or, where a zigzag of depth
 /// [`SIGMA_MAX`] is not enough, by a meander of the string first; closed
 /// onto the target by damped least squares (then CCD). `None` if the
-/// string is longer than the arm, or the gap does not close.
+/// string is longer than the arm, or the gap does not close; otherwise
+/// `points` holds the laid arm's joint points. `meanders` keeps the last
+/// meander's samples for the next layout ([`MeanderCache`]).
 pub(crate) fn lay_along(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
     string: &[Point],
     ccd_config: &CcdConfig,
+    meanders: &mut MeanderCache,
+    points: &mut Vec<Point>,
 ) -> Option<Vec<f64>> {
     let total = polyline_length(string);
     if total > robot.reach() {
@@ -323,16 +327,16 @@ pub(crate) fn lay_along(
     let mut fits =
         |length: f64| shape.fit(robot, &bends, length) && shape.advance(SIGMA_MAX) <= length;
     if fits(total) {
-        return zigzag_along(robot, &bends, &mut shape, string, ccd_config);
+        return zigzag_along(robot, &bends, &mut shape, string, ccd_config, points);
     }
     // Too much slack for a zigzag alone: the string meanders into the free
     // space beside it first, as little as will do (the amplitude found by
     // bisection; the meander's length grows with it, and is measured
     // without building the carrier).
-    let meander = Meander::new(robot, checker, string);
+    let meander = Meander::new(robot, checker, string, meanders);
     if !fits(meander.length_at(string, MAX_MEANDER_LINKS)) {
         let most = meander.at(string, MAX_MEANDER_LINKS);
-        return zigzag_along(robot, &bends, &mut shape, &most, ccd_config);
+        return zigzag_along(robot, &bends, &mut shape, &most, ccd_config, points);
     }
     let (mut lo, mut hi) = (0.0_f64, MAX_MEANDER_LINKS);
     for _ in 0..12 {
@@ -344,7 +348,7 @@ pub(crate) fn lay_along(
         }
     }
     let carrier = meander.at(string, hi);
-    zigzag_along(robot, &bends, &mut shape, &carrier, ccd_config)
+    zigzag_along(robot, &bends, &mut shape, &carrier, ccd_config, points)
 }
 
 /// The length of a polyline.
@@ -370,11 +374,42 @@ struct Meander {
     /// Each sample of the string: its point, its normal, the wave's
     /// height there for an amplitude of one (wave × taper), and the room
     /// beside it.
-    samples: Vec<(Point, Vector2<f64>, f64, f64)>,
+    samples: Vec<MeanderSample>,
+    /// How many of the samples came from the [`MeanderCache`] (for the
+    /// tests).
+    #[cfg(test)]
+    reused: usize,
 }
 
+/// The meander's samples of the string laid out last, kept for the next
+/// layout: the follower's strings grow from one another (the tip's string
+/// extended and pulled taut again from its end), so consecutive strings
+/// share the piece from the base to where they part, and so do their
+/// samples, which sit at fixed arc lengths from the base. A sample depends
+/// only on the string within a link of it (its point and normal), on the
+/// corners and the ends within a quarter wavelength (its taper) and on the
+/// obstacles (its room), so the samples up to a quarter wavelength (and a
+/// link) before the strings part are taken as they are: the meander is the
+/// one made from scratch, to the last bit, at a fraction of the clearance
+/// queries.
+#[derive(Default)]
+pub(crate) struct MeanderCache {
+    string: Vec<Point>,
+    samples: Vec<MeanderSample>,
+}
+
+/// One sample of a meander's string: its point, its normal, the wave's
+/// height there for an amplitude of one (wave × taper), and the room beside
+/// it.
+type MeanderSample = (Point, Vector2<f64>, f64, f64);
+
 impl Meander {
-    fn new(robot: &Robot, checker: &CollisionChecker<'_>, string: &[Point]) -> Self {
+    fn new(
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        string: &[Point],
+        cache: &mut MeanderCache,
+    ) -> Self {
         let link = robot.reach() / robot.dof() as f64;
         let cum = cumulative_lengths(string);
         let total = *cum.last().unwrap_or(&0.0);
@@ -382,6 +417,8 @@ impl Meander {
             return Meander {
                 link,
                 samples: Vec::new(),
+                #[cfg(test)]
+                reused: 0,
             };
         }
         let wavelength = MEANDER_WAVELENGTH_LINKS * link;
@@ -394,12 +431,36 @@ impl Meander {
             let wall = p.x.min(p.y).min(ws.width - p.x).min(ws.height - p.y);
             let obstacle = checker
                 .obstacles()
-                .segment_clearance(&Segment::new(p, p), deepest + (MARGIN_LINKS + 0.75) * link);
+                .point_clearance(p, deepest + (MARGIN_LINKS + 0.75) * link);
             (wall.min(obstacle) - (MARGIN_LINKS + 0.5) * link).max(0.0)
         };
         let corners: Vec<f64> = (1..string.len() - 1).map(|i| cum[i]).collect();
+        // Samples every quarter link from the base, and one at the end.
         let step = 0.25 * link;
-        let samples = ((total / step).ceil() as usize).max(2);
+        let inner = (total / step).ceil() as usize;
+        let at = |i: usize| if i < inner { i as f64 * step } else { total };
+        // The samples the string shares with the cached one: those up to
+        // a quarter wavelength and a link before the last vertex both
+        // strings share (a vertex prefix: the same points, so the same arc
+        // lengths).
+        let shared = string
+            .iter()
+            .zip(&cache.string)
+            .take_while(|(a, b)| a == b)
+            .count();
+        let kept = if shared >= 1 {
+            let same_until = cum[shared - 1] - link.max(0.25 * wavelength);
+            cache
+                .samples
+                .iter()
+                .enumerate()
+                .take_while(|&(i, _)| i < inner && at(i) <= same_until)
+                .count()
+        } else {
+            0
+        };
+        let mut samples = Vec::with_capacity(inner + 1);
+        samples.extend_from_slice(&cache.samples[..kept]);
         // (The samples' arc lengths only grow: each point found by walking
         // on along the string.)
         let (mut behind, mut here, mut ahead) = (
@@ -407,29 +468,36 @@ impl Meander {
             ArcWalker::new(string, &cum),
             ArcWalker::new(string, &cum),
         );
-        let samples = (0..=samples)
-            .map(|i| {
-                let s = total * i as f64 / samples as f64;
-                let p = here.at(s);
-                // The normal from a tangent over a link either side: it turns
-                // smoothly round the string's corners.
-                let d = ahead.at((s + link).min(total)) - behind.at((s - link).max(0.0));
-                let normal = if d.norm() > 0.0 {
-                    Vector2::new(-d.y, d.x) / d.norm()
-                } else {
-                    Vector2::new(0.0, 1.0)
-                };
-                // Tapered over a wavelength at the ends and at the corners.
-                let near = corners
-                    .iter()
-                    .map(|&c| (s - c).abs())
-                    .fold(s.min(total - s), f64::min);
-                let taper = (near / (0.25 * wavelength)).min(1.0);
-                let wave = (std::f64::consts::TAU * s / wavelength).sin();
-                (p, normal, wave * taper, room(p))
-            })
-            .collect();
-        Meander { link, samples }
+        samples.extend((kept..=inner).map(|i| {
+            let s = at(i);
+            let p = here.at(s);
+            // The normal from a tangent over a link either side: it turns
+            // smoothly round the string's corners.
+            let d = ahead.at((s + link).min(total)) - behind.at((s - link).max(0.0));
+            let normal = if d.norm() > 0.0 {
+                Vector2::new(-d.y, d.x) / d.norm()
+            } else {
+                Vector2::new(0.0, 1.0)
+            };
+            // Tapered over a wavelength at the ends and at the corners.
+            let near = corners
+                .iter()
+                .map(|&c| (s - c).abs())
+                .fold(s.min(total - s), f64::min);
+            let taper = (near / (0.25 * wavelength)).min(1.0);
+            let wave = (std::f64::consts::TAU * s / wavelength).sin();
+            (p, normal, wave * taper, room(p))
+        }));
+        cache.string.clear();
+        cache.string.extend_from_slice(string);
+        cache.samples.clear();
+        cache.samples.extend_from_slice(&samples);
+        Meander {
+            link,
+            samples,
+            #[cfg(test)]
+            reused: kept,
+        }
     }
 
     /// The wave's height for `amplitude` links: waves of a fixed length, no
@@ -663,6 +731,7 @@ fn zigzag_along(
     shape: &mut ZigzagShape,
     string: &[Point],
     ccd_config: &CcdConfig,
+    points: &mut Vec<Point>,
 ) -> Option<Vec<f64>> {
     let n = robot.dof();
     let cum = cumulative_lengths(string);
@@ -695,22 +764,27 @@ fn zigzag_along(
         return None;
     }
     let sigma = shape.depth_for(total);
-    // The tangent by a central difference, and the points, at arc lengths
-    // that only grow along the arm: each found by walking on.
+    // The points, at arc lengths that only grow along the arm, each found
+    // by walking on; the tangent is their segment's direction (by a
+    // central difference on a segment of no length).
     let (mut behind, mut here, mut ahead) = (
         ArcWalker::new(string, &cum),
         ArcWalker::new(string, &cum),
         ArcWalker::new(string, &cum),
     );
     let h = 1e-6 * reach;
-    let mut tangent = |s: f64| {
-        let d = ahead.at((s + h).min(total)) - behind.at((s - h).max(0.0));
-        let len = d.norm();
-        if len > 0.0 {
-            d / len
-        } else {
-            Vector2::new(1.0, 0.0)
-        }
+    let mut point_and_tangent = |s: f64| {
+        let p = here.at(s);
+        let t = here.direction().unwrap_or_else(|| {
+            let d = ahead.at((s + h).min(total)) - behind.at((s - h).max(0.0));
+            let len = d.norm();
+            if len > 0.0 {
+                d / len
+            } else {
+                Vector2::new(1.0, 0.0)
+            }
+        });
+        (p, t)
     };
     // The chain pursues its targets with its own link lengths: joint k + 1
     // is link k's length from joint k toward target k + 1 (exact where the
@@ -719,9 +793,9 @@ fn zigzag_along(
     let (mut p, mut heading, mut s) = (robot.base(), 0.0_f64, 0.0_f64);
     for (k, (&l, advance)) in links.iter().zip(shape.link_advances(sigma)).enumerate() {
         s = (s + advance).min(total);
-        let t = tangent(s);
+        let (on_string, t) = point_and_tangent(s);
         let side = if k % 2 == 0 { 1.0 } else { -1.0 };
-        let target = here.at(s) + Vector2::new(-t.y, t.x) * (side * half(k + 1, sigma));
+        let target = on_string + Vector2::new(-t.y, t.x) * (side * half(k + 1, sigma));
         let d = target - p;
         let absolute = if d.norm() > 0.0 {
             d.y.atan2(d.x)
@@ -741,19 +815,25 @@ fn zigzag_along(
         };
     }
     let goal = *string.last()?;
-    (close_tip(robot, &mut q, goal, ccd_config) && robot.within_limits(&q)).then_some(q)
+    (close_tip(robot, &mut q, goal, ccd_config, points) && robot.within_limits(&q)).then_some(q)
 }
 
 /// Closes the small gap between the laid arm's end effector and `target`:
 /// damped least-squares steps over every joint (the gap is a fraction of a
 /// link, so the correction spreads thinly and Gauss–Newton converges in a
 /// few steps, where CCD crawls on a zigzag), then CCD if that stalls.
-fn close_tip(robot: &Robot, q: &mut [f64], target: Point, ccd_config: &CcdConfig) -> bool {
+/// `points` holds the closed arm's joint points on success.
+fn close_tip(
+    robot: &Robot,
+    q: &mut [f64],
+    target: Point,
+    ccd_config: &CcdConfig,
+    points: &mut Vec<Point>,
+) -> bool {
     let n = robot.dof();
     let tolerance = ccd_config.tolerance;
-    let mut points = Vec::with_capacity(n + 1);
     for _ in 0..12 {
-        robot.joint_points_into(q, &mut points);
+        robot.joint_points_into(q, points);
         let tip = points[n];
         let e = target - tip;
         if e.norm() < tolerance {
@@ -783,7 +863,9 @@ fn close_tip(robot: &Robot, q: &mut [f64], target: Point, ccd_config: &CcdConfig
         restarts: 0,
         ..*ccd_config
     };
-    ccd(robot, target, q, &refine) < tolerance
+    let closed = ccd(robot, target, q, &refine) < tolerance;
+    robot.joint_points_into(q, points);
+    closed
 }
 
 /// The arm laid along the taut string of `path` (a free path from the base
@@ -799,7 +881,8 @@ pub(crate) fn laid_on_path(
     let obstacles = checker.obstacles();
     let corners = Corners::for_arm(robot, obstacles);
     let string = Backbone::of_shape(path, &corners, obstacles);
-    let angles = free_layout(robot, checker, &string.points, ccd_config, &mut Vec::new())?;
+    let mut scratch = LayoutScratch::default();
+    let angles = free_layout(robot, checker, &string.points, ccd_config, &mut scratch)?;
     Some(LaidArm { angles, string })
 }
 
@@ -810,19 +893,33 @@ pub(crate) struct LaidArm {
     pub(crate) string: Backbone,
 }
 
-/// The arm laid along `string` ([`lay_along`]) if that layout is free
-/// (`points` is scratch for its joint points).
+/// What one layout leaves for the next: buffers for the joint points, and
+/// the last meander's samples.
+#[derive(Default)]
+struct LayoutScratch {
+    points: Vec<Point>,
+    meanders: MeanderCache,
+}
+
+/// The arm laid along `string` ([`lay_along`]) if that layout is free.
 fn free_layout(
     robot: &Robot,
     checker: &CollisionChecker<'_>,
     string: &[Point],
     ccd_config: &CcdConfig,
-    points: &mut Vec<Point>,
+    scratch: &mut LayoutScratch,
 ) -> Option<Vec<f64>> {
-    lay_along(robot, checker, string, ccd_config).filter(|q| {
-        robot.joint_points_into(q, points);
-        !checker.collides(points)
-    })
+    // (`lay_along` leaves the laid arm's joint points in `points`.)
+    let points = &mut scratch.points;
+    lay_along(
+        robot,
+        checker,
+        string,
+        ccd_config,
+        &mut scratch.meanders,
+        points,
+    )
+    .filter(|_| !checker.collides(points))
 }
 
 /// Follows `path` (from the end effector's start to the goal) from the
@@ -869,10 +966,10 @@ pub(crate) fn follow_backbone(
     if last.length() > robot.reach() {
         return (chain, Some(BackboneFailure::OutOfReach));
     }
-    let mut points = Vec::with_capacity(n + 1);
+    let mut scratch = LayoutScratch::default();
     // The start laid along its string, unless it nearly is already.
     if laid_along.is_none()
-        && let Some(laid) = free_layout(robot, checker, &string.points, ccd_config, &mut points)
+        && let Some(laid) = free_layout(robot, checker, &string.points, ccd_config, &mut scratch)
     {
         let moved = crate::cspace::metric::distance(robot, start, &laid);
         if moved > 1e-9 && !settle(&mut chain, laid) {
@@ -911,7 +1008,7 @@ pub(crate) fn follow_backbone(
         if extended.length() > robot.reach() {
             return (chain, Some(BackboneFailure::OutOfReach));
         }
-        let accepted = free_layout(robot, checker, &extended.points, ccd_config, &mut points);
+        let accepted = free_layout(robot, checker, &extended.points, ccd_config, &mut scratch);
         if accepted.is_none()
             && step <= link
             && let Some((to, ahead, q)) = lay_ahead(
@@ -922,7 +1019,7 @@ pub(crate) fn follow_backbone(
                 step,
                 &extend,
                 ccd_config,
-                &mut points,
+                &mut scratch,
             )
             && settle(&mut chain, q)
         {
@@ -969,7 +1066,7 @@ fn lay_ahead(
     step: f64,
     extend: &dyn Fn(f64) -> Backbone,
     ccd_config: &CcdConfig,
-    points: &mut Vec<Point>,
+    scratch: &mut LayoutScratch,
 ) -> Option<(f64, Backbone, Vec<f64>)> {
     let mut ahead = step;
     let mut at = from;
@@ -980,7 +1077,7 @@ fn lay_ahead(
         if string.length() > robot.reach() {
             return None;
         }
-        if let Some(q) = free_layout(robot, checker, &string.points, ccd_config, points) {
+        if let Some(q) = free_layout(robot, checker, &string.points, ccd_config, scratch) {
             return Some((at, string, q));
         }
     }
@@ -1017,6 +1114,54 @@ mod tests {
         for w in s.points.windows(2) {
             assert!(!obstacles.segment_hits(&Segment::new(w[0], w[1])));
         }
+    }
+
+    /// The meanders of a follower's strings, one after another with the
+    /// cache, are the meanders made from scratch, to the last bit, and
+    /// a good share of their samples come from the cache: strings round the
+    /// narrow-passage scene's obstacles, extended along a path into the
+    /// passage and back out round the left block.
+    #[test]
+    fn a_meander_from_the_cache_is_the_meander_made_from_scratch() {
+        let scene = scene::Scene::load(fixtures::scene_file("narrow-passage")).unwrap();
+        let reach = scene.robot().reach();
+        let robot = Robot::new(scene.robot().base(), vec![reach / 48.0; 48]).unwrap();
+        let checker = CollisionChecker::for_robot(&scene, &robot, Default::default());
+        let corners = Corners::for_arm(&robot, checker.obstacles());
+        let path = [
+            pt(24.0, 10.0),
+            pt(26.0, 26.5),
+            pt(35.0, 26.5),
+            pt(45.0, 26.5),
+            pt(28.0, 40.0),
+            pt(21.0, 44.0),
+            pt(10.0, 45.0),
+            pt(8.0, 30.0),
+        ];
+        let mut string =
+            Backbone::of_shape(&[robot.base(), path[0]], &corners, checker.obstacles());
+        let mut cache = MeanderCache::default();
+        let (mut reused, mut samples) = (0, 0);
+        for w in path.windows(2) {
+            for i in 1..=8 {
+                let p = w[0] + (w[1] - w[0]) * (i as f64 / 8.0);
+                string.extend_to(p, &corners, checker.obstacles());
+                let cached = Meander::new(&robot, &checker, &string.points, &mut cache);
+                let fresh = Meander::new(&robot, &checker, &string.points, &mut Default::default());
+                assert_eq!(fresh.reused, 0);
+                assert_eq!(cached.samples.len(), fresh.samples.len());
+                for (a, b) in cached.samples.iter().zip(&fresh.samples) {
+                    let bits = |&(p, n, w, r): &MeanderSample| {
+                        [p.x, p.y, n.x, n.y, w, r].map(f64::to_bits)
+                    };
+                    assert_eq!(bits(a), bits(b), "along {:?}", string.points);
+                }
+                reused += cached.reused;
+                samples += cached.samples.len();
+            }
+        }
+        // (Half of them here: 4,254 of 8,514.)
+        assert!(3 * reused > samples, "{reused} of {samples} samples reused");
     }
 
     /// The zigzag's depth from the safeguarded Newton iteration is the one

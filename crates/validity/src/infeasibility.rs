@@ -95,7 +95,7 @@ pub fn geodesic_from_base(scene: &Scene, base: Point, point: Point, tolerance: f
     if corners > GEODESIC_MAX_CORNERS {
         return None;
     }
-    Some(GeodesicField::around(polygons, point, tolerance)?.lower_bound(base, 0.0))
+    GeodesicField::bound_between(polygons, point, tolerance, base)
 }
 
 /// The cell of a `grid` × `grid` decomposition that holds (θ1, θ2), as

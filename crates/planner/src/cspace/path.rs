@@ -1,13 +1,16 @@
 //! Workspace paths as the c-space tools follow them: arc length along a
 //! polyline, and the point at a given arc length.
 
-use geometry::Point;
+use geometry::{Point, Vector2};
 
 /// The arc length at each vertex of `path` (0 at the first).
 pub(crate) fn cumulative_lengths(path: &[Point]) -> Vec<f64> {
-    let mut cum = vec![0.0];
+    let mut cum = Vec::with_capacity(path.len().max(1));
+    let mut length = 0.0;
+    cum.push(length);
     for w in path.windows(2) {
-        cum.push(cum[cum.len() - 1] + (w[1] - w[0]).norm());
+        length += (w[1] - w[0]).norm();
+        cum.push(length);
     }
     cum
 }
@@ -64,6 +67,15 @@ impl<'a> ArcWalker<'a> {
             self.k += 1;
         }
         on_segment(self.path, self.cum, self.k, s)
+    }
+
+    /// The unit direction of the segment the last point lay on; `None` for
+    /// a segment of no length.
+    #[inline]
+    pub(crate) fn direction(&self) -> Option<Vector2<f64>> {
+        let d = self.path[self.k] - self.path[self.k - 1];
+        let length = d.norm();
+        (length > 0.0).then(|| d / length)
     }
 }
 
