@@ -339,7 +339,7 @@ pub(crate) fn lay_along(
         return zigzag_along(robot, &bends, &mut shape, &most, ccd_config, points);
     }
     let (mut lo, mut hi) = (0.0_f64, MAX_MEANDER_LINKS);
-    for _ in 0..12 {
+    for _ in 0..8 {
         let mid = 0.5 * (lo + hi);
         if fits(meander.length_at(string, mid)) {
             hi = mid;
@@ -472,12 +472,21 @@ impl Meander {
             let s = at(i);
             let p = here.at(s);
             // The normal from a tangent over a link either side: it turns
-            // smoothly round the string's corners.
-            let d = ahead.at((s + link).min(total)) - behind.at((s - link).max(0.0));
-            let normal = if d.norm() > 0.0 {
-                Vector2::new(-d.y, d.x) / d.norm()
-            } else {
-                Vector2::new(0.0, 1.0)
+            // smoothly round the string's corners (and is the segment's own
+            // where that link either side lies on it).
+            let (front, back) = ((s + link).min(total), (s - link).max(0.0));
+            let straight = ahead.seek(front) == behind.seek(back);
+            let normal = match here.direction().filter(|_| straight) {
+                Some(t) => Vector2::new(-t.y, t.x),
+                None => {
+                    let d = ahead.at(front) - behind.at(back);
+                    let length = d.norm();
+                    if length > 0.0 {
+                        Vector2::new(-d.y, d.x) / length
+                    } else {
+                        Vector2::new(0.0, 1.0)
+                    }
+                }
             };
             // Tapered over a wavelength at the ends and at the corners.
             let near = corners
@@ -485,7 +494,7 @@ impl Meander {
                 .map(|&c| (s - c).abs())
                 .fold(s.min(total - s), f64::min);
             let taper = (near / (0.25 * wavelength)).min(1.0);
-            let wave = (std::f64::consts::TAU * s / wavelength).sin();
+            let wave = scene::sin_cos_fast(std::f64::consts::TAU * s / wavelength).0;
             (p, normal, wave * taper, room(p))
         }));
         cache.string.clear();
@@ -789,15 +798,20 @@ fn zigzag_along(
     // The chain pursues its targets with its own link lengths: joint k + 1
     // is link k's length from joint k toward target k + 1 (exact where the
     // string is straight).
+    // (The joint points go into `points` as they are placed: the tip's
+    // closing starts from them.)
     let mut q = Vec::with_capacity(n);
     let (mut p, mut heading, mut s) = (robot.base(), 0.0_f64, 0.0_f64);
+    points.clear();
+    points.push(p);
     for (k, (&l, advance)) in links.iter().zip(shape.link_advances(sigma)).enumerate() {
         s = (s + advance).min(total);
         let (on_string, t) = point_and_tangent(s);
         let side = if k % 2 == 0 { 1.0 } else { -1.0 };
         let target = on_string + Vector2::new(-t.y, t.x) * (side * half(k + 1, sigma));
         let d = target - p;
-        let absolute = if d.norm() > 0.0 {
+        let length = d.norm();
+        let absolute = if length > 0.0 {
             d.y.atan2(d.x)
         } else {
             heading
@@ -806,13 +820,13 @@ fn zigzag_along(
         heading = absolute;
         // (Along d itself: its angle's sine and cosine, without computing
         // them.)
-        let length = d.norm();
         p += if length > 0.0 {
             d * (l / length)
         } else {
             let (sn, cs) = absolute.sin_cos();
             Vector2::new(cs, sn) * l
         };
+        points.push(p);
     }
     let goal = *string.last()?;
     (close_tip(robot, &mut q, goal, ccd_config, points) && robot.within_limits(&q)).then_some(q)
@@ -822,7 +836,8 @@ fn zigzag_along(
 /// damped least-squares steps over every joint (the gap is a fraction of a
 /// link, so the correction spreads thinly and Gauss–Newton converges in a
 /// few steps, where CCD crawls on a zigzag), then CCD if that stalls.
-/// `points` holds the closed arm's joint points on success.
+/// `points` holds the laid arm's joint points (as placed, equal to its
+/// forward kinematics but for rounding), and the closed arm's on success.
 fn close_tip(
     robot: &Robot,
     q: &mut [f64],
@@ -832,8 +847,10 @@ fn close_tip(
 ) -> bool {
     let n = robot.dof();
     let tolerance = ccd_config.tolerance;
-    for _ in 0..12 {
-        robot.joint_points_into(q, points);
+    for iteration in 0..12 {
+        if iteration > 0 {
+            robot.joint_points_into(q, points);
+        }
         let tip = points[n];
         let e = target - tip;
         if e.norm() < tolerance {

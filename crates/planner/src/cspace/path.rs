@@ -60,13 +60,21 @@ impl<'a> ArcWalker<'a> {
     /// The point at arc length `s`, no less than the last asked for.
     #[inline]
     pub(crate) fn at(&mut self, s: f64) -> Point {
+        self.seek(s);
+        on_segment(self.path, self.cum, self.k, s)
+    }
+
+    /// Walks on to the segment of arc length `s` (no less than the last
+    /// asked for) without the point: the index of its far vertex.
+    #[inline]
+    pub(crate) fn seek(&mut self, s: f64) -> usize {
         // The first vertex at or past `s`, as `point_at`'s search finds it
         // (clamped to the last segment).
         let last = self.path.len() - 1;
         while self.k < last && self.cum[self.k] < s {
             self.k += 1;
         }
-        on_segment(self.path, self.cum, self.k, s)
+        self.k
     }
 
     /// The unit direction of the segment the last point lay on; `None` for
