@@ -128,9 +128,12 @@ impl GeodesicField {
 
     /// `GeodesicField::around(obstacles, target, radius)?.lower_bound(p, 0.0)`
     /// without the field where it can: when no obstacle blocks the straight
-    /// leg from `p` to the target's disk, that leg is the bound (a way round
-    /// a corner is no shorter), and the Dijkstra over the corners is
-    /// skipped. `None` if an obstacle is not convex.
+    /// leg from `p` to the target's disk, that leg is the bound, and the
+    /// Dijkstra over the corners is skipped. (The straight leg is a
+    /// Euclidean distance, so a lower bound whatever blocks it; the test
+    /// only decides whether the field could be tighter, and unblocked it is
+    /// the field's own bound, a way round a corner being no shorter.) `None`
+    /// if an obstacle is not convex.
     pub fn bound_between(
         obstacles: &[Polygon],
         target: Point,

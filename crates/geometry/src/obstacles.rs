@@ -177,7 +177,8 @@ impl ObstacleSet {
     /// [`Self::segment_clearance`] of the point `p` (a segment of no
     /// length), to the same bit: a point's distance to a box is its
     /// distance to the box's bounding box, so a box costs two clamps and no
-    /// segment tests (other polygons are measured as segments are).
+    /// segment tests. A nearby obstacle that is not a box sends the whole
+    /// query to `segment_clearance`, boxes included.
     pub fn point_clearance(&self, p: Point, limit: f64) -> f64 {
         let mut best = limit;
         for (k, (bb, _)) in self.entries.iter().enumerate() {

@@ -439,17 +439,22 @@ impl Meander {
         let step = 0.25 * link;
         let inner = (total / step).ceil() as usize;
         let at = |i: usize| if i < inner { i as f64 * step } else { total };
-        // The samples the string shares with the cached one: those up to
-        // a quarter wavelength and a link before the last vertex both
-        // strings share (a vertex prefix: the same points, so the same arc
-        // lengths).
+        // The samples the string shares with the cached one: those a
+        // quarter wavelength (the taper's reach) before the last vertex both
+        // strings share, to the bit (a vertex prefix: the same points, so
+        // the same arc lengths). The normal looks a link either side, so
+        // the margin must exceed a link: with a link exactly, rounding could
+        // let the walker ahead step past the shared vertex.
+        let same =
+            |a: &Point, b: &Point| a.x.to_bits() == b.x.to_bits() && a.y.to_bits() == b.y.to_bits();
         let shared = string
             .iter()
             .zip(&cache.string)
-            .take_while(|(a, b)| a == b)
+            .take_while(|(a, b)| same(a, b))
             .count();
         let kept = if shared >= 1 {
-            let same_until = cum[shared - 1] - link.max(0.25 * wavelength);
+            debug_assert!(0.25 * wavelength > link);
+            let same_until = cum[shared - 1] - 0.25 * wavelength;
             cache
                 .samples
                 .iter()
@@ -525,7 +530,7 @@ impl Meander {
     }
 
     /// The length of [`Self::at`]'s meander, to the last bit, without
-    /// building it (the bisection asks for a dozen).
+    /// building it (a layout's bisection asks for about ten).
     fn length_at(&self, string: &[Point], amplitude: f64) -> f64 {
         let Some(mut points) = self.wave(amplitude) else {
             return polyline_length(string);
@@ -626,7 +631,7 @@ impl ZigzagShape {
     /// links) and near each corner (within [`CORNER_LINKS`] links, by as
     /// much as the corner turns and the nearer the more): the least of
     /// these. Each corner lowers only the joints within its reach, so a fit
-    /// costs O(n + corners) (the meander's bisection asks for a dozen a layout).
+    /// costs O(n + corners) (the meander's bisection asks for about ten a layout).
     fn fit(&mut self, robot: &Robot, string: &StringBends, total: f64) -> bool {
         let n = robot.dof();
         if total.is_nan() || total <= 0.0 {
@@ -836,8 +841,10 @@ fn zigzag_along(
 /// damped least-squares steps over every joint (the gap is a fraction of a
 /// link, so the correction spreads thinly and Gauss–Newton converges in a
 /// few steps, where CCD crawls on a zigzag), then CCD if that stalls.
-/// `points` holds the laid arm's joint points (as placed, equal to its
-/// forward kinematics but for rounding), and the closed arm's on success.
+/// `points` holds the laid arm's joint points as placed (its forward
+/// kinematics but for rounding). On success it holds the closed arm's:
+/// those same points when the gap was closed already, else the forward
+/// kinematics of the closed angles (also after CCD).
 fn close_tip(
     robot: &Robot,
     q: &mut [f64],
@@ -926,7 +933,9 @@ fn free_layout(
     ccd_config: &CcdConfig,
     scratch: &mut LayoutScratch,
 ) -> Option<Vec<f64>> {
-    // (`lay_along` leaves the laid arm's joint points in `points`.)
+    // (`lay_along` leaves the laid arm's joint points in `points`, as
+    // placed when the tip needed no closing: so the layout is free up to
+    // rounding, and the certificate's advancement proves both ends.)
     let points = &mut scratch.points;
     lay_along(
         robot,
@@ -1158,27 +1167,43 @@ mod tests {
         let mut string =
             Backbone::of_shape(&[robot.base(), path[0]], &corners, checker.obstacles());
         let mut cache = MeanderCache::default();
+        // The meander of `points` with the cache, checked against the one
+        // made from scratch: how many samples it reused, of how many.
+        let check = |points: &[Point], cache: &mut MeanderCache| {
+            let cached = Meander::new(&robot, &checker, points, cache);
+            let fresh = Meander::new(&robot, &checker, points, &mut Default::default());
+            assert_eq!(fresh.reused, 0);
+            assert_eq!(cached.samples.len(), fresh.samples.len());
+            let bits = |&(p, n, w, r): &MeanderSample| [p.x, p.y, n.x, n.y, w, r].map(f64::to_bits);
+            for (a, b) in cached.samples.iter().zip(&fresh.samples) {
+                assert_eq!(bits(a), bits(b), "along {points:?}");
+            }
+            (cached.reused, cached.samples.len())
+        };
         let (mut reused, mut samples) = (0, 0);
         for w in path.windows(2) {
             for i in 1..=8 {
                 let p = w[0] + (w[1] - w[0]) * (i as f64 / 8.0);
                 string.extend_to(p, &corners, checker.obstacles());
-                let cached = Meander::new(&robot, &checker, &string.points, &mut cache);
-                let fresh = Meander::new(&robot, &checker, &string.points, &mut Default::default());
-                assert_eq!(fresh.reused, 0);
-                assert_eq!(cached.samples.len(), fresh.samples.len());
-                for (a, b) in cached.samples.iter().zip(&fresh.samples) {
-                    let bits = |&(p, n, w, r): &MeanderSample| {
-                        [p.x, p.y, n.x, n.y, w, r].map(f64::to_bits)
-                    };
-                    assert_eq!(bits(a), bits(b), "along {:?}", string.points);
-                }
-                reused += cached.reused;
-                samples += cached.samples.len();
+                let (r, n) = check(&string.points, &mut cache);
+                reused += r;
+                samples += n;
             }
         }
-        // (Half of them here: 4,254 of 8,514.)
+        // Here half of them (4,254 of 8,514); a third is asked.
         assert!(3 * reused > samples, "{reused} of {samples} samples reused");
+        // Strings the follower does not make: the same string again (every
+        // vertex shared), a prefix of it, and a vertex repeated where the
+        // prefix ends.
+        let last = string.points.clone();
+        assert!(last.len() >= 4, "{last:?}");
+        let (again, _) = check(&last, &mut cache);
+        assert!(again > 0);
+        check(&last[..last.len() - 1], &mut cache);
+        let mut repeated = last.clone();
+        repeated.insert(2, last[2]);
+        check(&last, &mut cache);
+        check(&repeated, &mut cache);
     }
 
     /// The zigzag's depth from the safeguarded Newton iteration is the one

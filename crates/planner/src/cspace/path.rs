@@ -115,6 +115,11 @@ mod tests {
             let mut s = -1.0;
             for step in steps {
                 prop_assert_eq!(walker.at(s), point_at(&path, &cum, s), "at {}", s);
+                // Its segment is point_at's, and so is its direction.
+                let k = cum.partition_point(|&c| c < s).clamp(1, path.len() - 1);
+                prop_assert_eq!(walker.seek(s), k);
+                let d = path[k] - path[k - 1];
+                prop_assert_eq!(walker.direction(), (d.norm() > 0.0).then(|| d / d.norm()));
                 s += step;
             }
             let beyond = cum[cum.len() - 1] + 1.0;
