@@ -368,13 +368,14 @@ fn polyline_length(points: &[Point]) -> f64 {
 /// for every amplitude that [`lay_along`]'s bisection tries: the clearance
 /// queries were half of a 48-link layout's cost when each meander made its
 /// own (docs/performance.md).
-struct Meander {
+struct Meander<'c> {
     /// A link's length.
     link: f64,
     /// Each sample of the string: its point, its normal, the wave's
     /// height there for an amplitude of one (wave × taper), and the room
-    /// beside it.
-    samples: Vec<MeanderSample>,
+    /// beside it: the cache's own, which holds this meander's samples
+    /// until the next.
+    samples: &'c [MeanderSample],
     /// How many of the samples came from the [`MeanderCache`] (for the
     /// tests).
     #[cfg(test)]
@@ -388,8 +389,8 @@ struct Meander {
 /// samples, which sit at fixed arc lengths from the base. A sample depends
 /// only on the string within a link of it (its point and normal), on the
 /// corners and the ends within a quarter wavelength (its taper) and on the
-/// obstacles (its room), so the samples up to a quarter wavelength (and a
-/// link) before the strings part are taken as they are: the meander is the
+/// obstacles (its room), so the samples up to a quarter wavelength (more
+/// than a link) before the strings part are taken as they are: the meander is the
 /// one made from scratch, to the last bit, at a fraction of the clearance
 /// queries.
 #[derive(Default)]
@@ -403,12 +404,12 @@ pub(crate) struct MeanderCache {
 /// it.
 type MeanderSample = (Point, Vector2<f64>, f64, f64);
 
-impl Meander {
+impl<'c> Meander<'c> {
     fn new(
         robot: &Robot,
         checker: &CollisionChecker<'_>,
         string: &[Point],
-        cache: &mut MeanderCache,
+        cache: &'c mut MeanderCache,
     ) -> Self {
         let link = robot.reach() / robot.dof() as f64;
         let cum = cumulative_lengths(string);
@@ -416,7 +417,7 @@ impl Meander {
         if total <= 0.0 {
             return Meander {
                 link,
-                samples: Vec::new(),
+                samples: &[],
                 #[cfg(test)]
                 reused: 0,
             };
@@ -464,8 +465,8 @@ impl Meander {
         } else {
             0
         };
-        let mut samples = Vec::with_capacity(inner + 1);
-        samples.extend_from_slice(&cache.samples[..kept]);
+        // The cache keeps the shared samples and takes the new ones.
+        cache.samples.truncate(kept);
         // (The samples' arc lengths only grow: each point found by walking
         // on along the string.)
         let (mut behind, mut here, mut ahead) = (
@@ -473,7 +474,7 @@ impl Meander {
             ArcWalker::new(string, &cum),
             ArcWalker::new(string, &cum),
         );
-        samples.extend((kept..=inner).map(|i| {
+        cache.samples.extend((kept..=inner).map(|i| {
             let s = at(i);
             let p = here.at(s);
             // The normal from a tangent over a link either side: it turns
@@ -504,11 +505,9 @@ impl Meander {
         }));
         cache.string.clear();
         cache.string.extend_from_slice(string);
-        cache.samples.clear();
-        cache.samples.extend_from_slice(&samples);
         Meander {
             link,
-            samples,
+            samples: &cache.samples,
             #[cfg(test)]
             reused: kept,
         }
@@ -1171,11 +1170,12 @@ mod tests {
         // made from scratch: how many samples it reused, of how many.
         let check = |points: &[Point], cache: &mut MeanderCache| {
             let cached = Meander::new(&robot, &checker, points, cache);
-            let fresh = Meander::new(&robot, &checker, points, &mut Default::default());
+            let mut scratch = MeanderCache::default();
+            let fresh = Meander::new(&robot, &checker, points, &mut scratch);
             assert_eq!(fresh.reused, 0);
             assert_eq!(cached.samples.len(), fresh.samples.len());
             let bits = |&(p, n, w, r): &MeanderSample| [p.x, p.y, n.x, n.y, w, r].map(f64::to_bits);
-            for (a, b) in cached.samples.iter().zip(&fresh.samples) {
+            for (a, b) in cached.samples.iter().zip(fresh.samples) {
                 assert_eq!(bits(a), bits(b), "along {points:?}");
             }
             (cached.reused, cached.samples.len())
