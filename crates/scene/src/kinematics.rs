@@ -19,10 +19,24 @@ impl Robot {
     /// is 0, the end effector `dof()`). The one forward kinematics of hgpp:
     /// every caller, the GA's batch path included, uses `sin_cos_fast`, so
     /// the planner checks exactly the arm the GA evaluated.
+    ///
+    /// Arms of [`FK_CHUNK`] links or more are walked in chunks: the chunk's
+    /// headings first (a running sum), then their sines and cosines
+    /// (independent of one another, so the compiler runs them two lanes at
+    /// once), then the points (running sums again). Each value comes from
+    /// the same operations in the same order as a walk one link at a time,
+    /// so the points are the same to the bit; a 48-link arm's walk costs
+    /// about a third fewer instructions (docs/performance.md).
     #[inline]
     pub fn walk_joints(&self, angles: &[f64], mut visit: impl FnMut(usize, Point)) {
         // A prefix of the angles walks the first links only.
         debug_assert!(angles.len() <= self.links.len());
+        if angles.len() >= FK_CHUNK {
+            // (Out of line: its buffers would cost short arms' walks.)
+            return self.walk_joints_in_chunks(angles, visit);
+        }
+        // Short arms one link at a time: a chunk's unused lanes would cost
+        // the paper's six-link arm more than the lanes save.
         visit(0, self.base);
         let (mut x, mut y, mut heading) = (self.base.x, self.base.y, 0.0_f64);
         for (k, (&len, &theta)) in self.links.iter().zip(angles).enumerate() {
@@ -31,6 +45,36 @@ impl Robot {
             x += len * c;
             y += len * s;
             visit(k + 1, Point::new(x, y));
+        }
+    }
+
+    /// [`Self::walk_joints`] for arms of [`FK_CHUNK`] links or more.
+    #[inline(never)]
+    fn walk_joints_in_chunks(&self, angles: &[f64], mut visit: impl FnMut(usize, Point)) {
+        visit(0, self.base);
+        let (mut x, mut y, mut heading) = (self.base.x, self.base.y, 0.0_f64);
+        let mut headings = [0.0_f64; FK_CHUNK];
+        let (mut sines, mut cosines) = ([0.0_f64; FK_CHUNK], [0.0_f64; FK_CHUNK]);
+        let links = &self.links[..angles.len()];
+        for (chunk, (lens, thetas)) in links
+            .chunks(FK_CHUNK)
+            .zip(angles.chunks(FK_CHUNK))
+            .enumerate()
+        {
+            for (h, &theta) in headings.iter_mut().zip(thetas) {
+                heading += theta;
+                *h = heading;
+            }
+            // Every lane, the unused ones of a last short chunk too (their
+            // values are never read): a loop of fixed length vectorises.
+            for ((s, c), &h) in sines.iter_mut().zip(&mut cosines).zip(&headings) {
+                (*s, *c) = sin_cos_fast(h);
+            }
+            for (i, &len) in lens.iter().enumerate() {
+                x += len * cosines[i];
+                y += len * sines[i];
+                visit(chunk * FK_CHUNK + i + 1, Point::new(x, y));
+            }
         }
     }
 
@@ -190,6 +234,9 @@ mod tests {
     }
 }
 
+/// Links per chunk of [`Robot::walk_joints`].
+const FK_CHUNK: usize = 8;
+
 /// `(sin x, cos x)` by fdlibm's kernels after a Cody–Waite reduction to
 /// `[-π/4, π/4]`: within 1.5 ulp of the exact values for `|x| < 40` (the
 /// headings of arms up to 6 joints), and within about 20 ulp up to `1e5`.
@@ -280,6 +327,64 @@ mod fast_trig_tests {
             assert!(
                 (fs - s).abs() < 1e-15 && (fc - c).abs() < 1e-15,
                 "{x}: {fs} {fc}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_chunked_walk_places_every_joint_as_a_walk_one_link_at_a_time_does_to_the_bit() {
+        use super::FK_CHUNK;
+        use crate::Robot;
+        use geometry::Point;
+        // The walk one link at a time that `walk_joints` replaced.
+        fn one_at_a_time(robot: &Robot, angles: &[f64]) -> Vec<Point> {
+            let mut out = vec![robot.base()];
+            let (mut x, mut y, mut heading) = (robot.base().x, robot.base().y, 0.0_f64);
+            for (&len, &theta) in robot.links().iter().zip(angles) {
+                heading += theta;
+                let (s, c) = sin_cos_fast(heading);
+                x += len * c;
+                y += len * s;
+                out.push(Point::new(x, y));
+            }
+            out
+        }
+        // A fixed pseudo-random sequence (no dependency for one test).
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in 1..=3 * FK_CHUNK + 1 {
+            let links: Vec<f64> = (0..n).map(|_| 0.1 + 3.0 * next()).collect();
+            let robot = Robot::new(Point::new(next(), next()), links).unwrap();
+            let angles: Vec<f64> = (0..n).map(|_| 8.0 * (next() - 0.5)).collect();
+            let bits = |points: &[Point]| -> Vec<(u64, u64)> {
+                points
+                    .iter()
+                    .map(|p| (p.x.to_bits(), p.y.to_bits()))
+                    .collect()
+            };
+            assert_eq!(
+                bits(&robot.joint_points(&angles)),
+                bits(&one_at_a_time(&robot, &angles)),
+                "{n} links"
+            );
+            // A prefix of the angles walks the first links only.
+            for m in 0..=n {
+                let mut first = Vec::new();
+                robot.joint_points_of_first(&angles[..m], &mut first);
+                assert_eq!(
+                    bits(&first),
+                    bits(&one_at_a_time(&robot, &angles[..m])),
+                    "{m} of {n} links"
+                );
+            }
+            assert_eq!(
+                robot.end_effector(&angles).x.to_bits(),
+                one_at_a_time(&robot, &angles)[n].x.to_bits()
             );
         }
     }
