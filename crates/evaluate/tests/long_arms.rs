@@ -390,3 +390,83 @@ fn regression_a_long_arm_with_no_layout_ahead_is_repaired_to_the_next_one_not_se
         }
     }
 }
+
+/// Plans trials `indices` of the paper's protocol (seed 1) on `scene_name`
+/// with the arm split into `links` equal links and checks each plan
+/// without the planner's bookkeeping: solved and certified, no motion the
+/// c-space fallback's, the chain from the trial's start point to its goal,
+/// every motion free under a fine sampled check.
+fn assert_finished_on_the_workspace_guidance(scene_name: &str, links: usize, indices: &[usize]) {
+    use evaluate::TrialProtocol;
+    use planner::validity::motion_is_free;
+    use planner::{Outcome, PlannerOptions, PlanningContext, Problem, Stage, Stop};
+    let s = scene(scene_name);
+    let paper = evaluate::long_arms::protocol_planner(&s).unwrap();
+    let protocol = TrialProtocol::new(&paper, 1);
+    let split = split_arm(&s, links).unwrap();
+    let ctx = PlanningContext::new(split.clone()).unwrap();
+    let entry = planner::planner_entry("hgpp").unwrap();
+    let hgpp = (entry.make)(&ctx, split.robot(), &PlannerOptions::default());
+    for &index in indices {
+        let trial = protocol.draw(index).unwrap();
+        let robot = trial.robot(split.robot());
+        let problem = Problem::from_query(robot.clone(), trial.query());
+        let stop = Stop::after(std::time::Duration::from_secs(10));
+        let plan = hgpp.plan(&problem, &stop, trial.plan_seed).unwrap();
+        assert!(
+            matches!(
+                plan.outcome,
+                Outcome::Solved {
+                    stage: Stage::Backbone | Stage::Repair,
+                    certified: true
+                }
+            ),
+            "{scene_name} trial {index}: {:?}",
+            plan.outcome
+        );
+        assert!(
+            plan.motions
+                .iter()
+                .all(|m| matches!(m.stage, Stage::Backbone | Stage::Repair)),
+            "{scene_name} trial {index}: {:?}",
+            plan.motions.iter().map(|m| m.stage).collect::<Vec<_>>()
+        );
+        let first = plan.configurations.first().unwrap();
+        let last = plan.configurations.last().unwrap();
+        assert!((robot.end_effector(first) - trial.start).norm() < 1e-3);
+        assert!((robot.end_effector(last) - trial.goal).norm() < 1e-3);
+        let checker = CollisionChecker::for_robot(&split, &robot, CollisionOptions::default());
+        for w in plan.configurations.windows(2) {
+            assert!(
+                motion_is_free(&robot, &checker, &w[0], &w[1], 0.002),
+                "{scene_name} trial {index}"
+            );
+        }
+    }
+}
+
+/// Regression: where no layout fits on the last stretch to the goal (the
+/// goal beside a wall or an obstacle, where a 48-link arm's slack has no
+/// room to fold into), the backbone follower halved its step to nothing,
+/// `lay_ahead` found no free layout before the path's end, and the trial
+/// went to the c-space fallback. The follower now tracks the end effector
+/// along the rest of the path by least-squares moves of the arm as it is.
+/// Three large-obstacle and two narrow-passage protocol trials that fell
+/// back at 48 links finish on the workspace's guidance.
+#[test]
+fn regression_a_long_arm_with_no_layout_on_the_last_stretch_tracks_its_end_effector_there() {
+    assert_finished_on_the_workspace_guidance("large-obstacle", 48, &[13, 21, 38]);
+    assert_finished_on_the_workspace_guidance("narrow-passage", 48, &[27, 73]);
+}
+
+/// Regression: a start point whose first layout (along the shortest class
+/// from the base) leaves every class of the query out of the arm's reach
+/// (its final string longer than the arm: the start wound round an
+/// obstacle the wrong way for the goal) went to the c-space fallback. The
+/// start is now laid along the next classes from the base and the same
+/// classes followed from there. Two narrow-passage protocol trials that
+/// fell back at 48 links finish on the workspace's guidance.
+#[test]
+fn regression_a_long_arm_start_wound_the_wrong_way_is_laid_along_another_class_from_the_base() {
+    assert_finished_on_the_workspace_guidance("narrow-passage", 48, &[55, 99]);
+}

@@ -50,6 +50,10 @@ const FIRST_STEP_LINKS: f64 = 4.0;
 const MAX_STEP_LINKS: f64 = 64.0;
 /// Steps shorter than this (in link lengths) give up.
 const MIN_STEP_LINKS: f64 = 1.0 / 64.0;
+/// The longest step of the end effector's tracking where no layout fits
+/// ([`track_rest`]), in link lengths: the least-squares move spreads a
+/// longer one badly.
+const TRACK_MAX_STEP_LINKS: f64 = 2.0;
 /// The zigzag alone takes up slack up to this depth (σ: its links at
 /// asin σ to the string); beyond, the string meanders first.
 const SIGMA_MAX: f64 = 0.9;
@@ -1015,7 +1019,15 @@ pub(crate) fn follow_backbone(
             return (chain, Some(BackboneFailure::Stopped));
         }
         if step < MIN_STEP_LINKS * link {
-            return (chain, Some(BackboneFailure::Stuck));
+            // No free layout that certifies here, nor (`lay_ahead`) further
+            // on: mostly the last stretch to a goal beside a wall or an
+            // obstacle, where the arm's slack has no room to fold into.
+            // The end effector is tracked along the rest of the path from
+            // the arm as it is instead.
+            let failure = track_rest(
+                robot, checker, path, &cum, tau, ccd_config, stop, &mut chain,
+            );
+            return (chain, failure);
         }
         let next = (tau + step).min(total);
         // The string extended by the path's piece from tau to `to`.
@@ -1076,6 +1088,64 @@ pub(crate) fn follow_backbone(
         }
     }
     (chain, None)
+}
+
+/// Tracks the end effector along the rest of `path` (arc lengths `cum`)
+/// from `from`, each step a damped least-squares move of every joint from
+/// the chain's last configuration onto the next point (the least joint
+/// motion that gets there, so the arm keeps its shape where it need not
+/// change), kept when it is free and its motion certifies: steps of half a
+/// link, grown by half up to [`TRACK_MAX_STEP_LINKS`] links after one that
+/// certified, halved after one that did not. `None` once the chain ends
+/// at the path's end; stuck when a step falls below the smallest allowed.
+#[allow(clippy::too_many_arguments)]
+fn track_rest(
+    robot: &Robot,
+    checker: &CollisionChecker<'_>,
+    path: &[Point],
+    cum: &[f64],
+    from: f64,
+    ccd_config: &CcdConfig,
+    stop: &dyn Fn() -> bool,
+    chain: &mut Chain,
+) -> Option<BackboneFailure> {
+    let link = robot.reach() / robot.dof() as f64;
+    let total = *cum.last()?;
+    let (mut at, mut step) = (from, 0.5 * link);
+    let mut points = Vec::with_capacity(robot.dof() + 1);
+    while at < total {
+        if stop() {
+            return Some(BackboneFailure::Stopped);
+        }
+        if step < MIN_STEP_LINKS * link {
+            return Some(BackboneFailure::Stuck);
+        }
+        let to = (at + step).min(total);
+        let mut q = chain.last().to_vec();
+        robot.joint_points_into(&q, &mut points);
+        let free = close_tip(
+            robot,
+            &mut q,
+            point_at(path, cum, to),
+            ccd_config,
+            &mut points,
+        ) && robot.within_limits(&q)
+            && !checker.collides(&points);
+        // (Both ends are free: the chain's last configuration, and the one
+        // just checked.)
+        let certified = free
+            .then(|| certify_motion_between_free(robot, checker, chain.last(), &q))
+            .filter(|certificate| certificate.certified);
+        match certified {
+            Some(certificate) => {
+                chain.push(q, certificate, Stage::Backbone);
+                at = to;
+                step = (step * 1.5).min(TRACK_MAX_STEP_LINKS * link);
+            }
+            None => step *= 0.5,
+        }
+    }
+    None
 }
 
 /// The first free layout past `from` on the path, at steps doubling from

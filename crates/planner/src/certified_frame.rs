@@ -370,18 +370,37 @@ impl Engine<'_> {
         checker: &CollisionChecker<'_>,
         point: Point,
     ) -> Option<backbone::LaidArm> {
+        self.backbone_layout_after(robot, checker, point, 0)
+    }
+
+    /// [`Self::backbone_layout`] past the first `skip` free layouts: the
+    /// start laid along the next class from the base, for a start point
+    /// whose first layout's string leaves every class out of reach (the
+    /// arm wound round an obstacle the wrong way for the goal).
+    pub(crate) fn backbone_layout_after(
+        &self,
+        robot: &Robot,
+        checker: &CollisionChecker<'_>,
+        point: Point,
+        skip: usize,
+    ) -> Option<backbone::LaidArm> {
         let lay = |class: PathClass| laid_on_path(robot, checker, &class.path, &self.config.ccd);
         // The first class's layout is mostly free: the classes after it are
         // searched for only when it is not (collecting them first was half
         // of a long arm's start).
         match self.cached_classes(robot.base(), point, robot.reach()) {
-            Some(classes) => classes.into_iter().take(PATH_IK_CLASSES).find_map(lay),
+            Some(classes) => classes
+                .into_iter()
+                .take(PATH_IK_CLASSES)
+                .filter_map(lay)
+                .nth(skip),
             None => self
                 .gpp
                 .class_stream(robot.base(), point, robot.reach(), &self.config.gpp, None)
                 .ok()?
                 .take(PATH_IK_CLASSES)
-                .find_map(lay),
+                .filter_map(lay)
+                .nth(skip),
         }
     }
 

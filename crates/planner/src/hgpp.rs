@@ -40,6 +40,9 @@ use crate::problem::{Problem, QueryError, Stop};
 
 /// Bridges past blocked goals one class may make.
 const BRIDGES_PER_CLASS: usize = 8;
+/// A long arm's start point is laid along at most this many more classes
+/// from the base when no class could be followed from its first layout.
+const OTHER_START_LAYOUTS: usize = 2;
 /// Iterations of one bridge's search, taken from the query's cap. Measured
 /// on 300 trials of each paper scene, the share of solved trials the
 /// classes solve: 500 iterations 85% and 75%, 2,000 90% and 84%, 4,000
@@ -366,37 +369,52 @@ impl Engine<'_> {
                 }?;
                 Some((class, stream.as_ref().map_or(0, |st| st.expansions())))
             };
-            let won = AtomicUsize::new(usize::MAX);
             let seed = s.rng.next_u64();
-            let runs = self.follow_backbones(
-                &ClassRuns {
-                    robot,
-                    checker: s.checker,
-                    start: s.start,
-                    start_string: s.start_string,
-                    tries,
-                    won: &won,
-                    seed,
-                    t0: s.t0,
-                },
-                0,
+            self.backbone_round(
+                s,
+                s.start,
+                s.start_string,
+                tries,
+                seed,
                 &mut next,
+                plan,
+                &mut tried,
+                true,
             );
-            // Every class up to the lowest that succeeded ran (no class
-            // below the winner is given up for another); those after it are
-            // dropped, so the plan is the same on any number of threads.
-            let last = won.into_inner();
-            for (class, expansions, run) in runs.into_iter().take(last.saturating_add(1)) {
-                let (chain, attempt) =
-                    run.expect("no class up to the lowest that succeeded is given up");
-                let solved = attempt.failure.is_none();
-                tried.classes.push(class);
-                plan.attempts.push(attempt);
-                plan.gpp_expansions = expansions;
-                if solved {
-                    tried.solved = Some(chain);
-                } else if chain.configurations.len() > tried.best.configurations.len() {
-                    tried.best = chain;
+            // A start point whose first layout leaves no class followed
+            // (mostly: every class's final string longer than the arm, the
+            // start wound round an obstacle the wrong way for the goal) is
+            // laid along the next classes from the base, and the same
+            // classes are followed from there, before the fallback: on the
+            // 48-link paper scenes this finishes on the workspace's guidance
+            // about a third of the trials that fell back
+            // (docs/performance.md).
+            if s.start_is_a_point && s.start_string.is_some() {
+                let found = tried.classes.clone();
+                for skip in 1..=OTHER_START_LAYOUTS {
+                    if tried.solved.is_some() || self.stop.expired() || found.is_empty() {
+                        break;
+                    }
+                    let Some(laid) =
+                        self.backbone_layout_after(robot, s.checker, query.start, skip)
+                    else {
+                        break;
+                    };
+                    let expansions = plan.gpp_expansions;
+                    let mut again = found.iter().cloned().map(|class| (class, expansions));
+                    let mut next = || again.next();
+                    let seed = s.rng.next_u64();
+                    self.backbone_round(
+                        s,
+                        &laid.angles,
+                        Some(&laid.string),
+                        found.len(),
+                        seed,
+                        &mut next,
+                        plan,
+                        &mut tried,
+                        false,
+                    );
                 }
             }
             plan.classes_found = tried.classes.len();
@@ -550,6 +568,66 @@ impl Engine<'_> {
             chain.keep_stages_of(best);
             chain
         })
+    }
+
+    /// One round of the long arm's classes from `start` (laid along
+    /// `start_string`, when it was): the classes from `next` followed with
+    /// the backbone ([`Self::follow_backbones`]), their attempts added to
+    /// `plan`, the classes not seen before to `tried`, a success as
+    /// `tried.solved`, else (in the `first_round`, from the query's own
+    /// start) the longest chain as `tried.best`, which the fallback grows
+    /// from: a chain from another start layout can lead it astray (a
+    /// 96-link trial solved in 10 ms from the first start's chain was not
+    /// solved in 2 s from the other's).
+    #[allow(clippy::too_many_arguments)]
+    fn backbone_round(
+        &self,
+        s: &Search<'_, '_>,
+        start: &[f64],
+        start_string: Option<&Backbone>,
+        tries: usize,
+        seed: u64,
+        next: &mut (dyn FnMut() -> Option<(PathClass, u64)> + Send),
+        plan: &mut Plan,
+        tried: &mut ClassesTried,
+        first_round: bool,
+    ) {
+        let won = AtomicUsize::new(usize::MAX);
+        let runs = self.follow_backbones(
+            &ClassRuns {
+                robot: s.robot,
+                checker: s.checker,
+                start,
+                start_string,
+                tries,
+                won: &won,
+                seed,
+                t0: s.t0,
+            },
+            0,
+            next,
+        );
+        // Every class up to the lowest that succeeded ran (no class below
+        // the winner is given up for another); those after it are dropped,
+        // so the plan is the same on any number of threads.
+        let last = won.into_inner();
+        for (k, (class, expansions, run)) in
+            runs.into_iter().take(last.saturating_add(1)).enumerate()
+        {
+            let (chain, attempt) =
+                run.expect("no class up to the lowest that succeeded is given up");
+            let solved = attempt.failure.is_none();
+            if k == tried.classes.len() {
+                tried.classes.push(class);
+            }
+            plan.attempts.push(attempt);
+            plan.gpp_expansions = expansions;
+            if solved {
+                tried.solved = Some(chain);
+            } else if first_round && chain.configurations.len() > tried.best.configurations.len() {
+                tried.best = chain;
+            }
+        }
     }
 
     /// Follows the classes from class `k` on (pulled from `next` with the
