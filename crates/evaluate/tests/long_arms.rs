@@ -343,63 +343,32 @@ fn parallel_classes_give_the_same_plan_on_one_and_two_threads() {
 #[test]
 fn regression_a_long_arm_with_no_layout_ahead_is_repaired_to_the_next_one_not_sent_to_the_fallback()
 {
-    use evaluate::TrialProtocol;
-    use planner::validity::motion_is_free;
-    use planner::{Outcome, PlannerOptions, PlanningContext, Problem, Stage, Stop};
-    let s = scene("large-obstacle");
-    let paper = evaluate::long_arms::protocol_planner(&s).unwrap();
-    let protocol = TrialProtocol::new(&paper, 1);
-    let split = split_arm(&s, 48).unwrap();
-    let ctx = PlanningContext::new(split.clone()).unwrap();
-    let entry = planner::planner_entry("hgpp").unwrap();
-    let hgpp = (entry.make)(&ctx, split.robot(), &PlannerOptions::default());
-    for index in [6, 9, 70] {
-        let trial = protocol.draw(index).unwrap();
-        let robot = trial.robot(split.robot());
-        let problem = Problem::from_query(robot.clone(), trial.query());
-        let stop = Stop::after(std::time::Duration::from_secs(10));
-        let plan = hgpp.plan(&problem, &stop, trial.plan_seed).unwrap();
-        assert!(
-            matches!(
-                plan.outcome,
-                Outcome::Solved {
-                    stage: Stage::Repair,
-                    certified: true
-                }
-            ),
-            "trial {index}: {:?}",
-            plan.outcome
-        );
-        assert!(
-            plan.motions
-                .iter()
-                .all(|m| matches!(m.stage, Stage::Backbone | Stage::Repair | Stage::Lmp)),
-            "trial {index}: {:?}",
-            plan.motions.iter().map(|m| m.stage).collect::<Vec<_>>()
-        );
-        let first = plan.configurations.first().unwrap();
-        let last = plan.configurations.last().unwrap();
-        assert!((robot.end_effector(first) - trial.start).norm() < 1e-3);
-        assert!((robot.end_effector(last) - trial.goal).norm() < 1e-3);
-        let checker = CollisionChecker::for_robot(&split, &robot, CollisionOptions::default());
-        for w in plan.configurations.windows(2) {
-            assert!(
-                motion_is_free(&robot, &checker, &w[0], &w[1], 0.002),
-                "trial {index}"
-            );
-        }
-    }
+    use planner::Stage;
+    assert_finished_on_the_workspace_guidance(
+        "large-obstacle",
+        48,
+        &[6, 9, 70],
+        &[Stage::Repair],
+        &[Stage::Backbone, Stage::Repair, Stage::Lmp],
+    );
 }
 
 /// Plans trials `indices` of the paper's protocol (seed 1) on `scene_name`
 /// with the arm split into `links` equal links and checks each plan
-/// without the planner's bookkeeping: solved and certified, no motion the
-/// c-space fallback's, the chain from the trial's start point to its goal,
-/// every motion free under a fine sampled check.
-fn assert_finished_on_the_workspace_guidance(scene_name: &str, links: usize, indices: &[usize]) {
+/// without the planner's bookkeeping: solved and certified, credited to
+/// one of `outcome` and every motion made by one of `motions` (none the
+/// c-space fallback's), the chain from the trial's start point to its
+/// goal, every motion free under a fine sampled check.
+fn assert_finished_on_the_workspace_guidance(
+    scene_name: &str,
+    links: usize,
+    indices: &[usize],
+    outcome: &[planner::Stage],
+    motions: &[planner::Stage],
+) {
     use evaluate::TrialProtocol;
     use planner::validity::motion_is_free;
-    use planner::{Outcome, PlannerOptions, PlanningContext, Problem, Stage, Stop};
+    use planner::{Outcome, PlannerOptions, PlanningContext, Problem, Stop};
     let s = scene(scene_name);
     let paper = evaluate::long_arms::protocol_planner(&s).unwrap();
     let protocol = TrialProtocol::new(&paper, 1);
@@ -416,18 +385,13 @@ fn assert_finished_on_the_workspace_guidance(scene_name: &str, links: usize, ind
         assert!(
             matches!(
                 plan.outcome,
-                Outcome::Solved {
-                    stage: Stage::Backbone | Stage::Repair,
-                    certified: true
-                }
+                Outcome::Solved { stage, certified: true } if outcome.contains(&stage)
             ),
             "{scene_name} trial {index}: {:?}",
             plan.outcome
         );
         assert!(
-            plan.motions
-                .iter()
-                .all(|m| matches!(m.stage, Stage::Backbone | Stage::Repair)),
+            plan.motions.iter().all(|m| motions.contains(&m.stage)),
             "{scene_name} trial {index}: {:?}",
             plan.motions.iter().map(|m| m.stage).collect::<Vec<_>>()
         );
@@ -455,8 +419,16 @@ fn assert_finished_on_the_workspace_guidance(scene_name: &str, links: usize, ind
 /// back at 48 links finish on the workspace's guidance.
 #[test]
 fn regression_a_long_arm_with_no_layout_on_the_last_stretch_tracks_its_end_effector_there() {
-    assert_finished_on_the_workspace_guidance("large-obstacle", 48, &[13, 21, 38]);
-    assert_finished_on_the_workspace_guidance("narrow-passage", 48, &[27, 73]);
+    use planner::Stage::{Backbone, Repair};
+    let guided = [Backbone, Repair];
+    assert_finished_on_the_workspace_guidance(
+        "large-obstacle",
+        48,
+        &[13, 21, 38],
+        &guided,
+        &guided,
+    );
+    assert_finished_on_the_workspace_guidance("narrow-passage", 48, &[27, 73], &guided, &guided);
 }
 
 /// Regression: a start point whose first layout (along the shortest class
@@ -468,5 +440,7 @@ fn regression_a_long_arm_with_no_layout_on_the_last_stretch_tracks_its_end_effec
 /// fell back at 48 links finish on the workspace's guidance.
 #[test]
 fn regression_a_long_arm_start_wound_the_wrong_way_is_laid_along_another_class_from_the_base() {
-    assert_finished_on_the_workspace_guidance("narrow-passage", 48, &[55, 99]);
+    use planner::Stage::{Backbone, Repair};
+    let guided = [Backbone, Repair];
+    assert_finished_on_the_workspace_guidance("narrow-passage", 48, &[55, 99], &guided, &guided);
 }
