@@ -444,3 +444,47 @@ fn regression_a_long_arm_start_wound_the_wrong_way_is_laid_along_another_class_f
     let guided = [Backbone, Repair];
     assert_finished_on_the_workspace_guidance("narrow-passage", 48, &[55, 99], &guided, &guided);
 }
+
+/// The rounds from another start layout keep the rule that a seed gives
+/// the same plan on any number of threads: the two narrow-passage trials
+/// of the regression above, planned on one and on two threads, give the
+/// same configurations and the same attempts, some of them from the
+/// second layout (attempt 1).
+#[test]
+fn another_start_layout_gives_the_same_plan_on_one_and_two_threads() {
+    use evaluate::TrialProtocol;
+    use planner::{PlannerOptions, PlanningContext, Problem, Stop};
+    let s = scene("narrow-passage");
+    let paper = evaluate::long_arms::protocol_planner(&s).unwrap();
+    let protocol = TrialProtocol::new(&paper, 1);
+    let split = split_arm(&s, 48).unwrap();
+    let ctx = PlanningContext::new(split.clone()).unwrap();
+    let entry = planner::planner_entry("hgpp").unwrap();
+    for index in [55, 99] {
+        let trial = protocol.draw(index).unwrap();
+        let plan = |threads| {
+            on_threads(threads, || {
+                let hgpp = (entry.make)(&ctx, split.robot(), &PlannerOptions::default());
+                let problem = Problem::from_query(trial.robot(split.robot()), trial.query());
+                hgpp.plan(&problem, &Stop::never(), trial.plan_seed)
+                    .unwrap()
+            })
+        };
+        let (one, two) = (plan(1), plan(2));
+        assert!(one.certified(), "trial {index}");
+        assert_eq!(one.configurations, two.configurations, "trial {index}");
+        let attempts = |p: &planner::Plan| -> Vec<_> {
+            p.attempts
+                .iter()
+                .map(|a| (a.attempt, a.class_index, a.goals_reached, a.failure.clone()))
+                .collect()
+        };
+        assert_eq!(attempts(&one), attempts(&two), "trial {index}");
+        assert!(
+            one.attempts.iter().any(|a| a.attempt == 1),
+            "trial {index}: {:?}",
+            attempts(&one)
+        );
+        assert!(one.classes_tried() <= one.classes_found, "trial {index}");
+    }
+}

@@ -1110,7 +1110,9 @@ fn track_rest(
     chain: &mut Chain,
 ) -> Option<BackboneFailure> {
     let link = robot.reach() / robot.dof() as f64;
-    let total = *cum.last()?;
+    let Some(&total) = cum.last() else {
+        return Some(BackboneFailure::Stuck);
+    };
     let (mut at, mut step) = (from, 0.5 * link);
     let mut points = Vec::with_capacity(robot.dof() + 1);
     while at < total {

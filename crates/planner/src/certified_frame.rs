@@ -375,8 +375,10 @@ impl Engine<'_> {
 
     /// [`Self::backbone_layout`] past the first `skip` free layouts: the
     /// start laid along the next class from the base, for a start point
-    /// whose first layout's string leaves every class out of reach (the
-    /// arm wound round an obstacle the wrong way for the goal).
+    /// from whose first layout no class succeeded (mostly: its string
+    /// leaves every class out of reach, the arm wound round an obstacle the
+    /// wrong way for the goal). The class search stops at the query's
+    /// deadline.
     pub(crate) fn backbone_layout_after(
         &self,
         robot: &Robot,
@@ -396,7 +398,13 @@ impl Engine<'_> {
                 .nth(skip),
             None => self
                 .gpp
-                .class_stream(robot.base(), point, robot.reach(), &self.config.gpp, None)
+                .class_stream(
+                    robot.base(),
+                    point,
+                    robot.reach(),
+                    &self.config.gpp,
+                    self.stop.deadline(),
+                )
                 .ok()?
                 .take(PATH_IK_CLASSES)
                 .filter_map(lay)

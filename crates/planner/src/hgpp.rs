@@ -41,7 +41,7 @@ use crate::problem::{Problem, QueryError, Stop};
 /// Bridges past blocked goals one class may make.
 const BRIDGES_PER_CLASS: usize = 8;
 /// A long arm's start point is laid along at most this many more classes
-/// from the base when no class could be followed from its first layout.
+/// from the base when no class succeeded from its first layout.
 const OTHER_START_LAYOUTS: usize = 2;
 /// Iterations of one bridge's search, taken from the query's cap. Measured
 /// on 300 trials of each paper scene, the share of solved trials the
@@ -211,6 +211,10 @@ struct ClassRuns<'a, 'c> {
     won: &'a AtomicUsize,
     /// The seed of the classes' random streams.
     seed: u64,
+    /// Which start layout the classes are followed from (0: the query's
+    /// own start; then the other layouts of a start point), recorded as
+    /// each attempt's `attempt`.
+    round: usize,
     /// When the query began.
     t0: std::time::Instant,
 }
@@ -379,16 +383,17 @@ impl Engine<'_> {
                 &mut next,
                 plan,
                 &mut tried,
-                true,
+                0,
             );
-            // A start point whose first layout leaves no class followed
+            // A start point from whose first layout no class succeeded
             // (mostly: every class's final string longer than the arm, the
             // start wound round an obstacle the wrong way for the goal) is
             // laid along the next classes from the base, and the same
-            // classes are followed from there, before the fallback: on the
-            // 48-link paper scenes this finishes on the workspace's guidance
-            // about a third of the trials that fell back
-            // (docs/performance.md).
+            // classes are followed from there, before the fallback (with
+            // `backbone::track_rest`, 7 of the 17 narrow-passage trials
+            // that fell back at 48 links now finish on the workspace's
+            // guidance, 2 of them from another start layout:
+            // docs/performance.md).
             if s.start_is_a_point && s.start_string.is_some() {
                 let found = tried.classes.clone();
                 for skip in 1..=OTHER_START_LAYOUTS {
@@ -413,7 +418,7 @@ impl Engine<'_> {
                         &mut next,
                         plan,
                         &mut tried,
-                        false,
+                        skip,
                     );
                 }
             }
@@ -573,12 +578,12 @@ impl Engine<'_> {
     /// One round of the long arm's classes from `start` (laid along
     /// `start_string`, when it was): the classes from `next` followed with
     /// the backbone ([`Self::follow_backbones`]), their attempts added to
-    /// `plan`, the classes not seen before to `tried`, a success as
-    /// `tried.solved`, else (in the `first_round`, from the query's own
-    /// start) the longest chain as `tried.best`, which the fallback grows
-    /// from: a chain from another start layout can lead it astray (a
-    /// 96-link trial solved in 10 ms from the first start's chain was not
-    /// solved in 2 s from the other's).
+    /// `plan` (as attempt `round`), the classes not seen before to
+    /// `tried`, a success as `tried.solved`, else (in round 0, from the
+    /// query's own start) the longest chain as `tried.best`, which the
+    /// fallback grows from: a chain from another start layout can lead it
+    /// astray (a 96-link trial solved in about 10 ms from the first start's
+    /// chain was not solved in 2 s from the other's).
     #[allow(clippy::too_many_arguments)]
     fn backbone_round(
         &self,
@@ -590,7 +595,7 @@ impl Engine<'_> {
         next: &mut (dyn FnMut() -> Option<(PathClass, u64)> + Send),
         plan: &mut Plan,
         tried: &mut ClassesTried,
-        first_round: bool,
+        round: usize,
     ) {
         let won = AtomicUsize::new(usize::MAX);
         let runs = self.follow_backbones(
@@ -602,6 +607,7 @@ impl Engine<'_> {
                 tries,
                 won: &won,
                 seed,
+                round,
                 t0: s.t0,
             },
             0,
@@ -624,7 +630,7 @@ impl Engine<'_> {
             plan.gpp_expansions = expansions;
             if solved {
                 tried.solved = Some(chain);
-            } else if first_round && chain.configurations.len() > tried.best.configurations.len() {
+            } else if round == 0 && chain.configurations.len() > tried.best.configurations.len() {
                 tried.best = chain;
             }
         }
@@ -665,6 +671,7 @@ impl Engine<'_> {
                     &mut rng,
                 );
                 attempt.finished_after = runs.t0.elapsed();
+                attempt.attempt = runs.round;
                 if attempt.failure.is_none() {
                     runs.won.fetch_min(k, Ordering::Relaxed);
                 }

@@ -359,7 +359,10 @@ impl Plan {
 
     /// How many distinct classes were tried.
     pub fn classes_tried(&self) -> usize {
+        // (Sorted first: a long arm's classes come again from another start
+        // layout, so a class's attempts need not be consecutive.)
         let mut seen: Vec<usize> = self.attempts.iter().map(|a| a.class_index).collect();
+        seen.sort_unstable();
         seen.dedup();
         seen.len()
     }

@@ -20,7 +20,7 @@ impl Robot {
     /// every caller, the GA's batch path included, uses `sin_cos_fast`, so
     /// the planner checks exactly the arm the GA evaluated.
     ///
-    /// Arms of [`FK_CHUNK`] links or more are walked in chunks: the chunk's
+    /// Walks of [`FK_CHUNK`] links or more go in chunks: the chunk's
     /// headings first (a running sum), then their sines and cosines
     /// (independent of one another, so the compiler runs them two lanes at
     /// once), then the points (running sums again). Each value comes from
@@ -48,14 +48,17 @@ impl Robot {
         }
     }
 
-    /// [`Self::walk_joints`] for arms of [`FK_CHUNK`] links or more.
+    /// [`Self::walk_joints`] of [`FK_CHUNK`] links or more.
     #[inline(never)]
     fn walk_joints_in_chunks(&self, angles: &[f64], mut visit: impl FnMut(usize, Point)) {
         visit(0, self.base);
         let (mut x, mut y, mut heading) = (self.base.x, self.base.y, 0.0_f64);
         let mut headings = [0.0_f64; FK_CHUNK];
         let (mut sines, mut cosines) = ([0.0_f64; FK_CHUNK], [0.0_f64; FK_CHUNK]);
-        let links = &self.links[..angles.len()];
+        // (As the walk one link at a time, angles beyond the links are
+        // not walked.)
+        let n = angles.len().min(self.links.len());
+        let (links, angles) = (&self.links[..n], &angles[..n]);
         for (chunk, (lens, thetas)) in links
             .chunks(FK_CHUNK)
             .zip(angles.chunks(FK_CHUNK))
