@@ -106,24 +106,7 @@ impl GeodesicField {
     /// obstacle thinner than that, or round a sharp corner, so the target
     /// cannot be taken as a point and the tolerance added on after.
     pub fn around(obstacles: &[Polygon], target: Point, radius: f64) -> Option<Self> {
-        if !obstacles.iter().all(Polygon::is_convex) {
-            return None;
-        }
-        let scale = Self::scale(obstacles, target);
-        let mut field = GeodesicField {
-            target,
-            target_radius: radius.max(0.0),
-            obstacles: obstacles.iter().map(HalfPlanes::new).collect(),
-            corners: obstacles
-                .iter()
-                .flat_map(|p| p.vertices())
-                .copied()
-                .collect(),
-            distance: Vec::new(),
-            slack: 1e-9 * scale,
-        };
-        field.distance = field.dijkstra();
-        Some(field)
+        Some(Self::unsolved(obstacles, target, radius)?.solve(obstacles))
     }
 
     /// `GeodesicField::around(obstacles, target, radius)?.lower_bound(p, 0.0)`
@@ -140,18 +123,39 @@ impl GeodesicField {
         radius: f64,
         p: Point,
     ) -> Option<f64> {
+        let field = Self::unsolved(obstacles, target, radius)?;
+        if !field.blocked(p, target, field.target_radius) {
+            return Some((target - p).norm() - field.target_radius);
+        }
+        Some(field.solve(obstacles).lower_bound(p, 0.0))
+    }
+
+    /// The field's obstacles and rounding slack, without its corners'
+    /// distances yet; `None` if an obstacle is not convex.
+    fn unsolved(obstacles: &[Polygon], target: Point, radius: f64) -> Option<Self> {
         if !obstacles.iter().all(Polygon::is_convex) {
             return None;
         }
-        let radius = radius.max(0.0);
-        let slack = 1e-9 * Self::scale(obstacles, target);
-        let blocked = obstacles
+        Some(GeodesicField {
+            target,
+            target_radius: radius.max(0.0),
+            obstacles: obstacles.iter().map(HalfPlanes::new).collect(),
+            corners: Vec::new(),
+            distance: Vec::new(),
+            slack: 1e-9 * Self::scale(obstacles, target),
+        })
+    }
+
+    /// The field with its corners (those of `obstacles`, the polygons it
+    /// was made from) and their distances to the target.
+    fn solve(mut self, obstacles: &[Polygon]) -> Self {
+        self.corners = obstacles
             .iter()
-            .any(|o| HalfPlanes::new(o).meets_shrunk(p, target, radius + slack));
-        if !blocked {
-            return Some((target - p).norm() - radius);
-        }
-        Some(Self::around(obstacles, target, radius)?.lower_bound(p, 0.0))
+            .flat_map(|p| p.vertices())
+            .copied()
+            .collect();
+        self.distance = self.dijkstra();
+        self
     }
 
     /// The largest coordinate of the obstacles and the target (at least 1):

@@ -1114,6 +1114,9 @@ fn track_rest(
         return Some(BackboneFailure::Stuck);
     };
     let (mut at, mut step) = (from, 0.5 * link);
+    // The joint points of the chain's last configuration, placed once for
+    // every try from it.
+    let mut last_points = robot.joint_points(chain.last());
     let mut points = Vec::with_capacity(robot.dof() + 1);
     while at < total {
         if stop() {
@@ -1124,7 +1127,7 @@ fn track_rest(
         }
         let to = (at + step).min(total);
         let mut q = chain.last().to_vec();
-        robot.joint_points_into(&q, &mut points);
+        points.clone_from(&last_points);
         let free = close_tip(
             robot,
             &mut q,
@@ -1140,6 +1143,8 @@ fn track_rest(
             .filter(|certificate| certificate.certified);
         match certified {
             Some(certificate) => {
+                // (`close_tip` left the closed arm's joint points.)
+                std::mem::swap(&mut last_points, &mut points);
                 chain.push(q, certificate, Stage::Backbone);
                 at = to;
                 step = (step * 1.5).min(TRACK_MAX_STEP_LINKS * link);

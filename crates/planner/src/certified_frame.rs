@@ -370,45 +370,38 @@ impl Engine<'_> {
         checker: &CollisionChecker<'_>,
         point: Point,
     ) -> Option<backbone::LaidArm> {
-        self.backbone_layout_after(robot, checker, point, 0)
+        self.backbone_layouts(robot, checker, point).next()
     }
 
-    /// [`Self::backbone_layout`] past the first `skip` free layouts: the
-    /// start laid along the next class from the base, for a start point
-    /// from whose first layout no class succeeded (mostly: its string
-    /// leaves every class out of reach, the arm wound round an obstacle the
-    /// wrong way for the goal). The class search stops at the query's
-    /// deadline.
-    pub(crate) fn backbone_layout_after(
-        &self,
-        robot: &Robot,
-        checker: &CollisionChecker<'_>,
+    /// The free layouts of [`Self::backbone_layout`], one per class from
+    /// the base (of the first [`PATH_IK_CLASSES`]), laid as they are asked
+    /// for: after the first, the start laid along the next classes, for a
+    /// start point from whose first layout no class succeeded (mostly: its
+    /// string leaves every class out of reach, the arm wound round an
+    /// obstacle the wrong way for the goal). The class search stops at the
+    /// query's deadline.
+    pub(crate) fn backbone_layouts<'a>(
+        &'a self,
+        robot: &'a Robot,
+        checker: &'a CollisionChecker<'_>,
         point: Point,
-        skip: usize,
-    ) -> Option<backbone::LaidArm> {
+    ) -> Box<dyn Iterator<Item = backbone::LaidArm> + 'a> {
         let lay = |class: PathClass| laid_on_path(robot, checker, &class.path, &self.config.ccd);
         // The first class's layout is mostly free: the classes after it are
         // searched for only when it is not (collecting them first was half
         // of a long arm's start).
         match self.cached_classes(robot.base(), point, robot.reach()) {
-            Some(classes) => classes
-                .into_iter()
-                .take(PATH_IK_CLASSES)
-                .filter_map(lay)
-                .nth(skip),
-            None => self
-                .gpp
-                .class_stream(
-                    robot.base(),
-                    point,
-                    robot.reach(),
-                    &self.config.gpp,
-                    self.stop.deadline(),
-                )
-                .ok()?
-                .take(PATH_IK_CLASSES)
-                .filter_map(lay)
-                .nth(skip),
+            Some(classes) => Box::new(classes.into_iter().take(PATH_IK_CLASSES).filter_map(lay)),
+            None => match self.gpp.class_stream(
+                robot.base(),
+                point,
+                robot.reach(),
+                &self.config.gpp,
+                self.stop.deadline(),
+            ) {
+                Ok(stream) => Box::new(stream.take(PATH_IK_CLASSES).filter_map(lay)),
+                Err(_) => Box::new(std::iter::empty()),
+            },
         }
     }
 

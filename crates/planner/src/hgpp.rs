@@ -394,15 +394,16 @@ impl Engine<'_> {
             // that fell back at 48 links now finish on the workspace's
             // guidance, 2 of them from another start layout:
             // docs/performance.md).
-            if s.start_is_a_point && s.start_string.is_some() {
+            if s.start_is_a_point && s.start_string.is_some() && tried.solved.is_none() {
                 let found = tried.classes.clone();
-                for skip in 1..=OTHER_START_LAYOUTS {
+                // (The first layout is the start's: laid again to be skipped.)
+                let checker = s.checker;
+                let mut others = self.backbone_layouts(robot, checker, query.start).skip(1);
+                for round in 1..=OTHER_START_LAYOUTS {
                     if tried.solved.is_some() || self.stop.expired() || found.is_empty() {
                         break;
                     }
-                    let Some(laid) =
-                        self.backbone_layout_after(robot, s.checker, query.start, skip)
-                    else {
+                    let Some(laid) = others.next() else {
                         break;
                     };
                     let expansions = plan.gpp_expansions;
@@ -418,7 +419,7 @@ impl Engine<'_> {
                         &mut next,
                         plan,
                         &mut tried,
-                        skip,
+                        round,
                     );
                 }
             }
